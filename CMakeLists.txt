@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.18)
+project(granular_rods VERSION 0.1.0 LANGUAGES C CXX)
+
+# Granular materials interacting with thin flexible rods (Gay Neto & Campello 2016).
+# psy: DEM engine; giraffe: rod FEM solver and host executable; coupling: Sect. 5 scheme.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+# SuiteSparse 5 on Debian 12 ships neither CMake configs nor pkg-config files.
+find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(lib umfpack klu cholmod amd colamd btf suitesparseconfig)
+  find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
+  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
+endforeach()
+add_library(SuiteSparse::all INTERFACE IMPORTED)
+target_include_directories(SuiteSparse::all INTERFACE ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(SuiteSparse::all INTERFACE ${SUITESPARSE_LIBRARIES})
+
+# Code version for result files and --version: `git describe`, re-read at every build.
+add_custom_target(code_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/code_version.hpp
+          -P ${CMAKE_SOURCE_DIR}/scripts/code_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/code_version.hpp)
+
+add_subdirectory(psy)
+add_subdirectory(giraffe)
+add_subdirectory(coupling)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,64 @@
+#pragma once
+// Coupling hook: forces added by another module (grain-rod contact, Sect. 4) inside giraffe's
+// Newton iterations.
+//
+// Sign conventions (precise):
+//  * giraffe solves R(q) = f_int + f_inertia + f_damping + f_contact - f_ext = 0 for the
+//    increments q of the step, and linearises with K = dR/dq.
+//  * ContributionSink::add_force(node, r) ADDS r to R at the translational equations of `node`:
+//    r is an INTERNAL-like force, i.e. MINUS the physical force acting on the rod. A grain that
+//    penetrates a rod node along n (n pointing from the grain to the node, Eq. 27) with gap g < 0
+//    adds r = eps_n g n (Eq. 25-28): the physical force on the rod, -r, pushes the node away.
+//  * add_stiffness(row, col, k) ADDS k = d r_row / d x_col [N/m] (x: trial node position; for a
+//    damping force c v use d r / d v * TrialState::velocity_factor), e.g. Eq. 33 as k(row=col).
+//  * Forces on fixed DOFs go into the support reactions; stiffness rows/columns of fixed DOFs
+//    are dropped. Welded nodes share equations, so either member may be named.
+//  * add_energy(U) reports the contribution's potential [J] at this trial state;
+//    add_dissipated_power(P) its dissipated power [W] (P >= 0). The values of the converged
+//    iteration are kept and time-integrated by giraffe (Model::energies()).
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace giraffe {
+
+/// Trial (i+1) state of one Newton iteration, seen by an ExternalContribution.
+/// Valid only for the duration of the call.
+struct TrialState {
+  double time = 0.0;            ///< [s] t_{i+1} of the trial (static: load factor)
+  double dt = 0.0;              ///< [s] the (possibly cut) step size; 0 in static analysis
+  double velocity_factor = 0.0; ///< d v_{i+1} / d(Delta u) [1/s] = gamma / (beta dt); 0 in static
+  int iteration = 0;            ///< Newton iteration index within the step (0 = predictor)
+  const std::vector<Eigen::Vector3d>* position = nullptr; ///< [m] x_{i+1} of every global node
+  const std::vector<Eigen::Vector3d>* velocity = nullptr; ///< [m/s] v_{i+1} of every global node
+  const std::vector<double>* contact_radius = nullptr;    ///< [m] per global node
+};
+
+/// Receives the contributions of one evaluation (see the sign conventions above).
+class ContributionSink {
+ public:
+  virtual ~ContributionSink() = default;
+  /// Add the internal-like force r [N] to the translational residual of `node`.
+  virtual void add_force(int node, const Eigen::Vector3d& r) = 0;
+  /// Add d r_{row_node} / d x_{col_node} [N/m] (3x3, translational DOFs).
+  virtual void add_stiffness(int row_node, int col_node, const Eigen::Matrix3d& k) = 0;
+  /// Report potential energy [J] of the contribution at this trial state (summed over calls).
+  virtual void add_energy(double potential) = 0;
+  /// Report dissipated power [W] at this trial state (summed over calls).
+  virtual void add_dissipated_power(double power) = 0;
+};
+
+/// A force contribution evaluated at every Newton iteration (once per assembly).
+/// `assemble` must be a pure function of the trial state (and the contribution's own data that
+/// is frozen during the step), so a cut-back step can be retried.
+class ExternalContribution {
+ public:
+  virtual ~ExternalContribution() = default;
+  virtual void assemble(const TrialState& s, ContributionSink& sink) const = 0;
+  /// Called once when a (sub)step has converged, with the converged trial state, before giraffe
+  /// commits it. Default: nothing.
+  virtual void converged(const TrialState& /*s*/) const {}
+};
+
+}  // namespace giraffe

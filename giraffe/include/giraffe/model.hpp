@@ -1,0 +1,123 @@
+#pragma once
+// giraffe::Model — runtime rod model built once from a ModelDef (stages per step:
+// predict -> Newton(assemble, solve, update) -> accept; see solver.cpp).
+//
+// Global nodes are the rod nodes, numbered rod after rod, each rod's nodes contiguous from its
+// start (mid-nodes of quadratic elements included). Welded nodes stay separate global nodes but
+// share their six equations.
+
+#include "giraffe/external.hpp"
+#include "giraffe/model_def.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace giraffe {
+
+/// Result of one Newton solve (design note §10 norms, all relative, at the last iteration).
+struct NewtonStatus {
+  bool converged = false;
+  int iterations = 0;             ///< number of linear solves performed
+  double force_residual = 0.0;    ///< |R_u| / force reference
+  double moment_residual = 0.0;   ///< |R_alpha| / moment reference
+  double displacement_increment = 0.0; ///< |du| / |Delta u| of the last correction
+  double rotation_increment = 0.0;     ///< |dalpha| / |Delta alpha| of the last correction
+  double energy_norm = 0.0;       ///< |dq . R| of the last correction [J] (monitor only)
+  std::string diverged;           ///< what failed when !converged (empty otherwise)
+};
+
+/// Result of Model::step / Model::solve_static.
+struct StepStatus {
+  bool converged = false;  ///< false: the state is restored to the start of the call
+  int substeps = 0;        ///< converged substeps (1 without cut-back)
+  int cuts = 0;            ///< number of halvings
+  int iterations = 0;      ///< Newton iterations over all attempts
+  NewtonStatus newton;     ///< the last Newton solve
+  std::string message;     ///< when !converged: step, time, step size and what diverged
+};
+
+/// Energies [J]. Balance: kinetic + strain + contact = initial + external_work
+/// + external_contribution_work - dissipated (up to time-integration error).
+struct Energies {
+  double kinetic = 0.0;   ///< T = 1/2 int (rhoA |v|^2 + W.J W) ds
+  double strain = 0.0;    ///< W = 1/2 int sigma_r . eps_r ds
+  double contact = 0.0;   ///< rod-rod penalty potential 1/2 eps g^2
+  double dissipated = 0.0;     ///< Rayleigh + rod-rod contact damping, time-integrated
+  double external_work = 0.0;  ///< loads, gravity and prescribed motions (support reactions)
+  double external_contribution_work = 0.0;      ///< work of ExternalContribution forces on the rods
+  double external_contribution_potential = 0.0; ///< as reported at the last converged iteration
+  double external_contribution_dissipated = 0.0; ///< time-integrated reported power
+};
+
+/// Reaction at one supported node (design note §9): force [N] and moment [N m], spatial,
+/// exerted by the support on the rod (zero for free DOFs of the support's mask).
+struct SupportReaction {
+  int rod = 0;
+  int node = 0; ///< global node
+  Eigen::Matrix<double, 6, 1> values = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+struct NodeRange {
+  int first = 0; ///< first global node of the rod
+  int count = 0; ///< number of nodes of the rod
+};
+
+class Model {
+ public:
+  /// Builds and validates; throws std::invalid_argument on a bad definition.
+  explicit Model(const ModelDef& def);
+  ~Model();
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  /// One dynamic (Newmark / generalized-alpha) step of size dt, cut back by halving down to
+  /// SolverDef::min_dt. `extra` is evaluated at every Newton iteration.
+  [[nodiscard]] StepStatus step(double dt, const ExternalContribution* extra = nullptr);
+  /// Static solution: the load factor goes from its current value to 1 in `increments` equal
+  /// increments (each cut back on failure); loads, gravity and prescribed motion amplitudes are
+  /// scaled by the load factor. time() then holds the load factor.
+  [[nodiscard]] StepStatus solve_static(int increments, const ExternalContribution* extra = nullptr);
+
+  double time() const;
+  int node_count() const;
+  int rod_count() const;
+  int element_count() const;
+  NodeRange rod_nodes(int rod) const;
+  /// Global node indices of element e (2 or 3, in element order: start, [mid,] end).
+  const std::vector<int>& element_nodes(int e) const;
+  int element_rod(int e) const;
+
+  const Eigen::Vector3d& position(int node) const;   ///< [m]
+  Eigen::Vector3d rotation(int node) const;          ///< rotation vector theta e of the triad [rad]
+  const Eigen::Matrix3d& triad(int node) const;      ///< columns t1 t2 t3 (t3 ~ axis)
+  const Eigen::Vector3d& velocity(int node) const;   ///< [m/s]
+  const Eigen::Vector3d& angular_velocity(int node) const; ///< spatial [rad/s]
+  const Eigen::Vector3d& acceleration(int node) const;     ///< [m/s^2]
+  double contact_radius(int node) const;             ///< [m]
+  /// Overwrite the current velocity of a node (initial conditions).
+  void set_velocity(int node, const Eigen::Vector3d& v, const Eigen::Vector3d& omega);
+
+  /// Per supported node, in definition order (rod order, then support order; "all" expands
+  /// into the rod's nodes). Valid after a converged step.
+  const std::vector<SupportReaction>& reactions() const;
+  Energies energies() const;
+
+  /// True when the rod (and every rod welded to it) is at rest (|v|, |omega|, |a| below tol),
+  /// has no active load or prescribed motion at time() (nor over the next `horizon` seconds),
+  /// no gravity, and no rod-rod contact. Such a rod needs no solve while nothing touches it.
+  bool rod_at_rest(int rod, double horizon, double tol = 1e-12) const;
+
+  const ModelDef& definition() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace giraffe

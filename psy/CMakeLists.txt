@@ -1,0 +1,20 @@
+# psy: the DEM engine (library), its I/O layer (case reading, HDF5/XDMF results, command line)
+# and the standalone executable for pure granular cases.
+file(GLOB PSY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(psy STATIC ${PSY_SOURCES})
+target_include_directories(psy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(psy PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# Generic I/O shared by both executables: JSON reading with JSON-pointer errors, result files.
+# It lives here because psy's executable must stand alone and coupling builds on psy.
+file(GLOB PSY_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/src/*.cpp)
+add_library(psy_io STATIC ${PSY_IO_SOURCES})
+add_dependencies(psy_io code_version)
+target_include_directories(psy_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include
+                           PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(psy_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(psy_io PUBLIC psy nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+
+add_executable(psy_exe app/main.cpp)
+set_target_properties(psy_exe PROPERTIES OUTPUT_NAME psy RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(psy_exe PRIVATE psy_io)

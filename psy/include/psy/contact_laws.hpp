@@ -1,0 +1,69 @@
+#pragma once
+// Pair laws of Sect. 2 as small stateless functions of const kinematics:
+//   Hertz normal force with the damping of Eq. (7), (10); near-field force, Eq. (5);
+//   continuous-sliding friction, Eq. (13)-(16); and a stick-slip (spring-dashpot with
+//   Coulomb cap) tangential law. Convention: i is the particle, j its partner (grain or wall),
+//   n points from i to j, and every returned force is the force ON i (j gets the opposite).
+#include "psy/pair_properties.hpp"
+#include "psy/scene_def.hpp"
+#include "psy/vec.hpp"
+
+namespace psy {
+
+struct ContactKinematics {
+  Vec3 normal = Vec3::UnitZ();  // n_ij of Eq. (6), unit [-]
+  double overlap = 0.0;         // delta = r_i + r_j - |x_j - x_i| (positive in contact) [m]
+  double overlap_rate = 0.0;    // d delta / dt = -(v_j - v_i).n [m/s]
+  Vec3 sliding_velocity = Vec3::Zero();  // tangential velocity of j relative to i [m/s]
+  double tangential_mass = 0.0;  // effective mass for a tangential impulse at the contact [kg]
+};
+
+// Relative velocity of j with respect to i in the tangent plane of n.
+//   centers:       Eq. (14)-(15) literally, v_j,tau - v_i,tau (centre velocities only);
+//   contact_point: velocity of the material points at the contact, v + omega x (lever arm),
+//                  with lever arms r_i n (on i) and -r_j n (on j); r_j = 0 for a wall.
+Vec3 sliding_velocity(SlidingVelocity kind, const Vec3& n, const Vec3& vi, const Vec3& wi,
+                      double ri, const Vec3& vj, const Vec3& wj, double rj);
+
+// Eq. (10): d* = 2 xi sqrt(2 sqrt(r*) E* m*) delta^(1/4) [N s/m]. It is xi times the critical
+// damping 2 sqrt(k m*) of the tangent Hertz stiffness k = 2 sqrt(r*) E* delta^(1/2).
+double hertz_damping(const PairProperties& p, double overlap);
+
+// Eq. (7): normal force magnitude 4/3 sqrt(r*) E* delta^(3/2) + d* d(delta)/dt [N], repulsive
+// when positive. The tensile part of the damping term is kept (see the errata on Eq. 10):
+// the coefficient of restitution is then e(xi) with xi = sqrt(5/6)|ln e| / sqrt(ln^2 e + pi^2),
+// independent of the impact velocity. Zero for delta <= 0.
+double hertz_normal_force(const ContactKinematics& k, const PairProperties& p);
+
+// Elastic energy stored in a Hertz contact, the integral of Eq. (7)'s spring: 8/15 sqrt(r*) E*
+// delta^(5/2) [J].
+double hertz_energy(const PairProperties& p, double overlap);
+
+// Eq. (5): magnitude along n_ij (positive = attraction towards j) of kappa1 d^-lambda1 -
+// kappa2 d^-lambda2 for centre distance d < cutoff, zero beyond [N].
+double near_field_force(double distance, const NearFieldDef& def);
+
+// Eq. (13)-(14): dynamic friction mu_d |f_con| tau on i, tau the unit sliding velocity.
+// Regularised: the magnitude is capped at m_t |v_s| / (2 dt), the force that halves the
+// sliding velocity within one step, so a vanishing sliding velocity gives a vanishing force
+// (no direction flip-flop, no NaN). The cap acts only below v_s = 2 dt mu |f_con| / m_t,
+// which tends to zero with dt. The moment on i is (r_i n) x f, Eq. (16).
+Vec3 sliding_friction(const ContactKinematics& k, double normal_force, double friction,
+                      double dt);
+
+// Stick-slip tangential law: spring k_t = 8 G* sqrt(r* delta) (Mindlin) on the accumulated
+// tangential displacement h, dashpot g_t = 2 xi sqrt(k_t m*), Coulomb cap mu |f_n|.
+// `history` (io) is h from the previous step: it is first rotated into the current tangent
+// plane (magnitude kept), then advanced by v_s dt. When the cap is hit, the force is scaled
+// onto it and h reset to f / k_t so the spring alone carries the capped force.
+struct TangentialResult {
+  Vec3 force;    // on i [N]
+  Vec3 history;  // h for the next step [m]
+};
+TangentialResult stick_slip_friction(const ContactKinematics& k, double normal_force,
+                                     const PairProperties& p, const Vec3& history, double dt);
+
+// Coefficient of restitution <-> damping ratio of the law above (errata on Eq. 10).
+double damping_ratio_for_restitution(double e);
+
+}  // namespace psy

@@ -1,0 +1,17 @@
+#pragma once
+// Random sequential addition (RSA) of non-overlapping spheres in a box region (GenerateDef).
+#include <vector>
+
+#include "psy/scene_def.hpp"
+
+namespace psy {
+
+// Radii are drawn first (normal(mean, std) truncated at +-truncate_sigmas, or constant), until
+// `count` particles or until their volume reaches packing_fraction x region volume; they are
+// then placed largest first at uniformly random positions fully inside the region, each
+// rejected while it overlaps an earlier one. Deterministic for a given seed on every platform
+// (splitmix64 + Box-Muller, no std:: distributions). Throws std::runtime_error when a sphere
+// finds no room in 10^5 tries (RSA jams near a solid fraction of 0.38).
+std::vector<ParticleDef> generate_particles(const GenerateDef& g);
+
+}  // namespace psy

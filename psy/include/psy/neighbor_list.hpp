@@ -1,0 +1,63 @@
+#pragma once
+// Verlet pair list with a skin, built from a CellGrid in O(N), and the flat contact-history
+// table keyed by pair that lives alongside it.
+//
+// A pair (i, j), i < j, is listed when |x_i - x_j| < max(r_i + r_j, near-field cut-off) + skin.
+// The list stays valid until some particle has moved more than skin/2 since the build (then
+// two particles may have closed the skin between them). Polydisperse radii are handled by
+// cells of edge 2 r_max + skin and the per-pair test above.
+// Pairs are sorted by i then j (a CSR "row" per i), independent of the thread count; each pair
+// also appears in the "incoming" list of j so per-particle sums run in a fixed order.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "psy/cell_grid.hpp"
+#include "psy/vec.hpp"
+
+namespace psy {
+
+class NeighborList {
+ public:
+  // Rebuilds the list around the current positions and carries over, for every pair present
+  // before and after, its history vector (zero for new pairs).
+  void build(std::span<const Vec3> x, std::span<const double> radius, double skin,
+             double near_field_cutoff);
+
+  // True when some particle moved more than skin/2 since the last build (or never built).
+  bool needs_rebuild(std::span<const Vec3> x) const;
+
+  std::size_t size() const { return j_.size(); }
+  long builds() const { return builds_; }
+
+  // Pair p joins first(p) < second(p).
+  std::uint32_t first(std::size_t p) const { return i_[p]; }
+  std::uint32_t second(std::size_t p) const { return j_[p]; }
+  // Pairs with first == i: [row_begin(i), row_begin(i+1)).
+  std::uint32_t row_begin(std::size_t i) const { return row_[i]; }
+  // Pairs with second == i, ascending.
+  std::span<const std::uint32_t> incoming(std::size_t i) const {
+    return {in_pairs_.data() + in_row_[i], in_pairs_.data() + in_row_[i + 1]};
+  }
+
+  // Per-pair tangential history h (stick-slip law) [m], zero when the pair is apart.
+  std::vector<Vec3>& history() { return history_; }
+  const std::vector<Vec3>& history() const { return history_; }
+
+  const CellGrid& grid() const { return grid_; }
+
+ private:
+  CellGrid grid_;
+  std::vector<std::uint32_t> i_, j_, row_;      // pairs and CSR rows by first index
+  std::vector<std::uint32_t> in_row_, in_pairs_;  // CSR of pairs by second index
+  std::vector<Vec3> history_;
+  std::vector<Vec3> x_at_build_;
+  double skin_ = 0.0;
+  long builds_ = 0;
+  // scratch reused across builds (no allocation once warm)
+  std::vector<std::vector<std::uint32_t>> thread_i_, thread_j_;
+  std::vector<std::uint32_t> old_j_, old_row_, cursor_;
+  std::vector<Vec3> old_history_;
+};
+
+}  // namespace psy

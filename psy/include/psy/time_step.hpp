@@ -1,0 +1,27 @@
+#pragma once
+// Time step selection, Sect. 6, Eq. (37): dt = t_c / 20 with the Hertz contact duration t_c of
+// the stiffest contacting pair of the case.
+#include <string>
+
+#include "psy/scene_def.hpp"
+
+namespace psy {
+
+// Eq. (37): t_c = 2.87 [(m*)^2 / (r* (E*)^2 v_rel)]^(1/5) [s] (2.868 exactly, see the errata).
+double hertz_contact_time(double m_eff, double r_eff, double E_eff, double v_rel);
+
+struct TimeStepChoice {
+  double dt = 0.0;     // [s]
+  std::string reason;  // one human-readable line: where dt came from
+};
+
+// dt of the case: def.dt when positive, else t_c/20 of Eq. (37) minimised over every pair of
+// materials present (each with its smallest particle: the shortest t_c) and every grain-wall
+// pair. v_rel is def.impact_velocity when positive, else the estimate
+//   2 max|v_i| + max wall speed + sqrt(2 |g| H),  H = extent of particles and walls along g,
+// i.e. the closing speed of two of the fastest grains after falling through the whole scene.
+// Uses def.particles as given (generated particles must already be in the list).
+// Throws std::invalid_argument when dt is "auto" and no particle exists.
+TimeStepChoice choose_time_step(const SceneDef& def);
+
+}  // namespace psy

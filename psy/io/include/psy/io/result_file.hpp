@@ -1,0 +1,71 @@
+#pragma once
+// One HDF5 result file per run, laid out as in case-format.md, with an XDMF sidecar.
+// Static datasets and root attributes are written first; then `begin_frames()` switches the
+// file to single-writer/multiple-reader mode (HDF5 SWMR), in which every frame is appended and
+// flushed so that a reader, or a run killed at any instant, always sees a consistent file
+// holding every completed frame. `finish()` records wall time, step count and status.
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <hdf5.h>
+
+#include "psy/io/xdmf.hpp"
+
+namespace psy::io {
+
+// An I/O failure on the result file (exit status 3 in the executables).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ResultFile {
+ public:
+  explicit ResultFile(const std::string& path);  // creates or truncates
+  ~ResultFile();
+  ResultFile(const ResultFile&) = delete;
+  ResultFile& operator=(const ResultFile&) = delete;
+
+  const std::string& path() const { return path_; }
+  long frames() const { return frames_; }
+
+  // Before begin_frames():
+  void set_attribute(const std::string& name, const std::string& value);
+  void write_static(const std::string& dataset, const std::vector<hsize_t>& dims, const double* data);
+  void write_static(const std::string& dataset, const std::vector<hsize_t>& dims, const long long* data);
+  // A dataset that grows by one frame at a time: shape [F, frame_dims...].
+  void add_series(const std::string& dataset, const std::vector<hsize_t>& frame_dims);
+  // The sidecar's geometry (written beside the file as <stem>.xmf).
+  void set_xdmf_layout(const XdmfLayout& layout) { layout_ = layout; }
+  void begin_frames();
+
+  // During frames: fill every series, then end_frame(time) appends /time and flushes.
+  void append(const std::string& dataset, const double* data);
+  void end_frame(double time);
+
+  // Closes the file and stores wall_time [s], steps and status ("completed", "diverged", ...).
+  void finish(double wall_time, long steps, const std::string& status);
+
+ private:
+  struct Series {
+    hid_t id = -1;
+    std::vector<hsize_t> frame_dims;
+    hsize_t frame_size = 1;
+    long written = 0;
+  };
+  void write_xdmf_sidecar();
+  void close_all();
+
+  std::string path_;
+  hid_t file_ = -1;
+  std::map<std::string, Series> series_;
+  std::vector<double> times_;
+  long frames_ = 0;
+  bool appending_ = false;
+  XdmfLayout layout_;
+  std::chrono::steady_clock::time_point last_sidecar_{};
+};
+
+}  // namespace psy::io

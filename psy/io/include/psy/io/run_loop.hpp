@@ -1,0 +1,51 @@
+#pragma once
+// What both executables share: the command line, reading the case, the time loop with its
+// output cadence and progress line, and the mapping of failures to exit statuses.
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "psy/io/json_input.hpp"
+#include "psy/io/result_file.hpp"
+#include "psy/io/scene_reader.hpp"
+
+namespace psy::io {
+
+// A run that cannot go on (divergence, non-convergence): exit status 1, results kept.
+class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A simulation as the time loop sees it.
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+  virtual void advance() = 0;  // one step; throws RunFailure when it cannot
+  virtual double time() const = 0;
+  virtual long steps() const = 0;
+  virtual double dt() const = 0;
+  // Declares the series of the result file (static datasets, series, XDMF layout).
+  virtual void describe_output(ResultFile& file) const = 0;
+  // Fills every declared series for the current state (not /time).
+  virtual void write_frame(ResultFile& file) const = 0;
+};
+
+struct CaseInput {
+  Document& document;  // overrides applied; readers mark keys as they go
+  RunDef run;
+  bool quiet = false;
+};
+
+// Builds the simulation from the case; may print what it derived (auto time step...).
+using SimulationFactory = std::function<std::unique_ptr<Simulation>(CaseInput&)>;
+
+// The whole program: returns the exit status (see command_line.hpp).
+int run_program(int argc, const char* const* argv, const std::string& program,
+                const std::string& purpose, const SimulationFactory& factory);
+
+// Advances `sim` to `end`, writing a frame at t = 0 and every `interval`.
+void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet);
+
+}  // namespace psy::io

@@ -1,0 +1,34 @@
+#pragma once
+// Case file -> psy definitions: the granular part of a case (materials, particles, grain
+// contact laws, walls, gravity, fluid) and the run settings shared by both executables.
+#include <string>
+#include <vector>
+
+#include "psy/io/json_input.hpp"
+#include "psy/scene_def.hpp"
+
+namespace psy::io {
+
+// Settings of a run, independent of the physics: `description`, `time`, `output`.
+struct RunDef {
+  std::string description;
+  double end = 0.0;              // /time/end [s] (static analyses: pseudo-time 1)
+  double dt = 0.0;               // /time/dt [s]; 0 when "auto"
+  bool dt_auto = false;          // /time/dt == "auto": Eq. (37), t_c / 20
+  double output_interval = 0.0;  // /time/output_interval [s]; default: end / 100
+  std::string output_file;       // /output/file; default: the case name with .h5
+};
+
+// `time`, `description`, `output`. `case_path` gives the default output name.
+RunDef read_run(const JsonNode& root, const std::string& case_path);
+
+// `materials`: name -> definition, in file order.
+std::vector<MaterialDef> read_materials(const JsonNode& root);
+// Index of material `name` (the node is where the name was given, for the message).
+int material_index(const std::vector<MaterialDef>& materials, const JsonNode& name);
+
+// `gravity`, `fluid`, `particles`, `contact/grain_grain`, `contact/grain_wall`, `walls`.
+SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materials,
+                    const RunDef& run);
+
+}  // namespace psy::io

@@ -1,0 +1,68 @@
+#include "psy/io/command_line.hpp"
+
+#include <charconv>
+
+#include "code_version.hpp"
+
+namespace psy::io {
+
+const char* code_version() { return GRANULAR_RODS_CODE_VERSION; }
+
+std::string version_text(const std::string& program) {
+  return program + " " + code_version();
+}
+
+std::string usage_text(const std::string& program, const std::string& purpose) {
+  return "Usage: " + program + " [options] CASE.json\n" + purpose +
+         "\n\nOptions:\n"
+         "  -o, --output FILE    write the results to FILE (default: the case's /output/file,\n"
+         "                       or CASE.h5 in the current directory); FILE.xmf beside it\n"
+         "  --set PTR=VALUE      override a case value before it is read, by JSON pointer:\n"
+         "                       --set /time/dt=5e-7  --set /rods/0/elements=20 (repeatable;\n"
+         "                       this is how step size, mesh and tolerances are swept)\n"
+         "  --threads N          OpenMP threads (default: all cores)\n"
+         "  --quiet              no progress line; errors and the final summary only\n"
+         "  --version            print the code version and exit\n"
+         "  -h, --help           print this help and exit\n"
+         "\nExit status: 0 completed, 1 run stopped (diverged or did not converge; the results\n"
+         "written so far are kept), 2 bad command line or case file, 3 result file not writable.\n";
+}
+
+CommandLine parse_command_line(int argc, const char* const* argv) {
+  CommandLine cl;
+  const auto value_of = [&](int& i, const std::string& option) -> std::string {
+    if (i + 1 >= argc) throw UsageError("option " + option + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      cl.help = true;
+    } else if (a == "--version") {
+      cl.version = true;
+    } else if (a == "--quiet" || a == "-q") {
+      cl.quiet = true;
+    } else if (a == "-o" || a == "--output") {
+      cl.output = value_of(i, a);
+    } else if (a == "--set") {
+      cl.overrides.push_back(value_of(i, a));
+    } else if (a == "--threads") {
+      const std::string v = value_of(i, a);
+      int n = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (ec != std::errc() || end != v.data() + v.size() || n < 1)
+        throw UsageError("--threads expects a positive integer, found \"" + v + "\"");
+      cl.threads = n;
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("unknown option " + a);
+    } else if (cl.case_file.empty()) {
+      cl.case_file = a;
+    } else {
+      throw UsageError("one case file expected, found a second: " + a);
+    }
+  }
+  if (cl.case_file.empty() && !cl.help && !cl.version) throw UsageError("no case file given");
+  return cl;
+}
+
+}  // namespace psy::io

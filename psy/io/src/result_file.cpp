@@ -1,0 +1,209 @@
+#include "psy/io/result_file.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+namespace psy::io {
+
+namespace {
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw OutputError("HDF5: " + what + " failed");
+}
+
+hid_t check_id(hid_t id, const std::string& what) {
+  if (id < 0) throw OutputError("HDF5: " + what + " failed");
+  return id;
+}
+
+// Link creation property list that creates missing intermediate groups.
+hid_t intermediate_groups() {
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  return lcpl;
+}
+
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, std::max<std::size_t>(value.size(), 1));
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = check_id(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                              "creating attribute " + name);
+  check(H5Awrite(attr, type, value.empty() ? " " : value.c_str()), "writing attribute " + name);
+  H5Aclose(attr);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+template <class T>
+void write_number_attribute(hid_t object, const std::string& name, hid_t type, T value) {
+  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = check_id(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                              "creating attribute " + name);
+  check(H5Awrite(attr, type, &value), "writing attribute " + name);
+  H5Aclose(attr);
+  H5Sclose(space);
+}
+
+}  // namespace
+
+ResultFile::ResultFile(const std::string& path) : path_(path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);  // required by SWMR
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (file_ < 0) throw OutputError("cannot create the result file " + path);
+  add_series("time", {});
+}
+
+ResultFile::~ResultFile() { close_all(); }
+
+void ResultFile::close_all() {
+  for (auto& [name, s] : series_)
+    if (s.id >= 0) {
+      H5Dclose(s.id);
+      s.id = -1;
+    }
+  if (file_ >= 0) {
+    H5Fclose(file_);
+    file_ = -1;
+  }
+}
+
+void ResultFile::set_attribute(const std::string& name, const std::string& value) {
+  write_string_attribute(file_, name, value);
+}
+
+void ResultFile::write_static(const std::string& dataset, const std::vector<hsize_t>& dims,
+                              const double* data) {
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t lcpl = intermediate_groups();
+  const hid_t id = check_id(H5Dcreate2(file_, dataset.c_str(), H5T_NATIVE_DOUBLE, space, lcpl,
+                                       H5P_DEFAULT, H5P_DEFAULT), "creating " + dataset);
+  check(H5Dwrite(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
+  H5Dclose(id);
+  H5Pclose(lcpl);
+  H5Sclose(space);
+}
+
+void ResultFile::write_static(const std::string& dataset, const std::vector<hsize_t>& dims,
+                              const long long* data) {
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t lcpl = intermediate_groups();
+  const hid_t id = check_id(H5Dcreate2(file_, dataset.c_str(), H5T_NATIVE_LLONG, space, lcpl,
+                                       H5P_DEFAULT, H5P_DEFAULT), "creating " + dataset);
+  check(H5Dwrite(id, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
+  H5Dclose(id);
+  H5Pclose(lcpl);
+  H5Sclose(space);
+}
+
+void ResultFile::add_series(const std::string& dataset, const std::vector<hsize_t>& frame_dims) {
+  if (appending_) throw std::logic_error("ResultFile::add_series after begin_frames");
+  Series s;
+  s.frame_dims = frame_dims;
+  s.frame_size = std::accumulate(frame_dims.begin(), frame_dims.end(), hsize_t{1}, std::multiplies<>());
+  std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk{1};
+  for (hsize_t d : frame_dims) {
+    dims.push_back(d);
+    max.push_back(d);
+    chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  // Scalars per frame: chunks of 1024 frames; arrays: one frame per chunk.
+  if (frame_dims.empty()) chunk[0] = 1024;
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data());
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+  const hid_t lcpl = intermediate_groups();
+  s.id = check_id(H5Dcreate2(file_, dataset.c_str(), H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT),
+                  "creating " + dataset);
+  H5Pclose(lcpl);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+  Series& slot = series_[dataset];
+  if (slot.id >= 0) H5Dclose(slot.id);
+  slot = s;
+}
+
+void ResultFile::begin_frames() {
+  // Placeholders, so that a killed run's file carries the summary attributes too.
+  write_number_attribute(file_, "wall_time", H5T_NATIVE_DOUBLE, 0.0);
+  write_number_attribute(file_, "steps", H5T_NATIVE_LONG, 0L);
+  write_string_attribute(file_, "status", "running");
+  check(H5Fstart_swmr_write(file_), "switching to SWMR writing");
+  appending_ = true;
+  write_xdmf_sidecar();
+}
+
+void ResultFile::append(const std::string& dataset, const double* data) {
+  auto it = series_.find(dataset);
+  if (it == series_.end()) throw std::logic_error("ResultFile::append: unknown series " + dataset);
+  Series& s = it->second;
+  std::vector<hsize_t> dims{static_cast<hsize_t>(s.written + 1)}, start{static_cast<hsize_t>(s.written)},
+      count{1};
+  for (hsize_t d : s.frame_dims) {
+    dims.push_back(d);
+    start.push_back(0);
+    count.push_back(d);
+  }
+  check(H5Dset_extent(s.id, dims.data()), "extending " + dataset);
+  const hid_t file_space = H5Dget_space(s.id);
+  H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  const hid_t mem_space = H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr);
+  check(H5Dwrite(s.id, H5T_NATIVE_DOUBLE, mem_space, file_space, H5P_DEFAULT, data),
+        "writing a frame of " + dataset);
+  H5Sclose(mem_space);
+  H5Sclose(file_space);
+  ++s.written;
+}
+
+void ResultFile::end_frame(double time) {
+  append("time", &time);
+  times_.push_back(time);
+  for (auto& [name, s] : series_) {
+    if (s.written != frames_ + 1)
+      throw std::logic_error("ResultFile::end_frame: series " + name + " not filled this frame");
+    check(H5Dflush(s.id), "flushing " + name);
+  }
+  ++frames_;
+  // The sidecar lists every frame; rewriting it costs O(frames), so at most once a second.
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_sidecar_ > std::chrono::seconds(1)) write_xdmf_sidecar();
+}
+
+void ResultFile::write_xdmf_sidecar() {
+  const std::filesystem::path h5(path_);
+  std::filesystem::path xmf = h5;
+  xmf.replace_extension(".xmf");
+  const std::filesystem::path tmp = xmf.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << xdmf_text(layout_, h5.filename().string(), times_);
+    if (!out) throw OutputError("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, xmf);  // atomic: a reader never sees half a sidecar
+  last_sidecar_ = std::chrono::steady_clock::now();
+}
+
+void ResultFile::finish(double wall_time, long steps, const std::string& status) {
+  if (file_ < 0) return;
+  write_xdmf_sidecar();
+  close_all();
+  // Attributes cannot be changed in SWMR mode: reopen normally to record the outcome.
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  const hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
+  H5Pclose(fapl);
+  if (f < 0) throw OutputError("cannot reopen " + path_ + " to record the run summary");
+  write_number_attribute(f, "wall_time", H5T_NATIVE_DOUBLE, wall_time);
+  write_number_attribute(f, "steps", H5T_NATIVE_LONG, steps);
+  write_string_attribute(f, "status", status);
+  H5Fclose(f);
+}
+
+}  // namespace psy::io

@@ -1,0 +1,107 @@
+#include "psy/io/run_loop.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <omp.h>
+
+#include "psy/io/command_line.hpp"
+#include "psy/io/progress.hpp"
+
+namespace psy::io {
+
+namespace {
+
+void write_frame(Simulation& sim, ResultFile& file) {
+  sim.write_frame(file);
+  file.end_frame(sim.time());
+}
+
+}  // namespace
+
+void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet) {
+  Progress progress(run.end, quiet);
+  double next_output = run.output_interval;
+  write_frame(sim, file);
+  std::string status = "completed";
+  try {
+    while (sim.time() < run.end - 0.5 * sim.dt()) {
+      sim.advance();
+      if (sim.time() >= next_output - 0.5 * sim.dt()) {
+        write_frame(sim, file);
+        while (next_output <= sim.time() + 0.5 * sim.dt()) next_output += run.output_interval;
+      }
+      progress.update(sim.time(), sim.steps());
+    }
+  } catch (const RunFailure&) {
+    file.finish(progress.elapsed(), sim.steps(), "stopped");
+    progress.finish(sim.steps(), file.path(), "stopped");
+    throw;
+  }
+  file.finish(progress.elapsed(), sim.steps(), status);
+  progress.finish(sim.steps(), file.path(), status);
+}
+
+int run_program(int argc, const char* const* argv, const std::string& program,
+                const std::string& purpose, const SimulationFactory& factory) {
+  CommandLine cl;
+  try {
+    cl = parse_command_line(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << program << ": " << e.what() << "\n" << "Try '" << program << " --help'.\n";
+    return exit_bad_input;
+  }
+  if (cl.help) {
+    std::cout << usage_text(program, purpose);
+    return exit_ok;
+  }
+  if (cl.version) {
+    std::cout << version_text(program) << "\n";
+    return exit_ok;
+  }
+  if (cl.threads > 0) omp_set_num_threads(cl.threads);
+
+  try {
+    Document doc = Document::from_file(cl.case_file);
+    for (const std::string& o : cl.overrides) doc.apply_override(o);
+    CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet};
+    if (!cl.output.empty()) input.run.output_file = cl.output;
+    std::unique_ptr<Simulation> sim = factory(input);
+    doc.reject_unread_keys();
+
+    ResultFile file(input.run.output_file);
+    file.set_attribute("case", doc.json().dump(2));
+    file.set_attribute("case_file", cl.case_file);
+    file.set_attribute("code_version", code_version());
+    file.set_attribute("description", input.run.description);
+    sim->describe_output(file);
+    file.begin_frames();
+    if (!cl.quiet) {
+      std::filesystem::path xmf(input.run.output_file);
+      xmf.replace_extension(".xmf");
+      std::cerr << program << ": " << cl.case_file << " -> " << input.run.output_file
+                << " (open " << xmf.string() << " in ParaView)\n";
+    }
+    run_to_end(*sim, input.run, file, cl.quiet);
+    return exit_ok;
+  } catch (const CaseError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const RunFailure& e) {
+    std::cerr << program << ": run stopped: " << e.what() << "\n";
+    return exit_run_failed;
+  } catch (const OutputError& e) {
+    std::cerr << program << ": output error: " << e.what() << "\n";
+    return exit_output_error;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << program << ": output error: " << e.what() << "\n";
+    return exit_output_error;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": internal error: " << e.what() << "\n";
+    return exit_run_failed;
+  }
+}
+
+}  // namespace psy::io

@@ -1,0 +1,216 @@
+#include "psy/io/scene_reader.hpp"
+
+#include <filesystem>
+
+namespace psy::io {
+
+RunDef read_run(const JsonNode& root, const std::string& case_path) {
+  RunDef run;
+  run.description = root.string_or("description", "");
+  const JsonNode time = root.at("time");
+  run.end = time.at("end").positive();
+  if (auto dt = time.find("dt")) {
+    if (dt->is_string()) {
+      dt->one_of({"auto"});
+      run.dt_auto = true;
+    } else {
+      if (!dt->is_number()) dt->fail_expected("a positive number or \"auto\"");
+      run.dt = dt->positive();
+    }
+  } else {
+    run.dt_auto = true;
+  }
+  run.output_interval = time.positive_or("output_interval", run.end / 100.0);
+  if (!run.dt_auto && run.dt > run.end) time.at("dt").fail_expected("a step no longer than /time/end");
+
+  std::filesystem::path out = std::filesystem::path(case_path).stem().string() + ".h5";
+  if (std::filesystem::path(case_path).stem() == "case")
+    out = std::filesystem::path(case_path).parent_path().filename().string() + ".h5";
+  run.output_file = out.string();
+  if (auto output = root.find("output")) {
+    if (auto file = output->find("file")) {
+      run.output_file = file->string();
+      if (run.output_file.empty()) file->fail_expected("a file name");
+    }
+  }
+  return run;
+}
+
+std::vector<MaterialDef> read_materials(const JsonNode& root) {
+  std::vector<MaterialDef> out;
+  auto materials = root.find("materials");
+  if (!materials) return out;
+  if (!materials->is_object()) materials->fail_expected("an object of named materials");
+  for (const std::string& name : materials->keys()) {
+    const JsonNode m = materials->at(name);
+    MaterialDef def;
+    def.name = name;
+    def.youngs_modulus = m.at("E").positive();
+    def.poisson_ratio = m.at("nu").in_range(-1.0, 0.5);
+    if (def.poisson_ratio <= -1.0 || def.poisson_ratio >= 0.5)
+      m.at("nu").fail_expected("a Poisson ratio in (-1, 0.5)");
+    def.density = m.at("density").positive();
+    out.push_back(def);
+  }
+  return out;
+}
+
+int material_index(const std::vector<MaterialDef>& materials, const JsonNode& name) {
+  const std::string s = name.string();
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == s) return static_cast<int>(i);
+  std::string known;
+  for (const auto& m : materials) known += (known.empty() ? "\"" : ", \"") + m.name + "\"";
+  name.fail_expected("a material defined under /materials (" +
+                     (known.empty() ? std::string("none is defined") : known) + ")");
+}
+
+namespace {
+
+MotionDef read_motion(const JsonNode& node) {
+  MotionDef m;
+  const std::string type = node.at("type").one_of({"sine", "linear"});
+  if (type == "sine") {
+    m.type = MotionDef::Type::sine;
+    m.amplitude = node.at("amplitude").vec3();
+    m.frequency = node.at("frequency").positive();
+  } else {
+    m.type = MotionDef::Type::linear;
+    m.velocity = node.at("velocity").vec3();
+  }
+  return m;
+}
+
+NearFieldDef read_near_field(const JsonNode& node) {
+  NearFieldDef nf;
+  nf.kappa1 = node.non_negative_or("kappa1", 0.0);
+  nf.lambda1 = node.non_negative_or("lambda1", 0.0);
+  nf.kappa2 = node.non_negative_or("kappa2", 0.0);
+  nf.lambda2 = node.non_negative_or("lambda2", 0.0);
+  nf.cutoff = node.non_negative_or("cutoff", 0.0);
+  if ((nf.kappa1 > 0.0 || nf.kappa2 > 0.0) && nf.cutoff == 0.0)
+    node.fail("a near-field force needs \"cutoff\" > 0 (centre distance beyond which it vanishes)");
+  return nf;
+}
+
+ContactLawDef read_grain_law(const JsonNode& node, bool near_field_allowed) {
+  ContactLawDef law;
+  law.damping_ratio = node.non_negative_or("damping_ratio", 0.0);
+  law.friction = node.non_negative_or("friction", 0.0);
+  if (auto t = node.find("tangential"))
+    law.tangential = t->one_of({"sliding", "stick_slip"}) == "sliding" ? TangentialLaw::sliding
+                                                                       : TangentialLaw::stick_slip;
+  if (auto s = node.find("sliding_velocity"))
+    law.sliding_velocity = s->one_of({"contact_point", "centers"}) == "centers"
+                               ? SlidingVelocity::centers
+                               : SlidingVelocity::contact_point;
+  if (near_field_allowed) {
+    if (auto nf = node.find("near_field")) law.near_field = read_near_field(*nf);
+  }
+  return law;
+}
+
+WallDef read_wall(const JsonNode& node, const std::vector<MaterialDef>& materials) {
+  WallDef w;
+  const std::string type = node.at("type").one_of({"plane", "box"});
+  if (type == "plane") {
+    w.type = WallDef::Type::plane;
+    w.point = node.at("point").vec3();
+    w.normal = node.at("normal").unit_vec3();
+  } else {
+    w.type = WallDef::Type::box;
+    w.min = node.at("min").vec3();
+    w.max = node.at("max").vec3();
+    for (int k = 0; k < 3; ++k)
+      if (!(w.max[k] > w.min[k])) node.at("max").fail_expected("each coordinate above \"min\"");
+    if (auto open = node.find("open"))
+      for (const JsonNode& face : open->items()) w.open.push_back(face.one_of({"+x", "-x", "+y", "-y", "+z", "-z"}));
+  }
+  if (auto m = node.find("material")) w.material = material_index(materials, *m);
+  if (auto motion = node.find("motion")) w.motion = read_motion(*motion);
+  return w;
+}
+
+ParticleDef read_particle(const JsonNode& node, int default_material,
+                          const std::vector<MaterialDef>& materials) {
+  ParticleDef p;
+  p.position = node.at("position").vec3();
+  p.velocity = node.vec3_or("velocity", Vec3::Zero());
+  p.angular_velocity = node.vec3_or("angular_velocity", Vec3::Zero());
+  p.radius = node.at("radius").positive();
+  p.material = default_material;
+  if (auto m = node.find("material")) p.material = material_index(materials, *m);
+  if (p.material < 0) node.fail("missing \"material\" (give it here or in /particles/material)");
+  return p;
+}
+
+GenerateDef read_generate(const JsonNode& node, int material) {
+  GenerateDef g;
+  const JsonNode region = node.at("region");
+  g.region_min = region.at("min").vec3();
+  g.region_max = region.at("max").vec3();
+  for (int k = 0; k < 3; ++k)
+    if (!(g.region_max[k] > g.region_min[k])) region.at("max").fail_expected("each coordinate above \"min\"");
+  const bool by_fraction = node.has("packing_fraction"), by_count = node.has("count");
+  if (by_fraction == by_count) node.fail("give exactly one of \"packing_fraction\" and \"count\"");
+  if (by_fraction) {
+    g.packing_fraction = node.at("packing_fraction").in_range(0.0, 0.6);
+    if (g.packing_fraction <= 0.0) node.at("packing_fraction").fail_expected("a fraction in (0, 0.6]");
+  } else {
+    g.count = node.at("count").positive_integer();
+  }
+  const JsonNode radius = node.at("radius");
+  if (radius.is_number()) {
+    g.radius_mean = radius.positive();
+  } else {
+    radius.at("distribution").one_of({"normal", "constant"});
+    g.radius_mean = radius.at("mean").positive();
+    g.radius_std = radius.non_negative_or("std", 0.0);
+    g.truncate_sigmas = radius.positive_or("truncate_sigmas", 3.0);
+    if (g.radius_mean - g.truncate_sigmas * g.radius_std <= 0.0)
+      radius.fail("mean - truncate_sigmas * std must stay positive (no radius may be <= 0)");
+  }
+  if (auto seed = node.find("seed")) g.seed = static_cast<unsigned>(seed->non_negative_integer());
+  g.velocity = node.vec3_or("velocity", Vec3::Zero());
+  g.material = material;
+  return g;
+}
+
+}  // namespace
+
+SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materials,
+                    const RunDef& run) {
+  SceneDef s;
+  s.materials = materials;
+  s.dt = run.dt_auto ? 0.0 : run.dt;
+  s.gravity = root.vec3_or("gravity", Vec3::Zero());
+  if (auto fluid = root.find("fluid")) {
+    s.drag = fluid->non_negative_or("drag", 0.0);
+    s.fluid_velocity = fluid->vec3_or("velocity", Vec3::Zero());
+  }
+  if (auto particles = root.find("particles")) {
+    int default_material = -1;
+    if (auto m = particles->find("material")) default_material = material_index(materials, *m);
+    if (auto list = particles->find("list"))
+      for (const JsonNode& p : list->items()) s.particles.push_back(read_particle(p, default_material, materials));
+    if (auto gen = particles->find("generate")) {
+      if (default_material < 0 && !gen->has("material"))
+        gen->fail("missing \"material\" (give it here or in /particles/material)");
+      GenerateDef g = read_generate(*gen, default_material);
+      if (auto m = gen->find("material")) g.material = material_index(materials, *m);
+      s.generate = g;
+    }
+    if (!particles->has("list") && !particles->has("generate"))
+      particles->fail("expected \"list\" and/or \"generate\"");
+  }
+  if (auto contact = root.find("contact")) {
+    if (!contact->is_object()) contact->fail_expected("an object");
+    if (auto gg = contact->find("grain_grain")) s.grain_grain = read_grain_law(*gg, true);
+    if (auto gw = contact->find("grain_wall")) s.grain_wall = read_grain_law(*gw, false);
+  }
+  if (auto walls = root.find("walls"))
+    for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));
+  return s;
+}
+
+}  // namespace psy::io

@@ -1,0 +1,129 @@
+#include "psy/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "psy/pair_properties.hpp"
+#include "psy/walls.hpp"
+
+namespace psy {
+
+double hertz_contact_time(double m_eff, double r_eff, double E_eff, double v_rel) {
+  return 2.87 * std::pow(m_eff * m_eff / (r_eff * E_eff * E_eff * v_rel), 0.2);
+}
+
+namespace {
+
+double max_wall_speed(const MotionDef& m) {
+  switch (m.type) {
+    case MotionDef::Type::sine:
+      return m.amplitude.norm() * 2.0 * std::numbers::pi * m.frequency;
+    case MotionDef::Type::linear:
+      return m.velocity.norm();
+    case MotionDef::Type::none:
+      break;
+  }
+  return 0.0;
+}
+
+std::string format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+}  // namespace
+
+TimeStepChoice choose_time_step(const SceneDef& def) {
+  if (def.dt > 0.0) return {def.dt, format("dt = %.6g s, given in the case", def.dt)};
+  if (def.particles.empty())
+    throw std::invalid_argument("psy: dt \"auto\" needs at least one particle");
+
+  // Smallest radius present per material.
+  const std::size_t nm = def.materials.size();
+  std::vector<double> r_min(nm, std::numeric_limits<double>::infinity());
+  double vmax = 0.0;
+  for (const ParticleDef& p : def.particles) {
+    r_min.at(p.material) = std::min(r_min[p.material], p.radius);
+    vmax = std::max(vmax, p.velocity.norm());
+  }
+  const std::vector<PlaneWall> walls = expand_walls(def.walls);
+
+  std::string v_reason;
+  double v_rel = def.impact_velocity;
+  if (v_rel > 0.0) {
+    v_reason = format("v_rel = %.4g m/s given in the case", v_rel);
+  } else {
+    const double g = def.gravity.norm();
+    double height = 0.0;
+    if (g > 0.0) {
+      const Vec3 down = def.gravity / g;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const ParticleDef& p : def.particles) {
+        lo = std::min(lo, p.position.dot(down));
+        hi = std::max(hi, p.position.dot(down));
+      }
+      for (const PlaneWall& w : walls) {
+        lo = std::min(lo, w.point.dot(down));
+        hi = std::max(hi, w.point.dot(down));
+      }
+      height = hi - lo;
+    }
+    double vwall = 0.0;
+    for (const PlaneWall& w : walls) vwall = std::max(vwall, max_wall_speed(w.motion));
+    v_rel = 2.0 * vmax + vwall + std::sqrt(2.0 * g * height);
+    v_reason = format("v_rel = %.4g m/s estimated (2 x %.4g m/s initial + %.4g m/s walls + "
+                      "free fall over %.4g m)", v_rel, vmax, vwall, height);
+    if (!(v_rel > 0.0)) {
+      v_rel = 1.0;
+      v_reason = "v_rel = 1 m/s assumed (nothing moves initially; set time.impact_velocity)";
+    }
+  }
+
+  double tc_min = std::numeric_limits<double>::infinity();
+  std::string pair;
+  auto consider = [&](double tc, const std::string& what) {
+    if (tc < tc_min) {
+      tc_min = tc;
+      pair = what;
+    }
+  };
+  auto mass = [&](std::size_t m, double r) {
+    return def.materials[m].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  };
+  for (std::size_t a = 0; a < nm; ++a) {
+    if (!std::isfinite(r_min[a])) continue;
+    const MaterialDef& ma = def.materials[a];
+    for (std::size_t b = a; b < nm; ++b) {
+      if (!std::isfinite(r_min[b])) continue;
+      const MaterialDef& mb = def.materials[b];
+      const double rs = effective_radius(r_min[a], r_min[b]);
+      const double ms = effective_mass(mass(a, r_min[a]), mass(b, r_min[b]));
+      const double Es = effective_modulus(ma.youngs_modulus, ma.poisson_ratio,
+                                          mb.youngs_modulus, mb.poisson_ratio);
+      consider(hertz_contact_time(ms, rs, Es, v_rel),
+               format("grain %s (r = %.4g m) - grain %s (r = %.4g m), E* = %.4g Pa",
+                      ma.name.c_str(), r_min[a], mb.name.c_str(), r_min[b], Es));
+    }
+    for (const PlaneWall& w : walls) {
+      const double Es = w.material < 0
+                            ? rigid_wall_modulus(ma.youngs_modulus, ma.poisson_ratio)
+                            : effective_modulus(ma.youngs_modulus, ma.poisson_ratio,
+                                                def.materials.at(w.material).youngs_modulus,
+                                                def.materials[w.material].poisson_ratio);
+      consider(hertz_contact_time(mass(a, r_min[a]), r_min[a], Es, v_rel),
+               format("grain %s (r = %.4g m) - wall %d, E* = %.4g Pa", ma.name.c_str(),
+                      r_min[a], w.source, Es));
+    }
+  }
+  const double dt = tc_min / 20.0;
+  return {dt, format("dt = %.6g s = t_c/20, Eq. (37): t_c = %.6g s for %s; %s", dt, tc_min,
+                     pair.c_str(), v_reason.c_str())};
+}
+
+}  // namespace psy

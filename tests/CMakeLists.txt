@@ -1,0 +1,23 @@
+# One Catch2 test executable per library, each test case registered in CTest with a label.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(test_main STATIC main.cpp)
+target_link_libraries(test_main PUBLIC Catch2::Catch2)
+
+function(add_library_tests name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT sources OR NOT TARGET ${name})  # bootstrap
+    return()
+  endif()
+  add_executable(test_${name} ${sources})
+  target_link_libraries(test_${name} PRIVATE test_main ${ARGN})
+  target_compile_definitions(test_${name} PRIVATE
+    SOURCE_DIR="${CMAKE_SOURCE_DIR}" BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(test_${name} PROPERTIES LABELS ${name}
+                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+
+add_library_tests(psy psy psy_io)
+add_library_tests(giraffe giraffe)
+add_library_tests(coupling coupling)
