@@ -21,3 +21,13 @@ endfunction()
 add_library_tests(psy psy psy_io)
 add_library_tests(giraffe giraffe)
 add_library_tests(coupling coupling)
+
+# End-to-end checks of the executables (Debian's python3-h5py, hence /usr/bin/python3).
+foreach(check usage broken_cases psy_refuses_rods sigkill xdmf divergence)
+  add_test(NAME cli_${check}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py ${CMAKE_BINARY_DIR}/bin ${check})
+  set_tests_properties(cli_${check} PROPERTIES LABELS cli)
+endforeach()
+add_test(NAME cases_schema_and_parser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cases.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(cases_schema_and_parser PROPERTIES LABELS cli)

@@ -5,6 +5,7 @@
 
 #include "psy/io/particle_output.hpp"
 #include "psy/io/run_loop.hpp"
+#include "psy/state_check.hpp"
 #include "psy/world.hpp"
 
 namespace {
@@ -14,11 +15,13 @@ using namespace psy::io;
 
 class GranularSimulation final : public Simulation {
  public:
-  explicit GranularSimulation(const SceneDef& scene) : world_(scene) {}
+  GranularSimulation(const SceneDef& scene, bool quiet) : world_(scene) {
+    if (!quiet) std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason() << "\n";
+  }
 
   void advance() override {
     world_.step();
-    check_finite();
+    check_state();
   }
   double time() const override { return world_.time(); }
   long steps() const override { return world_.steps(); }
@@ -41,17 +44,11 @@ class GranularSimulation final : public Simulation {
   }
 
  private:
-  // A non-finite state means the step is far past its stability limit: stop, keep the file.
-  void check_finite() const {
-    const ParticleStore& p = world_.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!p.position[i].allFinite() || !p.velocity[i].allFinite()) {
-        std::ostringstream msg;
-        msg << "diverged at step " << world_.steps() << ", t = " << world_.time()
-            << " s: particle " << i << " has a non-finite position or velocity (dt = "
-            << world_.dt() << " s is too large for the stiffest contact?)";
-        throw RunFailure(msg.str());
-      }
+  void check_state() const {
+    if (auto problem = find_runaway_particle(world_.particles(), world_.dt())) {
+      std::ostringstream msg;
+      msg << "diverged at step " << world_.steps() << ", t = " << world_.time() << " s: " << *problem;
+      throw RunFailure(msg.str());
     }
   }
 
@@ -65,10 +62,13 @@ int main(int argc, char** argv) {
   return run_program(argc, argv, "psy", "Runs a pure granular case (particles, walls; no rods) with the DEM engine.",
                      [](CaseInput& in) -> std::unique_ptr<Simulation> {
                        JsonNode root = in.document.root();
+                       root.at("time");  // a granular run needs its duration
                        if (auto rods = root.find("rods"))
                          rods->fail("psy runs pure granular cases; run cases with rods with the giraffe host");
                        const auto materials = read_materials(root);
                        SceneDef scene = read_scene(root, materials, in.run);
-                       return std::make_unique<GranularSimulation>(scene);
+                       in.document.reject_unread_keys();
+                       if (in.check_only) return nullptr;
+                       return std::make_unique<GranularSimulation>(scene, in.quiet);
                      });
 }

@@ -2,10 +2,13 @@
 
 #include <Eigen/Geometry>
 
+#include "parallel.hpp"
+
 namespace psy {
 
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
+#pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
   for (std::size_t i = begin; i < end; ++i) {
     p.velocity[i] += h * p.inv_mass[i] * p.force[i];
     p.angular_velocity[i] += h * p.inv_inertia[i] * p.moment[i];
@@ -13,6 +16,7 @@ void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) 
 }
 
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
+#pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
   for (std::size_t i = begin; i < end; ++i) {
     p.position[i] += dt * p.velocity[i];
     p.rotation[i] = compose_rotation(p.rotation[i], dt * p.angular_velocity[i]);
@@ -22,6 +26,7 @@ void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
 void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3& v_fluid,
                          std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
+#pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
   for (std::size_t i = begin; i < end; ++i) {
     // v1 = v + h/m (f - c (v1 - vF))  =>  v1 (1 + h c/m) = v + h/m (f + c vF)
     const double hc = h * c_fluid * p.inv_mass[i];

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "parallel.hpp"
+
 namespace psy {
 
 void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius, double skin,
@@ -21,17 +23,19 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
   const bool had_rows = old_row_.size() == n + 1;
 
   row_.assign(n + 1, 0);
-  const int threads = omp_get_max_threads();
+  const int threads = n > detail::min_parallel_items ? omp_get_max_threads() : 1;
   thread_i_.resize(threads);
   thread_j_.resize(threads);
+  for (int t = 0; t < threads; ++t) {  // a thread the runtime does not start leaves them empty
+    thread_i_[t].clear();
+    thread_j_[t].clear();
+  }
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     std::vector<std::uint32_t>& ti = thread_i_[t];
     std::vector<std::uint32_t>& tj = thread_j_[t];
-    ti.clear();
-    tj.clear();
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t row_start = tj.size();
       const Vec3 xi = x[i];
@@ -51,16 +55,16 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
   i_.resize(npairs);
   j_.resize(npairs);
   history_.resize(npairs);
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const std::size_t begin = n * t / nt;
-    std::copy(thread_i_[t].begin(), thread_i_[t].end(), i_.begin() + row_[begin]);
-    std::copy(thread_j_[t].begin(), thread_j_[t].end(), j_.begin() + row_[begin]);
+  // Concatenate the per-thread rows; each thread's rows are contiguous and ascending in i.
+  std::size_t offset = 0;
+  for (int t = 0; t < threads; ++t) {
+    std::copy(thread_i_[t].begin(), thread_i_[t].end(), i_.begin() + offset);
+    std::copy(thread_j_[t].begin(), thread_j_[t].end(), j_.begin() + offset);
+    offset += thread_j_[t].size();
   }
 
   // History of pairs that survive the rebuild, found by binary search in the old row.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t p = 0; p < npairs; ++p) {
     history_[p] = Vec3::Zero();
     if (!had_rows) continue;
@@ -89,7 +93,7 @@ bool NeighborList::needs_rebuild(std::span<const Vec3> x) const {
   const double limit = 0.25 * skin_ * skin_;  // (skin/2)^2
   const std::size_t n = x.size();
   int moved = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved)
+#pragma omp parallel for schedule(static) reduction(max : moved) if (n > detail::min_parallel_items)
   for (std::size_t i = 0; i < n; ++i)
     if ((x[i] - x_at_build_[i]).squaredNorm() > limit) moved = 1;
   return moved != 0;

@@ -1,22 +1,116 @@
 #include "psy/world.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <stdexcept>
 
 #include "psy/body_forces.hpp"
+#include "psy/contact_laws.hpp"
+#include "psy/generate.hpp"
 #include "psy/integrator.hpp"
+#include "parallel.hpp"
 
 namespace psy {
 
-World::World(const SceneDef& def) : def_(def), dt_(def.dt) {
+const char* stage_name(Stage s) {
+  switch (s) {
+    case Stage::opening_kick: return "opening_kick";
+    case Stage::drift: return "drift";
+    case Stage::neighbours: return "neighbours";
+    case Stage::pair_forces: return "pair_forces";
+    case Stage::particle_loads: return "particle_loads";
+    case Stage::closing_kick: return "closing_kick";
+  }
+  return "?";
+}
+
+namespace {
+
+// xi and mu_d for materials (a, b): the first matching override of the law, else its defaults.
+std::pair<double, double> law_for(const ContactLawDef& law, int a, int b, bool symmetric) {
+  for (const MaterialPairDef& p : law.pairs)
+    if ((p.material_a == a && p.material_b == b) ||
+        (symmetric && p.material_a == b && p.material_b == a))
+      return {p.damping_ratio, p.friction};
+  return {law.damping_ratio, law.friction};
+}
+
+}  // namespace
+
+World::World(const SceneDef& def) : def_(def) {
+  if (def_.generate) {
+    const std::vector<ParticleDef> extra = generate_particles(*def_.generate);
+    def_.particles.insert(def_.particles.end(), extra.begin(), extra.end());
+    def_.generate.reset();
+  }
+  const TimeStepChoice choice = choose_time_step(def_);
+  dt_ = choice.dt;
+  dt_reason_ = choice.reason;
+  def_.dt = dt_;
   if (!(dt_ > 0.0)) throw std::invalid_argument("psy::World: time step must be positive");
-  for (const ParticleDef& p : def_.particles)
+
+  double r_sum = 0.0;
+  for (const ParticleDef& p : def_.particles) {
     particles_.add(p.position, p.velocity, p.angular_velocity, p.radius,
                    def_.materials.at(p.material).density, p.material);
-  external_force_.assign(particles_.size(), Vec3::Zero());
-  external_moment_.assign(particles_.size(), Vec3::Zero());
-  compute_forces();
-  for (std::size_t i = 0; i < particles_.size(); ++i)
+    r_sum += p.radius;
+  }
+  const std::size_t n = particles_.size();
+  skin_ = def_.neighbor_skin > 0.0 ? def_.neighbor_skin
+                                   : (n > 0 ? 0.2 * r_sum / static_cast<double>(n) : 0.0);
+  near_field_cutoff_ = def_.grain_grain.near_field.cutoff;
+  walls_ = expand_walls(def_.walls);
+  build_material_tables();
+  external_force_.assign(n, Vec3::Zero());
+  external_moment_.assign(n, Vec3::Zero());
+  wall_history_.assign(n * walls_.size(), Vec3::Zero());
+  wall_velocity_.resize(walls_.size());
+  wall_point_.resize(walls_.size());
+
+  run_stage(Stage::neighbours);
+  run_stage(Stage::pair_forces);
+  run_stage(Stage::particle_loads);
+  for (std::size_t i = 0; i < n; ++i)
     particles_.force[i] += drag_force(def_.drag, particles_.velocity[i], def_.fluid_velocity);
+}
+
+void World::build_material_tables() {
+  const std::size_t nm = def_.materials.size();
+  grain_materials_.assign(nm * nm, {});
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b) {
+      const MaterialDef& ma = def_.materials[a];
+      const MaterialDef& mb = def_.materials[b];
+      const auto [xi, mu] =
+          law_for(def_.grain_grain, static_cast<int>(a), static_cast<int>(b), true);
+      grain_materials_[a * nm + b] = {
+          effective_modulus(ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus,
+                            mb.poisson_ratio),
+          effective_shear_modulus(ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus,
+                                  mb.poisson_ratio),
+          xi, mu};
+    }
+  wall_materials_.assign(walls_.size() * nm, {});
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (std::size_t a = 0; a < nm; ++a) {
+      const MaterialDef& ma = def_.materials[a];
+      const int wm = walls_[w].material;
+      const auto [xi, mu] = law_for(def_.grain_wall, static_cast<int>(a), wm, false);
+      PairMaterial& pm = wall_materials_[w * nm + a];
+      pm.damping_ratio = xi;
+      pm.friction = mu;
+      if (wm < 0) {
+        pm.modulus = rigid_wall_modulus(ma.youngs_modulus, ma.poisson_ratio);
+        pm.shear_modulus = rigid_wall_shear_modulus(ma.youngs_modulus, ma.poisson_ratio);
+      } else {
+        const MaterialDef& mw = def_.materials.at(wm);
+        pm.modulus = effective_modulus(ma.youngs_modulus, ma.poisson_ratio, mw.youngs_modulus,
+                                       mw.poisson_ratio);
+        pm.shear_modulus = effective_shear_modulus(ma.youngs_modulus, ma.poisson_ratio,
+                                                   mw.youngs_modulus, mw.poisson_ratio);
+      }
+    }
 }
 
 void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec3> moments) {
@@ -26,22 +120,169 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
   external_moment_.assign(moments.begin(), moments.end());
 }
 
-void World::compute_forces() {
-  ParticleStore& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.force[i] = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
-    p.moment[i] = external_moment_[i];
-  }
+PairProperties World::grain_pair(std::size_t i, std::size_t j) const {
+  const ParticleStore& p = particles_;
+  const std::size_t nm = def_.materials.size();
+  const PairMaterial& m = grain_materials_[p.material[i] * nm + p.material[j]];
+  return {effective_radius(p.radius[i], p.radius[j]), m.modulus, m.shear_modulus,
+          effective_mass(p.mass[i], p.mass[j]), m.damping_ratio, m.friction};
+}
+
+PairProperties World::grain_wall(std::size_t i, std::size_t w) const {
+  const ParticleStore& p = particles_;
+  const PairMaterial& m = wall_materials_[w * def_.materials.size() + p.material[i]];
+  return {p.radius[i], m.modulus, m.shear_modulus, p.mass[i], m.damping_ratio, m.friction};
 }
 
 void World::step() {
-  const std::size_t n = particles_.size();
-  kick_half(particles_, dt_, 0, n);
-  drift(particles_, dt_, 0, n);
-  compute_forces();
-  kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
+  position_time_ = time_ + dt_;  // drift moves the positions to the end of the step
+  for (Stage s : step_stages) run_stage(s);
   time_ += dt_;
   ++steps_;
+}
+
+void World::run_stage(Stage s) {
+  const double t0 = omp_get_wtime();
+  const std::size_t n = particles_.size();
+  switch (s) {
+    case Stage::opening_kick:
+      kick_half(particles_, dt_, 0, n);
+      break;
+    case Stage::drift:
+      drift(particles_, dt_, 0, n);
+      break;
+    case Stage::neighbours:
+      if (neighbors_.needs_rebuild(particles_.position)) {
+        neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
+        pair_force_.resize(neighbors_.size());
+        pair_torque_.resize(neighbors_.size());
+      }
+      break;
+    case Stage::pair_forces:
+      compute_pair_forces();
+      break;
+    case Stage::particle_loads:
+      compute_particle_loads();
+      break;
+    case Stage::closing_kick:
+      kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
+      break;
+  }
+  stage_seconds_[static_cast<int>(s)] += omp_get_wtime() - t0;
+}
+
+void World::compute_pair_forces() {
+  const ParticleStore& p = particles_;
+  const ContactLawDef& law = def_.grain_grain;
+  const bool stick_slip = law.tangential == TangentialLaw::stick_slip;
+  const bool centers = law.sliding_velocity == SlidingVelocity::centers;
+  const double nf_cut2 = near_field_cutoff_ * near_field_cutoff_;
+  std::vector<Vec3>& history = neighbors_.history();
+  const std::size_t np = neighbors_.size();
+#pragma omp parallel for schedule(static) if (np > detail::min_parallel_items)
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+    const Vec3 d = p.position[j] - p.position[i];
+    const double dist2 = d.squaredNorm();
+    const double touch = p.radius[i] + p.radius[j];
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    if (dist2 < touch * touch && dist2 > 0.0) {
+      const double dist = std::sqrt(dist2);
+      ContactKinematics kin;
+      kin.normal = d / dist;
+      kin.overlap = touch - dist;
+      kin.overlap_rate = -(p.velocity[j] - p.velocity[i]).dot(kin.normal);
+      kin.sliding_velocity =
+          sliding_velocity(law.sliding_velocity, kin.normal, p.velocity[i],
+                           p.angular_velocity[i], p.radius[i], p.velocity[j],
+                           p.angular_velocity[j], p.radius[j]);
+      // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
+      double inv_mt = p.inv_mass[i] + p.inv_mass[j];
+      if (!centers)
+        inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
+                  p.radius[j] * p.radius[j] * p.inv_inertia[j];
+      kin.tangential_mass = 1.0 / inv_mt;
+      const PairProperties props = grain_pair(i, j);
+      const double fn = hertz_normal_force(kin, props);
+      Vec3 ft;
+      if (stick_slip) {
+        const TangentialResult r = stick_slip_friction(kin, fn, props, history[k], dt_);
+        ft = r.force;
+        history[k] = r.history;
+      } else {
+        ft = sliding_friction(kin, fn, props.friction, dt_);
+      }
+      force = ft - fn * kin.normal;
+      torque = kin.normal.cross(ft);
+    } else {
+      history[k] = Vec3::Zero();  // dropped on separation
+    }
+    if (dist2 < nf_cut2 && dist2 > 0.0) {
+      const double dist = std::sqrt(dist2);
+      force += near_field_force(dist, law.near_field) / dist * d;
+    }
+    pair_force_[k] = force;
+    pair_torque_[k] = torque;
+  }
+}
+
+void World::compute_particle_loads() {
+  ParticleStore& p = particles_;
+  const ContactLawDef& law = def_.grain_wall;
+  const bool stick_slip = law.tangential == TangentialLaw::stick_slip;
+  const bool centers = law.sliding_velocity == SlidingVelocity::centers;
+  const std::size_t n = p.size(), nw = walls_.size();
+  // Wall placement at the time the positions refer to.
+  for (std::size_t w = 0; w < nw; ++w) {
+    wall_velocity_[w] = wall_velocity(walls_[w].motion, position_time_);
+    wall_point_[w] = walls_[w].point + wall_offset(walls_[w].motion, position_time_);
+  }
+#pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
+    Vec3 m = external_moment_[i];
+    const double ri = p.radius[i];
+    // Pairs in fixed list order: rows where i is first, then pairs where i is second.
+    for (std::uint32_t k = neighbors_.row_begin(i); k < neighbors_.row_begin(i + 1); ++k) {
+      f += pair_force_[k];
+      m += ri * pair_torque_[k];
+    }
+    for (std::uint32_t k : neighbors_.incoming(i)) {
+      f -= pair_force_[k];
+      m += ri * pair_torque_[k];
+    }
+    for (std::size_t w = 0; w < nw; ++w) {
+      const double gap = (p.position[i] - wall_point_[w]).dot(walls_[w].normal);
+      Vec3& h = wall_history_[i * nw + w];
+      if (gap >= ri) {
+        h = Vec3::Zero();
+        continue;
+      }
+      ContactKinematics kin;
+      kin.normal = -walls_[w].normal;  // from the particle towards the wall
+      kin.overlap = ri - gap;
+      kin.overlap_rate = -(wall_velocity_[w] - p.velocity[i]).dot(kin.normal);
+      kin.sliding_velocity = sliding_velocity(law.sliding_velocity, kin.normal, p.velocity[i],
+                                              p.angular_velocity[i], ri, wall_velocity_[w],
+                                              Vec3::Zero(), 0.0);
+      kin.tangential_mass =
+          centers ? p.mass[i] : 1.0 / (p.inv_mass[i] + ri * ri * p.inv_inertia[i]);
+      const PairProperties props = grain_wall(i, w);
+      const double fn = hertz_normal_force(kin, props);
+      Vec3 ft;
+      if (stick_slip) {
+        const TangentialResult r = stick_slip_friction(kin, fn, props, h, dt_);
+        ft = r.force;
+        h = r.history;
+      } else {
+        ft = sliding_friction(kin, fn, props.friction, dt_);
+      }
+      f += ft - fn * kin.normal;
+      m += ri * kin.normal.cross(ft);
+    }
+    p.force[i] = f;
+    p.moment[i] = m;
+  }
 }
 
 double World::kinetic_energy() const {
@@ -58,6 +299,48 @@ double World::potential_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) e -= p.mass[i] * def_.gravity.dot(p.position[i]);
   return e;
+}
+
+double World::contact_energy() const {
+  const ParticleStore& p = particles_;
+  double e = 0.0;
+  for (std::size_t k = 0; k < neighbors_.size(); ++k) {
+    const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+    const double overlap = p.radius[i] + p.radius[j] - (p.position[j] - p.position[i]).norm();
+    if (overlap > 0.0) e += hertz_energy(grain_pair(i, j), overlap);
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double overlap = p.radius[i] - plane_distance(walls_[w], p.position[i], time_);
+      if (overlap > 0.0) e += hertz_energy(grain_wall(i, w), overlap);
+    }
+  return e;
+}
+
+Vec3 World::linear_momentum() const {
+  Vec3 q = Vec3::Zero();
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    q += particles_.mass[i] * particles_.velocity[i];
+  return q;
+}
+
+std::size_t World::pair_contacts() const {
+  const ParticleStore& p = particles_;
+  std::size_t c = 0;
+  for (std::size_t k = 0; k < neighbors_.size(); ++k) {
+    const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+    const double s = p.radius[i] + p.radius[j];
+    if ((p.position[j] - p.position[i]).squaredNorm() < s * s) ++c;
+  }
+  return c;
+}
+
+std::size_t World::wall_contacts() const {
+  std::size_t c = 0;
+  for (const PlaneWall& w : walls_)
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      if (plane_distance(w, particles_.position[i], time_) < particles_.radius[i]) ++c;
+  return c;
 }
 
 }  // namespace psy

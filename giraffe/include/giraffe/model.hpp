@@ -94,7 +94,7 @@ class Model {
   int element_rod(int e) const;
 
   const Eigen::Vector3d& position(int node) const;   ///< [m]
-  Eigen::Vector3d rotation(int node) const;          ///< rotation vector theta e of the triad [rad]
+  Eigen::Vector3d rotation(int node) const;          ///< rotation vector theta e (|theta| <= pi) taking the reference triad to the current one [rad]
   const Eigen::Matrix3d& triad(int node) const;      ///< columns t1 t2 t3 (t3 ~ axis)
   const Eigen::Vector3d& velocity(int node) const;   ///< [m/s]
   const Eigen::Vector3d& angular_velocity(int node) const; ///< spatial [rad/s]

@@ -3,6 +3,7 @@
 // g = 4 / (4 + alpha.alpha) (paper Eq. 17 with the erratum applied).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace giraffe {
 

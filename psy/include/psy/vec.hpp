@@ -1,6 +1,7 @@
 #pragma once
 // Vector type used throughout psy: a plain 3-vector of doubles (SI units).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 
 namespace psy {
 using Vec3 = Eigen::Vector3d;

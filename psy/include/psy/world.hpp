@@ -1,16 +1,40 @@
 #pragma once
-// The DEM system of Sect. 2 advanced in time. A step is a fixed sequence of named stages:
-//   kick_half -> drift -> forces (body, external) -> kick_half_with_drag.
+// The DEM system of Sect. 2 advanced in time by velocity-Verlet (see integrator.hpp).
+// A step is the fixed sequence of named stages in `step_stages`:
+//   opening_kick   v += dt/2 f/m, omega += dt/2 m/j (loads of the previous step)
+//   drift          x += dt v, rotation vector composed with dt omega
+//   neighbours     rebuild the Verlet list if a particle moved more than skin/2
+//   pair_forces    per pair: near field (Eq. 5), Hertz normal (Eq. 7-11), friction (13-16 or
+//                  stick-slip); stores the force on the first particle and n x f_t
+//   particle_loads per particle: gravity, f_str/m_str, rigid walls (Eq. 12), and the sum over
+//                  its pairs in list order (so results do not depend on the thread count)
+//   closing_kick   v += dt/2 f/m with the drag of Eq. (4) taken implicitly
+// Every stage runs over an index range with OpenMP; no stage allocates once the lists are warm.
+#include <array>
 #include <cstddef>
 #include <span>
+#include <string>
+#include <vector>
 
+#include "psy/neighbor_list.hpp"
+#include "psy/pair_properties.hpp"
 #include "psy/particle_store.hpp"
 #include "psy/scene_def.hpp"
+#include "psy/time_step.hpp"
+#include "psy/walls.hpp"
 
 namespace psy {
 
+enum class Stage { opening_kick, drift, neighbours, pair_forces, particle_loads, closing_kick };
+inline constexpr std::array<Stage, 6> step_stages = {
+    Stage::opening_kick, Stage::drift,          Stage::neighbours,
+    Stage::pair_forces,  Stage::particle_loads, Stage::closing_kick};
+const char* stage_name(Stage s);
+
 class World {
  public:
+  // Generates the particles of def.generate (appended after def.particles), picks dt
+  // (def.dt, or Eq. 37 when def.dt <= 0) and computes the loads at t = 0.
   explicit World(const SceneDef& def);
 
   void step();  // advance by dt()
@@ -19,7 +43,10 @@ class World {
   double dt() const { return dt_; }
   long steps() const { return steps_; }
   const ParticleStore& particles() const { return particles_; }
+  // The definition as run: generated particles are in its particle list, and dt is set.
   const SceneDef& definition() const { return def_; }
+  // The line saying how dt was chosen (Eq. 37 pair and v_rel, or "given in the case").
+  const std::string& dt_reason() const { return dt_reason_; }
 
   // f_str and m_str of Eq. (2-3): loads from neighbouring structures, one per particle,
   // held until replaced. Sizes must equal particles().size().
@@ -27,13 +54,44 @@ class World {
 
   double kinetic_energy() const;   // translational + rotational [J]
   double potential_energy() const; // gravity, relative to the origin [J]
+  double contact_energy() const;   // elastic Hertz energy of all grain and wall contacts [J]
+  Vec3 linear_momentum() const;    // sum m v [kg m/s]
+
+  std::size_t pair_contacts() const;  // grain-grain pairs in contact now
+  std::size_t wall_contacts() const;  // grain-wall contacts now
+  const NeighborList& neighbors() const { return neighbors_; }
+  std::span<const PlaneWall> walls() const { return walls_; }
+  // Wall-clock seconds spent in each stage so far (all threads together count once).
+  double stage_seconds(Stage s) const { return stage_seconds_[static_cast<int>(s)]; }
 
  private:
-  void compute_forces();  // f_tot, m_tot at the current state, drag excluded
+  // Material constants of a pair of materials (grain-grain) or of a material and a plane.
+  struct PairMaterial {
+    double modulus = 0.0, shear_modulus = 0.0, damping_ratio = 0.0, friction = 0.0;
+  };
+  void build_material_tables();
+  void run_stage(Stage s);
+  void compute_pair_forces();
+  void compute_particle_loads();
+  PairProperties grain_pair(std::size_t i, std::size_t j) const;
+  PairProperties grain_wall(std::size_t i, std::size_t w) const;
 
   SceneDef def_;
   ParticleStore particles_;
+  std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
+  NeighborList neighbors_;
+  std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
+  std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
+  std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
+  std::vector<Vec3> wall_history_;  // stick-slip h per (particle, plane), row-major [m]
+  std::vector<PairMaterial> grain_materials_;  // [a * M + b]
+  std::vector<PairMaterial> wall_materials_;   // [w * M + a]
+  std::array<double, step_stages.size()> stage_seconds_{};
+  double skin_ = 0.0;
+  double near_field_cutoff_ = 0.0;
+  std::string dt_reason_;
+  double position_time_ = 0.0;  // time the positions refer to while the stages run [s]
   double dt_ = 0.0;
   double time_ = 0.0;
   long steps_ = 0;

@@ -21,6 +21,7 @@ std::string usage_text(const std::string& program, const std::string& purpose) {
          "                       --set /time/dt=5e-7  --set /rods/0/elements=20 (repeatable;\n"
          "                       this is how step size, mesh and tolerances are swept)\n"
          "  --threads N          OpenMP threads (default: all cores)\n"
+         "  --check              read and validate the case (every key, every value), run nothing\n"
          "  --quiet              no progress line; errors and the final summary only\n"
          "  --version            print the code version and exit\n"
          "  -h, --help           print this help and exit\n"
@@ -40,6 +41,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       cl.help = true;
     } else if (a == "--version") {
       cl.version = true;
+    } else if (a == "--check") {
+      cl.check = true;
     } else if (a == "--quiet" || a == "-q") {
       cl.quiet = true;
     } else if (a == "-o" || a == "--output") {

@@ -54,7 +54,16 @@ void write_number_attribute(hid_t object, const std::string& name, hid_t type, T
 ResultFile::ResultFile(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);  // required by SWMR
+  // Metadata reaches the disk only at our flushes, never by eviction in between, so the file
+  // on disk always is the state of the last completed frame.
+  H5AC_cache_config_t cache;
+  cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  H5Pget_mdc_config(fapl, &cache);
+  cache.evictions_enabled = false;
+  cache.incr_mode = H5C_incr__off;
+  cache.flash_incr_mode = H5C_flash_incr__off;
+  cache.decr_mode = H5C_decr__off;
+  H5Pset_mdc_config(fapl, &cache);
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
   if (file_ < 0) throw OutputError("cannot create the result file " + path);
@@ -135,7 +144,6 @@ void ResultFile::begin_frames() {
   write_number_attribute(file_, "wall_time", H5T_NATIVE_DOUBLE, 0.0);
   write_number_attribute(file_, "steps", H5T_NATIVE_LONG, 0L);
   write_string_attribute(file_, "status", "running");
-  check(H5Fstart_swmr_write(file_), "switching to SWMR writing");
   appending_ = true;
   write_xdmf_sidecar();
 }
@@ -163,13 +171,15 @@ void ResultFile::append(const std::string& dataset, const double* data) {
 }
 
 void ResultFile::end_frame(double time) {
-  append("time", &time);
-  times_.push_back(time);
-  for (auto& [name, s] : series_) {
-    if (s.written != frames_ + 1)
+  for (auto& [name, s] : series_)
+    if (name != "time" && s.written != frames_ + 1)
       throw std::logic_error("ResultFile::end_frame: series " + name + " not filled this frame");
-    check(H5Dflush(s.id), "flushing " + name);
-  }
+  // Two flushes: the frame's data first, then /time, whose length is the number of complete
+  // frames. A kill during the first flush leaves /time one frame short, never one too long.
+  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frame");
+  append("time", &time);
+  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frame time");
+  times_.push_back(time);
   ++frames_;
   // The sidecar lists every frame; rewriting it costs O(frames), so at most once a second.
   const auto now = std::chrono::steady_clock::now();
@@ -192,18 +202,11 @@ void ResultFile::write_xdmf_sidecar() {
 
 void ResultFile::finish(double wall_time, long steps, const std::string& status) {
   if (file_ < 0) return;
+  write_number_attribute(file_, "wall_time", H5T_NATIVE_DOUBLE, wall_time);
+  write_number_attribute(file_, "steps", H5T_NATIVE_LONG, steps);
+  write_string_attribute(file_, "status", status);
   write_xdmf_sidecar();
   close_all();
-  // Attributes cannot be changed in SWMR mode: reopen normally to record the outcome.
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
-  const hid_t f = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
-  H5Pclose(fapl);
-  if (f < 0) throw OutputError("cannot reopen " + path_ + " to record the run summary");
-  write_number_attribute(f, "wall_time", H5T_NATIVE_DOUBLE, wall_time);
-  write_number_attribute(f, "steps", H5T_NATIVE_LONG, steps);
-  write_string_attribute(f, "status", status);
-  H5Fclose(f);
 }
 
 }  // namespace psy::io

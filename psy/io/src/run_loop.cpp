@@ -66,10 +66,14 @@ int run_program(int argc, const char* const* argv, const std::string& program,
   try {
     Document doc = Document::from_file(cl.case_file);
     for (const std::string& o : cl.overrides) doc.apply_override(o);
-    CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet};
+    CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet, cl.check};
     if (!cl.output.empty()) input.run.output_file = cl.output;
     std::unique_ptr<Simulation> sim = factory(input);
     doc.reject_unread_keys();
+    if (cl.check) {
+      std::cout << cl.case_file << ": valid\n";
+      return exit_ok;
+    }
 
     ResultFile file(input.run.output_file);
     file.set_attribute("case", doc.json().dump(2));
@@ -95,6 +99,10 @@ int run_program(int argc, const char* const* argv, const std::string& program,
   } catch (const OutputError& e) {
     std::cerr << program << ": output error: " << e.what() << "\n";
     return exit_output_error;
+  } catch (const std::invalid_argument& e) {
+    // A definition the solvers reject while building (e.g. welded nodes that do not meet).
+    std::cerr << program << ": error: " << cl.case_file << ": " << e.what() << "\n";
+    return exit_bad_input;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << program << ": output error: " << e.what() << "\n";
     return exit_output_error;

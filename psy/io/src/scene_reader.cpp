@@ -7,21 +7,24 @@ namespace psy::io {
 RunDef read_run(const JsonNode& root, const std::string& case_path) {
   RunDef run;
   run.description = root.string_or("description", "");
-  const JsonNode time = root.at("time");
-  run.end = time.at("end").positive();
-  if (auto dt = time.find("dt")) {
-    if (dt->is_string()) {
-      dt->one_of({"auto"});
-      run.dt_auto = true;
+  if (auto time = root.find("time")) {
+    run.has_time = true;
+    run.end = time->at("end").positive();
+    if (auto dt = time->find("dt")) {
+      if (dt->is_string()) {
+        dt->one_of({"auto"});
+        run.dt_auto = true;
+      } else {
+        if (!dt->is_number()) dt->fail_expected("a positive number or \"auto\"");
+        run.dt = dt->positive();
+      }
     } else {
-      if (!dt->is_number()) dt->fail_expected("a positive number or \"auto\"");
-      run.dt = dt->positive();
+      run.dt_auto = true;
     }
-  } else {
-    run.dt_auto = true;
+    run.output_interval = time->positive_or("output_interval", run.end / 100.0);
+    if (!run.dt_auto && run.dt > run.end)
+      time->at("dt").fail_expected("a step no longer than /time/end");
   }
-  run.output_interval = time.positive_or("output_interval", run.end / 100.0);
-  if (!run.dt_auto && run.dt > run.end) time.at("dt").fail_expected("a step no longer than /time/end");
 
   std::filesystem::path out = std::filesystem::path(case_path).stem().string() + ".h5";
   if (std::filesystem::path(case_path).stem() == "case")

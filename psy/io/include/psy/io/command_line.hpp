@@ -19,6 +19,7 @@ struct CommandLine {
   std::vector<std::string> overrides;  // --set /json/pointer=value, in order
   int threads = 0;                     // --threads N; 0 -> OpenMP's default
   bool quiet = false;                  // --quiet: no progress, only errors and the summary
+  bool check = false;                  // --check: read and validate the case, run nothing
   bool help = false, version = false;
 };
 

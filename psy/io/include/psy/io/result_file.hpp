@@ -1,9 +1,9 @@
 #pragma once
 // One HDF5 result file per run, laid out as in case-format.md, with an XDMF sidecar.
-// Static datasets and root attributes are written first; then `begin_frames()` switches the
-// file to single-writer/multiple-reader mode (HDF5 SWMR), in which every frame is appended and
-// flushed so that a reader, or a run killed at any instant, always sees a consistent file
-// holding every completed frame. `finish()` records wall time, step count and status.
+// Static datasets and root attributes are written first; then every frame is appended to its
+// series and the file is flushed (metadata cache evictions are off, so nothing reaches the
+// disk between flushes): a run killed at any instant leaves a file that opens and holds every
+// completed frame. `finish()` records wall time, step count and status.
 #include <chrono>
 #include <map>
 #include <string>

@@ -36,9 +36,12 @@ struct CaseInput {
   Document& document;  // overrides applied; readers mark keys as they go
   RunDef run;
   bool quiet = false;
+  bool check_only = false;  // --check: the factory reads and validates, then returns nullptr
 };
 
 // Builds the simulation from the case; may print what it derived (auto time step...).
+// It should call input.document.reject_unread_keys() once it has read the case and before any
+// expensive set-up. std::invalid_argument from the solvers' constructors counts as bad input.
 using SimulationFactory = std::function<std::unique_ptr<Simulation>(CaseInput&)>;
 
 // The whole program: returns the exit status (see command_line.hpp).

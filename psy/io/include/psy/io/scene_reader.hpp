@@ -17,9 +17,10 @@ struct RunDef {
   bool dt_auto = false;          // /time/dt == "auto": Eq. (37), t_c / 20
   double output_interval = 0.0;  // /time/output_interval [s]; default: end / 100
   std::string output_file;       // /output/file; default: the case name with .h5
+  bool has_time = false;         // /time was given (static rod analyses may leave it out)
 };
 
-// `time`, `description`, `output`. `case_path` gives the default output name.
+// `description`, `output` and, when present, `time`. `case_path` gives the default output name.
 RunDef read_run(const JsonNode& root, const std::string& case_path);
 
 // `materials`: name -> definition, in file order.

@@ -1,0 +1,18 @@
+#pragma once
+// A whole case file -> CaseDef: the granular part through psy::io::read_scene, the rod part
+// (rods, joints, loads, solver, contact/rod_rod) into giraffe::ModelDef, and the coupling part
+// (contact/grain_rod, coupling). Every key read is marked; the caller rejects the rest.
+#include "coupling/coupling_def.hpp"
+#include "psy/io/json_input.hpp"
+
+namespace coupling {
+
+// `run` comes from psy::io::read_run; static analyses without /time get end 1 (the load factor)
+// and one frame per increment.
+CaseDef read_case(const psy::io::JsonNode& root, const psy::io::RunDef& run);
+
+// The rod part alone, for rod-only tools (materials as read from /materials).
+giraffe::ModelDef read_rod_model(const psy::io::JsonNode& root,
+                                 const std::vector<psy::MaterialDef>& materials);
+
+}  // namespace coupling

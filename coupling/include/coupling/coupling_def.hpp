@@ -1,0 +1,41 @@
+#pragma once
+// Plain definitions of the grain-rod interaction (Sect. 4) and the coupled step (Sect. 5),
+// and of a whole case as the host reads it.
+#include <optional>
+
+#include "giraffe/model_def.hpp"
+#include "psy/io/scene_reader.hpp"
+#include "psy/scene_def.hpp"
+
+namespace coupling {
+
+// contact/grain_rod: penalty sphere-sphere contact between grains and rod-node spheres.
+struct GrainRodContactDef {
+  bool penalty_auto = true;   // "penalty": "auto" -> Hertz stiffness of a typical pair at 5 %
+  double penalty = 0.0;       //   penetration of its effective radius, as a linear spring (Sect. 6)
+  bool damping_auto = false;  // "damping": "auto" -> Eq. (10) at 5 % penetration with damping_ratio
+  double damping = 0.0;       // c_n of Eq. (34) [N s/m]
+  double damping_ratio = 0.0; // xi used by "damping": "auto"
+  double friction = 0.0;      // mu_d; 0 = frictionless as in the paper
+};
+
+// Remark 3: step sizes of the two solvers. dt is the host (FEM) step; psy takes dem_substeps
+// steps of dt / dem_substeps inside each; or, with fem_substeps > 1, giraffe steps every
+// fem_substeps DEM steps... exactly one of the two is > 1 (both 1 by default: same step).
+struct SteppingDef {
+  int dem_substeps = 1;  // /coupling/dem_substeps
+  int fem_substeps = 1;  // /coupling/fem_substeps: DEM steps per FEM step
+};
+
+// A whole case as read by the host.
+struct CaseDef {
+  psy::io::RunDef run;
+  psy::SceneDef scene;                 // grains, walls (may hold no particles)
+  giraffe::ModelDef rods;              // may hold no rods
+  std::optional<GrainRodContactDef> grain_rod;  // absent -> defaults when both grains and rods exist
+  SteppingDef stepping;
+  bool has_particles = false;
+  bool has_rods = false;
+};
+
+}  // namespace coupling

@@ -1,0 +1,52 @@
+#pragma once
+// The grain-rod contact (Sect. 4) as a giraffe::ExternalContribution: inside every Newton
+// iteration of the rods, the grains are prescribed points (Sect. 5, "displacement-controlled"):
+// a grain moves linearly from its position at the start of the FEM step, x(t0), to its position
+// at the end, x(t1), known before the rods are solved, with the velocity (x(t1) - x(t0)) / (t1 -
+// t0). A cut-back substep of giraffe (or an FEM substep, Remark 3) sees the grains where they
+// are at its own trial time. When giraffe reports convergence, the pair forces on the grains are
+// kept: they become f_str and m_str of Eq. (2)-(3) (Eq. 28 plus the friction option).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "coupling/broad_phase.hpp"
+#include "coupling/grain_rod_contact.hpp"
+#include "giraffe/external.hpp"
+
+namespace coupling {
+
+// Grain data frozen for one FEM step (owned by the caller, outlives the step).
+struct GrainMotion {
+  double t0 = 0.0, t1 = 0.0;                  // [s] start and end of the FEM step
+  std::span<const Vec3> start;                // x(t0) [m]
+  std::span<const Vec3> end;                  // x(t1) [m]
+  std::span<const Vec3> angular_velocity;     // omega [rad/s] (friction only)
+  std::span<const double> radius;             // [m]
+};
+
+class GrainRodContribution final : public giraffe::ExternalContribution {
+ public:
+  // `pairs` are candidates from the broad phase (model-global node, grain). `node_angular_velocity`
+  // holds the rods' angular velocities at t0 (one per model node; may be empty when frictionless).
+  GrainRodContribution(GrainRodLaw law, GrainMotion grains, std::span<const CandidatePair> pairs,
+                       std::span<const Vec3> node_angular_velocity);
+
+  void assemble(const giraffe::TrialState& s, giraffe::ContributionSink& sink) const override;
+  void converged(const giraffe::TrialState& s) const override;
+
+  // Results of the last converged (sub)step, one per candidate pair (inactive ones are zero).
+  std::span<const GrainRodResponse> responses() const { return converged_; }
+  std::span<const CandidatePair> pairs() const { return pairs_; }
+
+ private:
+  GrainRodPair pair_state(const giraffe::TrialState& s, const CandidatePair& c) const;
+
+  GrainRodLaw law_;
+  GrainMotion grains_;
+  std::span<const CandidatePair> pairs_;
+  std::span<const Vec3> node_omega_;
+  mutable std::vector<GrainRodResponse> converged_;  // written by converged()
+};
+
+}  // namespace coupling

@@ -1,0 +1,316 @@
+#include "coupling/case_reader.hpp"
+
+#include <map>
+
+namespace coupling {
+
+using psy::io::JsonNode;
+
+namespace {
+
+giraffe::HistoryDef read_history(const JsonNode& node) {
+  giraffe::HistoryDef h;
+  const std::string type = node.at("type").one_of({"constant", "ramp", "triangle", "table", "sine"});
+  if (type == "constant") {
+    h.type = giraffe::HistoryType::constant;
+  } else if (type == "ramp") {
+    h.type = giraffe::HistoryType::ramp;
+    h.start = node.at("start").non_negative();
+    h.end = node.at("end").positive();
+    if (!(h.end > h.start)) node.at("end").fail_expected("a time after \"start\"");
+  } else if (type == "triangle") {
+    h.type = giraffe::HistoryType::triangle;
+    h.start = node.at("start").non_negative();
+    h.peak = node.at("peak").positive();
+    h.end = node.at("end").positive();
+    if (!(h.peak > h.start)) node.at("peak").fail_expected("a time after \"start\"");
+    if (!(h.end > h.peak)) node.at("end").fail_expected("a time after \"peak\"");
+  } else if (type == "table") {
+    h.type = giraffe::HistoryType::table;
+    for (const JsonNode& t : node.at("times").items(2)) h.times.push_back(t.number());
+    for (const JsonNode& v : node.at("values").items(2)) h.values.push_back(v.number());
+    if (h.times.size() != h.values.size())
+      node.at("values").fail_expected("as many values as times (" + std::to_string(h.times.size()) + ")");
+    for (std::size_t k = 1; k < h.times.size(); ++k)
+      if (!(h.times[k] > h.times[k - 1]))
+        node.at("times").items()[k].fail_expected("strictly increasing times");
+  } else {
+    h.type = giraffe::HistoryType::sine;
+    h.frequency = node.at("frequency").positive();
+    h.phase = node.number_or("phase", 0.0);
+  }
+  return h;
+}
+
+// "motion": {"type": "sine", "amplitude": [..], "frequency": f} or any history type beside
+// "amplitude" (u(t) = amplitude h(t)).
+giraffe::MotionDef read_support_motion(const JsonNode& node) {
+  giraffe::MotionDef m;
+  m.amplitude = node.at("amplitude").vec3();
+  m.history = read_history(node);
+  return m;
+}
+
+// Node index of an entity on a rod: "at": "start"|"end" or "node": i.
+int read_node_ref(const JsonNode& node, int node_count, bool allow_all) {
+  const bool has_at = node.has("at"), has_node = node.has("node");
+  if (has_at == has_node) node.fail("give exactly one of \"at\" and \"node\"");
+  if (has_at) {
+    const std::string at = allow_all ? node.at("at").one_of({"start", "end", "all"})
+                                     : node.at("at").one_of({"start", "end"});
+    if (at == "all") return giraffe::kAllNodes;
+    return at == "start" ? 0 : node_count - 1;
+  }
+  const JsonNode n = node.at("node");
+  const int i = n.non_negative_integer();
+  if (i >= node_count)
+    n.fail_expected("a node index below the rod's node count " + std::to_string(node_count));
+  return i;
+}
+
+giraffe::SupportDef read_support(const JsonNode& node, int node_count) {
+  giraffe::SupportDef s;
+  s.node = read_node_ref(node, node_count, true);
+  if (auto fix = node.find("fix")) {
+    s.fix.fill(false);
+    static const std::vector<std::string> dofs{"ux", "uy", "uz", "rx", "ry", "rz"};
+    for (const JsonNode& d : fix->items(1)) {
+      const std::string name = d.one_of(dofs);
+      for (std::size_t k = 0; k < dofs.size(); ++k)
+        if (dofs[k] == name) s.fix[k] = true;
+    }
+  }
+  if (auto motion = node.find("motion")) s.motion = read_support_motion(*motion);
+  return s;
+}
+
+giraffe::SectionDef read_section(const JsonNode& node) {
+  giraffe::SectionDef s;
+  s.EA = node.at("EA").positive();
+  if (node.has("GA")) {
+    const JsonNode ga = node.at("GA");
+    if (ga.is_array()) {
+      const auto items = ga.items(2);
+      if (items.size() != 2) ga.fail_expected("a number or an array of 2 numbers");
+      s.GA1 = items[0].positive();
+      s.GA2 = items[1].positive();
+    } else {
+      s.GA1 = s.GA2 = ga.positive();
+    }
+  } else {
+    node.fail("missing required key \"GA\"");
+  }
+  const auto pair = [&](const char* key, double& a, double& b) {
+    const JsonNode v = node.at(key);
+    if (v.is_array()) {
+      const auto items = v.items(2);
+      if (items.size() != 2) v.fail_expected("a number or an array of 2 numbers");
+      a = items[0].positive();
+      b = items[1].positive();
+    } else {
+      a = b = v.positive();
+    }
+  };
+  pair("EI", s.EI1, s.EI2);
+  s.GJ = node.at("GJ").positive();
+  s.rhoA = node.at("rhoA").positive();
+  pair("rhoI", s.rhoI1, s.rhoI2);
+  s.radius = node.at("radius").positive();
+  return s;
+}
+
+giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
+                         const std::vector<psy::MaterialDef>& materials) {
+  giraffe::RodDef rod;
+  rod.name = node.has("name") ? node.at("name").string() : "rod" + std::to_string(index);
+  if (rod.name.empty()) node.at("name").fail_expected("a non-empty name");
+  rod.element = node.has("element") && node.at("element").one_of({"linear", "quadratic"}) == "linear"
+                    ? giraffe::ElementType::linear
+                    : giraffe::ElementType::quadratic;
+  const bool quadratic = rod.element == giraffe::ElementType::quadratic;
+  if (node.has("nodes")) {
+    if (node.has("from") || node.has("to") || node.has("elements"))
+      node.fail("give either \"nodes\" or \"from\"/\"to\"/\"elements\", not both");
+    const JsonNode nodes = node.at("nodes");
+    for (const JsonNode& x : nodes.items(quadratic ? 3 : 2)) rod.nodes.push_back(x.vec3());
+    if (quadratic && rod.nodes.size() % 2 == 0)
+      nodes.fail_expected("an odd number of nodes for quadratic elements (mid-nodes included)");
+  } else {
+    const psy::Vec3 from = node.at("from").vec3();
+    const psy::Vec3 to = node.at("to").vec3();
+    if (!((to - from).norm() > 0.0)) node.at("to").fail_expected("a point different from \"from\"");
+    const int elements = node.at("elements").positive_integer();
+    rod.nodes = giraffe::straight_nodes(from, to, elements, rod.element);
+  }
+  for (std::size_t k = 1; k < rod.nodes.size(); ++k)
+    if (!((rod.nodes[k] - rod.nodes[k - 1]).norm() > 0.0))
+      node.at("nodes").items()[k].fail_expected("a node distinct from the previous one");
+
+  if (node.has("section")) {
+    if (node.has("material") || node.has("diameter"))
+      node.fail("give either \"section\" or \"material\" with \"diameter\", not both");
+    rod.section = read_section(node.at("section"));
+  } else {
+    rod.material = psy::io::material_index(materials, node.at("material"));
+    rod.diameter = node.at("diameter").positive();
+  }
+  rod.shear_factor = node.positive_or("shear_factor", 1.0);
+  if (auto hint = node.find("triad_hint")) rod.triad_hint = hint->unit_vec3();
+  const int node_count = static_cast<int>(rod.nodes.size());
+  if (auto supports = node.find("supports"))
+    for (const JsonNode& s : supports->items()) rod.supports.push_back(read_support(s, node_count));
+  if (auto r = node.find("rayleigh")) {
+    rod.rayleigh.alpha = r->non_negative_or("alpha", 0.0);
+    rod.rayleigh.beta = r->non_negative_or("beta", 0.0);
+  }
+  rod.initial_velocity = node.vec3_or("initial_velocity", psy::Vec3::Zero());
+  return rod;
+}
+
+giraffe::SolverDef read_solver(const JsonNode& node) {
+  giraffe::SolverDef s;
+  if (auto a = node.find("analysis"))
+    s.analysis = a->one_of({"static", "dynamic"}) == "static" ? giraffe::Analysis::static_analysis
+                                                              : giraffe::Analysis::dynamic;
+  s.increments = node.positive_integer_or("increments", s.increments);
+  if (auto nm = node.find("newmark")) {
+    s.newmark.beta = nm->positive_or("beta", s.newmark.beta);
+    s.newmark.gamma = nm->positive_or("gamma", s.newmark.gamma);
+    if (auto rho = nm->find("rho_inf")) s.newmark.rho_inf = rho->in_range(0.0, 1.0);
+    if (s.newmark.gamma < 0.5) nm->at("gamma").fail_expected("gamma >= 0.5 (unconditionally unstable below)");
+    if (s.newmark.beta < 0.25 * (s.newmark.gamma + 0.5) * (s.newmark.gamma + 0.5) - 1e-12 &&
+        nm->has("beta"))
+      nm->at("beta").fail_expected("beta >= (gamma + 1/2)^2 / 4 (the unconditionally stable range)");
+  }
+  if (auto nt = node.find("newton")) {
+    s.newton.force_tolerance = nt->positive_or("force_tolerance", s.newton.force_tolerance);
+    s.newton.moment_tolerance = nt->positive_or("moment_tolerance", s.newton.force_tolerance);
+    s.newton.increment_tolerance = nt->positive_or("increment_tolerance", s.newton.increment_tolerance);
+    s.newton.max_iterations = nt->positive_integer_or("max_iterations", s.newton.max_iterations);
+  }
+  s.min_dt = node.non_negative_or("min_dt", s.min_dt);
+  s.max_rotation_increment = node.positive_or("max_rotation_increment", s.max_rotation_increment);
+  if (auto ls = node.find("linear_solver"))
+    s.linear_solver = ls->one_of({"klu", "umfpack"}) == "umfpack" ? giraffe::LinearSolverType::umfpack
+                                                                 : giraffe::LinearSolverType::klu;
+  return s;
+}
+
+// Finds a rod by name; `node` is where the name was given.
+int rod_index(const std::vector<giraffe::RodDef>& rods, const JsonNode& node) {
+  const std::string name = node.string();
+  for (std::size_t i = 0; i < rods.size(); ++i)
+    if (rods[i].name == name) return static_cast<int>(i);
+  node.fail_expected("the name of a rod under /rods");
+}
+
+giraffe::WeldDef read_joint(const JsonNode& node, const std::vector<giraffe::RodDef>& rods) {
+  giraffe::WeldDef w;
+  for (const JsonNode& m : node.at("weld").items(2)) {
+    giraffe::WeldDef::Member member;
+    member.rod = rod_index(rods, m.at("rod"));
+    member.node = read_node_ref(m, static_cast<int>(rods[member.rod].nodes.size()), false);
+    w.members.push_back(member);
+  }
+  return w;
+}
+
+giraffe::LoadDef read_load(const JsonNode& node, const std::vector<giraffe::RodDef>& rods) {
+  giraffe::LoadDef l;
+  l.rod = rod_index(rods, node.at("rod"));
+  l.node = read_node_ref(node, static_cast<int>(rods[l.rod].nodes.size()), false);
+  l.force = node.vec3_or("force", psy::Vec3::Zero());
+  l.moment = node.vec3_or("moment", psy::Vec3::Zero());
+  if (!node.has("force") && !node.has("moment")) node.fail("a load needs \"force\" and/or \"moment\"");
+  if (auto h = node.find("history")) l.history = read_history(*h);
+  return l;
+}
+
+GrainRodContactDef read_grain_rod(const JsonNode& node) {
+  GrainRodContactDef c;
+  if (auto p = node.find("penalty")) {
+    if (p->is_string()) {
+      p->one_of({"auto"});
+    } else {
+      c.penalty_auto = false;
+      c.penalty = p->positive();
+    }
+  }
+  if (auto d = node.find("damping")) {
+    if (d->is_string()) {
+      d->one_of({"auto"});
+      c.damping_auto = true;
+    } else {
+      c.damping = d->non_negative();
+    }
+  }
+  c.damping_ratio = node.non_negative_or("damping_ratio", 0.0);
+  if (c.damping_auto && !node.has("damping_ratio"))
+    node.at("damping").fail("\"damping\": \"auto\" needs \"damping_ratio\" beside it (Eq. 10)");
+  c.friction = node.non_negative_or("friction", 0.0);
+  return c;
+}
+
+}  // namespace
+
+giraffe::ModelDef read_rod_model(const JsonNode& root, const std::vector<psy::MaterialDef>& materials) {
+  giraffe::ModelDef m;
+  for (const psy::MaterialDef& mat : materials)
+    m.materials.push_back({mat.name, mat.youngs_modulus, mat.poisson_ratio, mat.density});
+  if (auto rods = root.find("rods")) {
+    const auto items = rods->items(1);
+    std::map<std::string, std::string> names;  // name -> pointer of its first use
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      m.rods.push_back(read_rod(items[i], i, materials));
+      const auto [it, fresh] = names.emplace(m.rods.back().name, items[i].pointer());
+      if (!fresh) items[i].fail("rod name \"" + it->first + "\" is already used at " + it->second);
+    }
+  }
+  if (auto joints = root.find("joints"))
+    for (const JsonNode& j : joints->items()) m.joints.push_back(read_joint(j, m.rods));
+  if (auto loads = root.find("loads"))
+    for (const JsonNode& l : loads->items()) m.loads.push_back(read_load(l, m.rods));
+  m.gravity = root.vec3_or("gravity", psy::Vec3::Zero());
+  if (auto contact = root.find("contact")) {
+    if (auto rr = contact->find("rod_rod")) {
+      m.rod_rod.enabled = true;
+      m.rod_rod.penalty = rr->at("penalty").positive();
+      m.rod_rod.damping = rr->non_negative_or("damping", 0.0);
+      m.rod_rod.self_contact = rr->boolean_or("self_contact", true);
+    }
+  }
+  if (auto solver = root.find("solver")) m.solver = read_solver(*solver);
+  return m;
+}
+
+CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
+  CaseDef c;
+  c.run = run_in;
+  const auto materials = psy::io::read_materials(root);
+  c.rods = read_rod_model(root, materials);
+  c.has_rods = !c.rods.rods.empty();
+  if (c.rods.solver.analysis == giraffe::Analysis::static_analysis) {
+    if (c.run.has_time) root.at("time").fail("a static analysis has no time: give /solver/increments instead");
+    c.run.end = 1.0;
+    c.run.dt = 1.0 / c.rods.solver.increments;
+    c.run.output_interval = c.run.dt;
+  } else if (!c.run.has_time) {
+    root.at("time");  // "missing required key"
+  }
+  c.rods.dt = c.run.dt;
+  c.scene = psy::io::read_scene(root, materials, c.run);
+  c.has_particles = root.has("particles");
+  if (auto contact = root.find("contact"))
+    if (auto gr = contact->find("grain_rod")) c.grain_rod = read_grain_rod(*gr);
+  if (auto cp = root.find("coupling")) {
+    c.stepping.dem_substeps = cp->positive_integer_or("dem_substeps", 1);
+    c.stepping.fem_substeps = cp->positive_integer_or("fem_substeps", 1);
+    if (c.stepping.dem_substeps > 1 && c.stepping.fem_substeps > 1)
+      cp->fail("give dem_substeps or fem_substeps, not both above 1");
+  }
+  if (c.run.dt_auto && c.has_rods && !c.has_particles)
+    root.at("time").at("dt").fail_expected("a number: \"auto\" (Eq. 37) needs grains");
+  return c;
+}
+
+}  // namespace coupling

@@ -1,0 +1,49 @@
+#include "coupling/grain_rod_contribution.hpp"
+
+#include <algorithm>
+
+namespace coupling {
+
+GrainRodContribution::GrainRodContribution(GrainRodLaw law, GrainMotion grains,
+                                           std::span<const CandidatePair> pairs,
+                                           std::span<const Vec3> node_angular_velocity)
+    : law_(law), grains_(grains), pairs_(pairs), node_omega_(node_angular_velocity),
+      converged_(pairs.size()) {}
+
+GrainRodPair GrainRodContribution::pair_state(const giraffe::TrialState& s,
+                                              const CandidatePair& c) const {
+  // Prescribed grain motion: linear in time over the FEM step [t0, t1].
+  const double span = grains_.t1 - grains_.t0;
+  const double theta = span > 0.0 ? std::clamp((s.time - grains_.t0) / span, 0.0, 1.0) : 1.0;
+  const Vec3& a = grains_.start[c.grain];
+  const Vec3& b = grains_.end[c.grain];
+  GrainRodPair p;
+  p.node_position = (*s.position)[static_cast<std::size_t>(c.node)];
+  p.node_velocity = (*s.velocity)[static_cast<std::size_t>(c.node)];
+  p.node_radius = (*s.contact_radius)[static_cast<std::size_t>(c.node)];
+  if (!node_omega_.empty()) p.node_angular_velocity = node_omega_[static_cast<std::size_t>(c.node)];
+  p.grain_position = a + theta * (b - a);
+  p.grain_velocity = span > 0.0 && s.dt > 0.0 ? Vec3((b - a) / span) : Vec3::Zero();
+  if (!grains_.angular_velocity.empty()) p.grain_angular_velocity = grains_.angular_velocity[c.grain];
+  p.grain_radius = grains_.radius[c.grain];
+  return p;
+}
+
+void GrainRodContribution::assemble(const giraffe::TrialState& s,
+                                    giraffe::ContributionSink& sink) const {
+  for (const CandidatePair& c : pairs_) {
+    const GrainRodResponse r = grain_rod_contact(pair_state(s, c), law_, s.velocity_factor);
+    if (!r.active) continue;
+    sink.add_force(c.node, r.force);
+    sink.add_stiffness(c.node, c.node, r.stiffness);
+    sink.add_energy(r.energy);
+    sink.add_dissipated_power(r.dissipated_power);
+  }
+}
+
+void GrainRodContribution::converged(const giraffe::TrialState& s) const {
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    converged_[k] = grain_rod_contact(pair_state(s, pairs_[k]), law_, s.velocity_factor);
+}
+
+}  // namespace coupling

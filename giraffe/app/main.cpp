@@ -1,0 +1,17 @@
+// giraffe: the host (Sect. 5). Runs any case — rods, grains or both — through coupling.
+#include "coupling/case_reader.hpp"
+#include "coupling/simulation.hpp"
+#include "psy/io/run_loop.hpp"
+
+int main(int argc, char** argv) {
+  return psy::io::run_program(
+      argc, argv, "giraffe",
+      "Runs a case of rods, grains or both (the host of the coupled DEM-FEM scheme).",
+      [](psy::io::CaseInput& in) {
+        const coupling::CaseDef def = coupling::read_case(in.document.root(), in.run);
+        in.document.reject_unread_keys();  // before any expensive set-up
+        in.run = def.run;
+        if (in.check_only) return std::unique_ptr<psy::io::Simulation>();
+        return coupling::make_simulation(def, in.quiet);
+      });
+}

@@ -1,0 +1,50 @@
+#pragma once
+// Rod-to-rod contact (paper Sect. 3.2): straight-segment parameterisation of each element
+// between its end nodes (Eq. 19), closest points (Eq. 20), gap (Eq. 21), penalty (Eq. 22) with
+// the exact linearisation, the tip treatment of Remark 1 and self-contact (Remark 2).
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace giraffe {
+
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
+
+/// Which ends of the two segments are rod tips (Remark 1): there a closest point outside
+/// (-1, 1) is clamped to the tip instead of discarding the pair.
+struct SegmentTips {
+  bool lo1 = false, hi1 = false, lo2 = false, hi2 = false;
+};
+
+/// Gap of two segments x = [A1, B1, A2, B2] with its gradient and Hessian w.r.t. x.
+struct SegmentGap {
+  bool valid = false;  ///< false: no admissible closest-point pair (outside the elements)
+  double gap = 0.0;    ///< g_n = |z1 - z2| - (R1 + R2)  [m]
+  double zeta1 = 0.0, zeta2 = 0.0;
+  Vector12d grad = Vector12d::Zero();   ///< dg/dx
+  Matrix12d hess = Matrix12d::Zero();   ///< d2g/dx2
+};
+
+SegmentGap segment_gap(const std::array<Eigen::Vector3d, 4>& x, double radius_sum, const SegmentTips& tips);
+
+/// Penalty + normal damping response of one pair: internal-like force r = (eps g + c gdot) dg/dx
+/// (only for g < 0) and its tangent for a Newmark velocity factor c_v = d xdot / dx.
+struct PairResponse {
+  bool active = false;
+  Vector12d r = Vector12d::Zero();
+  Matrix12d k = Matrix12d::Zero();
+  double energy = 0.0;  ///< 1/2 eps g^2 [J]
+  double power = 0.0;   ///< c gdot^2 [W]
+};
+
+PairResponse pair_response(const SegmentGap& g, const Vector12d& xdot, double penalty, double damping, double c_v);
+
+/// Broad phase: pinball spheres (Sect. 3.2) hashed in a uniform grid (cell = largest diameter).
+/// centers/radii per element; returns the pairs (i < j) whose spheres overlap.
+std::vector<std::array<int, 2>> pinball_pairs(const std::vector<Eigen::Vector3d>& centers,
+                                              const std::vector<double>& radii);
+
+}  // namespace giraffe

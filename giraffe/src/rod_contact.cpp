@@ -1,0 +1,154 @@
+// Rod-to-rod contact between two straight segments (Sect. 3.2, Eq. 19-22, Remark 1) and the
+// pinball broad phase.
+#include "giraffe/rod_contact.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace giraffe {
+
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+// d(x, zeta) = z1(zeta1) - z2(zeta2) = G(zeta) x (Eq. 19).
+Eigen::Matrix<double, 3, 12> g_matrix(double z1, double z2) {
+  Eigen::Matrix<double, 3, 12> g = Eigen::Matrix<double, 3, 12>::Zero();
+  g.block<3, 3>(0, 0).diagonal().setConstant(0.5 * (1.0 - z1));
+  g.block<3, 3>(0, 3).diagonal().setConstant(0.5 * (1.0 + z1));
+  g.block<3, 3>(0, 6).diagonal().setConstant(-0.5 * (1.0 - z2));
+  g.block<3, 3>(0, 9).diagonal().setConstant(-0.5 * (1.0 + z2));
+  return g;
+}
+
+// Clamp one coordinate to a tip if allowed; false if out of range at a non-tip end.
+bool clamp_to_tip(double& z, bool lo_tip, bool hi_tip, bool& fixed) {
+  if (z < -1.0) {
+    if (!lo_tip) return false;
+    z = -1.0;
+    fixed = true;
+  } else if (z > 1.0) {
+    if (!hi_tip) return false;
+    z = 1.0;
+    fixed = true;
+  }
+  return true;
+}
+
+}  // namespace
+
+SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, const SegmentTips& tips) {
+  SegmentGap out;
+  const Vector3d t1 = 0.5 * (x[1] - x[0]);  // dz1/dzeta1
+  const Vector3d t2 = 0.5 * (x[3] - x[2]);
+  const Vector3d c1 = 0.5 * (x[0] + x[1]);
+  const Vector3d c2 = 0.5 * (x[2] + x[3]);
+  const double a = t1.dot(t1), b = t1.dot(t2), c = t2.dot(t2);
+  const Vector3d dc = c1 - c2;
+  // Eq. 20: (c1 + z1 t1 - c2 - z2 t2).t1 = 0, (...).t2 = 0
+  const double det = a * c - b * b;
+  double z1 = 0.0, z2 = 0.0;
+  bool fixed1 = false, fixed2 = false;
+  if (det > 1e-10 * a * c) {
+    z1 = (b * dc.dot(t2) - c * dc.dot(t1)) / det;
+    z2 = (a * dc.dot(t2) - b * dc.dot(t1)) / det;
+  } else {
+    fixed1 = true;  // parallel: emulate a point at the middle of element 1
+    z2 = dc.dot(t2) / c;
+  }
+  const bool in1 = std::abs(z1) <= 1.0, in2 = std::abs(z2) <= 1.0;
+  if (!in1 || !in2) {
+    // Remark 1: clamp the coordinate that is further out to its tip, then re-project the other.
+    const bool first = std::abs(z1) - 1.0 >= std::abs(z2) - 1.0;
+    if (first ? !clamp_to_tip(z1, tips.lo1, tips.hi1, fixed1) : !clamp_to_tip(z2, tips.lo2, tips.hi2, fixed2))
+      return out;
+    if (first && !fixed2) z2 = (dc + z1 * t1).dot(t2) / c;
+    if (!first && !fixed1) z1 = -(dc - z2 * t2).dot(t1) / a;
+    if (!clamp_to_tip(z1, tips.lo1, tips.hi1, fixed1) || !clamp_to_tip(z2, tips.lo2, tips.hi2, fixed2)) return out;
+  }
+  const Eigen::Matrix<double, 3, 12> gm = g_matrix(z1, z2);
+  Vector12d xv;
+  for (int k = 0; k < 4; ++k) xv.segment<3>(3 * k) = x[k];
+  const Vector3d d = gm * xv;
+  const double dist = d.norm();
+  if (dist < 1e-14 * std::sqrt(a + c)) return out;  // axes intersect: normal undefined
+  // phi = |d|^2 / 2 minimised over the free zetas; gradient by the envelope theorem, Hessian
+  // phi_xx - phi_xz phi_zz^{-1} phi_zx over the free coordinates.
+  Matrix12d h = gm.transpose() * gm;
+  Eigen::Matrix<double, 12, 2> pxz;
+  pxz.col(0) = gm.transpose() * t1;
+  pxz.col(0).segment<3>(0) -= 0.5 * d;
+  pxz.col(0).segment<3>(3) += 0.5 * d;
+  pxz.col(1) = -gm.transpose() * t2;
+  pxz.col(1).segment<3>(6) += 0.5 * d;
+  pxz.col(1).segment<3>(9) -= 0.5 * d;
+  if (!fixed1 && !fixed2) {
+    Eigen::Matrix2d pzz;
+    pzz << a, -b, -b, c;
+    h -= pxz * pzz.inverse() * pxz.transpose();
+  } else if (!fixed1) {
+    h -= pxz.col(0) * pxz.col(0).transpose() / a;
+  } else if (!fixed2) {
+    h -= pxz.col(1) * pxz.col(1).transpose() / c;
+  }
+  out.valid = true;
+  out.zeta1 = z1;
+  out.zeta2 = z2;
+  out.gap = dist - radius_sum;
+  out.grad = gm.transpose() * d / dist;
+  out.hess = (h - out.grad * out.grad.transpose()) / dist;
+  return out;
+}
+
+PairResponse pair_response(const SegmentGap& g, const Vector12d& xdot, double penalty, double damping, double c_v) {
+  PairResponse p;
+  if (!g.valid || g.gap >= 0.0) return p;
+  p.active = true;
+  const double gdot = g.grad.dot(xdot);
+  const double s = penalty * g.gap + damping * gdot;  // Eq. 22 (+ normal damping)
+  p.r = s * g.grad;
+  p.k = penalty * g.grad * g.grad.transpose() + s * g.hess +
+        damping * g.grad * (c_v * g.grad + g.hess * xdot).transpose();
+  p.energy = 0.5 * penalty * g.gap * g.gap;
+  p.power = damping * gdot * gdot;
+  return p;
+}
+
+std::vector<std::array<int, 2>> pinball_pairs(const std::vector<Vector3d>& centers, const std::vector<double>& radii) {
+  std::vector<std::array<int, 2>> pairs;
+  if (centers.empty()) return pairs;
+  const double cell = 2.0 * *std::max_element(radii.begin(), radii.end());
+  if (!(cell > 0.0)) return pairs;
+  const auto key = [](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791);
+  };
+  std::unordered_map<std::int64_t, std::vector<int>> grid;
+  std::vector<Eigen::Matrix<std::int64_t, 3, 1>> cells(centers.size());
+  for (std::size_t e = 0; e < centers.size(); ++e) {
+    cells[e] = (centers[e] / cell).array().floor().cast<std::int64_t>();
+    grid[key(cells[e][0], cells[e][1], cells[e][2])].push_back(static_cast<int>(e));
+  }
+  for (std::size_t e = 0; e < centers.size(); ++e) {
+    for (std::int64_t i = -1; i <= 1; ++i)
+      for (std::int64_t j = -1; j <= 1; ++j)
+        for (std::int64_t k = -1; k <= 1; ++k) {
+          const auto it = grid.find(key(cells[e][0] + i, cells[e][1] + j, cells[e][2] + k));
+          if (it == grid.end()) continue;
+          for (int f : it->second) {
+            if (f <= static_cast<int>(e)) continue;
+            if (cells[static_cast<std::size_t>(f)] - cells[e] != Eigen::Matrix<std::int64_t, 3, 1>(i, j, k)) continue;  // hash collision
+            if ((centers[e] - centers[static_cast<std::size_t>(f)]).norm() < radii[e] + radii[static_cast<std::size_t>(f)])
+              pairs.push_back({static_cast<int>(e), f});
+          }
+        }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+}  // namespace giraffe

@@ -1,0 +1,338 @@
+// Time stepping and load stepping: predict -> Newton(assemble, solve, update) -> accept, with
+// cut-back by halving (design note §7, §8, §10).
+#include "model_impl.hpp"
+
+#include "giraffe/history.hpp"
+#include "giraffe/rod_contact.hpp"
+#include "giraffe/rotation.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace giraffe {
+
+namespace {
+
+std::string describe(const NewtonStatus& s) {
+  std::ostringstream o;
+  o << s.diverged << " (iterations " << s.iterations << ", force residual " << s.force_residual
+    << ", moment residual " << s.moment_residual << ", displacement increment " << s.displacement_increment
+    << ", rotation increment " << s.rotation_increment << ")";
+  return o.str();
+}
+
+}  // namespace
+
+void Model::Impl::set_prescribed(double t_old, double t_new) {
+  for (int n = 0; n < equation_nodes; ++n) {
+    for (int k = 0; k < 6; ++k) {
+      const int e = 6 * n + k;
+      if (equation[static_cast<std::size_t>(e)] >= 0) continue;
+      const int s = prescribed_motion[static_cast<std::size_t>(n)][static_cast<std::size_t>(k)];
+      if (s < 0) continue;
+      const MotionDef& mo = *supports[static_cast<std::size_t>(s)].motion;
+      // u(t) = amplitude h(t); static analysis: u = amplitude * load factor
+      const double h_old = dynamic ? evaluate(mo.history, t_old) : t_old;
+      const double h_new = dynamic ? evaluate(mo.history, t_new) : t_new;
+      dq[e] = mo.amplitude[k] * (h_new - h_old);
+    }
+  }
+}
+
+void Model::Impl::form_rayleigh() {
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const ElementRef& e = elements[i];
+    const RayleighDef& r = def.rods[static_cast<std::size_t>(e.rod)].rayleigh;
+    if (!dynamic || (r.alpha == 0.0 && r.beta == 0.0)) {
+      damping[i].resize(0, 0);
+      continue;
+    }
+    // C = alpha M0 + beta K_t at the committed state (re-formed every step: note §8 pitfall)
+    const RodSection& s = *section[static_cast<std::size_t>(e.rod)];
+    const SectionInertia& m = inertia[static_cast<std::size_t>(e.rod)];
+    if (e.order == 2) {
+      const RodElement<2>& el = el2[static_cast<std::size_t>(e.index)];
+      RodElement<2>::Vec rr = RodElement<2>::Vec::Zero();
+      RodElement<2>::Mat k = RodElement<2>::Mat::Zero();
+      el.internal(s, trial2(e), rr, &k);
+      damping[i] = r.alpha * el.mass_matrix(m) + r.beta * k;
+    } else {
+      const RodElement<3>& el = el3[static_cast<std::size_t>(e.index)];
+      RodElement<3>::Vec rr = RodElement<3>::Vec::Zero();
+      RodElement<3>::Mat k = RodElement<3>::Mat::Zero();
+      el.internal(s, trial3(e), rr, &k);
+      damping[i] = r.alpha * el.mass_matrix(m) + r.beta * k;
+    }
+  }
+}
+
+void Model::Impl::find_contact_pairs() {
+  contact_pairs.clear();
+  if (!def.rod_rod.enabled) return;
+  std::vector<Vector3d> centers(elements.size());
+  std::vector<double> radii(elements.size());
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const ElementRef& e = elements[i];
+    const Vector3d c = 0.5 * (x[static_cast<std::size_t>(e.nodes.front())] + x[static_cast<std::size_t>(e.nodes.back())]);
+    double r = 0.0;
+    for (int n : e.nodes) r = std::max(r, (x[static_cast<std::size_t>(n)] - c).norm());
+    // pinball sphere: element extent + contact radius, plus one radius of motion margin per step
+    centers[i] = c;
+    radii[i] = r + 2.0 * rod_radius[static_cast<std::size_t>(e.rod)];
+  }
+  for (const auto& p : pinball_pairs(centers, radii)) {
+    const ElementRef& a = elements[static_cast<std::size_t>(p[0])];
+    const ElementRef& b = elements[static_cast<std::size_t>(p[1])];
+    if (a.rod == b.rod && (!def.rod_rod.self_contact || std::abs(p[0] - p[1]) <= 1)) continue;  // Remark 2
+    bool shared = false;  // welded neighbours
+    for (int na : a.nodes)
+      for (int nb : b.nodes) shared = shared || dof_node[static_cast<std::size_t>(na)] == dof_node[static_cast<std::size_t>(nb)];
+    if (!shared) contact_pairs.push_back(p);
+  }
+}
+
+NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a) {
+  const NewtonDef& nd = def.solver.newton;
+  NewtonStatus st;
+  SparseMatrix k(free_equations, free_equations);
+  VectorXd rhs(free_equations), delta(free_equations);
+  bool have_increment = false;
+  for (int it = 0;; ++it) {
+    assemble(a, extra, it);
+    double rf = 0.0, rm = 0.0;
+    for (std::size_t e = 0; e < equation.size(); ++e) {
+      const int f = equation[e];
+      if (f < 0) continue;
+      rhs[f] = -a.residual[static_cast<Eigen::Index>(e)];
+      (e % 6 < 3 ? rf : rm) += rhs[f] * rhs[f];
+    }
+    st.force_residual = std::sqrt(rf) / std::max(a.ref_force, nd.reference_force_min);
+    st.moment_residual = std::sqrt(rm) / std::max(a.ref_moment, nd.reference_moment_min);
+    if (!std::isfinite(st.force_residual) || !std::isfinite(st.moment_residual)) {
+      st.diverged = "residual is not finite";
+      return st;
+    }
+    const bool residual_ok = st.force_residual <= nd.force_tolerance && st.moment_residual <= nd.moment_tolerance;
+    const bool increment_ok = !have_increment || (st.displacement_increment <= nd.increment_tolerance &&
+                                                  st.rotation_increment <= nd.increment_tolerance);
+    if (residual_ok && increment_ok) {
+      st.converged = true;
+      return st;
+    }
+    if (it >= nd.max_iterations) {
+      st.diverged = "no convergence in " + std::to_string(nd.max_iterations) + " iterations";
+      return st;
+    }
+    k.setFromTriplets(a.triplets.begin(), a.triplets.end());
+    k.makeCompressed();
+    if (!lu.factorize(k)) {
+      st.diverged = "singular tangent matrix";
+      return st;
+    }
+    lu.solve(rhs, delta);
+    ++st.iterations;
+    double du2 = 0.0, da2 = 0.0, ddu2 = 0.0, dda2 = 0.0, rotmax = 0.0;
+    st.energy_norm = std::abs(delta.dot(rhs));
+    for (std::size_t e = 0; e < equation.size(); ++e) {
+      const int f = equation[e];
+      if (f >= 0) dq[static_cast<Eigen::Index>(e)] += delta[f];
+      const double d = f >= 0 ? delta[f] : 0.0, q = dq[static_cast<Eigen::Index>(e)];
+      if (e % 6 < 3) {
+        ddu2 += d * d;
+        du2 += q * q;
+      } else {
+        dda2 += d * d;
+        da2 += q * q;
+      }
+    }
+    for (int n = 0; n < equation_nodes; ++n) rotmax = std::max(rotmax, dq.segment<3>(6 * n + 3).norm());
+    st.displacement_increment = std::sqrt(ddu2) / std::max(std::sqrt(du2), 1e-300);
+    st.rotation_increment = std::sqrt(dda2) / std::max(std::sqrt(da2), 1e-300);
+    have_increment = true;
+    if (!delta.allFinite()) {
+      st.diverged = "correction is not finite";
+      return st;
+    }
+    if (rotmax > def.solver.max_rotation_increment) {
+      st.diverged = "rotation increment |Delta alpha| = " + std::to_string(rotmax) + " above the limit";
+      return st;
+    }
+  }
+}
+
+void Model::Impl::compute_reactions(const Assembly& a) {
+  for (std::size_t s = 0; s < supports.size(); ++s) {
+    const SupportEntry& sup = supports[s];
+    const Vector3d ru = a.residual.segment<3>(eq(sup.node, 0));
+    // physical moment Xi^{-T} r_alpha (note §9)
+    const Vector3d rm = xi_inverse(dalpha(sup.node)).transpose() * a.residual.segment<3>(eq(sup.node, 3));
+    for (int k = 0; k < 6; ++k)
+      reactions[s].values[k] = sup.fix[static_cast<std::size_t>(k)] ? (k < 3 ? ru[k] : rm[k - 3]) : 0.0;
+  }
+}
+
+void Model::Impl::commit(const Assembly& a, double h) {
+  // energies (trapezoidal in time; rotations through the rotation vector of each increment)
+  for (int n = 0; n < equation_nodes; ++n) {
+    const Eigen::Index e = 6 * n;
+    const Vector3d d_u = dq.segment<3>(e);
+    const Vector3d d_th = rotation_vector(rotation_matrix(dq.segment<3>(e + 3)));
+    energy.external_work += 0.5 * (last_load.segment<3>(e) + a.load.segment<3>(e)).dot(d_u) +
+                            0.5 * (last_load.segment<3>(e + 3) + a.load.segment<3>(e + 3)).dot(d_th);
+    energy.external_contribution_work -= 0.5 * (last_extra_force.segment<3>(e) + a.extra_force.segment<3>(e)).dot(d_u);
+    for (int k = 0; k < 3; ++k) {
+      if (equation[static_cast<std::size_t>(e + k)] >= 0) continue;  // support work of prescribed motions
+      const double rn = a.residual[e + k];
+      energy.external_work += 0.5 * (last_reaction_force[e + k] + rn) * d_u[k];
+    }
+  }
+  for (std::size_t e = 0; e < equation.size(); ++e)
+    last_reaction_force[static_cast<Eigen::Index>(e)] = equation[e] < 0 ? a.residual[static_cast<Eigen::Index>(e)] : 0.0;
+  const double power = a.rayleigh_power + a.contact_power;
+  energy.dissipated += 0.5 * (last_rayleigh_power + last_contact_power + power) * h;
+  energy.external_contribution_dissipated += 0.5 * (last_extra_power + a.extra_power) * h;
+  last_rayleigh_power = a.rayleigh_power;
+  last_contact_power = a.contact_power;
+  last_extra_power = a.extra_power;
+  last_load = a.load;
+  last_extra_force = a.extra_force;
+  energy.strain = a.strain_energy;
+  energy.contact = a.contact_energy;
+  energy.external_contribution_potential = a.extra_energy;
+
+  for (const ElementRef& e : elements) {
+    if (e.order == 2)
+      el2[static_cast<std::size_t>(e.index)].commit(trial2(e));
+    else
+      el3[static_cast<std::size_t>(e.index)].commit(trial3(e));
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const int g = static_cast<int>(i);
+    const Vector3d d_u = du(g), d_a = dalpha(g);
+    const Matrix3d q = rotation_matrix(d_a);
+    x[i] += d_u;
+    triad[i] = orthonormalize(q * triad[i]);
+    if (!dynamic) continue;
+    // note §8: translations, then rotations transported by Q(Delta alpha)
+    const Vector3d v_new = nm.a4 * d_u + v_pred[i];
+    const Vector3d ah_new = nm.a1 * d_u - nm.a2 * v[i] - nm.a3 * acc_hat[i];
+    acc[i] = nm.c1 * nm.a1 * d_u + a_pred[i];
+    v[i] = v_new;
+    acc_hat[i] = ah_new;
+    const Vector3d wt = nm.a4 * d_a + w_pred[i];
+    const Vector3d wh = nm.a1 * d_a - nm.a2 * w[i] - nm.a3 * wdot_hat[i];
+    const Vector3d wa = nm.c1 * nm.a1 * d_a + wdot_pred[i];
+    w[i] = q * wt;
+    wdot_hat[i] = q * wh;
+    wdot[i] = q * wa;
+  }
+  active_pairs.clear();
+  if (a.contacts > 0) {
+    for (const auto& p : contact_pairs) active_pairs.push_back(p);
+  }
+  t = t_trial;
+  dq.setZero();
+  energy.kinetic = kinetic_energy();
+  ++step_count;
+}
+
+bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* extra, StepStatus& st) {
+  dt = h;
+  t_trial = t_new;
+  load_scale = dynamic ? 1.0 : t_new;
+  dq.setZero();
+  if (dynamic) {
+    nm = newmark_coefficients(def.solver.newmark, h);
+    const std::size_t n = x.size();
+    v_pred.resize(n);
+    a_pred.resize(n);
+    w_pred.resize(n);
+    wdot_pred.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      v_pred[i] = nm.v_pred(v[i], acc_hat[i]);
+      a_pred[i] = nm.acc_pred(v[i], acc_hat[i], acc[i]);
+      w_pred[i] = nm.v_pred(w[i], wdot_hat[i]);
+      wdot_pred[i] = nm.acc_pred(w[i], wdot_hat[i], wdot[i]);
+    }
+  }
+  form_rayleigh();
+  find_contact_pairs();
+  set_prescribed(t, t_new);
+  Assembly a;
+  st.newton = newton(extra, a);
+  st.iterations += st.newton.iterations;
+  if (!st.newton.converged) {
+    dq.setZero();
+    return false;
+  }
+  compute_reactions(a);
+  if (extra != nullptr) {
+    const std::vector<Vector3d> pos = trial_positions();
+    const std::vector<Vector3d> vel = trial_velocities();
+    TrialState s;
+    s.time = t_trial;
+    s.dt = dynamic ? dt : 0.0;
+    s.velocity_factor = dynamic ? nm.a4 : 0.0;
+    s.iteration = st.newton.iterations;
+    s.position = &pos;
+    s.velocity = &vel;
+    s.contact_radius = &radius;
+    extra->converged(s);
+  }
+  commit(a, dynamic ? h : 0.0);
+  return true;
+}
+
+namespace {
+
+StepStatus advance(Model::Impl& m, double target, double h0, double min_h, const ExternalContribution* extra) {
+  StepStatus st;
+  double h = h0;
+  while (target - m.t > 1e-12 * std::max(1.0, std::abs(target))) {
+    h = std::min(h, target - m.t);
+    if (m.attempt(m.t + h, h, extra, st)) {
+      ++st.substeps;
+      h = std::min(2.0 * h, h0);  // grow back after a cut
+      continue;
+    }
+    ++st.cuts;
+    const double failed = h;
+    h *= 0.5;
+    if (h < min_h) {
+      std::ostringstream o;
+      o << (m.dynamic ? "dynamic step " : "load increment ") << m.step_count + 1 << " from "
+        << (m.dynamic ? "t = " : "load factor ") << m.t << " with size " << failed
+        << " failed after " << st.cuts << " cut(s), minimum " << min_h << ": " << describe(st.newton);
+      st.message = o.str();
+      return st;
+    }
+  }
+  st.converged = true;
+  return st;
+}
+
+}  // namespace
+
+StepStatus Model::step(double dt, const ExternalContribution* extra) {
+  if (!(dt > 0.0)) throw std::invalid_argument("Model::step: dt must be > 0");
+  Impl& m = *impl_;
+  m.dynamic = true;
+  const double min_h = m.def.solver.min_dt > 0.0 ? m.def.solver.min_dt : dt / 1024.0;
+  return advance(m, m.t + dt, dt, min_h, extra);
+}
+
+StepStatus Model::solve_static(int increments, const ExternalContribution* extra) {
+  if (increments < 1) throw std::invalid_argument("Model::solve_static: increments must be >= 1");
+  Impl& m = *impl_;
+  m.dynamic = false;
+  const double h = (1.0 - m.t) / increments;
+  if (h <= 0.0) {
+    StepStatus st;
+    st.converged = true;
+    return st;
+  }
+  return advance(m, 1.0, h, h / 1024.0, extra);
+}
+
+}  // namespace giraffe

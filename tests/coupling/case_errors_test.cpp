@@ -1,0 +1,85 @@
+// Every bad input gets one clear message naming the file, the JSON pointer, what was expected
+// and what was found. The corpus is tests/data/broken_cases.json.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "coupling/case_reader.hpp"
+#include "psy/io/scene_reader.hpp"
+
+using psy::io::CaseError;
+using psy::io::Document;
+using psy::io::Json;
+
+namespace {
+
+Json corpus() {
+  std::ifstream in(std::string(SOURCE_DIR) + "/tests/data/broken_cases.json");
+  return Json::parse(in);
+}
+
+// Reads a whole case as the host does.
+void read_whole_case(Document& doc) {
+  const psy::io::RunDef run = psy::io::read_run(doc.root(), doc.file());
+  coupling::read_case(doc.root(), run);
+  doc.reject_unread_keys();
+}
+
+Document make_document(const Json& entry, const Json& bases, const std::string& name) {
+  if (entry.contains("text")) return Document::from_text(entry["text"].get<std::string>(), name);
+  Document doc = Document::from_text(bases.at(entry["base"].get<std::string>()).dump(), name);
+  if (entry.contains("set"))
+    for (const auto& [pointer, value] : entry["set"].items())
+      doc.mutable_json()[Json::json_pointer(pointer)] = value;
+  if (entry.contains("remove"))
+    for (const auto& pointer : entry["remove"]) {
+      const Json::json_pointer p(pointer.get<std::string>());
+      doc.mutable_json()[p.parent_pointer()].erase(p.back());
+    }
+  return doc;
+}
+
+}  // namespace
+
+TEST_CASE("the base cases of the corpus are valid", "[io]") {
+  const Json data = corpus();
+  for (const auto& [name, base] : data["bases"].items()) {
+    INFO(name);
+    Document doc = Document::from_text(base.dump(), name + ".json");
+    REQUIRE_NOTHROW(read_whole_case(doc));
+  }
+}
+
+TEST_CASE("each broken case gets its message with file and JSON pointer", "[io]") {
+  const Json data = corpus();
+  REQUIRE(data["cases"].size() >= 40);
+  for (const Json& entry : data["cases"]) {
+    const std::string name = entry["name"].get<std::string>();
+    const std::string file = "broken/" + name + ".json";
+    INFO(name);
+    std::string message;
+    std::string pointer = "<no error>";
+    try {
+      Document doc = make_document(entry, data["bases"], file);
+      read_whole_case(doc);
+    } catch (const CaseError& e) {
+      message = e.what();
+      pointer = e.pointer();
+      CHECK(e.file() == file);
+    }
+    INFO(message);
+    CHECK(pointer == entry["pointer"].get<std::string>());
+    CHECK(message.rfind(file + ": ", 0) == 0);
+    CHECK_THAT(message, Catch::Contains(entry["message"].get<std::string>()));
+  }
+}
+
+TEST_CASE("--set overrides replace values by JSON pointer before reading", "[io]") {
+  Document doc = Document::from_text(R"({"time": {"end": 1, "dt": 0.1}})", "t.json");
+  doc.apply_override("/time/dt=0.01");
+  doc.apply_override("/output/file=sweep.h5");
+  CHECK(doc.json()["time"]["dt"].get<double>() == 0.01);
+  CHECK(doc.json()["output"]["file"].get<std::string>() == "sweep.h5");
+  CHECK_THROWS_AS(doc.apply_override("time/dt=1"), CaseError);
+  CHECK_THROWS_AS(doc.apply_override("/time/dt"), CaseError);
+}
