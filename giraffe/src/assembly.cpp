@@ -105,9 +105,9 @@ void assemble_element(const Model::Impl& m, const ElementRef& e, const RodElemen
             m.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
       }
       const Vec fd = c * vel;
+      for (int i = 0; i < 6 * NN; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
       r += fd;
       k.noalias() += c * dv;
-      a.rayleigh_power += vel.dot(fd);
     }
   }
   scatter<6 * NN>(m, eqs, r, &k, a.residual, a.triplets);
@@ -158,8 +158,9 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
   a.residual.setZero(n);
   a.load.setZero(n);
   a.extra_force.setZero(n);
+  a.damping_force.setZero(n);
   a.triplets.clear();
-  a.strain_energy = a.contact_energy = a.contact_power = a.rayleigh_power = a.extra_energy = a.extra_power = 0.0;
+  a.strain_energy = a.contact_energy = a.contact_power = a.extra_energy = a.extra_power = 0.0;
   a.contacts = 0;
   VectorXd inertial = VectorXd::Zero(n);
 
@@ -259,7 +260,7 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
 
   // references for the relative norms (§10): largest force-like part over all equations
   a.ref_force = a.ref_moment = 0.0;
-  for (const VectorXd* part : {&internal, &inertial, &a.load, &a.extra_force}) {
+  for (const VectorXd* part : std::array<const VectorXd*, 4>{&internal, &inertial, &a.load, &a.extra_force}) {
     double f = 0.0, mo = 0.0;
     for (Eigen::Index i = 0; i < n; i += 6) {
       f += part->segment<3>(i).squaredNorm();

@@ -116,8 +116,9 @@ double RodElement<NN>::internal(const RodSection& section, const ElementTrial<NN
   for (const GaussPoint& gp : gauss_) {
     const Vector3d da = interpolate<NN>(gp.n, t.dalpha);
     const Vector3d dda = interpolate<NN>(gp.dn, t.dalpha);
+    // z' = sum N_a' (x_a + Du_a); relative to node 0 (sum N_a' = 0) to avoid cancellation
     Vector3d dz = Vector3d::Zero();
-    for (int a = 0; a < NN; ++a) dz += gp.dn[a] * (t.x[a] + t.du[a]);
+    for (int a = 1; a < NN; ++a) dz += gp.dn[a] * ((t.x[a] - t.x[0]) + (t.du[a] - t.du[0]));
     const Matrix3d q = rotation_matrix(da);
     const Matrix3d xi = xi_matrix(da);
     const Matrix3d dxi = xi_derivative(da, dda);

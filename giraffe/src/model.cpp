@@ -5,6 +5,7 @@
 #include "giraffe/reference_geometry.hpp"
 #include "giraffe/rotation.hpp"
 
+#include <algorithm>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -74,6 +75,12 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
     node_total += count;
   }
   const std::size_t n = x.size();
+  Vector3d lo = x[0], hi = x[0];
+  for (const Vector3d& p : x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  model_size = std::max((hi - lo).norm(), 1e-300);
   acc.assign(n, Vector3d::Zero());
   acc_hat.assign(n, Vector3d::Zero());
   w.assign(n, Vector3d::Zero());
@@ -144,7 +151,7 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
   for (std::size_t k = 0; k < fixed.size(); ++k)
     if (!fixed[k]) equation[k] = free_equations++;
   reactions.resize(supports.size());
-  for (std::size_t s = 0; s < supports.size(); ++s) reactions[s] = {supports[s].rod, supports[s].node, {}};
+  for (std::size_t s = 0; s < supports.size(); ++s) reactions[s] = {supports[s].rod, supports[s].node, Eigen::Matrix<double, 6, 1>::Zero()};
 
   for (std::size_t l = 0; l < def.loads.size(); ++l) {
     const LoadDef& load = def.loads[l];
@@ -164,6 +171,7 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
   last_load = VectorXd::Zero(dq.size());
   last_extra_force = VectorXd::Zero(dq.size());
   last_reaction_force = VectorXd::Zero(dq.size());
+  last_damping_force = VectorXd::Zero(dq.size());
   damping.resize(elements.size());
   energy.kinetic = kinetic_energy();
 }

@@ -40,10 +40,11 @@ struct Assembly {
   VectorXd residual;                   ///< R over all 6 * dof-node equations
   std::vector<Eigen::Triplet<double, int>> triplets;  ///< K over free equations
   double ref_force = 0.0, ref_moment = 0.0;  ///< norms of the force parts (for §10 references)
-  double strain_energy = 0.0, contact_energy = 0.0, contact_power = 0.0, rayleigh_power = 0.0;
+  double strain_energy = 0.0, contact_energy = 0.0, contact_power = 0.0;
   double extra_energy = 0.0, extra_power = 0.0;
   VectorXd extra_force;                ///< ExternalContribution forces (all equations)
   VectorXd load;                       ///< external loads incl. gravity (all equations)
+  VectorXd damping_force;              ///< Rayleigh forces C v (all equations)
   int contacts = 0;                    ///< active rod-rod pairs
 };
 
@@ -54,6 +55,8 @@ struct Model::Impl {
   std::vector<std::unique_ptr<RodSection>> section;  ///< per rod
   std::vector<SectionInertia> inertia;                ///< per rod
   std::vector<double> rod_radius;
+  double run_ref_force = 0.0, run_ref_moment = 0.0, run_du = 0.0, run_da = 0.0, run_energy = 0.0;  ///< running maxima (§10 floors)
+  double model_size = 1.0;  ///< [m] bounding-box diagonal of the reference nodes (norm floors)
   // --- elements
   std::vector<RodElement<2>> el2;
   std::vector<RodElement<3>> el3;
@@ -86,8 +89,8 @@ struct Model::Impl {
   int step_count = 0;
   // --- energy bookkeeping (values at the last converged state)
   Energies energy;
-  VectorXd last_load, last_extra_force, last_reaction_force;
-  double last_rayleigh_power = 0.0, last_contact_power = 0.0, last_extra_power = 0.0;
+  VectorXd last_load, last_extra_force, last_reaction_force, last_damping_force;
+  double last_contact_power = 0.0, last_extra_power = 0.0;
 
   explicit Impl(const ModelDef& d);
 

@@ -6,6 +6,8 @@
 #include "giraffe/rod_contact.hpp"
 #include "giraffe/rotation.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -98,8 +100,13 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
   SparseMatrix k(free_equations, free_equations);
   VectorXd rhs(free_equations), delta(free_equations);
   bool have_increment = false;
+  double energy0 = 0.0;
+  using clock = std::chrono::steady_clock;
+  const auto seconds = [](clock::time_point a0) { return std::chrono::duration<double>(clock::now() - a0).count(); };
   for (int it = 0;; ++it) {
+    auto t0 = clock::now();
     assemble(a, extra, it);
+    st.assembly_seconds += seconds(t0);
     double rf = 0.0, rm = 0.0;
     for (std::size_t e = 0; e < equation.size(); ++e) {
       const int f = equation[e];
@@ -107,33 +114,56 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
       rhs[f] = -a.residual[static_cast<Eigen::Index>(e)];
       (e % 6 < 3 ? rf : rm) += rhs[f] * rhs[f];
     }
-    st.force_residual = std::sqrt(rf) / std::max(a.ref_force, nd.reference_force_min);
-    st.moment_residual = std::sqrt(rm) / std::max(a.ref_moment, nd.reference_moment_min);
+    // references (§10): force and moment parts, each floored by the other times the model size
+    // and by 1e-3 of the largest reference met so far in the run (a decaying motion keeps its scale)
+    const double ref_f = std::max({a.ref_force, nd.reference_force_min, a.ref_moment / model_size, 1e-3 * run_ref_force});
+    const double ref_m = std::max({a.ref_moment, nd.reference_moment_min, a.ref_force * model_size, 1e-3 * run_ref_moment});
+    st.force_residual = std::sqrt(rf) / ref_f;
+    st.moment_residual = std::sqrt(rm) / ref_m;
     if (!std::isfinite(st.force_residual) || !std::isfinite(st.moment_residual)) {
       st.diverged = "residual is not finite";
       return st;
     }
-    const bool residual_ok = st.force_residual <= nd.force_tolerance && st.moment_residual <= nd.moment_tolerance;
+    // A norm that sits at its round-off floor (EA / load ~ 1e7, note §10) is accepted through the
+    // energy norm |dq . R|, which converges quadratically: |dq_k . R_k| <= tol^2 |dq_1 . R_0|.
+    const double energy_rel = have_increment ? st.energy_norm / std::max({energy0, 1e-3 * run_energy, 1e-300}) : 1.0;
+    const bool residual_ok =
+        (st.force_residual <= nd.force_tolerance || energy_rel <= nd.force_tolerance * nd.force_tolerance) &&
+        (st.moment_residual <= nd.moment_tolerance || energy_rel <= nd.moment_tolerance * nd.moment_tolerance);
     const bool increment_ok = !have_increment || (st.displacement_increment <= nd.increment_tolerance &&
                                                   st.rotation_increment <= nd.increment_tolerance);
     if (residual_ok && increment_ok) {
       st.converged = true;
+      run_ref_force = std::max(run_ref_force, a.ref_force);
+      run_ref_moment = std::max(run_ref_moment, a.ref_moment);
+      double du2 = 0.0, da2 = 0.0;
+      for (Eigen::Index e = 0; e < dq.size(); ++e) (e % 6 < 3 ? du2 : da2) += dq[e] * dq[e];
+      run_du = std::max(run_du, std::sqrt(du2));
+      run_da = std::max(run_da, std::sqrt(da2));
       return st;
     }
     if (it >= nd.max_iterations) {
       st.diverged = "no convergence in " + std::to_string(nd.max_iterations) + " iterations";
       return st;
     }
+    t0 = clock::now();
     k.setFromTriplets(a.triplets.begin(), a.triplets.end());
     k.makeCompressed();
+    st.assembly_seconds += seconds(t0);
+    t0 = clock::now();
     if (!lu.factorize(k)) {
       st.diverged = "singular tangent matrix";
       return st;
     }
     lu.solve(rhs, delta);
+    st.factor_seconds += seconds(t0);
     ++st.iterations;
     double du2 = 0.0, da2 = 0.0, ddu2 = 0.0, dda2 = 0.0, rotmax = 0.0;
     st.energy_norm = std::abs(delta.dot(rhs));
+    if (!have_increment) {
+      energy0 = st.energy_norm;
+      run_energy = std::max(run_energy, energy0);
+    }
     for (std::size_t e = 0; e < equation.size(); ++e) {
       const int f = equation[e];
       if (f >= 0) dq[static_cast<Eigen::Index>(e)] += delta[f];
@@ -147,8 +177,8 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
       }
     }
     for (int n = 0; n < equation_nodes; ++n) rotmax = std::max(rotmax, dq.segment<3>(6 * n + 3).norm());
-    st.displacement_increment = std::sqrt(ddu2) / std::max(std::sqrt(du2), 1e-300);
-    st.rotation_increment = std::sqrt(dda2) / std::max(std::sqrt(da2), 1e-300);
+    st.displacement_increment = std::sqrt(ddu2) / std::max({std::sqrt(du2), 1e-3 * run_du, 1e-300});
+    st.rotation_increment = std::sqrt(dda2) / std::max({std::sqrt(da2), 1e-3 * run_da, 1e-300});
     have_increment = true;
     if (!delta.allFinite()) {
       st.diverged = "correction is not finite";
@@ -180,6 +210,9 @@ void Model::Impl::commit(const Assembly& a, double h) {
     const Vector3d d_th = rotation_vector(rotation_matrix(dq.segment<3>(e + 3)));
     energy.external_work += 0.5 * (last_load.segment<3>(e) + a.load.segment<3>(e)).dot(d_u) +
                             0.5 * (last_load.segment<3>(e + 3) + a.load.segment<3>(e + 3)).dot(d_th);
+    // Rayleigh: trapezoidal work of C v, exact discrete balance of linear trapezoidal Newmark
+    energy.dissipated += 0.5 * (last_damping_force.segment<3>(e) + a.damping_force.segment<3>(e)).dot(d_u) +
+                         0.5 * (last_damping_force.segment<3>(e + 3) + a.damping_force.segment<3>(e + 3)).dot(d_th);
     energy.external_contribution_work -= 0.5 * (last_extra_force.segment<3>(e) + a.extra_force.segment<3>(e)).dot(d_u);
     for (int k = 0; k < 3; ++k) {
       if (equation[static_cast<std::size_t>(e + k)] >= 0) continue;  // support work of prescribed motions
@@ -189,10 +222,9 @@ void Model::Impl::commit(const Assembly& a, double h) {
   }
   for (std::size_t e = 0; e < equation.size(); ++e)
     last_reaction_force[static_cast<Eigen::Index>(e)] = equation[e] < 0 ? a.residual[static_cast<Eigen::Index>(e)] : 0.0;
-  const double power = a.rayleigh_power + a.contact_power;
-  energy.dissipated += 0.5 * (last_rayleigh_power + last_contact_power + power) * h;
+  energy.dissipated += 0.5 * (last_contact_power + a.contact_power) * h;
   energy.external_contribution_dissipated += 0.5 * (last_extra_power + a.extra_power) * h;
-  last_rayleigh_power = a.rayleigh_power;
+  last_damping_force = a.damping_force;
   last_contact_power = a.contact_power;
   last_extra_power = a.extra_power;
   last_load = a.load;

@@ -20,11 +20,13 @@ double hertz_damping(const PairProperties& p, double overlap) {
 
 double hertz_normal_force(const ContactKinematics& k, const PairProperties& p) {
   if (k.overlap <= 0.0) return 0.0;
+  // Independent roots (they pipeline): sqrt(r*), sqrt(delta), sqrt(2 E* m*), (r* delta)^(1/4).
   const double sqrt_r = std::sqrt(p.radius);
   const double sqrt_d = std::sqrt(k.overlap);
+  const double sqrt_em = std::sqrt(2.0 * p.modulus * p.mass);
+  const double quart_rd = std::sqrt(std::sqrt(p.radius * k.overlap));
   const double elastic = 4.0 / 3.0 * sqrt_r * p.modulus * k.overlap * sqrt_d;
-  const double damping = 2.0 * p.damping_ratio * std::sqrt(2.0 * sqrt_r * p.modulus * p.mass) *
-                         std::sqrt(sqrt_d);
+  const double damping = 2.0 * p.damping_ratio * sqrt_em * quart_rd;
   return elastic + damping * k.overlap_rate;
 }
 
@@ -51,9 +53,13 @@ Vec3 sliding_friction(const ContactKinematics& k, double normal_force, double fr
 TangentialResult stick_slip_friction(const ContactKinematics& k, double normal_force,
                                      const PairProperties& p, const Vec3& history, double dt) {
   // Rotate the old displacement into the current tangent plane, keeping its length.
-  Vec3 h = history - history.dot(k.normal) * k.normal;
-  const double old_len = history.norm(), new_len = h.norm();
-  if (new_len > 0.0) h *= old_len / new_len;
+  Vec3 h = history;
+  const double old2 = history.squaredNorm();
+  if (old2 > 0.0) {  // a new contact starts from zero: nothing to rotate
+    h -= history.dot(k.normal) * k.normal;
+    const double new2 = h.squaredNorm();
+    if (new2 > 0.0) h *= std::sqrt(old2 / new2);
+  }
   h += dt * k.sliding_velocity;
 
   const double kt = 8.0 * p.shear_modulus * std::sqrt(p.radius * k.overlap);

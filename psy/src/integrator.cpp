@@ -1,6 +1,7 @@
 #include "psy/integrator.hpp"
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "parallel.hpp"
 
@@ -19,7 +20,11 @@ void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
 #pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
   for (std::size_t i = begin; i < end; ++i) {
     p.position[i] += dt * p.velocity[i];
-    p.rotation[i] = compose_rotation(p.rotation[i], dt * p.angular_velocity[i]);
+    const Vec3 increment = dt * p.angular_velocity[i];
+    if (increment.x() == 0.0 && increment.y() == 0.0 && increment.z() == 0.0) continue;
+    Quat q = quaternion_of(increment) * p.orientation[i];
+    q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
+    p.orientation[i] = q;
   }
 }
 
@@ -37,16 +42,18 @@ void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3
   }
 }
 
+Vec3 rotation_vector_of(const Quat& q) {
+  const Vec3 v = q.vec();
+  const double sn = v.norm();
+  if (sn == 0.0) return Vec3::Zero();
+  // Shortest rotation: flip the quaternion's sign when w < 0 so the angle stays in [0, pi].
+  const double w = q.w() < 0.0 ? -q.w() : q.w();
+  const double angle = 2.0 * std::atan2(sn, w);
+  return (q.w() < 0.0 ? -angle : angle) / sn * v;
+}
+
 Vec3 compose_rotation(const Vec3& total, const Vec3& increment) {
-  const double b = increment.norm();
-  if (b == 0.0) return total;
-  const double a = total.norm();
-  const Eigen::Quaterniond qa =
-      a == 0.0 ? Eigen::Quaterniond::Identity()
-               : Eigen::Quaterniond(Eigen::AngleAxisd(a, total / a));
-  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(b, increment / b)) * qa;
-  const Eigen::AngleAxisd r(q.normalized());
-  return r.angle() * r.axis();
+  return rotation_vector_of((quaternion_of(increment) * quaternion_of(total)).normalized());
 }
 
 }  // namespace psy

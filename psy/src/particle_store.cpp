@@ -2,6 +2,8 @@
 
 #include <numbers>
 
+#include "psy/integrator.hpp"
+
 namespace psy {
 
 void ParticleStore::add(const Vec3& x, const Vec3& v, const Vec3& w, double r, double density,
@@ -10,7 +12,7 @@ void ParticleStore::add(const Vec3& x, const Vec3& v, const Vec3& w, double r, d
   position.push_back(x);
   velocity.push_back(v);
   angular_velocity.push_back(w);
-  rotation.push_back(Vec3::Zero());
+  orientation.push_back(Quat::Identity());
   force.push_back(Vec3::Zero());
   moment.push_back(Vec3::Zero());
   radius.push_back(r);
@@ -19,5 +21,7 @@ void ParticleStore::add(const Vec3& x, const Vec3& v, const Vec3& w, double r, d
   inv_inertia.push_back(1.0 / (0.4 * m * r * r));
   material.push_back(mat);
 }
+
+Vec3 ParticleStore::rotation(std::size_t i) const { return rotation_vector_of(orientation[i]); }
 
 }  // namespace psy

@@ -18,8 +18,9 @@ const char* stage_name(Stage s) {
     case Stage::opening_kick: return "opening_kick";
     case Stage::drift: return "drift";
     case Stage::neighbours: return "neighbours";
+    case Stage::body_loads: return "body_loads";
     case Stage::pair_forces: return "pair_forces";
-    case Stage::particle_loads: return "particle_loads";
+    case Stage::wall_loads: return "wall_loads";
     case Stage::closing_kick: return "closing_kick";
   }
   return "?";
@@ -65,12 +66,14 @@ World::World(const SceneDef& def) : def_(def) {
   external_force_.assign(n, Vec3::Zero());
   external_moment_.assign(n, Vec3::Zero());
   wall_history_.assign(n * walls_.size(), Vec3::Zero());
+  wall_touching_.assign(n * walls_.size(), 0);
   wall_velocity_.resize(walls_.size());
   wall_point_.resize(walls_.size());
 
   run_stage(Stage::neighbours);
+  run_stage(Stage::body_loads);
   run_stage(Stage::pair_forces);
-  run_stage(Stage::particle_loads);
+  run_stage(Stage::wall_loads);
   for (std::size_t i = 0; i < n; ++i)
     particles_.force[i] += drag_force(def_.drag, particles_.velocity[i], def_.fluid_velocity);
 }
@@ -156,13 +159,21 @@ void World::run_stage(Stage s) {
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
         pair_force_.resize(neighbors_.size());
         pair_torque_.resize(neighbors_.size());
+        // A carried-over history marks a pair that touched last step: it must be cleared
+        // if the pair has separated since.
+        pair_active_.resize(neighbors_.size());
+        for (std::size_t k = 0; k < neighbors_.size(); ++k)
+          pair_active_[k] = !neighbors_.history()[k].isZero(0.0);
       }
+      break;
+    case Stage::body_loads:
+      compute_body_loads();
       break;
     case Stage::pair_forces:
       compute_pair_forces();
       break;
-    case Stage::particle_loads:
-      compute_particle_loads();
+    case Stage::wall_loads:
+      compute_wall_loads();
       break;
     case Stage::closing_kick:
       kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
@@ -171,62 +182,113 @@ void World::run_stage(Stage s) {
   stage_seconds_[static_cast<int>(s)] += omp_get_wtime() - t0;
 }
 
-void World::compute_pair_forces() {
+bool World::pair_load(std::size_t k, Vec3& force, Vec3& torque) {
   const ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_grain;
-  const bool stick_slip = law.tangential == TangentialLaw::stick_slip;
-  const bool centers = law.sliding_velocity == SlidingVelocity::centers;
-  const double nf_cut2 = near_field_cutoff_ * near_field_cutoff_;
   std::vector<Vec3>& history = neighbors_.history();
-  const std::size_t np = neighbors_.size();
-#pragma omp parallel for schedule(static) if (np > detail::min_parallel_items)
-  for (std::size_t k = 0; k < np; ++k) {
-    const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
-    const Vec3 d = p.position[j] - p.position[i];
-    const double dist2 = d.squaredNorm();
-    const double touch = p.radius[i] + p.radius[j];
-    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-    if (dist2 < touch * touch && dist2 > 0.0) {
-      const double dist = std::sqrt(dist2);
-      ContactKinematics kin;
-      kin.normal = d / dist;
-      kin.overlap = touch - dist;
-      kin.overlap_rate = -(p.velocity[j] - p.velocity[i]).dot(kin.normal);
-      kin.sliding_velocity =
-          sliding_velocity(law.sliding_velocity, kin.normal, p.velocity[i],
-                           p.angular_velocity[i], p.radius[i], p.velocity[j],
-                           p.angular_velocity[j], p.radius[j]);
-      // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
-      double inv_mt = p.inv_mass[i] + p.inv_mass[j];
-      if (!centers)
-        inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
-                  p.radius[j] * p.radius[j] * p.inv_inertia[j];
-      kin.tangential_mass = 1.0 / inv_mt;
-      const PairProperties props = grain_pair(i, j);
-      const double fn = hertz_normal_force(kin, props);
-      Vec3 ft;
-      if (stick_slip) {
-        const TangentialResult r = stick_slip_friction(kin, fn, props, history[k], dt_);
-        ft = r.force;
-        history[k] = r.history;
-      } else {
-        ft = sliding_friction(kin, fn, props.friction, dt_);
-      }
-      force = ft - fn * kin.normal;
-      torque = kin.normal.cross(ft);
+  const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+  const Vec3 d = p.position[j] - p.position[i];
+  const double dist2 = d.squaredNorm();
+  const double touch = p.radius[i] + p.radius[j];
+  const bool contact = dist2 < touch * touch && dist2 > 0.0;
+  const bool near = dist2 < near_field_cutoff_ * near_field_cutoff_ && dist2 > 0.0;
+  if (!contact) {
+    if (pair_active_[k]) history[k] = Vec3::Zero();  // dropped on separation
+    if (!near) return false;  // most listed pairs: nothing to apply
+  }
+  force = Vec3::Zero();
+  torque = Vec3::Zero();
+  if (contact) {
+    const double dist = std::sqrt(dist2);
+    ContactKinematics kin;
+    kin.normal = d / dist;
+    kin.overlap = touch - dist;
+    kin.overlap_rate = -(p.velocity[j] - p.velocity[i]).dot(kin.normal);
+    kin.sliding_velocity =
+        sliding_velocity(law.sliding_velocity, kin.normal, p.velocity[i], p.angular_velocity[i],
+                         p.radius[i], p.velocity[j], p.angular_velocity[j], p.radius[j]);
+    // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
+    double inv_mt = p.inv_mass[i] + p.inv_mass[j];
+    if (law.sliding_velocity == SlidingVelocity::contact_point)
+      inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
+                p.radius[j] * p.radius[j] * p.inv_inertia[j];
+    kin.tangential_mass = 1.0 / inv_mt;
+    const PairProperties props = grain_pair(i, j);
+    const double fn = hertz_normal_force(kin, props);
+    Vec3 ft;
+    if (law.tangential == TangentialLaw::stick_slip) {
+      const TangentialResult r = stick_slip_friction(kin, fn, props, history[k], dt_);
+      ft = r.force;
+      history[k] = r.history;
     } else {
-      history[k] = Vec3::Zero();  // dropped on separation
+      ft = sliding_friction(kin, fn, props.friction, dt_);
     }
-    if (dist2 < nf_cut2 && dist2 > 0.0) {
-      const double dist = std::sqrt(dist2);
-      force += near_field_force(dist, law.near_field) / dist * d;
-    }
-    pair_force_[k] = force;
-    pair_torque_[k] = torque;
+    force = ft - fn * kin.normal;
+    torque = kin.normal.cross(ft);
+  }
+  if (near) {
+    const double dist = std::sqrt(dist2);
+    force += near_field_force(dist, law.near_field) / dist * d;
+  }
+  return true;
+}
+
+void World::compute_body_loads() {
+  ParticleStore& p = particles_;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.force[i] = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
+    p.moment[i] = external_moment_[i];
   }
 }
 
-void World::compute_particle_loads() {
+// Both paths add, to each particle, its pairs in ascending pair order (pairs where it is the
+// second particle come first: they belong to rows of lower indices), so they agree to the bit.
+void World::compute_pair_forces() {
+  ParticleStore& p = particles_;
+  const std::size_t np = neighbors_.size(), n = p.size();
+  if (omp_get_max_threads() == 1 || np <= detail::min_parallel_items) {
+    // One thread: apply each pair to both particles at once, no per-pair storage.
+    Vec3 force, torque;
+    for (std::size_t k = 0; k < np; ++k) {
+      const bool active = pair_load(k, force, torque);
+      pair_active_[k] = active;
+      if (!active) continue;
+      const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+      p.force[i] += force;
+      p.moment[i] += p.radius[i] * torque;
+      p.force[j] -= force;
+      p.moment[j] += p.radius[j] * torque;
+    }
+    return;
+  }
+  // Threads: every pair stores its result, then every particle gathers its own.
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < np; ++k) pair_active_[k] = pair_load(k, pair_force_[k], pair_torque_[k]);
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 f = p.force[i], m = p.moment[i];
+      const double ri = p.radius[i];
+      for (std::uint32_t k : neighbors_.incoming(i)) {
+        if (!pair_active_[k]) continue;
+        f -= pair_force_[k];
+        m += ri * pair_torque_[k];
+      }
+      for (std::uint32_t k = neighbors_.row_begin(i); k < neighbors_.row_begin(i + 1); ++k) {
+        if (!pair_active_[k]) continue;
+        f += pair_force_[k];
+        m += ri * pair_torque_[k];
+      }
+      p.force[i] = f;
+      p.moment[i] = m;
+    }
+  }
+}
+
+void World::compute_wall_loads() {
   ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_wall;
   const bool stick_slip = law.tangential == TangentialLaw::stick_slip;
@@ -239,25 +301,18 @@ void World::compute_particle_loads() {
   }
 #pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
-    Vec3 m = external_moment_[i];
+    Vec3 f = p.force[i], m = p.moment[i];
     const double ri = p.radius[i];
-    // Pairs in fixed list order: rows where i is first, then pairs where i is second.
-    for (std::uint32_t k = neighbors_.row_begin(i); k < neighbors_.row_begin(i + 1); ++k) {
-      f += pair_force_[k];
-      m += ri * pair_torque_[k];
-    }
-    for (std::uint32_t k : neighbors_.incoming(i)) {
-      f -= pair_force_[k];
-      m += ri * pair_torque_[k];
-    }
     for (std::size_t w = 0; w < nw; ++w) {
       const double gap = (p.position[i] - wall_point_[w]).dot(walls_[w].normal);
-      Vec3& h = wall_history_[i * nw + w];
+      unsigned char& touching = wall_touching_[i * nw + w];
       if (gap >= ri) {
-        h = Vec3::Zero();
+        if (touching) wall_history_[i * nw + w] = Vec3::Zero();  // dropped on separation
+        touching = 0;
         continue;
       }
+      touching = 1;
+      Vec3& h = wall_history_[i * nw + w];
       ContactKinematics kin;
       kin.normal = -walls_[w].normal;  // from the particle towards the wall
       kin.overlap = ri - gap;

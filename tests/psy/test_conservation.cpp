@@ -103,22 +103,28 @@ TEST_CASE("momentum conservation in pair interactions", "[psy][conservation]") {
 // and summed in the fixed pair-list order, so 1 and 2 threads agree to the bit.
 TEST_CASE("same trajectory with 1 and 2 threads, to the bit", "[psy][conservation]") {
   SceneDef def = gas_in_box(3000, 8);  // above the serial threshold of every loop
-  def.generate->region_max = Vec3(0.4, 0.4, 0.4);
-  def.walls[0].max = Vec3(0.4, 0.4, 0.4);
+  def.generate->region_max = Vec3(0.27, 0.27, 0.27);  // solid fraction ~0.33
+  def.walls[0].max = Vec3(0.27, 0.27, 0.27);
+  def.neighbor_skin = 0.004;
   def.gravity = Vec3(0, 0, -9.81);
   def.grain_grain.friction = def.grain_wall.friction = 0.3;
   def.grain_grain.damping_ratio = def.grain_wall.damping_ratio = 0.2;
   def.grain_grain.tangential = def.grain_wall.tangential = TangentialLaw::stick_slip;
   randomise_velocities(def, 9);
+  std::size_t pairs = 0;
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     World w(def);
     for (int s = 0; s < 300; ++s) w.step();
+    pairs = w.neighbors().size();
     return w.particles();
   };
   const int saved = omp_get_max_threads();
   const ParticleStore a = run(1), b = run(2);
   omp_set_num_threads(saved);
+  // Above 2048 pairs the 2-thread run takes the stored-then-gathered path, the 1-thread run
+  // the direct one: the test covers both and their agreement.
+  REQUIRE(pairs > 2048);
   REQUIRE(a.size() == b.size());
   bool same = true;
   for (std::size_t i = 0; i < a.size(); ++i)

@@ -96,5 +96,6 @@ TEST_CASE("rotation vector update composes the increments", "[psy][integrator]")
   def.dt = 1e-3;
   World w(def);
   for (int s = 0; s < 1000; ++s) w.step();
-  CHECK(w.particles().rotation[0].z() == Approx(2.0).epsilon(1e-12));
+  CHECK(w.particles().rotation(0).z() == Approx(2.0).epsilon(1e-12));
+  CHECK(w.particles().orientation[0].norm() == Approx(1.0).epsilon(1e-15));
 }

@@ -17,14 +17,16 @@ struct GrainRodContactDef {
   double damping = 0.0;       // c_n of Eq. (34) [N s/m]
   double damping_ratio = 0.0; // xi used by "damping": "auto"
   double friction = 0.0;      // mu_d; 0 = frictionless as in the paper
+  double slip_velocity = 1e-3; // "slip_velocity" [m/s]: regularisation of the friction direction
 };
 
-// Remark 3: step sizes of the two solvers. dt is the host (FEM) step; psy takes dem_substeps
-// steps of dt / dem_substeps inside each; or, with fem_substeps > 1, giraffe steps every
-// fem_substeps DEM steps... exactly one of the two is > 1 (both 1 by default: same step).
+// Remark 3: step sizes of the two solvers; at most one of the two is > 1 (both 1 by default:
+// the same step). dem_substeps = k: time.dt is the FEM step and psy takes k steps of dt / k
+// inside it. fem_substeps = k: time.dt is the DEM step and giraffe takes k steps of dt / k
+// inside it, the grains moving linearly over them.
 struct SteppingDef {
-  int dem_substeps = 1;  // /coupling/dem_substeps
-  int fem_substeps = 1;  // /coupling/fem_substeps: DEM steps per FEM step
+  int dem_substeps = 1;  // /coupling/dem_substeps: DEM steps per FEM step
+  int fem_substeps = 1;  // /coupling/fem_substeps: FEM steps per DEM step
 };
 
 // A whole case as read by the host.

@@ -23,6 +23,7 @@
 //   eps_n [f I + (1 - f) n (x) n],  f = g / |x1 - x2|                    Eq. (32)
 // plus the linearisation of the damping term of Eq. (36) and of the friction force.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace coupling {
 

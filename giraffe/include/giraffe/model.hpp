@@ -26,7 +26,9 @@ struct NewtonStatus {
   double moment_residual = 0.0;   ///< |R_alpha| / moment reference
   double displacement_increment = 0.0; ///< |du| / |Delta u| of the last correction
   double rotation_increment = 0.0;     ///< |dalpha| / |Delta alpha| of the last correction
-  double energy_norm = 0.0;       ///< |dq . R| of the last correction [J] (monitor only)
+  double energy_norm = 0.0;       ///< |dq . R| of the last correction [J] (see NewtonDef)
+  double assembly_seconds = 0.0;  ///< wall time in assembly (R, K, triplets -> CSC)
+  double factor_seconds = 0.0;    ///< wall time in sparse LU factorisation + solve
   std::string diverged;           ///< what failed when !converged (empty otherwise)
 };
 
@@ -115,8 +117,14 @@ class Model {
 
   const ModelDef& definition() const;
 
+  /// Lowest `count` small-amplitude natural circular frequencies [rad/s] about the current
+  /// configuration (tangent stiffness and consistent mass on the free DOFs, dense solve: meant
+  /// for calibration-size models of up to a few thousand DOFs).
+  std::vector<double> natural_frequencies(int count) const;
+
+  struct Impl;  ///< implementation detail (src/model_impl.hpp), not part of the API
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

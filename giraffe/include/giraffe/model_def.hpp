@@ -147,7 +147,11 @@ struct NewmarkDef {
 };
 
 /// JSON: solver.newton.{..}. Convergence (design note §10): relative force AND moment residual
-/// norms, AND relative displacement AND rotation increment norms.
+/// norms, AND relative displacement AND rotation increment norms. The force reference is the
+/// largest of the internal, inertial, external and coupling force norms (moments alike), floored
+/// by the other one divided (multiplied) by the model size and by 1e-3 of the largest reference of
+/// the run so far (increments alike: 1e-3 of the largest step increment). A residual norm stuck at its round-off
+/// floor (EA / load ~ 1e7) passes instead on the energy norm: |dq.R| <= tol^2 |dq_1.R_0|.
 struct NewtonDef {
   double force_tolerance = 1e-8;     ///< |R_u| / max(ref_F, reference_force_min)
   double moment_tolerance = 1e-8;    ///< |R_alpha| / max(ref_M, reference_moment_min)

@@ -3,6 +3,7 @@
 // symplectic for conservative forces; stable for a contact spring of stiffness k while
 // dt < 2 sqrt(m/k). The linear drag of Eq. (4) is taken implicitly in the closing half-kick,
 // so the scheme stays second order with drag and is unconditionally stable for it.
+#include <cmath>
 #include <cstddef>
 
 #include "psy/particle_store.hpp"
@@ -12,8 +13,29 @@ namespace psy {
 // v_{n+1/2} = v_n + dt/2 f_n/m ; omega likewise with the moment.
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 
-// x_{n+1} = x_n + dt v_{n+1/2}; the rotation vector composes the increment dt omega_{n+1/2}.
+// x_{n+1} = x_n + dt v_{n+1/2}; the orientation composes the incremental rotation vector
+// alpha^Delta = dt omega_{n+1/2} (Sect. 2): q_{n+1} = q(alpha^Delta) q_n, exact for a constant
+// spin over the step, so the rotation update is second order like the translation. The unit
+// length is restored to first order, q (3 - |q|^2) / 2, which keeps |q| = 1 to round-off.
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
+
+// Unit quaternion of a rotation vector (exponential map); a series below 1e-3 rad avoids
+// sin/cos and is exact to round-off there.
+inline Quat quaternion_of(const Vec3& a) {
+  const double t2 = a.squaredNorm();  // theta^2
+  double c, s;                        // cos(theta/2), sin(theta/2)/theta
+  if (t2 < 1e-6) {                    // truncation error ~ theta^6/46080 < 3e-23
+    c = 1.0 - t2 / 8.0 + t2 * t2 / 384.0;
+    s = 0.5 - t2 / 48.0 + t2 * t2 / 3840.0;
+  } else {
+    const double t = std::sqrt(t2);
+    c = std::cos(0.5 * t);
+    s = std::sin(0.5 * t) / t;
+  }
+  return Quat(c, s * a.x(), s * a.y(), s * a.z());
+}
+// Rotation vector (angle in [0, pi] times unit axis) of a unit quaternion.
+Vec3 rotation_vector_of(const Quat& q);
 
 // Closing half-kick with the drag -c (v_{n+1} - v_F) solved exactly for v_{n+1};
 // on return p.force holds the full force at n+1 (drag included) for the next opening kick.

@@ -6,14 +6,18 @@
 
 #include "psy/vec.hpp"
 
+#include <Eigen/Geometry>
+
 namespace psy {
+
+using Quat = Eigen::Quaterniond;
 
 struct ParticleStore {
   // kinematics
   std::vector<Vec3> position;          // x [m]
   std::vector<Vec3> velocity;          // v [m/s]
   std::vector<Vec3> angular_velocity;  // omega [rad/s]
-  std::vector<Vec3> rotation;          // total rotation vector alpha (Sect. 2) [rad]
+  std::vector<Quat> orientation;       // total rotation since t = 0 as a unit quaternion
   // loads accumulated during a step
   std::vector<Vec3> force;             // f_tot of Eq. (2) [N]
   std::vector<Vec3> moment;            // m_tot of Eq. (3) [N m]
@@ -25,6 +29,9 @@ struct ParticleStore {
   std::vector<int> material;           // index into SceneDef::materials
 
   std::size_t size() const { return position.size(); }
+  // Total rotation vector alpha of Sect. 2 (angle in [0, pi] times the unit axis) [rad],
+  // read off the orientation on demand (an atan2 per particle: not done every step).
+  Vec3 rotation(std::size_t i) const;
   void add(const Vec3& x, const Vec3& v, const Vec3& w, double r, double density, int mat);
 };
 

@@ -2,12 +2,14 @@
 // The DEM system of Sect. 2 advanced in time by velocity-Verlet (see integrator.hpp).
 // A step is the fixed sequence of named stages in `step_stages`:
 //   opening_kick   v += dt/2 f/m, omega += dt/2 m/j (loads of the previous step)
-//   drift          x += dt v, rotation vector composed with dt omega
+//   drift          x += dt v, orientation composed with the increment dt omega
 //   neighbours     rebuild the Verlet list if a particle moved more than skin/2
+//   body_loads     f = m g + f_str, m = m_str (Eq. 2-3)
 //   pair_forces    per pair: near field (Eq. 5), Hertz normal (Eq. 7-11), friction (13-16 or
-//                  stick-slip); stores the force on the first particle and n x f_t
-//   particle_loads per particle: gravity, f_str/m_str, rigid walls (Eq. 12), and the sum over
-//                  its pairs in list order (so results do not depend on the thread count)
+//                  stick-slip), added to both particles in ascending pair order (one thread:
+//                  directly; several: stored per pair, then gathered per particle in that
+//                  same order, so the sums do not depend on the thread count)
+//   wall_loads     rigid walls (Eq. 12) with their prescribed motion
 //   closing_kick   v += dt/2 f/m with the drag of Eq. (4) taken implicitly
 // Every stage runs over an index range with OpenMP; no stage allocates once the lists are warm.
 #include <array>
@@ -25,10 +27,12 @@
 
 namespace psy {
 
-enum class Stage { opening_kick, drift, neighbours, pair_forces, particle_loads, closing_kick };
-inline constexpr std::array<Stage, 6> step_stages = {
-    Stage::opening_kick, Stage::drift,          Stage::neighbours,
-    Stage::pair_forces,  Stage::particle_loads, Stage::closing_kick};
+enum class Stage {
+  opening_kick, drift, neighbours, body_loads, pair_forces, wall_loads, closing_kick
+};
+inline constexpr std::array<Stage, 7> step_stages = {
+    Stage::opening_kick, Stage::drift,      Stage::neighbours,  Stage::body_loads,
+    Stage::pair_forces,  Stage::wall_loads, Stage::closing_kick};
 const char* stage_name(Stage s);
 
 class World {
@@ -71,8 +75,12 @@ class World {
   };
   void build_material_tables();
   void run_stage(Stage s);
+  // Load of pair k on its first particle (force, and n x f_t for the moments); false when the
+  // pair exerts none. Updates the pair's stick-slip history.
+  bool pair_load(std::size_t k, Vec3& force, Vec3& torque);
+  void compute_body_loads();
   void compute_pair_forces();
-  void compute_particle_loads();
+  void compute_wall_loads();
   PairProperties grain_pair(std::size_t i, std::size_t j) const;
   PairProperties grain_wall(std::size_t i, std::size_t w) const;
 
@@ -83,8 +91,10 @@ class World {
   NeighborList neighbors_;
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
+  std::vector<unsigned char> pair_active_;  // 1: the pair exerted a load this step
   std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
-  std::vector<Vec3> wall_history_;  // stick-slip h per (particle, plane), row-major [m]
+  std::vector<Vec3> wall_history_;
+  std::vector<unsigned char> wall_touching_;  // 1 while (particle, plane) touch: spares reading h  // stick-slip h per (particle, plane), row-major [m]
   std::vector<PairMaterial> grain_materials_;  // [a * M + b]
   std::vector<PairMaterial> wall_materials_;   // [w * M + a]
   std::array<double, step_stages.size()> stage_seconds_{};

@@ -264,6 +264,12 @@ Document Document::from_text(const std::string& text, const std::string& name) {
     throw CaseError(name, "",
                     "expected valid JSON, found a syntax error at " + text_position(text, e.byte ? e.byte - 1 : 0) +
                         " (JSON allows no comments, trailing commas, NaN or Infinity)");
+  } catch (const Json::out_of_range& e) {  // 406: a literal such as 1e999
+    const std::string what = e.what();
+    const auto quote = what.find('\'');
+    throw CaseError(name, "",
+                    "expected finite numbers, found one beyond the range of a double" +
+                        (quote == std::string::npos ? std::string() : " (" + what.substr(quote) + ")"));
   }
   Document doc(std::move(json), name);
   if (!doc.json_->is_object()) doc.root().fail_expected("a JSON object at the top level");

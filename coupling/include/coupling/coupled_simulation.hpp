@@ -1,0 +1,145 @@
+#pragma once
+// The coupled DEM-FEM step of Sect. 5 with giraffe as the host (Fig. 6).
+//
+// One host step [t0, t1] (the FEM step; with fem_substeps > 1 the DEM step):
+//   1. DEM substeps but the last (dem_substeps > 1, Remark 3) advance the grains with the held
+//      reactions f_str, m_str of the previous step;
+//   2. the grains' end positions x(t1) are known before the last DEM (sub)step runs: psy's
+//      velocity-Verlet drift is x(t1) = x + h (v + h/2 f/m) with the loads of the previous step
+//      (the paper: "evaluated as a particle dynamics problem at the beginning of every time
+//      step ... function of the reactions supplied by the FEM model" at that point);
+//   3. per independent rod group (rod_groups.hpp), the grain-rod candidates come from psy's cell
+//      grid; a group with no candidate whose rods are all at rest (Model::rod_at_rest) is not
+//      solved; the others are solved by giraffe with the grains as prescribed points moving
+//      linearly from x(t0) to x(t1) ("displacement-controlled"), fem_substeps Model::step calls
+//      of (t1 - t0) / fem_substeps;
+//   4. the opposite of the converged contact reactions on the rods, i.e. the pair forces on the
+//      grains (Eq. 28) and the friction moments, become f_str, m_str; psy completes the last
+//      (sub)step with them, so its closing half-kick uses the reaction at x(t1) (a consistent
+//      velocity-Verlet step; with dem_substeps > 1 the earlier substeps hold the old reaction).
+// Grain-grain, grain-wall (psy), rod-rod (giraffe) and grain-rod contacts are all active.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coupling/broad_phase.hpp"
+#include "coupling/coupling_def.hpp"
+#include "coupling/grain_rod_contact.hpp"
+#include "giraffe/model.hpp"
+#include "psy/io/run_loop.hpp"
+#include "psy/world.hpp"
+
+namespace coupling {
+
+// Energies of the whole system [J] (case-format.md /energy/*, see energy_series()).
+struct SystemEnergy {
+  double grain_kinetic = 0.0;       // translational + rotational, psy
+  double rod_kinetic = 0.0;         // giraffe
+  double rod_strain = 0.0;          // giraffe
+  double grain_contact = 0.0;       // Hertz grain-grain and grain-wall springs, psy
+  double rod_contact = 0.0;         // rod-rod penalty, giraffe
+  double grain_rod_contact = 0.0;   // 1/2 eps_n g^2, Eq. (24)
+  double rod_dissipated = 0.0;      // Rayleigh and rod-rod damping, giraffe
+  double grain_rod_dissipated = 0.0;  // c_n (v.n)^2 (Eq. 34) and friction, time-integrated
+  double rod_external_work = 0.0;   // loads, rod gravity, prescribed support motions, giraffe
+  double grain_gravity_work = 0.0;  // m g . (x - x0) summed over grains
+  double grain_rod_work_on_grains = 0.0;  // work of f_str on the grains (trapezoidal)
+  double grain_rod_work_on_rods = 0.0;    // work of the grain-rod forces on the rods, giraffe
+
+  double kinetic() const { return grain_kinetic + rod_kinetic; }
+  double contact() const { return grain_contact + rod_contact + grain_rod_contact; }
+  double dissipated() const { return rod_dissipated + grain_rod_dissipated; }
+  double external_work() const { return rod_external_work + grain_gravity_work; }
+  // Conserved up to time-integration error when psy dissipates nothing (no grain damping,
+  // friction, drag or moving walls: psy reports no dissipated energy yet).
+  double total() const { return kinetic() + rod_strain + contact() + dissipated() - external_work(); }
+};
+
+// Counters for benchmarks and tests.
+struct CouplingStats {
+  long group_solves = 0;     // Model::step calls with a grain-rod contribution or motion
+  long group_skips = 0;      // group-steps skipped (at rest, no grain nearby)
+  long newton_iterations = 0;
+  long candidate_pairs = 0;  // summed over steps
+  long active_contacts = 0;  // grain-rod pairs in contact at the end of a step, summed
+  long missed_contact_risk = 0;  // steps in which a node moved farther than the search margin
+};
+
+class CoupledSimulation final : public psy::io::Simulation {
+ public:
+  // `grains`: the psy world (or null: rods only); `law`: resolved penalty/damping/friction.
+  // dt: host step [s]. Throws std::runtime_error on a bad definition.
+  // quiet: no warnings on stderr.
+  CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::World> grains, GrainRodLaw law,
+                    double dt, bool quiet = true);
+  ~CoupledSimulation() override;
+
+  void advance() override;
+  double time() const override { return time_; }
+  long steps() const override { return steps_; }
+  double dt() const override { return dt_; }
+  void describe_output(psy::io::ResultFile& file) const override;
+  void write_frame(psy::io::ResultFile& file) const override;
+
+  SystemEnergy energy() const;
+  const CouplingStats& stats() const { return stats_; }
+  const psy::World* world() const { return world_.get(); }
+  int group_count() const { return static_cast<int>(groups_.size()); }
+  const giraffe::Model& group_model(int g) const { return *groups_[static_cast<std::size_t>(g)].model; }
+  // Rod nodes in the case's numbering (rods in order, each rod's nodes from its start).
+  int rod_node_count() const { return static_cast<int>(node_map_.size()); }
+  Eigen::Vector3d rod_position(int node) const;
+  Eigen::Vector3d rod_velocity(int node) const;
+  // Reactions at every support, rods in order (case-format.md /supports/reaction).
+  std::vector<Eigen::Matrix<double, 6, 1>> support_reactions() const;
+  // f_str, m_str currently applied to the grains.
+  const std::vector<Eigen::Vector3d>& grain_rod_forces() const { return f_str_; }
+  const std::vector<Eigen::Vector3d>& grain_rod_moments() const { return m_str_; }
+
+ private:
+  struct Group {
+    std::vector<int> rods;                 // case rod indices
+    std::unique_ptr<giraffe::Model> model;
+    std::vector<CandidatePair> pairs;      // this step's candidates (model nodes)
+    std::vector<double> radius;            // contact radius per model node
+    std::vector<Eigen::Vector3d> scratch;  // node positions / angular velocities
+    bool time_invariant = true;            // no loads, no prescribed motions: may lag the host
+  };
+  struct NodeRef {
+    int group = 0, node = 0;
+  };
+
+  void build_rods(const giraffe::ModelDef& rods);
+  void dem_substep();                                 // psy step with held loads + work
+  void solve_rods(double t0, double t1, bool with_grains);
+  void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
+  void check_grains() const;
+
+  CaseDef def_;
+  std::unique_ptr<psy::World> world_;
+  GrainRodLaw law_;
+  double dt_ = 0.0;
+  int dem_substeps_ = 1, fem_substeps_ = 1;
+  double time_ = 0.0;
+  long steps_ = 0;
+
+  std::vector<Group> groups_;
+  std::vector<NodeRef> node_map_;          // case node -> (group, model node)
+  std::vector<std::vector<int>> elements_; // case elements (output)
+  std::vector<int> support_offset_;        // first /supports row of each case rod
+  int support_count_ = 0;
+
+  GrainRodBroadPhase broad_;
+  std::vector<Eigen::Vector3d> x_start_, x_end_, x_mid_;  // grains over the host step
+  std::vector<Eigen::Vector3d> f_str_, m_str_, f_new_, m_new_;
+  double grain_radius_max_ = 0.0, node_radius_max_ = 0.0;
+  double half_travel_ = 0.0;  // largest half travel of a grain over the step [m]
+  double initial_grain_potential_ = 0.0;
+  double work_on_grains_ = 0.0;
+  bool quiet_ = true;
+  bool static_ = false;  // static rod analysis: advance() solves all load increments
+  bool warned_prediction_ = false, warned_margin_ = false;
+  CouplingStats stats_;
+};
+
+}  // namespace coupling

@@ -1,0 +1,334 @@
+#include "coupling/coupled_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "coupling/grain_rod_contribution.hpp"
+#include "coupling/rod_groups.hpp"
+
+namespace coupling {
+
+namespace {
+
+// Share of the node search margin kept for a node that is at rest at the start of a step: the
+// contact that starts during the step moves it by a small fraction of its radius [-].
+constexpr double kRestMargin = 0.05;
+
+}  // namespace
+
+CoupledSimulation::CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::World> grains,
+                                     GrainRodLaw law, double dt, bool quiet)
+    : def_(def), world_(std::move(grains)), law_(law), dt_(dt),
+      dem_substeps_(def.stepping.dem_substeps), fem_substeps_(def.stepping.fem_substeps),
+      quiet_(quiet) {
+  if (!(dt_ > 0.0)) throw std::runtime_error("coupled step: time.dt must be positive");
+  if (dem_substeps_ < 1 || fem_substeps_ < 1 || (dem_substeps_ > 1 && fem_substeps_ > 1))
+    throw std::runtime_error(
+        "coupling: dem_substeps and fem_substeps must be >= 1 and at most one of them > 1");
+  if (world_) {
+    const double h = dt_ / dem_substeps_;
+    if (std::abs(world_->dt() - h) > 1e-12 * h)
+      throw std::runtime_error("coupled step: the psy world's dt differs from time.dt / dem_substeps");
+    const psy::ParticleStore& p = world_->particles();
+    const std::size_t n = p.size();
+    f_str_.assign(n, Eigen::Vector3d::Zero());
+    m_str_ = f_new_ = m_new_ = f_str_;
+    for (double r : p.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
+    initial_grain_potential_ = world_->potential_energy();
+  }
+  if (def.has_rods && !def.rods.rods.empty()) build_rods(def.rods);
+  static_ = def.rods.solver.analysis == giraffe::Analysis::static_analysis && !groups_.empty();
+  if (static_ && world_ && world_->particles().size() > 0)
+    throw std::runtime_error("a static rod analysis cannot hold grains: use \"analysis\": \"dynamic\"");
+}
+
+CoupledSimulation::~CoupledSimulation() = default;
+
+void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
+  const std::vector<std::vector<int>> groups = rod_groups(rods);
+  std::vector<NodeRef> rod_first(rods.rods.size());  // (group, first model node) per case rod
+  std::vector<int> local_rod(rods.rods.size());
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    Group g;
+    g.rods = groups[gi];
+    try {
+      g.model = std::make_unique<giraffe::Model>(group_definition(rods, g.rods));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("invalid rod definition: ") + e.what());
+    }
+    for (std::size_t k = 0; k < g.rods.size(); ++k) {
+      const auto r = static_cast<std::size_t>(g.rods[k]);
+      rod_first[r] = {static_cast<int>(gi), g.model->rod_nodes(static_cast<int>(k)).first};
+      local_rod[r] = static_cast<int>(k);
+    }
+    g.radius.resize(static_cast<std::size_t>(g.model->node_count()));
+    for (int n = 0; n < g.model->node_count(); ++n) {
+      g.radius[static_cast<std::size_t>(n)] = g.model->contact_radius(n);
+      node_radius_max_ = std::max(node_radius_max_, g.model->contact_radius(n));
+    }
+    g.time_invariant = true;
+    for (const giraffe::LoadDef& l : rods.loads)
+      for (int r : g.rods) g.time_invariant = g.time_invariant && l.rod != r;
+    for (int r : g.rods)
+      for (const giraffe::SupportDef& sd : rods.rods[static_cast<std::size_t>(r)].supports)
+        g.time_invariant = g.time_invariant && !sd.motion;
+    groups_.push_back(std::move(g));
+  }
+  // Case numbering of nodes, elements and supports (rods in order).
+  bool mixed = false;
+  for (const giraffe::RodDef& r : rods.rods) mixed = mixed || r.element != rods.rods.front().element;
+  for (std::size_t r = 0; r < rods.rods.size(); ++r) {
+    const int first_case = static_cast<int>(node_map_.size());
+    const Group& g = groups_[static_cast<std::size_t>(rod_first[r].group)];
+    const int count = g.model->rod_nodes(local_rod[r]).count;
+    for (int k = 0; k < count; ++k) node_map_.push_back({rod_first[r].group, rod_first[r].node + k});
+    for (int e = 0; e < g.model->element_count(); ++e) {
+      if (g.model->element_rod(e) != local_rod[r]) continue;
+      std::vector<int> nodes;
+      for (int n : g.model->element_nodes(e)) nodes.push_back(first_case + n - rod_first[r].node);
+      if (mixed && nodes.size() == 3) {  // one XDMF topology: split into two segments
+        elements_.push_back({nodes[0], nodes[1]});
+        elements_.push_back({nodes[1], nodes[2]});
+      } else {
+        elements_.push_back(nodes);
+      }
+    }
+    support_offset_.push_back(support_count_);
+    for (const giraffe::SupportDef& s : rods.rods[r].supports)
+      support_count_ += s.node == giraffe::kAllNodes ? count : 1;
+  }
+}
+
+void CoupledSimulation::check_grains() const {
+  const psy::ParticleStore& p = world_->particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.position[i].allFinite() || !p.velocity[i].allFinite()) {
+      std::ostringstream msg;
+      msg << "diverged at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: grain " << i
+          << " has a non-finite position or velocity (psy dt = " << world_->dt()
+          << " s too large for the stiffest contact?)";
+      throw psy::io::RunFailure(msg.str());
+    }
+}
+
+void CoupledSimulation::dem_substep() {
+  const psy::ParticleStore& p = world_->particles();
+  x_mid_ = p.position;  // scratch: positions before the substep
+  world_->step();
+  for (std::size_t i = 0; i < p.size(); ++i) work_on_grains_ += f_str_[i].dot(p.position[i] - x_mid_[i]);
+  check_grains();
+}
+
+void CoupledSimulation::advance() {
+  if (static_) {
+    // Static rods (no grains): giraffe takes every load increment in one call, so the result
+    // file holds the unloaded and the fully loaded frames.
+    const int increments = def_.rods.solver.increments;
+    for (Group& g : groups_) {
+      const giraffe::StepStatus st = g.model->solve_static(increments, nullptr);
+      stats_.newton_iterations += st.iterations;
+      ++stats_.group_solves;
+      if (!st.converged)
+        throw psy::io::RunFailure("static solution did not converge: " + st.message);
+    }
+    steps_ += increments;
+    time_ = 1.0;
+    return;
+  }
+  const double t0 = time_;
+  const double t1 = static_cast<double>(steps_ + 1) * dt_;
+  const bool grains = world_ && world_->particles().size() > 0;
+  if (grains) {
+    const psy::ParticleStore& p = world_->particles();
+    x_start_ = p.position;
+    for (int k = 1; k < dem_substeps_; ++k) dem_substep();
+    // The drift of psy's coming (last) step, exactly as psy computes it (integrator.hpp).
+    const double h = world_->dt();
+    x_end_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Eigen::Vector3d v_half = p.velocity[i] + 0.5 * h * p.inv_mass[i] * p.force[i];
+      x_end_[i] = p.position[i] + h * v_half;
+    }
+  }
+  if (!groups_.empty()) solve_rods(t0, t1, grains);
+  if (world_) {
+    const psy::ParticleStore& p = world_->particles();
+    x_mid_ = p.position;
+    world_->set_external_loads(f_new_, m_new_);
+    world_->step();
+    double mismatch = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      work_on_grains_ += 0.5 * (f_str_[i] + f_new_[i]).dot(p.position[i] - x_mid_[i]);
+      mismatch = std::max(mismatch, (p.position[i] - x_end_[i]).norm() /
+                                        (1.0 + (p.position[i] - x_mid_[i]).norm()));
+    }
+    f_str_ = f_new_;
+    m_str_ = m_new_;
+    check_grains();
+    if (mismatch > 1e-9 && !warned_prediction_) {
+      warned_prediction_ = true;
+      if (!quiet_)
+        std::cerr << "coupling: warning: psy moved the grains " << mismatch
+                  << " m away from the drift predicted for the rod solve (integrator changed?): "
+                     "the grain-rod coupling lags by up to one step\n";
+    }
+  }
+  ++steps_;
+  time_ = t1;
+}
+
+void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
+  std::fill(f_new_.begin(), f_new_.end(), Eigen::Vector3d::Zero());
+  std::fill(m_new_.begin(), m_new_.end(), Eigen::Vector3d::Zero());
+  double margin = 0.0;
+  if (with_grains) {
+    // Search margin [m]: half the grain travel over the step (grains are binned at mid-step)
+    // plus what a rod node can move: twice its predicted travel, or a share of its radius.
+    const double H = t1 - t0;
+    double node_travel = 0.0;
+    half_travel_ = 0.0;
+    x_mid_.resize(x_start_.size());
+    for (std::size_t i = 0; i < x_start_.size(); ++i) {
+      x_mid_[i] = 0.5 * (x_start_[i] + x_end_[i]);
+      half_travel_ = std::max(half_travel_, 0.5 * (x_end_[i] - x_start_[i]).norm());
+    }
+    for (const Group& g : groups_)
+      for (int n = 0; n < g.model->node_count(); ++n)
+        node_travel = std::max(node_travel, 2.0 * g.model->velocity(n).norm() * H +
+                                                g.model->acceleration(n).norm() * H * H);
+    margin = half_travel_ + node_travel + kRestMargin * node_radius_max_;
+    broad_.bin(x_mid_, grain_radius_max_ + node_radius_max_ + margin);
+  }
+  for (Group& g : groups_) solve_group(g, t0, t1, with_grains, margin);
+}
+
+void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_grains,
+                                    double margin) {
+  giraffe::Model& model = *g.model;
+  const auto nodes = static_cast<std::size_t>(model.node_count());
+  g.pairs.clear();
+  g.scratch.resize(nodes);
+  for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
+  if (with_grains)
+    broad_.query(g.scratch, g.radius, x_mid_, world_->particles().radius, margin, g.pairs);
+  stats_.candidate_pairs += static_cast<long>(g.pairs.size());
+
+  auto fail = [&](const giraffe::StepStatus& st) {
+    std::ostringstream msg;
+    msg << "step " << steps_ + 1 << ", t = " << t1 << " s: rod group of rods";
+    for (int r : g.rods) msg << " \"" << def_.rods.rods[static_cast<std::size_t>(r)].name << "\"";
+    msg << " did not converge (" << g.pairs.size() << " grain-rod candidates): " << st.message;
+    throw psy::io::RunFailure(msg.str());
+  };
+  if (g.pairs.empty()) {
+    bool rest = true;
+    for (std::size_t k = 0; rest && k < g.rods.size(); ++k)
+      rest = model.rod_at_rest(static_cast<int>(k), t1 - model.time());
+    if (rest) {
+      ++stats_.group_skips;
+      return;
+    }
+  }
+  // A skipped group is behind the host. Without loads or prescribed motions its equations do
+  // not depend on time, so it goes on from its own clock; otherwise it catches up first (at
+  // rest and unloaded until t0: that step is exact).
+  if (!g.time_invariant && model.time() < t0 - 1e-9 * dt_) {
+    const giraffe::StepStatus st = model.step(t0 - model.time(), nullptr);
+    if (!st.converged) fail(st);
+  }
+  const double m0 = model.time(), m1 = m0 + (t1 - t0);  // the step on the model's clock
+  std::vector<Eigen::Vector3d> omega;
+  if (law_.friction > 0.0 && !g.pairs.empty()) {
+    omega.resize(nodes);
+    for (std::size_t n = 0; n < nodes; ++n) omega[n] = model.angular_velocity(static_cast<int>(n));
+  }
+  GrainMotion motion;
+  if (with_grains) {
+    const psy::ParticleStore& p = world_->particles();
+    motion = {m0, m1, x_start_, x_end_, p.angular_velocity, p.radius};
+  }
+  const GrainRodContribution contribution(law_, motion, g.pairs, omega);
+  const double h = (t1 - t0) / fem_substeps_;
+  for (int k = 0; k < fem_substeps_; ++k) {
+    // The last substep lands exactly on t1.
+    const double step = k + 1 == fem_substeps_ ? m1 - model.time() : h;
+    const giraffe::StepStatus st = model.step(step, g.pairs.empty() ? nullptr : &contribution);
+    ++stats_.group_solves;
+    stats_.newton_iterations += st.iterations;
+    if (!st.converged) fail(st);
+  }
+  // f_str, m_str (Eq. 2-3) from the converged pair forces.
+  const auto responses = contribution.responses();
+  for (std::size_t k = 0; k < g.pairs.size(); ++k) {
+    const GrainRodResponse& r = responses[k];
+    if (!r.active) continue;
+    ++stats_.active_contacts;
+    f_new_[g.pairs[k].grain] += r.force;
+    m_new_[g.pairs[k].grain] += r.grain_moment;
+  }
+  if (with_grains) {
+    // A node that moved farther than its share of the margin may have met an unlisted grain.
+    const double budget = margin - half_travel_;
+    for (std::size_t n = 0; n < nodes; ++n)
+      if ((model.position(static_cast<int>(n)) - g.scratch[n]).norm() > budget) {
+        ++stats_.missed_contact_risk;
+        if (!warned_margin_ && !quiet_)
+          std::cerr << "coupling: warning: at t = " << t1 << " s a rod node moved farther than the "
+                    << "grain search margin (" << budget << " m): a contact may start a step late; "
+                    << "decrease time.dt\n";
+        warned_margin_ = true;
+        break;
+      }
+  }
+}
+
+SystemEnergy CoupledSimulation::energy() const {
+  SystemEnergy e;
+  if (world_) {
+    e.grain_kinetic = world_->kinetic_energy();
+    e.grain_contact = world_->contact_energy();
+    e.grain_gravity_work = initial_grain_potential_ - world_->potential_energy();
+    e.grain_rod_work_on_grains = work_on_grains_;
+  }
+  for (const Group& g : groups_) {
+    const giraffe::Energies r = g.model->energies();
+    e.rod_kinetic += r.kinetic;
+    e.rod_strain += r.strain;
+    e.rod_contact += r.contact;
+    e.rod_dissipated += r.dissipated;
+    e.rod_external_work += r.external_work;
+    e.grain_rod_contact += r.external_contribution_potential;
+    e.grain_rod_dissipated += r.external_contribution_dissipated;
+    e.grain_rod_work_on_rods += r.external_contribution_work;
+  }
+  return e;
+}
+
+Eigen::Vector3d CoupledSimulation::rod_position(int node) const {
+  const NodeRef& n = node_map_.at(static_cast<std::size_t>(node));
+  return groups_[static_cast<std::size_t>(n.group)].model->position(n.node);
+}
+
+Eigen::Vector3d CoupledSimulation::rod_velocity(int node) const {
+  const NodeRef& n = node_map_.at(static_cast<std::size_t>(node));
+  return groups_[static_cast<std::size_t>(n.group)].model->velocity(n.node);
+}
+
+std::vector<Eigen::Matrix<double, 6, 1>> CoupledSimulation::support_reactions() const {
+  std::vector<Eigen::Matrix<double, 6, 1>> out(static_cast<std::size_t>(support_count_),
+                                               Eigen::Matrix<double, 6, 1>::Zero());
+  for (const Group& g : groups_) {
+    std::vector<int> used(g.rods.size(), 0);
+    for (const giraffe::SupportReaction& r : g.model->reactions()) {
+      const auto local = static_cast<std::size_t>(r.rod);
+      const int row = support_offset_[static_cast<std::size_t>(g.rods[local])] + used[local]++;
+      if (row < support_count_) out[static_cast<std::size_t>(row)] = r.values;
+    }
+  }
+  return out;
+}
+
+}  // namespace coupling

@@ -1,0 +1,93 @@
+// Result file layout of a coupled run (case-format.md), written by CoupledSimulation.
+//   /particles/*                      psy::io::describe_particle_output (when grains exist)
+//   /rods/elements [E, k]             case node indices (mixed element types: 2-node segments)
+//   /rods/position, /rods/rotation, /rods/velocity [F, M, 3]
+//   /supports/reaction [F, S, 6]      force and moment on the rod at each support, rods in order
+//   /energy/{kinetic, strain, contact, dissipated, external_work, total} [F] (SystemEnergy),
+//   and the parts: grain_kinetic, rod_kinetic, grain_rod_contact, grain_rod_dissipated,
+//   grain_rod_work_on_grains, grain_rod_work_on_rods, coupling_error [F]; coupling_error =
+//   work of the grain-rod forces on grains and rods + the change of their potential + their
+//   dissipation, zero for an exact coupling.
+#include <array>
+#include <utility>
+
+#include "coupling/coupled_simulation.hpp"
+#include "psy/io/particle_output.hpp"
+
+namespace coupling {
+
+namespace {
+
+using Series = std::pair<const char*, double>;
+
+std::array<Series, 13> energy_series(const SystemEnergy& e) {
+  return {{{"energy/kinetic", e.kinetic()},
+           {"energy/strain", e.rod_strain},
+           {"energy/contact", e.contact()},
+           {"energy/dissipated", e.dissipated()},
+           {"energy/external_work", e.external_work()},
+           {"energy/total", e.total()},
+           {"energy/grain_kinetic", e.grain_kinetic},
+           {"energy/rod_kinetic", e.rod_kinetic},
+           {"energy/grain_rod_contact", e.grain_rod_contact},
+           {"energy/grain_rod_dissipated", e.grain_rod_dissipated},
+           {"energy/grain_rod_work_on_grains", e.grain_rod_work_on_grains},
+           {"energy/grain_rod_work_on_rods", e.grain_rod_work_on_rods},
+           {"energy/coupling_error", e.grain_rod_work_on_grains + e.grain_rod_work_on_rods +
+                                         e.grain_rod_contact + e.grain_rod_dissipated}}};
+}
+
+}  // namespace
+
+void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
+  psy::io::XdmfLayout layout;
+  if (world_) {
+    psy::io::describe_particle_output(file, world_->particles());
+    layout.particles = world_->particles().size();
+  }
+  const auto m = static_cast<hsize_t>(node_map_.size());
+  if (m > 0) {
+    const std::size_t k = elements_.empty() ? 2 : elements_.front().size();
+    std::vector<long long> conn;
+    for (const std::vector<int>& e : elements_) conn.insert(conn.end(), e.begin(), e.end());
+    file.write_static("rods/elements", {static_cast<hsize_t>(elements_.size()), k}, conn.data());
+    for (const char* name : {"rods/position", "rods/rotation", "rods/velocity"})
+      file.add_series(name, {m, 3});
+    layout.rod_nodes = node_map_.size();
+    layout.rod_elements = elements_.size();
+    layout.nodes_per_element = static_cast<int>(k);
+  }
+  if (support_count_ > 0) file.add_series("supports/reaction", {static_cast<hsize_t>(support_count_), 6});
+  for (const Series& s : energy_series(SystemEnergy{})) file.add_series(s.first, {});
+  file.set_xdmf_layout(layout);
+}
+
+void CoupledSimulation::write_frame(psy::io::ResultFile& file) const {
+  if (world_) psy::io::write_particle_frame(file, world_->particles());
+  if (!node_map_.empty()) {
+    std::vector<double> x(3 * node_map_.size()), r(x.size()), v(x.size());
+    for (std::size_t n = 0; n < node_map_.size(); ++n) {
+      const giraffe::Model& model = *groups_[static_cast<std::size_t>(node_map_[n].group)].model;
+      const int i = node_map_[n].node;
+      const Eigen::Vector3d rot = model.rotation(i);
+      for (int c = 0; c < 3; ++c) {
+        x[3 * n + c] = model.position(i)[c];
+        r[3 * n + c] = rot[c];
+        v[3 * n + c] = model.velocity(i)[c];
+      }
+    }
+    file.append("rods/position", x.data());
+    file.append("rods/rotation", r.data());
+    file.append("rods/velocity", v.data());
+  }
+  if (support_count_ > 0) {
+    const auto reactions = support_reactions();
+    std::vector<double> s(6 * reactions.size());
+    for (std::size_t k = 0; k < reactions.size(); ++k)
+      for (int c = 0; c < 6; ++c) s[6 * k + c] = reactions[k][c];
+    file.append("supports/reaction", s.data());
+  }
+  for (const Series& s : energy_series(energy())) file.append(s.first, &s.second);
+}
+
+}  // namespace coupling

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Sets everything up (scripts/setup.sh) and runs a case: by default the paper's example 6.1
+# (a grain shot at a clamped rod). Usage: scripts/run-example.sh [CASE.json [giraffe options]]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+case_file=${1:-cases/paper/6.1_elastic/case.json}
+[ $# -gt 0 ] && shift
+name=$(basename "$(dirname "$case_file")")
+mkdir -p out
+build/bin/giraffe "$case_file" -o "out/$name.h5" "$@"
+echo
+echo "Results: out/$name.h5 (layout in README.md, section 'Result files')"
+echo "Open in ParaView: paraview out/$name.xmf   (particles as points: Glyph filter, scale by radius)"
+echo "Inspect: /usr/bin/python3 -c \"import h5py; f = h5py.File('out/$name.h5'); f.visit(print)\""

@@ -1,0 +1,118 @@
+// The coupled step of Sect. 5 on small systems: momentum exchange in an impact, the energy
+// balance of example 6.1 (elastic), and a grain passing between two rods.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "coupling/coupled_simulation.hpp"
+#include "coupling/simulation.hpp"
+#include "coupling_cases.hpp"
+
+using coupling::CoupledSimulation;
+using Eigen::Vector3d;
+
+namespace {
+
+std::unique_ptr<CoupledSimulation> make(const coupling::CaseDef& c) {
+  auto sim = coupling::make_simulation(c, true);
+  auto* coupled = dynamic_cast<CoupledSimulation*>(sim.get());
+  REQUIRE(coupled != nullptr);
+  sim.release();
+  return std::unique_ptr<CoupledSimulation>(coupled);
+}
+
+void run(CoupledSimulation& sim, double end) {
+  while (sim.time() < end - 0.5 * sim.dt()) sim.advance();
+}
+
+// Linear momentum of the rods of group 0: int rhoA v ds with the element's own 2-point rule.
+Vector3d rod_momentum(const CoupledSimulation& sim, double rhoA) {
+  const giraffe::Model& m = sim.group_model(0);
+  Vector3d p = Vector3d::Zero();
+  const double xg = 1.0 / std::sqrt(3.0);
+  for (int e = 0; e < m.element_count(); ++e) {
+    const auto& nd = m.element_nodes(e);
+    const double J = 0.5 * (m.definition().rods[0].nodes[2] - m.definition().rods[0].nodes[0]).norm();
+    for (double xi : {-xg, xg}) {
+      const double N[3] = {0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)};
+      for (int a = 0; a < 3; ++a) p += rhoA * J * N[a] * m.velocity(nd[static_cast<std::size_t>(a)]);
+    }
+  }
+  return p;
+}
+
+Vector3d grain_momentum(const CoupledSimulation& sim) {
+  const psy::ParticleStore& p = sim.world()->particles();
+  Vector3d q = Vector3d::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) q += p.mass[i] * p.velocity[i];
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("impact on a free rod exchanges momentum exactly", "[coupling]") {
+  // 6.1's grain on a free-floating steel rod (no supports, no drag): grain + rod momentum is
+  // conserved by velocity-Verlet + trapezoidal Newmark fed the same converged pair forces.
+  coupling::CaseDef c = coupling_test::paper_6_1_elastic(1e-6, 4e-4);
+  c.scene.drag = 0.0;
+  c.scene.particles[0].position = {0.0, 0.0125 + 0.002, 0.04};
+  c.rods.rods[0].supports.clear();
+  auto sim = make(c);
+  const double rhoA = 8000 * std::numbers::pi * 0.0025 * 0.0025;
+  const Vector3d p0 = grain_momentum(*sim) + rod_momentum(*sim, rhoA);
+  run(*sim, 4e-4);
+  const Vector3d pg = grain_momentum(*sim), pr = rod_momentum(*sim, rhoA);
+  INFO("grain " << pg.transpose() << "  rod " << pr.transpose());
+  CHECK(sim->stats().active_contacts > 10);
+  CHECK(pr.norm() > 0.2 * p0.norm());  // a real exchange took place
+  CHECK((pg + pr - p0).norm() < 1e-6 * p0.norm());
+}
+
+TEST_CASE("example 6.1 elastic: energy balance of the coupled system", "[coupling]") {
+  auto sim = make(coupling_test::paper_6_1_elastic(1e-6, 4e-3));
+  const coupling::SystemEnergy e0 = sim->energy();
+  double worst = 0.0, worst_coupling = 0.0, peak_strain = 0.0;
+  while (sim->time() < 4e-3 - 0.5e-6) {
+    sim->advance();
+    const coupling::SystemEnergy e = sim->energy();
+    worst = std::max(worst, std::abs(e.total() - e0.total()));
+    worst_coupling = std::max(worst_coupling, std::abs(e.grain_rod_work_on_grains +
+                                                       e.grain_rod_work_on_rods +
+                                                       e.grain_rod_contact));
+    peak_strain = std::max(peak_strain, e.rod_strain);
+  }
+  const coupling::SystemEnergy e = sim->energy();
+  INFO("E0 " << e0.total() << " J, max |E - E0| " << worst << " J, max coupling error "
+             << worst_coupling << " J, peak rod strain energy " << peak_strain << " J");
+  CHECK(peak_strain > 0.1 * e0.total());  // the rod took a good part of the energy
+  CHECK(worst < 2e-3 * e0.total());
+  CHECK(worst_coupling < 2e-3 * e0.total());
+  CHECK(e.grain_rod_contact < 1e-6 * e0.total());  // separated by the end
+}
+
+TEST_CASE("a grain passes between two rods only when the gap is large enough", "[coupling]") {
+  // Two clamped rods at x = +-a; the grain (R = 0.01 m) flies through the middle along -y.
+  // Node spheres (r = 2.5 mm) are touched iff a < R + r = 12.5 mm.
+  auto pass = [](double a) {
+    coupling::CaseDef c = coupling_test::paper_6_1_elastic(2e-6, 1e-3);
+    c.scene.drag = 0.0;
+    c.scene.particles[0].position = {0.0, 0.02, 0.03};
+    c.scene.particles[0].velocity = {0.0, -40.0, 0.0};
+    c.rods.rods.clear();
+    c.rods.rods.push_back(coupling_test::straight_rod("left", {-a, 0, 0}, {-a, 0, 0.05}, 10, 0.005, true));
+    c.rods.rods.push_back(coupling_test::straight_rod("right", {a, 0, 0}, {a, 0, 0.05}, 10, 0.005, true));
+    auto sim = make(c);
+    REQUIRE(sim->group_count() == 2);  // independent rods: one model each
+    run(*sim, 1e-3);
+    return std::pair(sim->world()->particles().velocity[0], sim->stats());
+  };
+  const auto [v_free, s_free] = pass(0.0125 * 1.002);
+  CHECK(s_free.active_contacts == 0);
+  CHECK(v_free.y() == Approx(-40.0).epsilon(1e-12));
+  CHECK(s_free.group_solves == 0);  // rods at rest and never touched: never solved
+  const auto [v_hit, s_hit] = pass(0.0125 * 0.98);
+  CHECK(s_hit.active_contacts > 0);
+  CHECK(v_hit.y() > -40.0 + 0.5);     // slowed down by both rods
+  CHECK(std::abs(v_hit.x()) < 1e-6);  // symmetric squeeze
+}

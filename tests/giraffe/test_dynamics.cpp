@@ -1,0 +1,139 @@
+// Dynamics: natural frequencies vs Euler-Bernoulli, energy conservation of trapezoidal Newmark,
+// Rayleigh calibration of the paper (Sect. 6.1, Fig. 9), prescribed sine motion.
+#include "giraffe/damping_calibration.hpp"
+#include "giraffe/model.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+using namespace giraffe;
+using Eigen::Vector3d;
+
+namespace {
+
+// The paper's nylon rod (Sect. 6.1): d = 5 mm, L = 50 mm, E = 1 GPa, nu = 0.45, rho = 1300.
+ModelDef nylon_rod(int elements) {
+  ModelDef d;
+  d.materials.push_back({"nylon", 1e9, 0.45, 1300.0});
+  RodDef rod;
+  rod.name = "post";
+  rod.material = 0;
+  rod.diameter = 0.005;
+  rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(0, 0, 0.05), elements, ElementType::quadratic);
+  rod.supports.push_back(SupportDef{});
+  d.rods.push_back(rod);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("cantilever natural frequencies match Euler-Bernoulli", "[giraffe][dynamics]") {
+  ModelDef d = nylon_rod(10);
+  d.rods[0].nodes = straight_nodes(Vector3d::Zero(), Vector3d(0, 0, 0.5), 10, ElementType::quadratic);  // L/d = 100
+  const double area = std::numbers::pi * 0.005 * 0.005 / 4, inertia = std::numbers::pi * std::pow(0.005, 4) / 64;
+  const double c = std::sqrt(1e9 * inertia / (1300 * area)) / (0.5 * 0.5);
+  const std::vector<double> w = Model(d).natural_frequencies(6);
+  // bending modes come in pairs (t1, t2); beta_n L = 1.87510, 4.69409, 7.85476
+  const double bl[3] = {1.87510, 4.69409, 7.85476};
+  for (int k = 0; k < 3; ++k) {
+    INFO("mode " << k << " omega " << w[2 * k] << " EB " << bl[k] * bl[k] * c);
+    CHECK(w[2 * k] == Approx(bl[k] * bl[k] * c).epsilon(k == 0 ? 1e-3 : 5e-3));
+    CHECK(w[2 * k + 1] == Approx(w[2 * k]).epsilon(1e-7));
+  }
+}
+
+TEST_CASE("undamped free vibration conserves energy with trapezoidal Newmark", "[giraffe][dynamics]") {
+  // design note §13: 8 x 3-node, EI = 1, EA = GA = 1e4, rhoA = 1, v(s) = 5 s^2 (0, 1, 0.6)
+  ModelDef d;
+  RodDef rod;
+  rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(1, 0, 0), 8, ElementType::quadratic);
+  SectionDef s;
+  s.EI1 = s.EI2 = s.GJ = 1.0;
+  s.EA = s.GA1 = s.GA2 = 1e4;
+  s.rhoA = 1.0;
+  s.rhoI1 = s.rhoI2 = 1e-3;
+  rod.section = s;
+  rod.supports.push_back(SupportDef{});
+  d.rods.push_back(rod);
+  Model m(d);
+  for (int i = 0; i < m.node_count(); ++i) {
+    const double x = m.position(i).x();
+    m.set_velocity(i, 5 * x * x * Vector3d(0, 1, 0.6), Vector3d::Zero());
+  }
+  const double e0 = m.energies().kinetic;
+  double worst = 0.0, excursion = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const StepStatus st = m.step(0.005);
+    REQUIRE(st.converged);
+    const Energies e = m.energies();
+    worst = std::max(worst, std::abs(e.kinetic + e.strain - e0) / e0);
+    excursion = std::max(excursion, (m.position(16) - Vector3d(1, 0, 0)).norm());
+  }
+  INFO("max |E - E0| / E0 = " << worst << ", tip excursion " << excursion);
+  CHECK(excursion > 1.0);  // large motion (note: 1.27 L)
+  CHECK(worst < 3e-3);     // note §13: 8.7e-4 (its rotary inertia is not stated)
+}
+
+TEST_CASE("generalized-alpha dissipates, trapezoidal does not", "[giraffe][dynamics]") {
+  ModelDef d = nylon_rod(5);
+  d.loads.push_back({0, 10, Vector3d(0.01, 0, 0), Vector3d::Zero(), {HistoryType::triangle, 0, 5e-5, 1e-4, 0, 0, {}, {}}});
+  d.solver.newmark.rho_inf = 0.0;  // strongest dissipation
+  Model m(d);
+  double e_peak = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const StepStatus st = m.step(4e-4);  // coarse: ~10 steps per period
+    INFO(st.message);
+    REQUIRE(st.converged);
+    e_peak = std::max(e_peak, m.energies().kinetic + m.energies().strain);
+  }
+  CHECK(m.energies().kinetic + m.energies().strain < 1e-3 * e_peak);
+}
+
+TEST_CASE("Rayleigh calibration of the paper: beta = 2 xi / omega1 and log decrement", "[giraffe][dynamics][damping]") {
+  ModelDef d = nylon_rod(10);
+  const double omega1 = first_frequency(d);
+  const double beta = rayleigh_beta(0.2, omega1);
+  INFO("omega1 " << omega1 << " beta " << beta);
+  CHECK(beta == Approx(2.55e-4).epsilon(0.03));  // paper: 2.55e-4 s
+  d.rods[0].rayleigh.beta = beta;
+  // low-intensity triangular impulse at the tip in y (Fig. 9)
+  d.loads.push_back({0, 20, Vector3d(0, 0.05, 0), Vector3d::Zero(), {HistoryType::triangle, 0, 5e-5, 1e-4, 0, 0, {}, {}}});
+  Model m(d);
+  std::vector<double> t, y;
+  for (int k = 0; k < 500; ++k) {
+    REQUIRE(m.step(2e-5).converged);
+    t.push_back(m.time());
+    y.push_back(m.position(20).y());
+  }
+  const double xi = damping_ratio_from_peaks(t, y, 1e-4);
+  CHECK(xi == Approx(0.2).margin(0.01));
+  const Energies e = m.energies();
+  CHECK(e.dissipated > 0.0);
+  CHECK(e.kinetic + e.strain + e.dissipated == Approx(e.external_work).epsilon(0.02));
+}
+
+TEST_CASE("a rod driven by a sine motion follows it and reports the driving force", "[giraffe][dynamics][supports]") {
+  ModelDef d = nylon_rod(4);
+  d.rods[0].supports.clear();
+  SupportDef all;
+  all.node = kAllNodes;
+  all.fix = {true, false, false, false, false, false};  // ux of every node driven
+  all.motion = MotionDef{Vector3d(0.025, 0, 0), {HistoryType::sine, 0, 0, 0, 4.0, 0.0, {}, {}}};
+  d.rods[0].supports.push_back(all);
+  SupportDef base;  // base held in y, z and rotations
+  base.fix = {false, true, true, true, true, true};
+  d.rods[0].supports.push_back(base);
+  Model m(d);
+  for (int k = 0; k < 50; ++k) REQUIRE(m.step(1e-3).converged);
+  const double ux = 0.025 * std::sin(2 * std::numbers::pi * 4.0 * m.time());
+  for (int i = 0; i < m.node_count(); ++i) CHECK(m.position(i).x() - 0.0 == Approx(ux).margin(1e-12));
+  // total driving force = mass * acceleration of the rigid translation
+  double fx = 0.0;
+  for (int s = 0; s < m.node_count(); ++s) fx += m.reactions()[static_cast<std::size_t>(s)].values[0];
+  const double mass = 1300 * std::numbers::pi * 0.005 * 0.005 / 4 * 0.05;
+  double ax = 0.0;
+  for (int i = 0; i < m.node_count(); ++i) ax = m.acceleration(i).x();
+  CHECK(fx == Approx(mass * ax).epsilon(1e-6));
+}

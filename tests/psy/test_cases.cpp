@@ -1,0 +1,35 @@
+// The documented cases, run in code with the same data as their case.json, checking the
+// metric their README promises (the JSON reader itself is tested with psy_io).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "psy/world.hpp"
+#include "scene_helpers.hpp"
+
+using namespace psy;
+
+// cases/03_bouncing_particle: first impact at sqrt(2 h / g) = 0.1428 s, rebound apex
+// e^2 h = 0.025 m above the touching height (e = 0.5 from xi = 0.1967) in the limit dt -> 0.
+// dt "auto" = t_c/20 (Eq. 37) resolves the contact with ~20 steps, which lowers e by ~1 %
+// (0.4954 here; 0.2 % at 1000 steps per contact in test_impact.cpp), so the apex is within
+// 2 e-error = 2 %; 3 % is asserted.
+TEST_CASE("case 03: bouncing particle, first impact and apex", "[psy][cases]") {
+  SceneDef def;
+  def.materials = {psy_test::material(63e9, 0.23, 2500)};
+  def.particles = {psy_test::particle(Vec3(0, 0, 0.11), Vec3::Zero(), 0.01)};
+  def.gravity = Vec3(0, 0, -9.81);
+  def.walls = {psy_test::floor_wall()};
+  def.grain_wall.damping_ratio = 0.1967;
+  World w(def);  // dt auto
+  double t_impact = 0.0, apex = 0.0;
+  bool bounced = false;
+  while (w.time() < 0.28) {
+    w.step();
+    const double z = w.particles().position[0].z();
+    if (t_impact == 0.0 && z < 0.01) t_impact = w.time();
+    if (t_impact > 0.0 && w.particles().velocity[0].z() > 0.0) bounced = true;
+    if (bounced) apex = std::max(apex, z - 0.01);
+  }
+  CHECK(t_impact == Approx(std::sqrt(0.2 / 9.81)).epsilon(1e-3));
+  CHECK(apex == Approx(0.025).epsilon(0.03));
+}
