@@ -1,15 +1,9 @@
 # giraffe: the rod FEM solver (library) and the host executable that runs any case.
 file(GLOB GIRAFFE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(NOT GIRAFFE_SOURCES)  # bootstrap: the library is being written
-  return()
-endif()
 add_library(giraffe STATIC ${GIRAFFE_SOURCES})
 target_include_directories(giraffe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(giraffe PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::all OpenMP::OpenMP_CXX)
 
-if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
-  return()
-endif()
 add_executable(giraffe_exe app/main.cpp)
 set_target_properties(giraffe_exe PROPERTIES OUTPUT_NAME giraffe RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(giraffe_exe PRIVATE coupling)

@@ -7,9 +7,6 @@ target_link_libraries(test_main PUBLIC Catch2::Catch2)
 
 function(add_library_tests name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
-  if(NOT sources OR NOT TARGET ${name})  # bootstrap
-    return()
-  endif()
   add_executable(test_${name} ${sources})
   target_link_libraries(test_${name} PRIVATE test_main ${ARGN})
   target_compile_definitions(test_${name} PRIVATE

@@ -117,9 +117,22 @@ void CoupledSimulation::check_grains() const {
 void CoupledSimulation::dem_substep() {
   const psy::ParticleStore& p = world_->particles();
   x_mid_ = p.position;  // scratch: positions before the substep
+  const double before = drag_power();
   world_->step();
+  drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
   for (std::size_t i = 0; i < p.size(); ++i) work_on_grains_ += f_str_[i].dot(p.position[i] - x_mid_[i]);
   check_grains();
+}
+
+double CoupledSimulation::drag_power() const {
+  // Eq. (4): c_F |v - v_F|^2 summed over grains [W]; psy takes the drag trapezoidally (implicit
+  // closing half-kick), so the trapezoidal rule on this power is its discrete dissipation.
+  const double c = def_.scene.drag;
+  if (c == 0.0) return 0.0;
+  const psy::ParticleStore& p = world_->particles();
+  double P = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) P += c * (p.velocity[i] - def_.scene.fluid_velocity).squaredNorm();
+  return P;
 }
 
 void CoupledSimulation::advance() {
@@ -158,7 +171,9 @@ void CoupledSimulation::advance() {
     const psy::ParticleStore& p = world_->particles();
     x_mid_ = p.position;
     world_->set_external_loads(f_new_, m_new_);
+    const double before = drag_power();
     world_->step();
+    drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
     double mismatch = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       work_on_grains_ += 0.5 * (f_str_[i] + f_new_[i]).dot(p.position[i] - x_mid_[i]);
@@ -292,6 +307,7 @@ SystemEnergy CoupledSimulation::energy() const {
     e.grain_contact = world_->contact_energy();
     e.grain_gravity_work = initial_grain_potential_ - world_->potential_energy();
     e.grain_rod_work_on_grains = work_on_grains_;
+    e.grain_drag_dissipated = drag_dissipated_;
   }
   for (const Group& g : groups_) {
     const giraffe::Energies r = g.model->energies();

@@ -256,13 +256,6 @@ void RodElement<NN>::commit(const ElementTrial<NN>& t) {
 }
 
 template <int NN>
-double RodElement<NN>::reference_length() const {
-  double l = 0.0;
-  for (const MassPoint& mp : mass_) l += mp.wj;
-  return l;
-}
-
-template <int NN>
 double RodElement<NN>::triad_misalignment() const {
   double e = 0.0;
   for (const GaussPoint& gp : gauss_) e = std::max(e, (gp.gamma0 - Vector3d::UnitZ()).norm());

@@ -62,6 +62,7 @@ World::World(const SceneDef& def) : def_(def) {
                                    : (n > 0 ? 0.2 * r_sum / static_cast<double>(n) : 0.0);
   near_field_cutoff_ = def_.grain_grain.near_field.cutoff;
   walls_ = expand_walls(def_.walls);
+  if (walls_.size() > 65535) throw std::invalid_argument("psy::World: more than 65535 wall planes");
   build_material_tables();
   external_force_.assign(n, Vec3::Zero());
   external_moment_.assign(n, Vec3::Zero());
@@ -116,6 +117,23 @@ void World::build_material_tables() {
     }
 }
 
+// A particle moves less than skin/2 until the next rebuild, so a fixed plane farther than
+// r + skin now cannot touch it before then (and any contact it had was dropped already).
+// Moving planes are candidates of every particle.
+void World::build_wall_candidates() {
+  const ParticleStore& p = particles_;
+  const std::size_t n = p.size();
+  wall_candidate_row_.assign(n + 1, 0);
+  wall_candidates_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+      if (walls_[w].motion.type != MotionDef::Type::none ||
+          plane_distance(walls_[w], p.position[i], position_time_) < p.radius[i] + skin_)
+        wall_candidates_.push_back(static_cast<std::uint16_t>(w));
+    wall_candidate_row_[i + 1] = static_cast<std::uint32_t>(wall_candidates_.size());
+  }
+}
+
 void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec3> moments) {
   if (forces.size() != particles_.size() || moments.size() != particles_.size())
     throw std::invalid_argument("psy::World::set_external_loads: one load per particle expected");
@@ -123,12 +141,11 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
   external_moment_.assign(moments.begin(), moments.end());
 }
 
-PairProperties World::grain_pair(std::size_t i, std::size_t j) const {
-  const ParticleStore& p = particles_;
-  const std::size_t nm = def_.materials.size();
-  const PairMaterial& m = grain_materials_[p.material[i] * nm + p.material[j]];
-  return {effective_radius(p.radius[i], p.radius[j]), m.modulus, m.shear_modulus,
-          effective_mass(p.mass[i], p.mass[j]), m.damping_ratio, m.friction};
+PairProperties World::grain_pair(double ri, double mi, int ai, double rj, double mj,
+                                 int aj) const {
+  const PairMaterial& m = grain_materials_[ai * def_.materials.size() + aj];
+  return {effective_radius(ri, rj), m.modulus, m.shear_modulus, effective_mass(mi, mj),
+          m.damping_ratio, m.friction};
 }
 
 PairProperties World::grain_wall(std::size_t i, std::size_t w) const {
@@ -164,6 +181,7 @@ void World::run_stage(Stage s) {
         pair_active_.resize(neighbors_.size());
         for (std::size_t k = 0; k < neighbors_.size(); ++k)
           pair_active_[k] = !neighbors_.history()[k].isZero(0.0);
+        build_wall_candidates();
       }
       break;
     case Stage::body_loads:
@@ -183,13 +201,13 @@ void World::run_stage(Stage s) {
 }
 
 bool World::pair_load(std::size_t k, Vec3& force, Vec3& torque) {
-  const ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_grain;
   std::vector<Vec3>& history = neighbors_.history();
-  const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
-  const Vec3 d = p.position[j] - p.position[i];
+  const PairView& a = view_[neighbors_.first(k)];
+  const PairView& b = view_[neighbors_.second(k)];
+  const Vec3 d = b.x - a.x;
   const double dist2 = d.squaredNorm();
-  const double touch = p.radius[i] + p.radius[j];
+  const double touch = a.r + b.r;
   const bool contact = dist2 < touch * touch && dist2 > 0.0;
   const bool near = dist2 < near_field_cutoff_ * near_field_cutoff_ && dist2 > 0.0;
   if (!contact) {
@@ -203,17 +221,15 @@ bool World::pair_load(std::size_t k, Vec3& force, Vec3& torque) {
     ContactKinematics kin;
     kin.normal = d / dist;
     kin.overlap = touch - dist;
-    kin.overlap_rate = -(p.velocity[j] - p.velocity[i]).dot(kin.normal);
+    kin.overlap_rate = -(b.v - a.v).dot(kin.normal);
     kin.sliding_velocity =
-        sliding_velocity(law.sliding_velocity, kin.normal, p.velocity[i], p.angular_velocity[i],
-                         p.radius[i], p.velocity[j], p.angular_velocity[j], p.radius[j]);
+        sliding_velocity(law.sliding_velocity, kin.normal, a.v, a.w, a.r, b.v, b.w, b.r);
     // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
-    double inv_mt = p.inv_mass[i] + p.inv_mass[j];
+    double inv_mt = a.inv_m + b.inv_m;
     if (law.sliding_velocity == SlidingVelocity::contact_point)
-      inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
-                p.radius[j] * p.radius[j] * p.inv_inertia[j];
+      inv_mt += a.r * a.r * a.inv_j + b.r * b.r * b.inv_j;
     kin.tangential_mass = 1.0 / inv_mt;
-    const PairProperties props = grain_pair(i, j);
+    const PairProperties props = grain_pair(a.r, a.m, a.material, b.r, b.m, b.material);
     const double fn = hertz_normal_force(kin, props);
     Vec3 ft;
     if (law.tangential == TangentialLaw::stick_slip) {
@@ -248,6 +264,11 @@ void World::compute_body_loads() {
 void World::compute_pair_forces() {
   ParticleStore& p = particles_;
   const std::size_t np = neighbors_.size(), n = p.size();
+  view_.resize(n);
+#pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
+  for (std::size_t i = 0; i < n; ++i)
+    view_[i] = {p.position[i], p.radius[i], p.velocity[i], p.inv_mass[i], p.angular_velocity[i],
+                p.inv_inertia[i], p.mass[i], p.material[i]};
   if (omp_get_max_threads() == 1 || np <= detail::min_parallel_items) {
     // One thread: apply each pair to both particles at once, no per-pair storage.
     Vec3 force, torque;
@@ -303,7 +324,8 @@ void World::compute_wall_loads() {
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = p.force[i], m = p.moment[i];
     const double ri = p.radius[i];
-    for (std::size_t w = 0; w < nw; ++w) {
+    for (std::uint32_t c = wall_candidate_row_[i]; c < wall_candidate_row_[i + 1]; ++c) {
+      const std::size_t w = wall_candidates_[c];
       const double gap = (p.position[i] - wall_point_[w]).dot(walls_[w].normal);
       unsigned char& touching = wall_touching_[i * nw + w];
       if (gap >= ri) {
@@ -362,7 +384,10 @@ double World::contact_energy() const {
   for (std::size_t k = 0; k < neighbors_.size(); ++k) {
     const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
     const double overlap = p.radius[i] + p.radius[j] - (p.position[j] - p.position[i]).norm();
-    if (overlap > 0.0) e += hertz_energy(grain_pair(i, j), overlap);
+    if (overlap > 0.0)
+      e += hertz_energy(grain_pair(p.radius[i], p.mass[i], p.material[i], p.radius[j], p.mass[j],
+                                   p.material[j]),
+                        overlap);
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (std::size_t i = 0; i < p.size(); ++i) {

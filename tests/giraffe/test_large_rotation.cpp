@@ -142,4 +142,10 @@ TEST_CASE("two collinear rods welded at a node act as one rod", "[giraffe][stati
   REQUIRE(b.solve_static(5).converged);
   CHECK((b.position(21) - a.position(20)).norm() < 1e-9);
   CHECK((b.position(10) - b.position(11)).norm() < 1e-14);
+  CHECK_FALSE(b.rod_at_rest(0, 1.0));  // loaded through the weld
+  ModelDef quiet = straight(4, ElementType::linear, 1.0);
+  CHECK(Model(quiet).rod_at_rest(0, 1.0));
+  quiet.loads.push_back({0, 4, Vector3d(1, 0, 0), Vector3d::Zero(), {HistoryType::ramp, 0.5, 0.0, 0.6, 0, 0, {}, {}}});
+  CHECK(Model(quiet).rod_at_rest(0, 0.4));   // load starts after the horizon
+  CHECK_FALSE(Model(quiet).rod_at_rest(0, 1.0));
 }

@@ -45,8 +45,10 @@ void randomise_velocities(SceneDef& def, unsigned seed) {
 }  // namespace
 
 // Elastic, frictionless: E = kinetic + gravity + Hertz elastic energy is conserved up to the
-// O(dt^2) error of velocity-Verlet, which is bounded (no drift). dt = t_c/20 (Eq. 37, about
-// 1e-4 relative per impact in the impact tests); halving dt must cut the error about 4x.
+// O(dt^2) error of velocity-Verlet, which is bounded (no drift). Measured at dt = t_c/20
+// (Eq. 37): max |E - E0|/E0 = 1.6e-5 over 0.05 s (~25k contact-steps), 2.9e-6 at dt/2,
+// 9.2e-7 at dt/4. Asserted: below 1e-4, and at least 3x smaller at dt/2 (4x for O(dt^2);
+// single worst samples scatter around that).
 TEST_CASE("energy conservation of an elastic frictionless box", "[psy][conservation]") {
   SceneDef def = gas_in_box(300, 3);
   def.gravity = Vec3(0, 0, -9.81);
@@ -70,7 +72,7 @@ TEST_CASE("energy conservation of an elastic frictionless box", "[psy][conservat
   const double err1 = max_error(1.0, dt1);
   const double err2 = max_error(0.5, dt2);
   INFO("dt " << dt1 << " error " << err1 << "; dt " << dt2 << " error " << err2);
-  CHECK(err1 < 1e-3);
+  CHECK(err1 < 1e-4);
   CHECK(err1 / err2 > 3.0);
 }
 

@@ -41,6 +41,7 @@ struct SystemEnergy {
   double grain_rod_contact = 0.0;   // 1/2 eps_n g^2, Eq. (24)
   double rod_dissipated = 0.0;      // Rayleigh and rod-rod damping, giraffe
   double grain_rod_dissipated = 0.0;  // c_n (v.n)^2 (Eq. 34) and friction, time-integrated
+  double grain_drag_dissipated = 0.0; // fluid drag of Eq. (4), time-integrated here
   double rod_external_work = 0.0;   // loads, rod gravity, prescribed support motions, giraffe
   double grain_gravity_work = 0.0;  // m g . (x - x0) summed over grains
   double grain_rod_work_on_grains = 0.0;  // work of f_str on the grains (trapezoidal)
@@ -48,10 +49,10 @@ struct SystemEnergy {
 
   double kinetic() const { return grain_kinetic + rod_kinetic; }
   double contact() const { return grain_contact + rod_contact + grain_rod_contact; }
-  double dissipated() const { return rod_dissipated + grain_rod_dissipated; }
+  double dissipated() const { return rod_dissipated + grain_rod_dissipated + grain_drag_dissipated; }
   double external_work() const { return rod_external_work + grain_gravity_work; }
-  // Conserved up to time-integration error when psy dissipates nothing (no grain damping,
-  // friction, drag or moving walls: psy reports no dissipated energy yet).
+  // Conserved up to time-integration error when psy dissipates nothing in grain-grain and
+  // grain-wall contacts (damping, friction) and no wall moves: psy reports neither yet.
   double total() const { return kinetic() + rod_strain + contact() + dissipated() - external_work(); }
 };
 
@@ -114,6 +115,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   void solve_rods(double t0, double t1, bool with_grains);
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
   void check_grains() const;
+  double drag_power() const;  // [W]
 
   CaseDef def_;
   std::unique_ptr<psy::World> world_;
@@ -136,6 +138,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   double half_travel_ = 0.0;  // largest half travel of a grain over the step [m]
   double initial_grain_potential_ = 0.0;
   double work_on_grains_ = 0.0;
+  double drag_dissipated_ = 0.0;  // [J]
   bool quiet_ = true;
   bool static_ = false;  // static rod analysis: advance() solves all load increments
   bool warned_prediction_ = false, warned_margin_ = false;

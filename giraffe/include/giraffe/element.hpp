@@ -60,8 +60,6 @@ class RodElement {
   /// Accept the trial increments (note §7): Lambda_i <- Q(Delta alpha_g) Lambda_i, k_i <- k_{i+1}.
   void commit(const ElementTrial<NN>& t);
 
-  /// Reference length [m] (integral of J).
-  double reference_length() const;
   /// max over Gauss points of |Gamma_0 - e3| (triad alignment check, note §12).
   double triad_misalignment() const;
 

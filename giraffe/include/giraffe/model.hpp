@@ -34,7 +34,7 @@ struct NewtonStatus {
 
 /// Result of Model::step / Model::solve_static.
 struct StepStatus {
-  bool converged = false;  ///< false: the state is restored to the start of the call
+  bool converged = false;  ///< false: the model stays at its last converged (sub)step, time() tells where
   int substeps = 0;        ///< converged substeps (1 without cut-back)
   int cuts = 0;            ///< number of halvings
   int iterations = 0;      ///< Newton iterations over all attempts

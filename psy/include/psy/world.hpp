@@ -13,6 +13,7 @@
 //   closing_kick   v += dt/2 f/m with the drag of Eq. (4) taken implicitly
 // Every stage runs over an index range with OpenMP; no stage allocates once the lists are warm.
 #include <array>
+#include <cstdint>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -74,6 +75,7 @@ class World {
     double modulus = 0.0, shear_modulus = 0.0, damping_ratio = 0.0, friction = 0.0;
   };
   void build_material_tables();
+  void build_wall_candidates();
   void run_stage(Stage s);
   // Load of pair k on its first particle (force, and n x f_t for the moments); false when the
   // pair exerts none. Updates the pair's stick-slip history.
@@ -81,7 +83,7 @@ class World {
   void compute_body_loads();
   void compute_pair_forces();
   void compute_wall_loads();
-  PairProperties grain_pair(std::size_t i, std::size_t j) const;
+  PairProperties grain_pair(double ri, double mi, int ai, double rj, double mj, int aj) const;
   PairProperties grain_wall(std::size_t i, std::size_t w) const;
 
   SceneDef def_;
@@ -89,11 +91,26 @@ class World {
   std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
   NeighborList neighbors_;
+  // Per-step copy of what the pair kernel reads of each particle: two cache lines per partner
+  // instead of eight arrays. The state itself stays in the structure of arrays.
+  struct PairView {
+    Vec3 x;
+    double r;
+    Vec3 v;
+    double inv_m;
+    Vec3 w;
+    double inv_j;
+    double m;
+    int material;
+  };
+  std::vector<PairView> view_;
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
   std::vector<unsigned char> pair_active_;  // 1: the pair exerted a load this step
   std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
   std::vector<Vec3> wall_history_;
+  std::vector<std::uint32_t> wall_candidate_row_;  // CSR per particle into wall_candidates_
+  std::vector<std::uint16_t> wall_candidates_;     // planes it may touch before the next rebuild
   std::vector<unsigned char> wall_touching_;  // 1 while (particle, plane) touch: spares reading h  // stick-slip h per (particle, plane), row-major [m]
   std::vector<PairMaterial> grain_materials_;  // [a * M + b]
   std::vector<PairMaterial> wall_materials_;   // [w * M + a]
