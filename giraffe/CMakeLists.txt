@@ -11,4 +11,4 @@ target_link_libraries(giraffe_exe PRIVATE coupling)
 # Benchmark of the rod Newton iteration (scripts/bench_rod_newton.sh); never a CI gate.
 add_executable(bench_rod_newton bench/bench_rod_newton.cpp)
 set_target_properties(bench_rod_newton PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(bench_rod_newton PRIVATE giraffe)
+target_link_libraries(bench_rod_newton PRIVATE giraffe OpenMP::OpenMP_CXX)

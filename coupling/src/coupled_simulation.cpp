@@ -238,14 +238,24 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     msg << " did not converge (" << g.pairs.size() << " grain-rod candidates): " << st.message;
     throw psy::io::RunFailure(msg.str());
   };
-  if (g.pairs.empty()) {
-    bool rest = true;
-    for (std::size_t k = 0; rest && k < g.rods.size(); ++k)
-      rest = model.rod_at_rest(static_cast<int>(k), t1 - model.time());
-    if (rest) {
-      ++stats_.group_skips;
-      return;
+  // A group at rest stays exactly at rest when no candidate touches its unmoved nodes at any
+  // (sub)step end: its residual is zero at a zero increment. Such a group needs no solve.
+  bool rest = true;
+  for (std::size_t k = 0; rest && k < g.rods.size(); ++k)
+    rest = model.rod_at_rest(static_cast<int>(k), t1 - model.time());
+  for (std::size_t k = 0; rest && k < g.pairs.size(); ++k) {
+    const CandidatePair& c = g.pairs[k];
+    const Eigen::Vector3d& a = x_start_[c.grain];
+    const Eigen::Vector3d& b = x_end_[c.grain];
+    const double touch = g.radius[static_cast<std::size_t>(c.node)] + world_->particles().radius[c.grain];
+    for (int j = 1; rest && j <= fem_substeps_; ++j) {
+      const Eigen::Vector3d x = a + (static_cast<double>(j) / fem_substeps_) * (b - a);
+      rest = (x - g.scratch[static_cast<std::size_t>(c.node)]).squaredNorm() >= touch * touch;
     }
+  }
+  if (rest) {
+    ++stats_.group_skips;
+    return;
   }
   // A skipped group is behind the host. Without loads or prescribed motions its equations do
   // not depend on time, so it goes on from its own clock; otherwise it catches up first (at

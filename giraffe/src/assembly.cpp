@@ -1,6 +1,12 @@
 // Assembly of the global residual R and tangent K of one Newton iteration: elements (internal,
 // inertia, Rayleigh damping), nodal loads with the moment load stiffness (note §5), gravity,
 // rod-rod contact (Sect. 3.2) and the ExternalContribution hook.
+//
+// K is written straight into the CSC values of a pattern computed once (build_element_pattern):
+// every element entry has a precomputed value slot. Blocks outside that pattern (rod-rod contact
+// pairs and coupling stiffness between arbitrary nodes) are collected per iteration; the pattern
+// extended by them is cached under the set of such blocks (newton_matrix), so the symbolic LU is
+// redone only when that set changes. The element loop runs in parallel, one colour at a time.
 #include "model_impl.hpp"
 
 #include "giraffe/history.hpp"
@@ -13,21 +19,20 @@ namespace giraffe {
 
 namespace {
 
-// Adds element-level r (all equations) and K (free x free) into the assembly.
-template <int N>
-void scatter(const Model::Impl& m, const std::array<int, N>& eqs, const Eigen::Matrix<double, N, 1>& r,
-             const Eigen::Matrix<double, N, N>* k, VectorXd& residual,
-             std::vector<Eigen::Triplet<double, int>>& triplets) {
-  for (int i = 0; i < N; ++i) residual[eqs[i]] += r[i];
-  if (k == nullptr) return;
-  for (int j = 0; j < N; ++j) {
-    const int cj = m.equation[static_cast<std::size_t>(eqs[j])];
-    if (cj < 0) continue;
-    for (int i = 0; i < N; ++i) {
-      const int ri = m.equation[static_cast<std::size_t>(eqs[i])];
-      if (ri >= 0 && (*k)(i, j) != 0.0) triplets.emplace_back(ri, cj, (*k)(i, j));
-    }
+/// Element loops with fewer elements per colour than this stay serial (thread start-up costs
+/// more than the work).
+constexpr int kParallelMin = 64;
+
+template <int NN>
+ElementTrial<NN> make_trial(const Model::Impl& m, const ElementRef& e) {
+  ElementTrial<NN> t;
+  for (int a = 0; a < NN; ++a) {
+    const int g = e.nodes[static_cast<std::size_t>(a)];
+    t.x[a] = m.x[static_cast<std::size_t>(g)];
+    t.du[a] = m.du(g);
+    t.dalpha[a] = m.dalpha(g);
   }
+  return t;
 }
 
 template <int NN>
@@ -38,6 +43,24 @@ std::array<int, 6 * NN> element_equations(const Model::Impl& m, const ElementRef
   return eqs;
 }
 
+// Adds a 3x3 block d r_{row, ki0..} / d q_{col, kj0..} to K: straight into the element pattern
+// when the block is there (values only with a tangent), otherwise as an extra block (always, so
+// the extra-block key of the iteration is known even without a tangent).
+void add_block(const Model::Impl& m, Assembly& a, int row_node, int ki0, int col_node, int kj0, const Matrix3d& k) {
+  const int rn = m.dof_node[static_cast<std::size_t>(row_node)], cn = m.dof_node[static_cast<std::size_t>(col_node)];
+  if (!m.element_pattern.has_block(rn, cn)) {
+    a.extra_blocks.push_back({rn, cn, ki0, kj0, k});
+    return;
+  }
+  if (!a.with_tangent) return;
+  double* values = a.k.valuePtr();
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const int s = m.element_pattern.slot(rn, ki0 + i, cn, kj0 + j);
+      if (s >= 0) values[s] += k(i, j);
+    }
+}
+
 class Sink final : public ContributionSink {
  public:
   Sink(const Model::Impl& m, Assembly& a) : m_(m), a_(a) {}
@@ -46,16 +69,7 @@ class Sink final : public ContributionSink {
     a_.residual.segment<3>(e) += r;
     a_.extra_force.segment<3>(e) += r;
   }
-  void add_stiffness(int row_node, int col_node, const Matrix3d& k) override {
-    for (int j = 0; j < 3; ++j) {
-      const int cj = m_.equation[static_cast<std::size_t>(m_.eq(col_node, j))];
-      if (cj < 0) continue;
-      for (int i = 0; i < 3; ++i) {
-        const int ri = m_.equation[static_cast<std::size_t>(m_.eq(row_node, i))];
-        if (ri >= 0) a_.triplets.emplace_back(ri, cj, k(i, j));
-      }
-    }
-  }
+  void add_stiffness(int row_node, int col_node, const Matrix3d& k) override { add_block(m_, a_, row_node, 0, col_node, 0, k); }
   void add_energy(double potential) override { a_.extra_energy += potential; }
   void add_dissipated_power(double power) override { a_.extra_power += power; }
 
@@ -64,17 +78,28 @@ class Sink final : public ContributionSink {
   Assembly& a_;
 };
 
+// One element: residual into a.residual (inertia also into `inertial`, Rayleigh into
+// a.damping_force), tangent into its precomputed slots of a.k, strain energy into
+// a.element_energy. Writes only entries of its own equation nodes, so the elements of one colour
+// run concurrently and every sum is formed in the same order whatever the thread count.
 template <int NN>
-void assemble_element(const Model::Impl& m, const ElementRef& e, const RodElement<NN>& el, const ElementTrial<NN>& t,
-                      Assembly& a, VectorXd& inertial) {
+void assemble_element(const Model::Impl& m, std::size_t index, Assembly& a, VectorXd& inertial) {
   using Vec = typename RodElement<NN>::Vec;
   using Mat = typename RodElement<NN>::Mat;
+  constexpr int kDofs = 6 * NN;
+  const ElementRef& e = m.elements[index];
+  const RodElement<NN>* el = nullptr;
+  if constexpr (NN == 2)
+    el = &m.el2[static_cast<std::size_t>(e.index)];
+  else
+    el = &m.el3[static_cast<std::size_t>(e.index)];
+  const ElementTrial<NN> t = make_trial<NN>(m, e);
   const auto eqs = element_equations<NN>(m, e);
   const std::size_t rod = static_cast<std::size_t>(e.rod);
   Vec r = Vec::Zero();
   Mat k = Mat::Zero();
-  a.strain_energy += el.internal(*m.section[rod], t, r, &k);
-  const bool damped = m.damping[static_cast<std::size_t>(&e - m.elements.data())].size() > 0;
+  Mat* kp = a.with_tangent ? &k : nullptr;
+  a.element_energy[index] = el->internal(*m.section[rod], t, r, kp);
   if (m.dynamic) {
     ElementRates<NN> rates;
     rates.c_v = m.nm.a4;
@@ -87,12 +112,12 @@ void assemble_element(const Model::Impl& m, const ElementRef& e, const RodElemen
       rates.wdot_pred[n] = m.wdot_pred[g];
     }
     Vec ri = Vec::Zero();
-    el.inertia(m.inertia[rod], t, rates, ri, &k);
-    for (int i = 0; i < 6 * NN; ++i) inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
+    el->inertia(m.inertia[rod], t, rates, ri, kp);
+    for (int i = 0; i < kDofs; ++i) inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
     r += ri;
-    if (damped) {
+    const Eigen::MatrixXd& c = m.damping[index];
+    if (c.size() > 0) {
       // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8)
-      const Eigen::MatrixXd& c = m.damping[static_cast<std::size_t>(&e - m.elements.data())];
       Vec vel;
       Mat dv = Mat::Zero();
       for (int n = 0; n < NN; ++n) {
@@ -105,30 +130,95 @@ void assemble_element(const Model::Impl& m, const ElementRef& e, const RodElemen
             m.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
       }
       const Vec fd = c * vel;
-      for (int i = 0; i < 6 * NN; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
+      for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
       r += fd;
-      k.noalias() += c * dv;
+      if (kp != nullptr) k.noalias() += c * dv;
     }
   }
-  scatter<6 * NN>(m, eqs, r, &k, a.residual, a.triplets);
+  for (int i = 0; i < kDofs; ++i) a.residual[eqs[static_cast<std::size_t>(i)]] += r[i];
+  if (kp == nullptr) return;
+  const int* slots = m.element_slots.data() + m.element_slot_offset[index];
+  double* values = a.k.valuePtr();
+  for (int j = 0; j < kDofs; ++j)
+    for (int i = 0; i < kDofs; ++i) {
+      const int s = slots[j * kDofs + i];
+      if (s >= 0) values[s] += k(i, j);
+    }
 }
 
 }  // namespace
 
-template <int NN>
-static ElementTrial<NN> make_trial(const Model::Impl& m, const ElementRef& e) {
-  ElementTrial<NN> t;
-  for (int a = 0; a < NN; ++a) {
-    const int g = e.nodes[static_cast<std::size_t>(a)];
-    t.x[a] = m.x[static_cast<std::size_t>(g)];
-    t.du[a] = m.du(g);
-    t.dalpha[a] = m.dalpha(g);
-  }
-  return t;
-}
-
 ElementTrial<2> Model::Impl::trial2(const ElementRef& e) const { return make_trial<2>(*this, e); }
 ElementTrial<3> Model::Impl::trial3(const ElementRef& e) const { return make_trial<3>(*this, e); }
+
+void Model::Impl::build_element_pattern() {
+  numbering = FreeNumbering(equation);
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(equation_nodes));
+  for (int n = 0; n < equation_nodes; ++n) rows[static_cast<std::size_t>(n)].push_back(n);
+  for (const ElementRef& e : elements)
+    for (int a : e.nodes)
+      for (int b : e.nodes)
+        rows[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(b)])].push_back(dof_node[static_cast<std::size_t>(a)]);
+  element_pattern = BlockPattern(numbering, std::move(rows), free_equations);
+  // value slot of every entry of every element matrix (column-major, as Eigen stores it)
+  element_slot_offset.clear();
+  element_slots.clear();
+  for (const ElementRef& e : elements) {
+    element_slot_offset.push_back(static_cast<int>(element_slots.size()));
+    const int dofs = 6 * e.order;
+    for (int j = 0; j < dofs; ++j) {
+      const int cn = dof_node[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(j / 6)])];
+      for (int i = 0; i < dofs; ++i) {
+        const int rn = dof_node[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(i / 6)])];
+        element_slots.push_back(element_pattern.slot(rn, i % 6, cn, j % 6));
+      }
+    }
+  }
+  // greedy colouring in element order: an element takes the lowest colour not used by any
+  // element sharing one of its equation nodes (2 colours for a chain of elements)
+  element_colors.clear();
+  std::vector<std::vector<int>> node_colors(static_cast<std::size_t>(equation_nodes));
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    std::vector<int> used;
+    for (int a : elements[i].nodes) {
+      const auto& c = node_colors[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(a)])];
+      used.insert(used.end(), c.begin(), c.end());
+    }
+    int color = 0;
+    while (std::find(used.begin(), used.end(), color) != used.end()) ++color;
+    if (color == static_cast<int>(element_colors.size())) element_colors.emplace_back();
+    element_colors[static_cast<std::size_t>(color)].push_back(static_cast<int>(i));
+    for (int a : elements[i].nodes) node_colors[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(a)])].push_back(color);
+  }
+}
+
+const SparseMatrix& Model::Impl::newton_matrix(Assembly& a, std::vector<std::pair<int, int>>& key) {
+  key.clear();
+  for (const ExtraBlock& b : a.extra_blocks) key.emplace_back(b.row, b.col);
+  std::sort(key.begin(), key.end());
+  key.erase(std::unique(key.begin(), key.end()), key.end());
+  if (key.empty()) return a.k;
+  if (key != extended.key) {
+    std::vector<std::vector<int>> rows = element_pattern.rows();
+    for (const auto& [r, c] : key) rows[static_cast<std::size_t>(c)].push_back(r);
+    extended.pattern = BlockPattern(numbering, std::move(rows), free_equations);
+    extended.element_to_extended = embed_slots(element_pattern, extended.pattern, numbering);
+    extended.key = key;
+    ++extended.builds;
+  }
+  SparseMatrix& k = extended.pattern.matrix();
+  double* values = k.valuePtr();
+  std::fill(values, values + k.nonZeros(), 0.0);
+  const double* base = a.k.valuePtr();
+  for (std::size_t s = 0; s < extended.element_to_extended.size(); ++s) values[extended.element_to_extended[s]] = base[s];
+  for (const ExtraBlock& b : a.extra_blocks)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        const int s = extended.pattern.slot(b.row, b.ki0 + i, b.col, b.kj0 + j);
+        if (s >= 0) values[s] += b.k(i, j);
+      }
+  return k;
+}
 
 Vector3d Model::Impl::trial_velocity(int node) const {
   if (!dynamic) return Vector3d::Zero();
@@ -153,23 +243,36 @@ std::vector<Vector3d> Model::Impl::trial_velocities() const {
   return p;
 }
 
-void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int iteration) const {
+void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) {
   const Eigen::Index n = dq.size();
   a.residual.setZero(n);
   a.load.setZero(n);
   a.extra_force.setZero(n);
   a.damping_force.setZero(n);
-  a.triplets.clear();
+  a.with_tangent = with_tangent;
+  if (with_tangent) {
+    if (a.k.nonZeros() != element_pattern.matrix().nonZeros() || a.k.rows() != free_equations) a.k = element_pattern.matrix();
+    std::fill(a.k.valuePtr(), a.k.valuePtr() + a.k.nonZeros(), 0.0);
+  }
+  a.extra_blocks.clear();
+  a.element_energy.assign(elements.size(), 0.0);
   a.strain_energy = a.contact_energy = a.contact_power = a.extra_energy = a.extra_power = 0.0;
   a.contacts = 0;
   VectorXd inertial = VectorXd::Zero(n);
 
-  for (const ElementRef& e : elements) {
-    if (e.order == 2)
-      assemble_element<2>(*this, e, el2[static_cast<std::size_t>(e.index)], trial2(e), a, inertial);
-    else
-      assemble_element<3>(*this, e, el3[static_cast<std::size_t>(e.index)], trial3(e), a, inertial);
+  // colours in sequence, the elements of one colour in parallel (disjoint writes)
+  for (const std::vector<int>& color : element_colors) {
+    const int count = static_cast<int>(color.size());
+#pragma omp parallel for schedule(static) if (count >= kParallelMin)
+    for (int i = 0; i < count; ++i) {
+      const std::size_t e = static_cast<std::size_t>(color[static_cast<std::size_t>(i)]);
+      if (elements[e].order == 2)
+        assemble_element<2>(*this, e, a, inertial);
+      else
+        assemble_element<3>(*this, e, a, inertial);
+    }
   }
+  for (double e : a.element_energy) a.strain_energy += e;
   const VectorXd internal = a.residual - inertial;
 
   // nodal loads: dead force, and fixed-axis moment m.dtheta = (Xi^T m).dalpha with stiffness -V(m)
@@ -184,14 +287,7 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
     const Vector3d da = dalpha(g);
     a.residual.segment<3>(eq(g, 3)) -= xi_matrix(da).transpose() * mo;
     a.load.segment<3>(eq(g, 3)) += mo;
-    const Matrix3d kv = -v_matrix(da, mo);
-    for (int j = 0; j < 3; ++j) {
-      const int cj = equation[static_cast<std::size_t>(eq(g, 3 + j))];
-      for (int i = 0; i < 3 && cj >= 0; ++i) {
-        const int ri = equation[static_cast<std::size_t>(eq(g, 3 + i))];
-        if (ri >= 0) a.triplets.emplace_back(ri, cj, kv(i, j));
-      }
-    }
+    add_block(*this, a, g, 3, g, 3, -v_matrix(da, mo));
   }
   // gravity: consistent loads of rhoA g
   if (def.gravity.squaredNorm() > 0.0) {
@@ -236,10 +332,11 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
       ++a.contacts;
       a.contact_energy += p.energy;
       a.contact_power += p.power;
-      std::array<int, 12> eqs{};
-      for (int k = 0; k < 4; ++k)
-        for (int c = 0; c < 3; ++c) eqs[static_cast<std::size_t>(3 * k + c)] = eq(nd[static_cast<std::size_t>(k)], c);
-      scatter<12>(*this, eqs, p.r, &p.k, a.residual, a.triplets);
+      for (std::size_t k = 0; k < 4; ++k) {
+        a.residual.segment<3>(eq(nd[k], 0)) += p.r.segment<3>(static_cast<Eigen::Index>(3 * k));
+        for (std::size_t l = 0; l < 4; ++l)
+          add_block(*this, a, nd[k], 0, nd[l], 0, p.k.block<3, 3>(static_cast<Eigen::Index>(3 * k), static_cast<Eigen::Index>(3 * l)));
+      }
     }
   }
 

@@ -151,7 +151,7 @@ double RodElement<NN>::internal(const RodSection& section, const ElementTrial<NN
     rot.block<3, 3>(0, 0) = lambda;
     rot.block<3, 3>(3, 3) = lambda;
     const Matrix6d ds = rot * resp.tangent * rot.transpose();
-    Eigen::Matrix<double, 9, 9> kg = psi.transpose() * ds * psi;
+    Eigen::Matrix<double, 9, 9> kg = psi.transpose() * (ds * psi).eval();
     // geometric part G (note §6)
     const Matrix3d nt = skew(n);
     const Matrix3d mt = skew(m);
@@ -162,14 +162,19 @@ double RodElement<NN>::internal(const RodSection& section, const ElementTrial<NN
     kg.block<3, 3>(6, 3) += vm;
     kg.block<3, 3>(6, 6) += xi.transpose() * zs * nt * xi - v_matrix(da, dz.cross(n)) +
                             v_prime_matrix(da, dda, m) - dxi.transpose() * mt * xi;
-    // Delta N (9 x 6NN): rows (u', alpha', alpha)
-    Eigen::Matrix<double, 9, kDofs> dn = Eigen::Matrix<double, 9, kDofs>::Zero();
+    // K_e += w J Delta N^T kg Delta N, using the block structure of Delta N (note §5): node a's
+    // columns are [N_a' I, 0; 0, N_a' I; 0, N_a I] in the rows (u', alpha', alpha)
     for (int a = 0; a < NN; ++a) {
-      dn.template block<3, 3>(0, 6 * a).diagonal().setConstant(gp.dn[a]);
-      dn.template block<3, 3>(3, 6 * a + 3).diagonal().setConstant(gp.dn[a]);
-      dn.template block<3, 3>(6, 6 * a + 3).diagonal().setConstant(gp.n[a]);
+      Eigen::Matrix<double, 6, 9> p;  // Delta N_a^T kg
+      p.template topRows<3>() = gp.dn[a] * kg.template topRows<3>();
+      p.template bottomRows<3>() = gp.dn[a] * kg.template middleRows<3>(3) + gp.n[a] * kg.template bottomRows<3>();
+      for (int b = 0; b < NN; ++b) {
+        auto blk = k->template block<6, 6>(6 * a, 6 * b);
+        blk.template leftCols<3>() += (gp.wj * gp.dn[b]) * p.template leftCols<3>();
+        blk.template rightCols<3>() +=
+            gp.wj * (gp.dn[b] * p.template middleCols<3>(3) + gp.n[b] * p.template rightCols<3>());
+      }
     }
-    k->noalias() += gp.wj * (dn.transpose() * kg * dn);
   }
   return energy;
 }

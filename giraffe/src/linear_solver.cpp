@@ -13,6 +13,9 @@ struct SparseLu::Backend {
   virtual ~Backend() = default;
   virtual void analyze(const SparseMatrix& a) = 0;
   virtual bool factor(const SparseMatrix& a) = 0;
+  /// Numeric factorisation of a matrix with the pattern of the last factor() call; may reuse
+  /// that call's pivot sequence. Default: a full factorisation.
+  virtual bool refactor(const SparseMatrix& a) { return factor(a); }
   virtual void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
 };
 
@@ -32,7 +35,24 @@ class KluBackend final : public SparseLu::Backend {
     if (numeric_ != nullptr) klu_free_numeric(&numeric_, &common_);
     auto& m = const_cast<SparseMatrix&>(a);
     numeric_ = klu_factor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), symbolic_, &common_);
-    return numeric_ != nullptr && common_.status == KLU_OK;
+    if (numeric_ == nullptr || common_.status != KLU_OK) return false;
+    klu_rcond(symbolic_, numeric_, &common_);
+    pivot_rcond_ = common_.rcond;
+    return true;
+  }
+  // klu_refactor keeps the pivot order of the last klu_factor (no pivot search, no allocation:
+  // about 10x faster for rod matrices). Without pivoting it can lose accuracy when the values
+  // have changed much, so the cheap pivot-ratio estimate min|u_ii| / max|u_ii| (klu_rcond) is
+  // compared with that of the pivoted factorisation; a drop by more than kRefactorDrop, or a zero
+  // pivot, falls back to klu_factor.
+  bool refactor(const SparseMatrix& a) override {
+    if (numeric_ == nullptr) return factor(a);
+    auto& m = const_cast<SparseMatrix&>(a);
+    const int ok = klu_refactor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), symbolic_, numeric_, &common_);
+    if (ok == 1 && common_.status == KLU_OK && klu_rcond(symbolic_, numeric_, &common_) == 1 &&
+        common_.rcond >= kRefactorDrop * pivot_rcond_)
+      return true;
+    return factor(a);
   }
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
     x = b;
@@ -47,6 +67,8 @@ class KluBackend final : public SparseLu::Backend {
   klu_common common_{};
   klu_symbolic* symbolic_ = nullptr;
   klu_numeric* numeric_ = nullptr;
+  double pivot_rcond_ = 0.0;  // klu_rcond of the last pivoted factorisation
+  static constexpr double kRefactorDrop = 1e-3;
 };
 
 class UmfpackBackend final : public SparseLu::Backend {
@@ -109,8 +131,9 @@ bool SparseLu::factorize(const SparseMatrix& a) {
     outer_.assign(a.outerIndexPtr(), a.outerIndexPtr() + n + 1);
     inner_.assign(a.innerIndexPtr(), a.innerIndexPtr() + nnz);
     ++analyses_;
+    return backend_->factor(a);
   }
-  return backend_->factor(a);
+  return backend_->refactor(a);
 }
 
 void SparseLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const { backend_->solve(b, x); }

@@ -20,9 +20,8 @@ std::vector<double> Model::natural_frequencies(int count) const {
   Assembly a;
   m.assemble(a, nullptr, 0);
   m.dynamic = was_dynamic;
-  SparseMatrix ks(n, n);
-  ks.setFromTriplets(a.triplets.begin(), a.triplets.end());
-  Eigen::MatrixXd k = Eigen::MatrixXd(ks);
+  std::vector<std::pair<int, int>> key;
+  Eigen::MatrixXd k = Eigen::MatrixXd(m.newton_matrix(a, key));
   k = 0.5 * (k + k.transpose());  // symmetric at zero load stiffness (note §6)
   Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(n, n);
   for (const ElementRef& e : m.elements) {

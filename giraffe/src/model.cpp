@@ -174,6 +174,7 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
   last_damping_force = VectorXd::Zero(dq.size());
   damping.resize(elements.size());
   energy.kinetic = kinetic_energy();
+  build_element_pattern();
 }
 
 double Model::Impl::kinetic_energy() const {

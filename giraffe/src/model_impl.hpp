@@ -6,6 +6,7 @@
 #include "giraffe/linear_solver.hpp"
 #include "giraffe/model.hpp"
 #include "giraffe/newmark.hpp"
+#include "pattern.hpp"
 
 #include <Eigen/Core>
 
@@ -35,10 +36,21 @@ struct SupportEntry {
   const MotionDef* motion = nullptr;  ///< into def (owned by Impl::def)
 };
 
+/// A 3x3 tangent block between two equation nodes outside the element pattern (rod-rod contact,
+/// ExternalContribution::add_stiffness): rows ki0..ki0+2 of `row`, columns kj0..kj0+2 of `col`.
+struct ExtraBlock {
+  int row = 0, col = 0;  ///< equation nodes
+  int ki0 = 0, kj0 = 0;  ///< first component (0: translations)
+  Matrix3d k;
+};
+
 /// Assembled system of one Newton iteration (all DOFs for R; free DOFs for K).
 struct Assembly {
   VectorXd residual;                   ///< R over all 6 * dof-node equations
-  std::vector<Eigen::Triplet<double, int>> triplets;  ///< K over free equations
+  SparseMatrix k;                      ///< K over free equations on the element pattern (values)
+  std::vector<ExtraBlock> extra_blocks;  ///< K blocks outside the element pattern
+  bool with_tangent = true;            ///< false: only R was assembled (k, extra_blocks stale)
+  std::vector<double> element_energy;  ///< strain energy per element (summed in element order)
   double ref_force = 0.0, ref_moment = 0.0;  ///< norms of the force parts (for §10 references)
   double strain_energy = 0.0, contact_energy = 0.0, contact_power = 0.0;
   double extra_energy = 0.0, extra_power = 0.0;
@@ -86,6 +98,25 @@ struct Model::Impl {
   std::vector<std::array<int, 2>> contact_pairs;  ///< element pairs from the broad phase
   std::vector<std::array<int, 2>> active_pairs;   ///< pairs in contact at the last commit
   SparseLu lu{LinearSolverType::klu};
+  Assembly work;  ///< reused by every Newton solve (keeps its CSC arrays between steps)
+  // --- Newton matrix pattern (assembly.cpp): fixed element pattern, computed once
+  FreeNumbering numbering;
+  BlockPattern element_pattern;   ///< blocks between the nodes of every element (welds merged)
+  std::vector<int> element_slot_offset;  ///< per element: first entry in element_slots
+  std::vector<int> element_slots;  ///< per element, column-major (6NN)^2: value slot or -1 (fixed)
+  std::vector<std::vector<int>> element_colors;  ///< elements grouped so no two of a group share an equation node
+  /// Pattern with extra blocks, cached by the set of extra blocks (rod-rod contact pairs, coupling)
+  struct ExtendedPattern {
+    std::vector<std::pair<int, int>> key;  ///< sorted (row, col) equation-node pairs outside element_pattern
+    BlockPattern pattern;
+    std::vector<int> element_to_extended;  ///< element_pattern slot -> pattern slot
+    int builds = 0;                         ///< number of (re)builds (tests)
+  } extended;
+  // --- factorisation reuse (NewtonDef::reuse_factorization)
+  bool factor_valid = false;        ///< lu holds a factorisation of a Newton matrix
+  double factor_a1 = 0.0;           ///< Newmark a1 (0: static) of that matrix
+  std::vector<std::pair<int, int>> factor_key;  ///< its extra-block key
+  bool initial_acceleration_done = false;  ///< M a0 = F - R solved (first dynamic step)
   int step_count = 0;
   // --- energy bookkeeping (values at the last converged state)
   Energies energy;
@@ -97,7 +128,13 @@ struct Model::Impl {
   // assembly.cpp
   ElementTrial<2> trial2(const ElementRef& e) const;
   ElementTrial<3> trial3(const ElementRef& e) const;
-  void assemble(Assembly& a, const ExternalContribution* extra, int iteration) const;
+  void build_element_pattern();
+  void assemble(Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent = true);
+  /// The Newton matrix of `a` (element pattern, or the extended pattern when a has extra blocks);
+  /// `key` receives the extra-block key.
+  const SparseMatrix& newton_matrix(Assembly& a, std::vector<std::pair<int, int>>& key);
+  /// M a0 = F_ext - R at the start of the first dynamic step (sets acc, wdot and their hats).
+  void initial_acceleration(double h, const ExternalContribution* extra);
   std::vector<Vector3d> trial_positions() const;
   std::vector<Vector3d> trial_velocities() const;
   Vector3d trial_velocity(int node) const;

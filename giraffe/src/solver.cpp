@@ -16,6 +16,10 @@ namespace giraffe {
 
 namespace {
 
+/// Modified Newton keeps a factorisation while |dq.R| falls at least this factor squared per
+/// iteration, i.e. while the residual contracts linearly at this rate or faster.
+constexpr double kReuseContraction = 0.2;
+
 std::string describe(const NewtonStatus& s) {
   std::ostringstream o;
   o << s.diverged << " (iterations " << s.iterations << ", force residual " << s.force_residual
@@ -97,15 +101,31 @@ void Model::Impl::find_contact_pairs() {
 NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a) {
   const NewtonDef& nd = def.solver.newton;
   NewtonStatus st;
-  SparseMatrix k(free_equations, free_equations);
   VectorXd rhs(free_equations), delta(free_equations);
   bool have_increment = false;
-  double energy0 = 0.0;
+  double energy0 = 0.0, energy_prev = 0.0;
+  const double a1 = dynamic ? nm.a1 : 0.0;  // identifies the Newmark / static form of K
+  // modified Newton (NewtonDef::reuse_factorization): solve with the last factorisation while it
+  // contracts fast; `fresh_needed` asks for a new tangent at the next iteration
+  bool fresh_needed = !nd.reuse_factorization;
+  std::vector<std::pair<int, int>> key;
   using clock = std::chrono::steady_clock;
   const auto seconds = [](clock::time_point a0) { return std::chrono::duration<double>(clock::now() - a0).count(); };
   for (int it = 0;; ++it) {
     auto t0 = clock::now();
-    assemble(a, extra, it);
+    bool reuse = !fresh_needed && factor_valid && factor_a1 == a1;
+    assemble(a, extra, it, !reuse);
+    if (reuse) {
+      // the factorised matrix must have the same pattern (same extra blocks)
+      key.clear();
+      for (const ExtraBlock& b : a.extra_blocks) key.emplace_back(b.row, b.col);
+      std::sort(key.begin(), key.end());
+      key.erase(std::unique(key.begin(), key.end()), key.end());
+      if (key != factor_key) {
+        reuse = false;
+        assemble(a, extra, it, true);
+      }
+    }
     st.assembly_seconds += seconds(t0);
     double rf = 0.0, rm = 0.0;
     for (std::size_t e = 0; e < equation.size(); ++e) {
@@ -146,15 +166,21 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
       st.diverged = "no convergence in " + std::to_string(nd.max_iterations) + " iterations";
       return st;
     }
-    t0 = clock::now();
-    k.setFromTriplets(a.triplets.begin(), a.triplets.end());
-    k.makeCompressed();
-    st.assembly_seconds += seconds(t0);
-    t0 = clock::now();
-    if (!lu.factorize(k)) {
-      st.diverged = "singular tangent matrix";
-      return st;
+    if (!reuse) {
+      t0 = clock::now();
+      const SparseMatrix& k = newton_matrix(a, factor_key);
+      st.assembly_seconds += seconds(t0);
+      t0 = clock::now();
+      factor_valid = lu.factorize(k);
+      factor_a1 = a1;
+      st.factor_seconds += seconds(t0);
+      if (!factor_valid) {
+        st.diverged = "singular tangent matrix";
+        return st;
+      }
+      ++st.factorizations;
     }
+    t0 = clock::now();
     lu.solve(rhs, delta);
     st.factor_seconds += seconds(t0);
     ++st.iterations;
@@ -164,6 +190,11 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
       energy0 = st.energy_norm;
       run_energy = std::max(run_energy, energy0);
     }
+    // an old factorisation is kept while the energy norm contracts by kReuseContraction^2 per
+    // iteration (linear rate kReuseContraction); otherwise the next iteration forms the tangent
+    fresh_needed = !nd.reuse_factorization ||
+                   (reuse && have_increment && st.energy_norm > kReuseContraction * kReuseContraction * energy_prev);
+    energy_prev = st.energy_norm;
     for (std::size_t e = 0; e < equation.size(); ++e) {
       const int f = equation[e];
       if (f >= 0) dq[static_cast<Eigen::Index>(e)] += delta[f];
@@ -269,6 +300,61 @@ void Model::Impl::commit(const Assembly& a, double h) {
   ++step_count;
 }
 
+void Model::Impl::initial_acceleration(double h, const ExternalContribution* extra) {
+  // Newmark needs the accelerations of the starting state (note §8): M a0 = F_ext(t0) - R(t0),
+  // R = internal + Rayleigh C v0 + gyroscopic (w x J w) forces at q = 0, M = M0 on the free
+  // DOFs. Assembled as a dynamic residual whose predictors give v = v0, w~ = w0, a = a~ = 0.
+  dynamic = true;
+  dt = h;
+  t_trial = t;
+  load_scale = 1.0;
+  nm = newmark_coefficients(def.solver.newmark, h);
+  dq.setZero();
+  v_pred = v;
+  w_pred = w;
+  a_pred.assign(x.size(), Vector3d::Zero());
+  wdot_pred.assign(x.size(), Vector3d::Zero());
+  form_rayleigh();
+  find_contact_pairs();
+  Assembly a;
+  assemble(a, extra, 0, false);
+  SparseMatrix mass = element_pattern.matrix();
+  double* values = mass.valuePtr();
+  std::fill(values, values + mass.nonZeros(), 0.0);
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const ElementRef& e = elements[i];
+    const SectionInertia& in = inertia[static_cast<std::size_t>(e.rod)];
+    const Eigen::MatrixXd me = e.order == 2 ? Eigen::MatrixXd(el2[static_cast<std::size_t>(e.index)].mass_matrix(in))
+                                            : Eigen::MatrixXd(el3[static_cast<std::size_t>(e.index)].mass_matrix(in));
+    const int* slots = element_slots.data() + element_slot_offset[i];
+    for (Eigen::Index j = 0; j < me.cols(); ++j)
+      for (Eigen::Index r = 0; r < me.rows(); ++r) {
+        const int s = slots[j * me.rows() + r];
+        if (s >= 0) values[s] += me(r, j);
+      }
+  }
+  factor_valid = false;  // lu now holds M
+  // the energy bookkeeping starts from the forces of the initial state (trapezoidal rule)
+  last_load = a.load;
+  last_extra_force = a.extra_force;
+  last_damping_force = a.damping_force;
+  if (!lu.factorize(mass)) return;  // singular mass (massless DOFs): keep a0 = 0
+  VectorXd rhs(free_equations), a0(free_equations);
+  for (std::size_t e = 0; e < equation.size(); ++e)
+    if (equation[e] >= 0) rhs[equation[e]] = -a.residual[static_cast<Eigen::Index>(e)];
+  lu.solve(rhs, a0);
+  // fixed DOFs keep their (zero) acceleration; welded members share their equation node's value
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (int k = 0; k < 6; ++k) {
+      const int f = equation[static_cast<std::size_t>(eq(static_cast<int>(i), k))];
+      if (f < 0) continue;
+      (k < 3 ? acc[i][k] : wdot[i][k - 3]) = a0[f];
+    }
+    acc_hat[i] = acc[i];  // generalized-alpha: pseudo-acceleration starts at acc_0 (Arnold & Bruls 2007)
+    wdot_hat[i] = wdot[i];
+  }
+}
+
 bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* extra, StepStatus& st) {
   dt = h;
   t_trial = t_new;
@@ -291,7 +377,7 @@ bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* ex
   form_rayleigh();
   find_contact_pairs();
   set_prescribed(t, t_new);
-  Assembly a;
+  Assembly& a = work;
   st.newton = newton(extra, a);
   st.iterations += st.newton.iterations;
   if (!st.newton.converged) {
@@ -349,6 +435,10 @@ StepStatus advance(Model::Impl& m, double target, double h0, double min_h, const
 StepStatus Model::step(double dt, const ExternalContribution* extra) {
   if (!(dt > 0.0)) throw std::invalid_argument("Model::step: dt must be > 0");
   Impl& m = *impl_;
+  if (!m.initial_acceleration_done) {
+    m.initial_acceleration(dt, extra);
+    m.initial_acceleration_done = true;
+  }
   m.dynamic = true;
   const double min_h = m.def.solver.min_dt > 0.0 ? m.def.solver.min_dt : dt / 1024.0;
   return advance(m, m.t + dt, dt, min_h, extra);

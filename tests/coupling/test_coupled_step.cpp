@@ -110,7 +110,8 @@ TEST_CASE("a grain passes between two rods only when the gap is large enough", "
   const auto [v_free, s_free] = pass(0.0125 * 1.002);
   CHECK(s_free.active_contacts == 0);
   CHECK(v_free.y() == Approx(-40.0).epsilon(1e-12));
-  CHECK(s_free.group_solves == 0);  // rods at rest and never touched: never solved
+  CHECK(s_free.group_solves == 0);  // rods at rest, never touched: never solved
+  CHECK(s_free.group_skips == 2 * 500);
   const auto [v_hit, s_hit] = pass(0.0125 * 0.98);
   CHECK(s_hit.active_contacts > 0);
   CHECK(v_hit.y() > -40.0 + 0.5);     // slowed down by both rods

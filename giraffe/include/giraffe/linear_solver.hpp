@@ -1,6 +1,7 @@
 #pragma once
 // Sparse LU of the (non-symmetric) Newton matrix with SuiteSparse. The symbolic analysis is
-// reused for as long as the sparsity pattern is unchanged (across iterations and steps).
+// reused for as long as the sparsity pattern is unchanged (across iterations and steps); KLU then
+// also reuses the pivot order of the last pivoted factorisation while it stays accurate.
 
 #include "giraffe/model_def.hpp"
 
@@ -22,7 +23,8 @@ class SparseLu {
   SparseLu& operator=(SparseLu&&) noexcept;
 
   /// Numeric factorisation of a compressed square matrix; the symbolic analysis is redone only
-  /// when the pattern differs from the last one. Returns false if the matrix is singular.
+  /// when the pattern differs from the last one (then with a full pivoted factorisation).
+  /// Returns false if the matrix is singular.
   [[nodiscard]] bool factorize(const SparseMatrix& a);
   /// x = A^{-1} b with the last successful factorisation.
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;

@@ -22,12 +22,13 @@ namespace giraffe {
 struct NewtonStatus {
   bool converged = false;
   int iterations = 0;             ///< number of linear solves performed
+  int factorizations = 0;         ///< numeric LU factorisations (fewer than iterations only with NewtonDef::reuse_factorization)
   double force_residual = 0.0;    ///< |R_u| / force reference
   double moment_residual = 0.0;   ///< |R_alpha| / moment reference
   double displacement_increment = 0.0; ///< |du| / |Delta u| of the last correction
   double rotation_increment = 0.0;     ///< |dalpha| / |Delta alpha| of the last correction
   double energy_norm = 0.0;       ///< |dq . R| of the last correction [J] (see NewtonDef)
-  double assembly_seconds = 0.0;  ///< wall time in assembly (R, K, triplets -> CSC)
+  double assembly_seconds = 0.0;  ///< wall time in assembly (R and K into the cached CSC pattern)
   double factor_seconds = 0.0;    ///< wall time in sparse LU factorisation + solve
   std::string diverged;           ///< what failed when !converged (empty otherwise)
 };

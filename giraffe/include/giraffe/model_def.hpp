@@ -159,6 +159,11 @@ struct NewtonDef {
   int max_iterations = 20;
   double reference_force_min = 1e-9;  ///< [N]  floor of the force reference
   double reference_moment_min = 1e-12; ///< [N m] floor of the moment reference
+  /// Modified Newton: keep solving with the last LU factorisation (also across steps of equal dt)
+  /// while |dq.R| falls at least 25x per iteration (a linear rate of 0.2 or better); a slower
+  /// iteration makes the next one form and factorise the tangent. Off by default: it pays only
+  /// where the tangent barely changes (stiff, nearly linear rods), see scripts/bench_rod_newton.sh.
+  bool reuse_factorization = false;
 };
 
 /// JSON: solver.{analysis, increments, min_dt, max_rotation_increment, linear_solver, newmark, newton}.

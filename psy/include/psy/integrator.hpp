@@ -3,6 +3,10 @@
 // symplectic for conservative forces; stable for a contact spring of stiffness k while
 // dt < 2 sqrt(m/k). The linear drag of Eq. (4) is taken implicitly in the closing half-kick,
 // so the scheme stays second order with drag and is unconditionally stable for it.
+// Contact dashpots and friction are evaluated with the half-step velocity v_{n+1/2} (as in
+// LAMMPS/LIGGGHTS), which makes those terms first order: e.g. the restitution of the Eq. (10)
+// law comes out 0.9 % low at dt = t_c/20 and 0.02 % low at t_c/1000 (tests/psy/test_impact.cpp,
+// tests/psy/test_cases.cpp).
 #include <cmath>
 #include <cstddef>
 

@@ -22,6 +22,7 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
       run.dt_auto = true;
     }
     run.output_interval = time->positive_or("output_interval", run.end / 100.0);
+    run.impact_velocity = time->positive_or("impact_velocity", 0.0);
     if (!run.dt_auto && run.dt > run.end)
       time->at("dt").fail_expected("a step no longer than /time/end");
   }
@@ -96,7 +97,21 @@ NearFieldDef read_near_field(const JsonNode& node) {
   return nf;
 }
 
-ContactLawDef read_grain_law(const JsonNode& node, bool near_field_allowed) {
+// "pairs": [{"materials": [a, b], "damping_ratio", "friction"}]; for grain-wall laws b may be
+// null (a rigid wall without material).
+MaterialPairDef read_material_pair(const JsonNode& node, const ContactLawDef& law,
+                                   const std::vector<MaterialDef>& materials, bool wall) {
+  MaterialPairDef pair;
+  const auto names = node.at("materials").items(2);
+  if (names.size() != 2) node.at("materials").fail_expected("an array of 2 material names");
+  pair.material_a = material_index(materials, names[0]);
+  pair.material_b = wall && names[1].raw().is_null() ? -1 : material_index(materials, names[1]);
+  pair.damping_ratio = node.non_negative_or("damping_ratio", law.damping_ratio);
+  pair.friction = node.non_negative_or("friction", law.friction);
+  return pair;
+}
+
+ContactLawDef read_grain_law(const JsonNode& node, bool wall, const std::vector<MaterialDef>& materials) {
   ContactLawDef law;
   law.damping_ratio = node.non_negative_or("damping_ratio", 0.0);
   law.friction = node.non_negative_or("friction", 0.0);
@@ -107,9 +122,11 @@ ContactLawDef read_grain_law(const JsonNode& node, bool near_field_allowed) {
     law.sliding_velocity = s->one_of({"contact_point", "centers"}) == "centers"
                                ? SlidingVelocity::centers
                                : SlidingVelocity::contact_point;
-  if (near_field_allowed) {
+  if (!wall) {
     if (auto nf = node.find("near_field")) law.near_field = read_near_field(*nf);
   }
+  if (auto pairs = node.find("pairs"))
+    for (const JsonNode& p : pairs->items()) law.pairs.push_back(read_material_pair(p, law, materials, wall));
   return law;
 }
 
@@ -187,6 +204,8 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
   s.materials = materials;
   s.dt = run.dt_auto ? 0.0 : run.dt;
   s.gravity = root.vec3_or("gravity", Vec3::Zero());
+  s.impact_velocity = run.impact_velocity;
+  if (auto neighbor = root.find("neighbor")) s.neighbor_skin = neighbor->at("skin").positive();
   if (auto fluid = root.find("fluid")) {
     s.drag = fluid->non_negative_or("drag", 0.0);
     s.fluid_velocity = fluid->vec3_or("velocity", Vec3::Zero());
@@ -208,8 +227,8 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
   }
   if (auto contact = root.find("contact")) {
     if (!contact->is_object()) contact->fail_expected("an object");
-    if (auto gg = contact->find("grain_grain")) s.grain_grain = read_grain_law(*gg, true);
-    if (auto gw = contact->find("grain_wall")) s.grain_wall = read_grain_law(*gw, false);
+    if (auto gg = contact->find("grain_grain")) s.grain_grain = read_grain_law(*gg, false, materials);
+    if (auto gw = contact->find("grain_wall")) s.grain_wall = read_grain_law(*gw, true, materials);
   }
   if (auto walls = root.find("walls"))
     for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));

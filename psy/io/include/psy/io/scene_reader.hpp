@@ -17,6 +17,7 @@ struct RunDef {
   bool dt_auto = false;          // /time/dt == "auto": Eq. (37), t_c / 20
   double output_interval = 0.0;  // /time/output_interval [s]; default: end / 100
   std::string output_file;       // /output/file; default: the case name with .h5
+  double impact_velocity = 0.0;  // /time/impact_velocity [m/s]: v_rel of Eq. (37); 0 -> estimated
   bool has_time = false;         // /time was given (static rod analyses may leave it out)
 };
 
