@@ -248,6 +248,7 @@ GrainRodContactDef read_grain_rod(const JsonNode& node) {
   if (c.damping_auto && !node.has("damping_ratio"))
     node.at("damping").fail("\"damping\": \"auto\" needs \"damping_ratio\" beside it (Eq. 10)");
   c.friction = node.non_negative_or("friction", 0.0);
+  c.slip_velocity = node.positive_or("slip_velocity", c.slip_velocity);
   return c;
 }
 

@@ -64,7 +64,13 @@ ResultFile::ResultFile(const std::string& path) : path_(path) {
   cache.flash_incr_mode = H5C_flash_incr__off;
   cache.decr_mode = H5C_decr__off;
   H5Pset_mdc_config(fapl, &cache);
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  // The case JSON of a large scene exceeds the 64 KiB of a compact attribute: the 1.8 format
+  // with dense attribute storage on the root group lifts the limit.
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+  const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_attr_phase_change(fcpl, 0, 0);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  H5Pclose(fcpl);
   H5Pclose(fapl);
   if (file_ < 0) throw OutputError("cannot create the result file " + path);
   add_series("time", {});

@@ -1,0 +1,142 @@
+// Newton solver paths: thread-count independence of the parallel assembly, modified Newton
+// (NewtonDef::reuse_factorization) against full Newton, and the starting accelerations
+// M a0 = F_ext(0) - R(0) of the first dynamic step (design note §8).
+#include "giraffe/model.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+
+using namespace giraffe;
+using Eigen::Vector3d;
+
+namespace {
+
+// Skew cantilever (generic 3D tangent) of 3-node elements, steel, d = 5 mm, with gravity,
+// Rayleigh damping and an oblique tip force.
+ModelDef skew_cantilever(int elements, double length) {
+  ModelDef d;
+  d.materials.push_back({"steel", 210e9, 0.3, 8000});
+  RodDef rod;
+  rod.material = 0;
+  rod.diameter = 0.005;
+  rod.nodes = straight_nodes(Vector3d::Zero(), length * Vector3d(1, 2, 3).normalized(), elements, ElementType::quadratic);
+  rod.supports.push_back(SupportDef{});
+  rod.rayleigh = {0.5, 1e-5};
+  d.rods.push_back(rod);
+  d.loads.push_back({0, 2 * elements, Vector3d(2.0, -1.0, 0.5), Vector3d::Zero(), {}});
+  d.gravity = Vector3d(0, 0, -9.81);
+  return d;
+}
+
+std::vector<Vector3d> run(const ModelDef& d, int steps, double dt, int* factorizations = nullptr, int* iterations = nullptr) {
+  Model m(d);
+  for (int s = 0; s < steps; ++s) {
+    const StepStatus st = m.step(dt);
+    INFO(st.message);
+    REQUIRE(st.converged);
+    if (factorizations != nullptr) *factorizations += st.newton.factorizations;
+    if (iterations != nullptr) *iterations += st.newton.iterations;
+  }
+  std::vector<Vector3d> x;
+  for (int i = 0; i < m.node_count(); ++i) x.push_back(m.position(i));
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("parallel assembly gives bitwise identical results for any thread count", "[giraffe][solver][determinism]") {
+  // 300 elements: each of the two colours has 150 elements, above the serial cut-off of 64
+  const ModelDef d = skew_cantilever(300, 1.5);
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const std::vector<Vector3d> x1 = run(d, 3, 1e-4);
+  omp_set_num_threads(3);
+  const std::vector<Vector3d> x3 = run(d, 3, 1e-4);
+  omp_set_num_threads(threads_before);
+  double moved = 0.0;
+  for (std::size_t i = 0; i < x1.size(); ++i) {
+    CHECK(x1[i].x() == x3[i].x());  // exact: every sum is formed in the same order
+    CHECK(x1[i].y() == x3[i].y());
+    CHECK(x1[i].z() == x3[i].z());
+    moved = std::max(moved, (x1[i] - d.rods[0].nodes[i]).norm());
+  }
+  CHECK(moved > 1e-6);
+}
+
+TEST_CASE("modified Newton reuses the factorisation and reaches the full-Newton solution", "[giraffe][solver]") {
+  ModelDef d = skew_cantilever(20, 0.1);
+  int f_full = 0, i_full = 0, f_mod = 0, i_mod = 0;
+  const std::vector<Vector3d> full = run(d, 20, 1e-5, &f_full, &i_full);
+  d.solver.newton.reuse_factorization = true;
+  const std::vector<Vector3d> mod = run(d, 20, 1e-5, &f_mod, &i_mod);
+  INFO("full Newton: " << i_full << " iterations, " << f_full << " LUs; modified: " << i_mod << " iterations, "
+                       << f_mod << " LUs");
+  CHECK(f_full == i_full);
+  CHECK(f_mod < i_mod / 3);
+  double err = 0.0, disp = 0.0;
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    err = std::max(err, (full[i] - mod[i]).norm());
+    disp = std::max(disp, (full[i] - d.rods[0].nodes[i]).norm());
+  }
+  INFO("max difference " << err << " m, max displacement " << disp << " m");
+  CHECK(err <= 1e-7 * disp);  // both converged to the Newton tolerances (1e-8)
+}
+
+TEST_CASE("starting accelerations: a free-falling rod starts at a0 = g and follows x0 + g t^2 / 2",
+          "[giraffe][dynamics][solver]") {
+  ModelDef d;
+  d.materials.push_back({"nylon", 1e9, 0.45, 1300.0});
+  RodDef rod;
+  rod.material = 0;
+  rod.diameter = 0.005;
+  rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(0.05, 0.02, 0.01), 6, ElementType::quadratic);
+  d.rods.push_back(rod);  // no support
+  const Vector3d g(0.3, -1.0, -9.81);
+  d.gravity = g;
+  SECTION("trapezoidal Newmark") {}
+  SECTION("generalized-alpha") { d.solver.newmark.rho_inf = 0.5; }
+  Model m(d);
+  const double dt = 1e-3;
+  double worst_x = 0.0, worst_a = 0.0, worst_w = 0.0;
+  for (int k = 1; k <= 20; ++k) {
+    const StepStatus st = m.step(dt);
+    INFO(st.message);
+    REQUIRE(st.converged);
+    const double t = k * dt;
+    for (int i = 0; i < m.node_count(); ++i) {
+      const Vector3d exact = d.rods[0].nodes[static_cast<std::size_t>(i)] + 0.5 * g * t * t;
+      worst_x = std::max(worst_x, (m.position(i) - exact).norm());
+      worst_a = std::max(worst_a, (m.acceleration(i) - g).norm());
+      worst_w = std::max(worst_w, m.angular_velocity(i).norm());
+    }
+  }
+  INFO("max |x - x_exact| " << worst_x << " m, max |a - g| " << worst_a << ", max |w| " << worst_w);
+  const double drop = 0.5 * g.norm() * std::pow(20 * dt, 2);
+  CHECK(worst_x <= 1e-12 * (0.055 + drop));  // round-off of the positions
+  CHECK(worst_a <= 1e-9 * g.norm());
+  CHECK(worst_w <= 1e-9);
+}
+
+TEST_CASE("starting accelerations of a clamped rod under gravity balance the consistent mass",
+          "[giraffe][dynamics][solver]") {
+  // At rest and unstrained, M_ff a0 = F_f: the free-end node accelerates at g (far from the clamp
+  // the consistent-mass coupling to the fixed node is absent) and no node exceeds |g| much.
+  ModelDef d;
+  d.materials.push_back({"nylon", 1e9, 0.45, 1300.0});
+  RodDef rod;
+  rod.material = 0;
+  rod.diameter = 0.005;
+  rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(0, 0, 0.05), 10, ElementType::quadratic);
+  rod.supports.push_back(SupportDef{});
+  d.rods.push_back(rod);
+  d.gravity = Vector3d(0, -9.81, 0);
+  Model m(d);
+  // one tiny step: a(dt) = a0 + O(dt) for a rod whose elastic response starts from rest
+  REQUIRE(m.step(1e-9).converged);
+  CHECK(m.acceleration(20).y() == Approx(-9.81).epsilon(1e-6));
+  CHECK(m.acceleration(10).y() == Approx(-9.81).epsilon(1e-6));
+  CHECK(m.acceleration(0).norm() == 0.0);  // clamped
+}
