@@ -58,8 +58,7 @@ def grass():
         "rods": rods,
         "solver": {"analysis": "dynamic",
                    "newton": {"force_tolerance": 1e-8, "increment_tolerance": 1e-8,
-                              "max_iterations": 20}},
-        "output": {"file": "result.h5"}})
+                              "max_iterations": 20}}})
 
 
 def sieve(sample, shaken):
@@ -128,8 +127,7 @@ def sieve(sample, shaken):
         "joints": welds,
         "solver": {"analysis": "dynamic",
                    "newton": {"force_tolerance": 1e-8, "increment_tolerance": 1e-6,
-                              "max_iterations": 20}},
-        "output": {"file": "result.h5"}})
+                              "max_iterations": 20}}})
 
 
 if __name__ == "__main__":

@@ -6,13 +6,6 @@
 
 namespace psy {
 
-Vec3 sliding_velocity(SlidingVelocity kind, const Vec3& n, const Vec3& vi, const Vec3& wi,
-                      double ri, const Vec3& vj, const Vec3& wj, double rj) {
-  Vec3 v = vj - vi;
-  if (kind == SlidingVelocity::contact_point) v -= (rj * wj + ri * wi).cross(n);
-  return v - v.dot(n) * n;
-}
-
 double hertz_damping(const PairProperties& p, double overlap) {
   return 2.0 * p.damping_ratio * std::sqrt(2.0 * std::sqrt(p.radius) * p.modulus * p.mass) *
          std::sqrt(std::sqrt(overlap));
@@ -20,14 +13,8 @@ double hertz_damping(const PairProperties& p, double overlap) {
 
 double hertz_normal_force(const ContactKinematics& k, const PairProperties& p) {
   if (k.overlap <= 0.0) return 0.0;
-  // Independent roots (they pipeline): sqrt(r*), sqrt(delta), sqrt(2 E* m*), (r* delta)^(1/4).
-  const double sqrt_r = std::sqrt(p.radius);
-  const double sqrt_d = std::sqrt(k.overlap);
-  const double sqrt_em = std::sqrt(2.0 * p.modulus * p.mass);
-  const double quart_rd = std::sqrt(std::sqrt(p.radius * k.overlap));
-  const double elastic = 4.0 / 3.0 * sqrt_r * p.modulus * k.overlap * sqrt_d;
-  const double damping = 2.0 * p.damping_ratio * sqrt_em * quart_rd;
-  return elastic + damping * k.overlap_rate;
+  return hertz_normal_force(pair_coefficients(p, k.tangential_mass), k.overlap,
+                            overlap_roots(k.overlap), k.overlap_rate);
 }
 
 double hertz_energy(const PairProperties& p, double overlap) {
@@ -52,26 +39,9 @@ Vec3 sliding_friction(const ContactKinematics& k, double normal_force, double fr
 
 TangentialResult stick_slip_friction(const ContactKinematics& k, double normal_force,
                                      const PairProperties& p, const Vec3& history, double dt) {
-  // Rotate the old displacement into the current tangent plane, keeping its length.
-  Vec3 h = history;
-  const double old2 = history.squaredNorm();
-  if (old2 > 0.0) {  // a new contact starts from zero: nothing to rotate
-    h -= history.dot(k.normal) * k.normal;
-    const double new2 = h.squaredNorm();
-    if (new2 > 0.0) h *= std::sqrt(old2 / new2);
-  }
-  h += dt * k.sliding_velocity;
-
-  const double kt = 8.0 * p.shear_modulus * std::sqrt(p.radius * k.overlap);
-  const double gt = 2.0 * p.damping_ratio * std::sqrt(kt * p.mass);
-  Vec3 f = kt * h + gt * k.sliding_velocity;
-  const double cap = p.friction * std::abs(normal_force);
-  const double fn = f.norm();
-  if (fn > cap) {
-    f *= cap / fn;
-    h = f / kt;
-  }
-  return {f, h};
+  return stick_slip_friction(k.normal, k.sliding_velocity, normal_force,
+                             pair_coefficients(p, k.tangential_mass), overlap_roots(k.overlap),
+                             history, dt);
 }
 
 double damping_ratio_for_restitution(double e) {

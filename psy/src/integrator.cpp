@@ -31,6 +31,10 @@ void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
 void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3& v_fluid,
                          std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
+  if (c_fluid == 0.0) {  // the same update without drag: dividing by 1 + 0 is exact
+    kick_half(p, dt, begin, end);
+    return;
+  }
 #pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
   for (std::size_t i = begin; i < end; ++i) {
     // v1 = v + h/m (f - c (v1 - vF))  =>  v1 (1 + h c/m) = v + h/m (f + c vF)

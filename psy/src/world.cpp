@@ -123,14 +123,46 @@ void World::build_material_tables() {
 void World::build_wall_candidates() {
   const ParticleStore& p = particles_;
   const std::size_t n = p.size();
+  const bool centers = def_.grain_wall.sliding_velocity == SlidingVelocity::centers;
   wall_candidate_row_.assign(n + 1, 0);
   wall_candidates_.clear();
+  wall_coefficients_.clear();
+  wall_particles_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (walls_[w].motion.type != MotionDef::Type::none ||
-          plane_distance(walls_[w], p.position[i], position_time_) < p.radius[i] + skin_)
+          plane_distance(walls_[w], p.position[i], position_time_) < p.radius[i] + skin_) {
         wall_candidates_.push_back(static_cast<std::uint16_t>(w));
+        // m_t: the grain's mass, or with the contact point's rotation 1/(1/m + r^2/j).
+        const double r = p.radius[i];
+        const double mt = centers ? p.mass[i] : 1.0 / (p.inv_mass[i] + r * r * p.inv_inertia[i]);
+        wall_coefficients_.push_back(pair_coefficients(grain_wall(i, w), mt));
+      }
     wall_candidate_row_[i + 1] = static_cast<std::uint32_t>(wall_candidates_.size());
+    if (wall_candidate_row_[i + 1] > wall_candidate_row_[i])
+      wall_particles_.push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+// Eq. (8), (10), (11) and the tangential factors of every listed pair, which stay fixed
+// until the next rebuild (radii, masses and materials do not change).
+void World::build_pair_coefficients() {
+  const ParticleStore& p = particles_;
+  const std::size_t np = neighbors_.size();
+  const bool contact_point =
+      def_.grain_grain.sliding_velocity == SlidingVelocity::contact_point;
+  pair_coefficients_.resize(np);
+#pragma omp parallel for schedule(static) if (np > detail::min_parallel_items)
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+    // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
+    double inv_mt = p.inv_mass[i] + p.inv_mass[j];
+    if (contact_point)
+      inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
+                p.radius[j] * p.radius[j] * p.inv_inertia[j];
+    pair_coefficients_[k] = pair_coefficients(
+        grain_pair(p.radius[i], p.mass[i], p.material[i], p.radius[j], p.mass[j], p.material[j]),
+        1.0 / inv_mt);
   }
 }
 
@@ -181,6 +213,7 @@ void World::run_stage(Stage s) {
         pair_active_.resize(neighbors_.size());
         for (std::size_t k = 0; k < neighbors_.size(); ++k)
           pair_active_[k] = !neighbors_.history()[k].isZero(0.0);
+        build_pair_coefficients();
         build_wall_candidates();
       }
       break;
@@ -202,50 +235,47 @@ void World::run_stage(Stage s) {
 
 bool World::pair_load(std::size_t k, Vec3& force, Vec3& torque) {
   const ContactLawDef& law = def_.grain_grain;
-  std::vector<Vec3>& history = neighbors_.history();
-  const PairView& a = view_[neighbors_.first(k)];
-  const PairView& b = view_[neighbors_.second(k)];
+  const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+  const Sphere& a = spheres_[i];
+  const Sphere& b = spheres_[j];
   const Vec3 d = b.x - a.x;
   const double dist2 = d.squaredNorm();
   const double touch = a.r + b.r;
   const bool contact = dist2 < touch * touch && dist2 > 0.0;
   const bool near = dist2 < near_field_cutoff_ * near_field_cutoff_ && dist2 > 0.0;
   if (!contact) {
-    if (pair_active_[k]) history[k] = Vec3::Zero();  // dropped on separation
+    if (pair_active_[k]) neighbors_.history()[k] = Vec3::Zero();  // dropped on separation
     if (!near) return false;  // most listed pairs: nothing to apply
   }
   force = Vec3::Zero();
   torque = Vec3::Zero();
+  const double dist = std::sqrt(dist2);
   if (contact) {
-    const double dist = std::sqrt(dist2);
-    ContactKinematics kin;
-    kin.normal = d / dist;
-    kin.overlap = touch - dist;
-    kin.overlap_rate = -(b.v - a.v).dot(kin.normal);
-    kin.sliding_velocity =
-        sliding_velocity(law.sliding_velocity, kin.normal, a.v, a.w, a.r, b.v, b.w, b.r);
-    // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
-    double inv_mt = a.inv_m + b.inv_m;
-    if (law.sliding_velocity == SlidingVelocity::contact_point)
-      inv_mt += a.r * a.r * a.inv_j + b.r * b.r * b.inv_j;
-    kin.tangential_mass = 1.0 / inv_mt;
-    const PairProperties props = grain_pair(a.r, a.m, a.material, b.r, b.m, b.material);
-    const double fn = hertz_normal_force(kin, props);
+    const Motion& ma = motion_[i];
+    const Motion& mb = motion_[j];
+    const Vec3 n = d * (1.0 / dist);  // n_ij, Eq. (6)
+    const double overlap = touch - dist;
+    const OverlapRoots roots = overlap_roots(overlap);
+    const PairCoefficients& c = pair_coefficients_[k];
+    const double fn =
+        hertz_normal_force(c, overlap, roots, -(mb.v - ma.v).dot(n));  // Eq. (7), (10)
+    const Vec3 vs = sliding_velocity(law.sliding_velocity, n, ma.v, ma.w, a.r, mb.v, mb.w, b.r);
     Vec3 ft;
     if (law.tangential == TangentialLaw::stick_slip) {
-      const TangentialResult r = stick_slip_friction(kin, fn, props, history[k], dt_);
+      Vec3& h = neighbors_.history()[k];
+      const TangentialResult r = stick_slip_friction(n, vs, fn, c, roots, h, dt_);
       ft = r.force;
-      history[k] = r.history;
+      h = r.history;
     } else {
-      ft = sliding_friction(kin, fn, props.friction, dt_);
+      ContactKinematics kin;
+      kin.sliding_velocity = vs;
+      kin.tangential_mass = c.tangential_mass;
+      ft = sliding_friction(kin, fn, c.friction, dt_);  // Eq. (13)-(14)
     }
-    force = ft - fn * kin.normal;
-    torque = kin.normal.cross(ft);
+    force = ft - fn * n;
+    torque = n.cross(ft);  // Eq. (16) without the lever arm r_i
   }
-  if (near) {
-    const double dist = std::sqrt(dist2);
-    force += near_field_force(dist, law.near_field) / dist * d;
-  }
+  if (near) force += near_field_force(dist, law.near_field) / dist * d;  // Eq. (5)
   return true;
 }
 
@@ -264,11 +294,13 @@ void World::compute_body_loads() {
 void World::compute_pair_forces() {
   ParticleStore& p = particles_;
   const std::size_t np = neighbors_.size(), n = p.size();
-  view_.resize(n);
+  spheres_.resize(n);
+  motion_.resize(n);
 #pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
-  for (std::size_t i = 0; i < n; ++i)
-    view_[i] = {p.position[i], p.radius[i], p.velocity[i], p.inv_mass[i], p.angular_velocity[i],
-                p.inv_inertia[i], p.mass[i], p.material[i]};
+  for (std::size_t i = 0; i < n; ++i) {
+    spheres_[i] = {p.position[i], p.radius[i]};
+    motion_[i] = {p.velocity[i], p.angular_velocity[i]};
+  }
   if (omp_get_max_threads() == 1 || np <= detail::min_parallel_items) {
     // One thread: apply each pair to both particles at once, no per-pair storage.
     Vec3 force, torque;
@@ -313,15 +345,16 @@ void World::compute_wall_loads() {
   ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_wall;
   const bool stick_slip = law.tangential == TangentialLaw::stick_slip;
-  const bool centers = law.sliding_velocity == SlidingVelocity::centers;
-  const std::size_t n = p.size(), nw = walls_.size();
+  const std::size_t nw = walls_.size();
   // Wall placement at the time the positions refer to.
   for (std::size_t w = 0; w < nw; ++w) {
     wall_velocity_[w] = wall_velocity(walls_[w].motion, position_time_);
     wall_point_[w] = walls_[w].point + wall_offset(walls_[w].motion, position_time_);
   }
-#pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::size_t nc = wall_particles_.size();
+#pragma omp parallel for schedule(static) if (nc > detail::min_parallel_items)
+  for (std::size_t q = 0; q < nc; ++q) {
+    const std::size_t i = wall_particles_[q];
     Vec3 f = p.force[i], m = p.moment[i];
     const double ri = p.radius[i];
     for (std::uint32_t c = wall_candidate_row_[i]; c < wall_candidate_row_[i + 1]; ++c) {
@@ -334,28 +367,29 @@ void World::compute_wall_loads() {
         continue;
       }
       touching = 1;
-      Vec3& h = wall_history_[i * nw + w];
-      ContactKinematics kin;
-      kin.normal = -walls_[w].normal;  // from the particle towards the wall
-      kin.overlap = ri - gap;
-      kin.overlap_rate = -(wall_velocity_[w] - p.velocity[i]).dot(kin.normal);
-      kin.sliding_velocity = sliding_velocity(law.sliding_velocity, kin.normal, p.velocity[i],
-                                              p.angular_velocity[i], ri, wall_velocity_[w],
-                                              Vec3::Zero(), 0.0);
-      kin.tangential_mass =
-          centers ? p.mass[i] : 1.0 / (p.inv_mass[i] + ri * ri * p.inv_inertia[i]);
-      const PairProperties props = grain_wall(i, w);
-      const double fn = hertz_normal_force(kin, props);
+      const PairCoefficients& k = wall_coefficients_[c];
+      const Vec3 normal = -walls_[w].normal;  // from the particle towards the wall
+      const double overlap = ri - gap;
+      const OverlapRoots roots = overlap_roots(overlap);
+      const double fn = hertz_normal_force(k, overlap, roots,
+                                           -(wall_velocity_[w] - p.velocity[i]).dot(normal));
+      const Vec3 vs = sliding_velocity(law.sliding_velocity, normal, p.velocity[i],
+                                       p.angular_velocity[i], ri, wall_velocity_[w],
+                                       Vec3::Zero(), 0.0);
       Vec3 ft;
       if (stick_slip) {
-        const TangentialResult r = stick_slip_friction(kin, fn, props, h, dt_);
+        Vec3& h = wall_history_[i * nw + w];
+        const TangentialResult r = stick_slip_friction(normal, vs, fn, k, roots, h, dt_);
         ft = r.force;
         h = r.history;
       } else {
-        ft = sliding_friction(kin, fn, props.friction, dt_);
+        ContactKinematics kin;
+        kin.sliding_velocity = vs;
+        kin.tangential_mass = k.tangential_mass;
+        ft = sliding_friction(kin, fn, k.friction, dt_);
       }
-      f += ft - fn * kin.normal;
-      m += ri * kin.normal.cross(ft);
+      f += ft - fn * normal;
+      m += ri * normal.cross(ft);
     }
     p.force[i] = f;
     p.moment[i] = m;

@@ -74,7 +74,7 @@ TEST_CASE("each broken case gets its message with file and JSON pointer", "[io]"
   }
 }
 
-TEST_CASE("--set overrides replace values by JSON pointer before reading", "[io]") {
+TEST_CASE("command-line overrides (--set) replace values by JSON pointer before reading", "[io]") {
   Document doc = Document::from_text(R"({"time": {"end": 1, "dt": 0.1}})", "t.json");
   doc.apply_override("/time/dt=0.01");
   doc.apply_override("/output/file=sweep.h5");

@@ -5,6 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <numbers>
+
 using namespace giraffe;
 using Eigen::Vector3d;
 
@@ -123,4 +126,58 @@ TEST_CASE("a rod tip slides over another rod (Remark 1)", "[giraffe][contact]") 
     if (s.rod == 1) fz += s.values[2];
   CHECK(m.position(16).x() == Approx(0.5).margin(1e-6));
   CHECK(fz == Approx(expected).epsilon(0.01));
+}
+
+TEST_CASE("self-contact (Remark 2): a rod rolled into a tight helix does not pass through itself",
+          "[giraffe][contact][self]") {
+  // A clamped rod (L = 1, EI = GJ = 1, d = 0.01) under a fixed-axis tip moment m: with n = 0 the
+  // internal moment is m everywhere and the tangent precesses about m at |m| / EI, a helix of axis
+  // m. |m| = 1.25 (2 pi EI / L) gives 1.25 turns; tilting m by psi from the plane normal gives the
+  // pitch (2 pi EI / |m|) sin psi = d / 2, so the last quarter turn would sink half a diameter into
+  // the first one. Self-contact must hold it out to within 1 % of d, and since the contact forces
+  // are internal the clamp reaction must balance the applied moment alone.
+  const double r = 0.005, d = 2 * r, turns = 1.25, psi = std::asin(0.5 * d * turns);
+  const Vector3d m = turns * 2 * std::numbers::pi * Vector3d(std::sin(psi), 0, std::cos(psi));
+  auto solve = [&](bool self_contact, double& min_gap, double& contact_force, Eigen::Matrix<double, 6, 1>& reaction) {
+    ModelDef def;
+    RodDef rod = beam(Vector3d::Zero(), Vector3d(1, 0, 0), 1.0, r);
+    rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(1, 0, 0), 40, ElementType::quadratic);
+    rod.supports.push_back(SupportDef{});
+    def.rods.push_back(rod);
+    def.loads.push_back({0, 80, Vector3d::Zero(), m, {}});
+    def.rod_rod = {true, 1e5, 0.0, self_contact};
+    Model model(def);
+    const StepStatus st = model.solve_static(25);
+    INFO(st.message);
+    REQUIRE(st.converged);
+    min_gap = 1.0;
+    contact_force = 0.0;
+    for (int i = 0; i < model.element_count(); ++i)
+      for (int j = i + 2; j < model.element_count(); ++j) {
+        const auto& a = model.element_nodes(i);
+        const auto& b = model.element_nodes(j);
+        const SegmentTips tips{i == 0, false, false, j == model.element_count() - 1};
+        const SegmentGap g = segment_gap({model.position(a.front()), model.position(a.back()), model.position(b.front()),
+                                          model.position(b.back())},
+                                         2 * r, tips);
+        if (!g.valid) continue;
+        min_gap = std::min(min_gap, g.gap);
+        if (g.gap < 0.0) contact_force -= 1e5 * g.gap;
+      }
+    reaction = model.reactions().front().values;
+    if (self_contact) CHECK(model.energies().contact > 0.0);
+  };
+  double gap_free = 0.0, force_free = 0.0, gap = 0.0, force = 0.0;
+  Eigen::Matrix<double, 6, 1> reaction;
+  solve(false, gap_free, force_free, reaction);
+  INFO("without self-contact: min gap " << gap_free / d << " d");
+  CHECK(gap_free < -0.4 * d);  // the set-up really passes through itself
+  solve(true, gap, force, reaction);
+  INFO("with self-contact: min gap " << gap / d << " d, total normal contact force " << force << " N, reaction "
+                                     << reaction.transpose());
+  CHECK(gap >= -0.01 * d);
+  CHECK(force > 0.0);
+  // balance: the clamp (at the origin) carries no force and exactly -m
+  CHECK(reaction.head<3>().norm() <= 1e-6 * force);
+  CHECK((reaction.tail<3>() + m).norm() <= 1e-6 * m.norm());
 }

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 using namespace giraffe;
 using Eigen::Vector3d;
@@ -136,4 +137,46 @@ TEST_CASE("a rod driven by a sine motion follows it and reports the driving forc
   double ax = 0.0;
   for (int i = 0; i < m.node_count(); ++i) ax = m.acceleration(i).x();
   CHECK(fx == Approx(mass * ax).epsilon(1e-6));
+}
+
+TEST_CASE("high-intensity impulse of the paper (Fig. 10): overdamped large motion, then xi = 0.2",
+          "[giraffe][dynamics][damping]") {
+  // Same rod and beta as the calibration above, tip force 1000x larger (0.05 N -> 50 N, case 13
+  // README step 4): the tip swings through a large rotation. beta K_t is re-formed at the deformed
+  // state each step (note §8), and the large-amplitude motion is damped harder than xi = 0.2 (the
+  // paper: "overdamping ... approximately until 0.01 s"). Once the motion is small again the log
+  // decrement must give back the calibrated ratio.
+  ModelDef d = nylon_rod(10);
+  const double omega1 = first_frequency(d);
+  d.rods[0].rayleigh.beta = rayleigh_beta(0.2, omega1);
+  d.loads.push_back({0, 20, Vector3d(0, 500.0, 0), Vector3d::Zero(), {HistoryType::triangle, 0, 5e-5, 1e-4, 0, 0, {}, {}}});
+  Model m(d);
+  std::vector<double> t, y;
+  double y_max = 0.0;
+  for (int k = 0; k < 1500; ++k) {
+    const StepStatus st = m.step(2e-5);
+    INFO(st.message);
+    REQUIRE(st.converged);
+    t.push_back(m.time());
+    y.push_back(m.position(20).y());
+    y_max = std::max(y_max, std::abs(y.back()));
+  }
+  std::vector<double> tp, yp;  // positive peaks
+  for (std::size_t i = 1; i + 1 < y.size(); ++i)
+    if (y[i] > 0.0 && y[i] >= y[i - 1] && y[i] > y[i + 1]) {
+      tp.push_back(t[i]);
+      yp.push_back(y[i]);
+    }
+  std::ostringstream peaks;
+  for (std::size_t i = 0; i < tp.size(); ++i) peaks << " (" << tp[i] << ", " << yp[i] << ")";
+  INFO("max |y| " << y_max << " m; positive peaks (t, y):" << peaks.str());
+  REQUIRE(tp.size() >= 5);
+  CHECK(y_max > 0.5 * 0.05);  // large deflection: over half the rod length
+  const double xi_late = damping_ratio_from_peaks(t, y, 0.012);
+  // early: log decrement between the first two positive peaks
+  const double d01 = std::log(yp[0] / yp[1]);
+  const double xi_early = d01 / std::sqrt(4 * std::numbers::pi * std::numbers::pi + d01 * d01);
+  INFO("xi early " << xi_early << ", xi late " << xi_late);
+  CHECK(xi_late == Approx(0.2).margin(0.015));
+  CHECK(xi_early > xi_late + 0.05);
 }

@@ -4,6 +4,8 @@
 //   continuous-sliding friction, Eq. (13)-(16); and a stick-slip (spring-dashpot with
 //   Coulomb cap) tangential law. Convention: i is the particle, j its partner (grain or wall),
 //   n points from i to j, and every returned force is the force ON i (j gets the opposite).
+#include <cmath>
+
 #include "psy/pair_properties.hpp"
 #include "psy/scene_def.hpp"
 #include "psy/vec.hpp"
@@ -22,8 +24,54 @@ struct ContactKinematics {
 //   centers:       Eq. (14)-(15) literally, v_j,tau - v_i,tau (centre velocities only);
 //   contact_point: velocity of the material points at the contact, v + omega x (lever arm),
 //                  with lever arms r_i n (on i) and -r_j n (on j); r_j = 0 for a wall.
-Vec3 sliding_velocity(SlidingVelocity kind, const Vec3& n, const Vec3& vi, const Vec3& wi,
-                      double ri, const Vec3& vj, const Vec3& wj, double rj);
+inline Vec3 sliding_velocity(SlidingVelocity kind, const Vec3& n, const Vec3& vi,
+                             const Vec3& wi, double ri, const Vec3& vj, const Vec3& wj,
+                             double rj) {
+  Vec3 v = vj - vi;
+  if (kind == SlidingVelocity::contact_point) v -= (rj * wj + ri * wi).cross(n);
+  return v - v.dot(n) * n;
+}
+
+// The overlap-independent factors of the laws below, computed once per pair (at a neighbour
+// list rebuild) instead of once per contact and step. With s = delta^(1/2), q = delta^(1/4):
+//   Eq. (7)  elastic part   4/3 sqrt(r*) E* delta^(3/2)          = kn delta s
+//   Eq. (10) d*             2 xi sqrt(2 sqrt(r*) E* m*) delta^1/4 = dn q
+//   Mindlin  k_t            8 G* sqrt(r* delta)                   = kt s
+//   dashpot  g_t            2 xi sqrt(k_t m*)                     = gt q
+struct PairCoefficients {
+  double kn = 0.0;  // [N/m^(3/2)]
+  double dn = 0.0;  // [N s/m^(5/4)]
+  double kt = 0.0;  // [N/m^(3/2)]
+  double gt = 0.0;  // [N s/m^(5/4)]
+  double friction = 0.0;         // mu_d of Eq. (13) [-]
+  double tangential_mass = 0.0;  // m_t of ContactKinematics [kg]
+};
+inline PairCoefficients pair_coefficients(const PairProperties& p, double tangential_mass) {
+  const double sqrt_r = std::sqrt(p.radius);
+  const double kt = 8.0 * p.shear_modulus * sqrt_r;
+  return {4.0 / 3.0 * sqrt_r * p.modulus,
+          2.0 * p.damping_ratio * std::sqrt(2.0 * sqrt_r * p.modulus * p.mass),
+          kt,
+          2.0 * p.damping_ratio * std::sqrt(kt * p.mass),
+          p.friction,
+          tangential_mass};
+}
+
+// Roots of a positive overlap shared by the normal and tangential laws.
+struct OverlapRoots {
+  double half = 0.0;     // delta^(1/2)
+  double quarter = 0.0;  // delta^(1/4)
+};
+inline OverlapRoots overlap_roots(double overlap) {
+  const double s = std::sqrt(overlap);
+  return {s, std::sqrt(s)};
+}
+
+// Eq. (7) with Eq. (10) for overlap > 0, in the factors above (see hertz_normal_force below).
+inline double hertz_normal_force(const PairCoefficients& c, double overlap,
+                                 const OverlapRoots& roots, double overlap_rate) {
+  return c.kn * overlap * roots.half + c.dn * roots.quarter * overlap_rate;
+}
 
 // Eq. (10): d* = 2 xi sqrt(2 sqrt(r*) E* m*) delta^(1/4) [N s/m]. It is xi times the critical
 // damping 2 sqrt(k m*) of the tangent Hertz stiffness k = 2 sqrt(r*) E* delta^(1/2).
@@ -62,6 +110,30 @@ struct TangentialResult {
 };
 TangentialResult stick_slip_friction(const ContactKinematics& k, double normal_force,
                                      const PairProperties& p, const Vec3& history, double dt);
+
+// The same law in the per-pair factors (overlap > 0): n the unit normal, vs the sliding
+// velocity. The cap test compares squares, so a contact that sticks takes no square root.
+inline TangentialResult stick_slip_friction(const Vec3& n, const Vec3& vs, double normal_force,
+                                            const PairCoefficients& c, const OverlapRoots& roots,
+                                            const Vec3& history, double dt) {
+  Vec3 h = history;
+  const double old2 = history.squaredNorm();
+  if (old2 > 0.0) {  // a new contact starts from zero: nothing to rotate
+    h -= history.dot(n) * n;
+    const double new2 = h.squaredNorm();
+    if (new2 > 0.0) h *= std::sqrt(old2 / new2);
+  }
+  h += dt * vs;
+  const double kt = c.kt * roots.half;
+  Vec3 f = kt * h + (c.gt * roots.quarter) * vs;
+  const double cap = c.friction * std::abs(normal_force);
+  const double f2 = f.squaredNorm();
+  if (f2 > cap * cap) {
+    f *= cap / std::sqrt(f2);
+    h = f / kt;
+  }
+  return {f, h};
+}
 
 // Coefficient of restitution <-> damping ratio of the law above (errata on Eq. 10).
 double damping_ratio_for_restitution(double e);

@@ -23,14 +23,17 @@ void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 // length is restored to first order, q (3 - |q|^2) / 2, which keeps |q| = 1 to round-off.
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 
-// Unit quaternion of a rotation vector (exponential map); a series below 1e-3 rad avoids
-// sin/cos and is exact to round-off there.
+// Unit quaternion of a rotation vector (exponential map). Below theta = 0.1 rad (a grain
+// spinning at up to 2000 rad/s at dt = 5e-5 s) the Taylor series of cos(theta/2) and
+// sin(theta/2)/theta up to theta^8 replace sin/cos: the first term left out is below
+// (theta/2)^10 / 10! < 3e-20, under the round-off of the result.
 inline Quat quaternion_of(const Vec3& a) {
   const double t2 = a.squaredNorm();  // theta^2
   double c, s;                        // cos(theta/2), sin(theta/2)/theta
-  if (t2 < 1e-6) {                    // truncation error ~ theta^6/46080 < 3e-23
-    c = 1.0 - t2 / 8.0 + t2 * t2 / 384.0;
-    s = 0.5 - t2 / 48.0 + t2 * t2 / 3840.0;
+  if (t2 < 1e-2) {
+    const double u = 0.25 * t2;  // (theta/2)^2
+    c = 1.0 + u * (-1.0 / 2 + u * (1.0 / 24 + u * (-1.0 / 720 + u * (1.0 / 40320))));
+    s = 0.5 * (1.0 + u * (-1.0 / 6 + u * (1.0 / 120 + u * (-1.0 / 5040 + u * (1.0 / 362880)))));
   } else {
     const double t = std::sqrt(t2);
     c = std::cos(0.5 * t);

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "psy/contact_laws.hpp"
 #include "psy/neighbor_list.hpp"
 #include "psy/pair_properties.hpp"
 #include "psy/particle_store.hpp"
@@ -76,6 +77,7 @@ class World {
   };
   void build_material_tables();
   void build_wall_candidates();
+  void build_pair_coefficients();
   void run_stage(Stage s);
   // Load of pair k on its first particle (force, and n x f_t for the moments); false when the
   // pair exerts none. Updates the pair's stick-slip history.
@@ -91,27 +93,30 @@ class World {
   std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
   NeighborList neighbors_;
-  // Per-step copy of what the pair kernel reads of each particle: two cache lines per partner
-  // instead of eight arrays. The state itself stays in the structure of arrays.
-  struct PairView {
+  // Per-step copies of what the pair kernel reads of each particle: the distance test of
+  // every listed pair reads one 32-byte Sphere per partner, and only a contact reads its 48-byte
+  // Motion. The state itself stays in the structure of arrays.
+  struct alignas(32) Sphere {
     Vec3 x;
     double r;
-    Vec3 v;
-    double inv_m;
-    Vec3 w;
-    double inv_j;
-    double m;
-    int material;
   };
-  std::vector<PairView> view_;
+  struct Motion {
+    Vec3 v;
+    Vec3 w;
+  };
+  std::vector<Sphere> spheres_;
+  std::vector<Motion> motion_;
+  std::vector<PairCoefficients> pair_coefficients_;  // per listed pair, set at each rebuild
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
   std::vector<unsigned char> pair_active_;  // 1: the pair exerted a load this step
   std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
-  std::vector<Vec3> wall_history_;
+  std::vector<Vec3> wall_history_;  // stick-slip h per (particle, plane), row-major [m]
   std::vector<std::uint32_t> wall_candidate_row_;  // CSR per particle into wall_candidates_
   std::vector<std::uint16_t> wall_candidates_;     // planes it may touch before the next rebuild
-  std::vector<unsigned char> wall_touching_;  // 1 while (particle, plane) touch: spares reading h  // stick-slip h per (particle, plane), row-major [m]
+  std::vector<PairCoefficients> wall_coefficients_;  // per candidate (particle, plane)
+  std::vector<std::uint32_t> wall_particles_;      // particles with at least one candidate
+  std::vector<unsigned char> wall_touching_;  // 1 while (particle, plane) touch: spares reading h
   std::vector<PairMaterial> grain_materials_;  // [a * M + b]
   std::vector<PairMaterial> wall_materials_;   // [w * M + a]
   std::array<double, step_stages.size()> stage_seconds_{};
