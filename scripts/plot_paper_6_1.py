@@ -21,9 +21,12 @@ def main():
     a = ap.parse_args()
     with h5py.File(a.result, "r") as f:
         t = f["time"][:]
-        x = f["particles/position"][:, 0, :]
-        v = f["particles/velocity"][:, 0, :]
-        reaction = f["supports/reaction"][:, 0, :]
+        n = len(t)  # complete frames (a killed run may hold one more in the other series)
+        x = f["particles/position"][:n, 0, :]
+        v = f["particles/velocity"][:n, 0, :]
+        reaction = f["supports/reaction"][:n, 0, :]
+        case_file = f.attrs.get("case_file", "")
+        case_file = case_file.decode() if isinstance(case_file, bytes) else str(case_file)
     fig, ax = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
     for k, name in enumerate("xyz"):
         ax[0].plot(t, x[:, k], label=name)
@@ -38,7 +41,7 @@ def main():
     for axis in ax:
         axis.grid(True, lw=0.3)
         axis.legend(loc="best", fontsize=8)
-    fig.suptitle("Example 6.1, damped (paper Fig. 12)")
+    fig.suptitle("%s (as the paper's Fig. 12)" % (case_file or a.result))
     fig.tight_layout()
     fig.savefig(a.output, dpi=150)
     print("wrote", a.output)

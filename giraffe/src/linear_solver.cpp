@@ -5,7 +5,6 @@
 #include <suitesparse/umfpack.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <stdexcept>
 
 namespace giraffe {
@@ -47,7 +46,7 @@ class KluBackend final : public SparseLu::Backend {
   // compared with that of the pivoted factorisation; a drop by more than kRefactorDrop, or a zero
   // pivot, falls back to klu_factor.
   bool refactor(const SparseMatrix& a) override {
-    if (numeric_ == nullptr || std::getenv("G2_NOREF")) return factor(a);
+    if (numeric_ == nullptr) return factor(a);
     auto& m = const_cast<SparseMatrix&>(a);
     const int ok = klu_refactor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), symbolic_, numeric_, &common_);
     if (ok == 1 && common_.status == KLU_OK && klu_rcond(symbolic_, numeric_, &common_) == 1 &&

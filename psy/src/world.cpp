@@ -233,33 +233,24 @@ void World::run_stage(Stage s) {
   stage_seconds_[static_cast<int>(s)] += omp_get_wtime() - t0;
 }
 
-bool World::pair_load(std::size_t k, Vec3& force, Vec3& torque) {
+void World::pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque) {
   const ContactLawDef& law = def_.grain_grain;
   const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
-  const Sphere& a = spheres_[i];
-  const Sphere& b = spheres_[j];
-  const Vec3 d = b.x - a.x;
-  const double dist2 = d.squaredNorm();
-  const double touch = a.r + b.r;
-  const bool contact = dist2 < touch * touch && dist2 > 0.0;
-  const bool near = dist2 < near_field_cutoff_ * near_field_cutoff_ && dist2 > 0.0;
-  if (!contact) {
-    if (pair_active_[k]) neighbors_.history()[k] = Vec3::Zero();  // dropped on separation
-    if (!near) return false;  // most listed pairs: nothing to apply
-  }
   force = Vec3::Zero();
   torque = Vec3::Zero();
-  const double dist = std::sqrt(dist2);
-  if (contact) {
-    const Motion& ma = motion_[i];
-    const Motion& mb = motion_[j];
-    const Vec3 n = d * (1.0 / dist);  // n_ij, Eq. (6)
-    const double overlap = touch - dist;
+  const double dist = std::sqrt(g.dist2);
+  if (g.contact) {
+    const ParticleStore& p = particles_;
+    const double ri = p.radius[i], rj = p.radius[j];
+    const Vec3 &vi = p.velocity[i], &vj = p.velocity[j];
+    const Vec3 &wi = p.angular_velocity[i], &wj = p.angular_velocity[j];
+    const Vec3 n = g.d * (1.0 / dist);  // n_ij, Eq. (6)
+    const double overlap = ri + rj - dist;
     const OverlapRoots roots = overlap_roots(overlap);
     const PairCoefficients& c = pair_coefficients_[k];
     const double fn =
-        hertz_normal_force(c, overlap, roots, -(mb.v - ma.v).dot(n));  // Eq. (7), (10)
-    const Vec3 vs = sliding_velocity(law.sliding_velocity, n, ma.v, ma.w, a.r, mb.v, mb.w, b.r);
+        hertz_normal_force(c, overlap, roots, -(vj - vi).dot(n));  // Eq. (7), (10)
+    const Vec3 vs = sliding_velocity(law.sliding_velocity, n, vi, wi, ri, vj, wj, rj);
     Vec3 ft;
     if (law.tangential == TangentialLaw::stick_slip) {
       Vec3& h = neighbors_.history()[k];
@@ -275,8 +266,7 @@ bool World::pair_load(std::size_t k, Vec3& force, Vec3& torque) {
     force = ft - fn * n;
     torque = n.cross(ft);  // Eq. (16) without the lever arm r_i
   }
-  if (near) force += near_field_force(dist, law.near_field) / dist * d;  // Eq. (5)
-  return true;
+  if (g.near) force += near_field_force(dist, law.near_field) / dist * g.d;  // Eq. (5)
 }
 
 void World::compute_body_loads() {
@@ -294,21 +284,32 @@ void World::compute_body_loads() {
 void World::compute_pair_forces() {
   ParticleStore& p = particles_;
   const std::size_t np = neighbors_.size(), n = p.size();
-  spheres_.resize(n);
-  motion_.resize(n);
-#pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
-  for (std::size_t i = 0; i < n; ++i) {
-    spheres_[i] = {p.position[i], p.radius[i]};
-    motion_[i] = {p.velocity[i], p.angular_velocity[i]};
-  }
+  const double near2 = near_field_cutoff_ * near_field_cutoff_;
   if (omp_get_max_threads() == 1 || np <= detail::min_parallel_items) {
-    // One thread: apply each pair to both particles at once, no per-pair storage.
-    Vec3 force, torque;
+    // One thread: first list the interacting pairs (no branch on the test, which is about
+    // as often true as false), then apply each to both particles at once, no per-pair storage.
+    // Raw pointers: the byte stores to pair_active_ may alias any member, which would make
+    // the compiler reload every vector's data pointer on every pair.
+    interacting_.resize(np);
+    std::uint32_t* list = interacting_.data();
+    unsigned char* active = pair_active_.data();
+    Vec3* history = neighbors_.history().data();
+    const std::uint32_t* first = neighbors_.firsts().data();
+    const std::uint32_t* second = neighbors_.seconds().data();
+    const Vec3* x = p.position.data();
+    const double* r = p.radius.data();
+    std::size_t count = 0;
     for (std::size_t k = 0; k < np; ++k) {
-      const bool active = pair_load(k, force, torque);
-      pair_active_[k] = active;
-      if (!active) continue;
-      const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+      const PairGap g = PairGap::of(x, r, first[k], second[k], near2);
+      g.note(active[k], history[k]);
+      list[count] = static_cast<std::uint32_t>(k);
+      count += g.interacts() ? 1 : 0;
+    }
+    Vec3 force, torque;
+    for (std::size_t q = 0; q < count; ++q) {
+      const std::uint32_t k = list[q];
+      const std::uint32_t i = first[k], j = second[k];
+      pair_load(k, PairGap::of(x, r, i, j, near2), force, torque);
       p.force[i] += force;
       p.moment[i] += p.radius[i] * torque;
       p.force[j] -= force;
@@ -320,7 +321,12 @@ void World::compute_pair_forces() {
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < np; ++k) pair_active_[k] = pair_load(k, pair_force_[k], pair_torque_[k]);
+    for (std::size_t k = 0; k < np; ++k) {
+      const PairGap g = PairGap::of(p.position.data(), p.radius.data(), neighbors_.first(k),
+                                    neighbors_.second(k), near2);
+      g.note(pair_active_[k], neighbors_.history()[k]);
+      if (g.interacts()) pair_load(k, g, pair_force_[k], pair_torque_[k]);
+    }
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f = p.force[i], m = p.moment[i];

@@ -3,6 +3,8 @@
 #include "giraffe/model.hpp"
 #include "giraffe/rod_contact.hpp"
 
+#include <Eigen/Geometry>
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -128,56 +130,98 @@ TEST_CASE("a rod tip slides over another rod (Remark 1)", "[giraffe][contact]") 
   CHECK(fz == Approx(expected).epsilon(0.01));
 }
 
-TEST_CASE("self-contact (Remark 2): a rod rolled into a tight helix does not pass through itself",
+// Centre line of a rod that leaves the origin along x, loops back through four quarter circles
+// (radius 0.25) while rising to height h, and crosses its first straight leg at x = 0.5 at right
+// angles, ending at (0.5, -0.5, h). Quadratic elements of about 0.05 m (mid-nodes included).
+std::vector<Vector3d> crossing_loop(double h) {
+  struct Piece {
+    Vector3d a, b;    // straight piece from a to b, or arc with centre a, b = (start angle, end angle, -)
+    bool arc = false;
+    int elements = 0;
+  };
+  const double q = std::numbers::pi / 2;
+  const std::vector<Piece> pieces{{Vector3d(0, 0, 0), Vector3d(1, 0, 0), false, 20},
+                                  {Vector3d(1, 0.25, 0), Vector3d(-q, 0, 0), true, 8},
+                                  {Vector3d(1.25, 0.25, 0), Vector3d(1.25, 0.5, 0), false, 5},
+                                  {Vector3d(1, 0.5, 0), Vector3d(0, q, 0), true, 8},
+                                  {Vector3d(1, 0.75, 0), Vector3d(0.75, 0.75, 0), false, 5},
+                                  {Vector3d(0.75, 0.5, 0), Vector3d(q, 2 * q, 0), true, 8},
+                                  {Vector3d(0.5, 0.5, 0), Vector3d(0.5, -0.5, 0), false, 20}};
+  const double rise = 3 * (0.25 * q) + 2 * 0.25;  // arc length of pieces 2-6, over which z goes 0 -> h
+  std::vector<Vector3d> nodes{Vector3d::Zero()};
+  double s = 0.0;  // arc length from the start of piece 2
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const Piece& c = pieces[p];
+    const int n = 2 * c.elements;
+    const double len = c.arc ? 0.25 * q : (c.b - c.a).norm();
+    for (int k = 1; k <= n; ++k) {
+      const double f = static_cast<double>(k) / n;
+      Vector3d x = c.arc ? Vector3d(c.a.x() + 0.25 * std::cos(c.b.x() + f * (c.b.y() - c.b.x())),
+                                    c.a.y() + 0.25 * std::sin(c.b.x() + f * (c.b.y() - c.b.x())), 0)
+                         : Vector3d(c.a + f * (c.b - c.a));
+      const double sk = p == 0 ? 0.0 : s + f * len;
+      x.z() = h * std::min(1.0, sk / rise);
+      nodes.push_back(x);
+    }
+    if (p > 0) s += len;
+  }
+  return nodes;
+}
+
+TEST_CASE("self-contact (Remark 2): a looped rod pressed onto itself does not pass through",
           "[giraffe][contact][self]") {
-  // A clamped rod (L = 1, EI = GJ = 1, d = 0.01) under a fixed-axis tip moment m: with n = 0 the
-  // internal moment is m everywhere and the tangent precesses about m at |m| / EI, a helix of axis
-  // m. |m| = 1.25 (2 pi EI / L) gives 1.25 turns; tilting m by psi from the plane normal gives the
-  // pitch (2 pi EI / |m|) sin psi = d / 2, so the last quarter turn would sink half a diameter into
-  // the first one. Self-contact must hold it out to within 1 % of d, and since the contact forces
-  // are internal the clamp reaction must balance the applied moment alone.
-  const double r = 0.005, d = 2 * r, turns = 1.25, psi = std::asin(0.5 * d * turns);
-  const Vector3d m = turns * 2 * std::numbers::pi * Vector3d(std::sin(psi), 0, std::cos(psi));
-  auto solve = [&](bool self_contact, double& min_gap, double& contact_force, Eigen::Matrix<double, 6, 1>& reaction) {
+  // One rod (EI = GJ = 1, d = 0.02, clamped at the origin) whose last leg crosses its first leg
+  // 0.002 above contact; a tip force of 20 mN pushes the last leg down. Without self-contact the
+  // crossing point sinks 0.48 d into the first leg. With it, the penetration must
+  // stay within 1 % of d, and since contact forces are internal, the clamp must carry exactly
+  // the tip load: reaction force -F and moment -(x_tip x F) about the clamp.
+  const double r = 0.01, d = 2 * r, eps = 1e4;
+  const Vector3d f(0, 0, -0.02);
+  auto solve = [&](bool self_contact, double& min_gap, double& contact_force, Eigen::Matrix<double, 6, 1>& reaction,
+                   Vector3d& tip) {
     ModelDef def;
     RodDef rod = beam(Vector3d::Zero(), Vector3d(1, 0, 0), 1.0, r);
-    rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(1, 0, 0), 40, ElementType::quadratic);
+    rod.nodes = crossing_loop(d + 0.002);
+    rod.triad_hint = Vector3d(0, 0, 1);
     rod.supports.push_back(SupportDef{});
     def.rods.push_back(rod);
-    def.loads.push_back({0, 80, Vector3d::Zero(), m, {}});
-    def.rod_rod = {true, 1e5, 0.0, self_contact};
+    const int last = static_cast<int>(rod.nodes.size()) - 1;
+    def.loads.push_back({0, last, f, Vector3d::Zero(), {}});
+    def.rod_rod = {true, eps, 0.0, self_contact};
     Model model(def);
-    const StepStatus st = model.solve_static(25);
+    const StepStatus st = model.solve_static(10);
     INFO(st.message);
     REQUIRE(st.converged);
     min_gap = 1.0;
-    contact_force = 0.0;
-    for (int i = 0; i < model.element_count(); ++i)
-      for (int j = i + 2; j < model.element_count(); ++j) {
+    contact_force = 0.0;  // sum of the penalty forces eps |g| of the penetrating pairs
+    const int ne = model.element_count();
+    for (int i = 0; i < ne; ++i)
+      for (int j = i + 2; j < ne; ++j) {
         const auto& a = model.element_nodes(i);
         const auto& b = model.element_nodes(j);
-        const SegmentTips tips{i == 0, false, false, j == model.element_count() - 1};
+        const SegmentTips tips{i == 0, false, false, j == ne - 1};
         const SegmentGap g = segment_gap({model.position(a.front()), model.position(a.back()), model.position(b.front()),
                                           model.position(b.back())},
                                          2 * r, tips);
         if (!g.valid) continue;
         min_gap = std::min(min_gap, g.gap);
-        if (g.gap < 0.0) contact_force -= 1e5 * g.gap;
+        if (g.gap < 0.0) contact_force -= eps * g.gap;
       }
     reaction = model.reactions().front().values;
+    tip = model.position(last);
     if (self_contact) CHECK(model.energies().contact > 0.0);
   };
   double gap_free = 0.0, force_free = 0.0, gap = 0.0, force = 0.0;
   Eigen::Matrix<double, 6, 1> reaction;
-  solve(false, gap_free, force_free, reaction);
+  Vector3d tip;
+  solve(false, gap_free, force_free, reaction, tip);
   INFO("without self-contact: min gap " << gap_free / d << " d");
-  CHECK(gap_free < -0.4 * d);  // the set-up really passes through itself
-  solve(true, gap, force, reaction);
+  CHECK(gap_free < -0.3 * d);  // the set-up really sinks into itself (a gap is >= -d by definition)
+  solve(true, gap, force, reaction, tip);
   INFO("with self-contact: min gap " << gap / d << " d, total normal contact force " << force << " N, reaction "
                                      << reaction.transpose());
   CHECK(gap >= -0.01 * d);
-  CHECK(force > 0.0);
-  // balance: the clamp (at the origin) carries no force and exactly -m
-  CHECK(reaction.head<3>().norm() <= 1e-6 * force);
-  CHECK((reaction.tail<3>() + m).norm() <= 1e-6 * m.norm());
+  CHECK(force > f.norm());  // the last leg is a lever on the crossing point
+  CHECK((reaction.head<3>() + f).norm() <= 1e-6 * f.norm());
+  CHECK((reaction.tail<3>() + tip.cross(f)).norm() <= 1e-6 * tip.norm() * f.norm());
 }

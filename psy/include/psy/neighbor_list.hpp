@@ -33,6 +33,8 @@ class NeighborList {
   // Pair p joins first(p) < second(p).
   std::uint32_t first(std::size_t p) const { return i_[p]; }
   std::uint32_t second(std::size_t p) const { return j_[p]; }
+  std::span<const std::uint32_t> firsts() const { return i_; }
+  std::span<const std::uint32_t> seconds() const { return j_; }
   // Pairs with first == i: [row_begin(i), row_begin(i+1)).
   std::uint32_t row_begin(std::size_t i) const { return row_[i]; }
   // Pairs with second == i, ascending.

@@ -79,9 +79,37 @@ class World {
   void build_wall_candidates();
   void build_pair_coefficients();
   void run_stage(Stage s);
-  // Load of pair k on its first particle (force, and n x f_t for the moments); false when the
-  // pair exerts none. Updates the pair's stick-slip history.
-  bool pair_load(std::size_t k, Vec3& force, Vec3& torque);
+  // Separation of pair k from its first particle to its second, now.
+  struct PairGap {
+    Vec3 d;
+    double dist2 = 0.0;
+    bool contact = false;  // overlapping
+    bool near = false;     // within the near-field cut-off
+    bool interacts() const { return contact | near; }
+    // Gap of the pair (i, j) from positions x and radii r; near2 = (near-field cut-off)^2.
+    static PairGap of(const Vec3* x, const double* r, std::uint32_t i, std::uint32_t j,
+                      double near2) {
+      PairGap g;
+      g.d = x[j] - x[i];
+      g.dist2 = g.d.squaredNorm();
+      const double touch = r[i] + r[j];
+      // Bitwise, not short-circuit: about half the listed pairs touch, so a branch here
+      // would be mispredicted about every other pair.
+      const bool apart = !(g.dist2 > 0.0);
+      g.contact = (g.dist2 < touch * touch) & !apart;
+      g.near = (g.dist2 < near2) & !apart;
+      return g;
+    }
+    // Records in `active` whether the pair interacts now and clears its stick-slip history
+    // when it has separated since the last step.
+    void note(unsigned char& active, Vec3& history) const {
+      if (!contact & (active != 0)) history = Vec3::Zero();
+      active = interacts();
+    }
+  };
+  // Load of interacting pair k on its first particle (force, and n x f_t for the moments);
+  // advances the pair's stick-slip history.
+  void pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque);
   void compute_body_loads();
   void compute_pair_forces();
   void compute_wall_loads();
@@ -93,23 +121,11 @@ class World {
   std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
   NeighborList neighbors_;
-  // Per-step copies of what the pair kernel reads of each particle: the distance test of
-  // every listed pair reads one 32-byte Sphere per partner, and only a contact reads its 48-byte
-  // Motion. The state itself stays in the structure of arrays.
-  struct alignas(32) Sphere {
-    Vec3 x;
-    double r;
-  };
-  struct Motion {
-    Vec3 v;
-    Vec3 w;
-  };
-  std::vector<Sphere> spheres_;
-  std::vector<Motion> motion_;
   std::vector<PairCoefficients> pair_coefficients_;  // per listed pair, set at each rebuild
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
   std::vector<unsigned char> pair_active_;  // 1: the pair exerted a load this step
+  std::vector<std::uint32_t> interacting_;  // one thread: the pairs with pair_active_ set
   std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
   std::vector<Vec3> wall_history_;  // stick-slip h per (particle, plane), row-major [m]
   std::vector<std::uint32_t> wall_candidate_row_;  // CSR per particle into wall_candidates_
