@@ -298,6 +298,8 @@ void World::compute_pair_forces() {
     const std::uint32_t* second = neighbors_.seconds().data();
     const Vec3* x = p.position.data();
     const double* r = p.radius.data();
+    Vec3* f = p.force.data();
+    Vec3* m = p.moment.data();
     std::size_t count = 0;
     for (std::size_t k = 0; k < np; ++k) {
       const PairGap g = PairGap::of(x, r, first[k], second[k], near2);
@@ -310,10 +312,10 @@ void World::compute_pair_forces() {
       const std::uint32_t k = list[q];
       const std::uint32_t i = first[k], j = second[k];
       pair_load(k, PairGap::of(x, r, i, j, near2), force, torque);
-      p.force[i] += force;
-      p.moment[i] += p.radius[i] * torque;
-      p.force[j] -= force;
-      p.moment[j] += p.radius[j] * torque;
+      f[i] += force;
+      m[i] += r[i] * torque;
+      f[j] -= force;
+      m[j] += r[j] * torque;
     }
     return;
   }
