@@ -14,6 +14,11 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Off by default so binaries run on any x86-64; benchmarks may turn it on (and say so).
+option(GRANULAR_RODS_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+if(GRANULAR_RODS_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
