@@ -187,6 +187,7 @@ giraffe::SolverDef read_solver(const JsonNode& node) {
     s.newton.moment_tolerance = nt->positive_or("moment_tolerance", s.newton.force_tolerance);
     s.newton.increment_tolerance = nt->positive_or("increment_tolerance", s.newton.increment_tolerance);
     s.newton.max_iterations = nt->positive_integer_or("max_iterations", s.newton.max_iterations);
+    s.newton.reuse_factorization = nt->boolean_or("reuse_factorization", s.newton.reuse_factorization);
   }
   s.min_dt = node.non_negative_or("min_dt", s.min_dt);
   s.max_rotation_increment = node.positive_or("max_rotation_increment", s.max_rotation_increment);
