@@ -31,9 +31,10 @@ def run(giraffe, case, dt, out):
 
 def load(path):
     with h5py.File(path, "r") as f:
-        return {"t": f["time"][:], "x": f["particles/position"][:, 0, :],
-                "v": f["particles/velocity"][:, 0, :], "E": f["energy/total"][:],
-                "coupling": f["energy/coupling_error"][:], "K": f["energy/kinetic"][:]}
+        n = len(f["time"])  # complete frames only (a killed run may hold one more elsewhere)
+        return {"t": f["time"][:n], "x": f["particles/position"][:n, 0, :],
+                "v": f["particles/velocity"][:n, 0, :], "E": f["energy/total"][:n],
+                "coupling": f["energy/coupling_error"][:n], "K": f["energy/kinetic"][:n]}
 
 
 def main():

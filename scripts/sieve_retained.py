@@ -15,11 +15,14 @@ import numpy as np
 
 def retained(path):
     with h5py.File(path, "r") as f:
-        t = f["time"][:]
-        z = f["particles/position"][:, :, 2]
+        # A killed run may hold one frame more in some series than in /time: read only the
+        # frames /time has.
+        frames = len(f["time"])
+        t = f["time"][:frames]
+        z = f["particles/position"][:frames, :, 2]
         r = f["particles/radius"][:]
         n = len(r)
-        screen = f["rods/position"][:, :, 2].min(axis=1)  # lowest screen node per frame
+        screen = f["rods/position"][:frames, :, 2].min(axis=1)  # lowest screen node per frame
     frac = ((z - screen[:, None]) > -r[None, :]).mean(axis=1)
     return t, frac, n
 

@@ -114,13 +114,23 @@ void CoupledSimulation::check_grains() const {
     }
 }
 
+void CoupledSimulation::predict_rotations() {
+  const psy::ParticleStore& p = world_->particles();
+  const double h = world_->dt();
+  rotation_.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    rotation_[i] = h * (p.angular_velocity[i] + 0.5 * h * p.inv_inertia[i] * p.moment[i]);
+}
+
 void CoupledSimulation::dem_substep() {
   const psy::ParticleStore& p = world_->particles();
   x_mid_ = p.position;  // scratch: positions before the substep
+  predict_rotations();
   const double before = drag_power();
   world_->step();
   drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
-  for (std::size_t i = 0; i < p.size(); ++i) work_on_grains_ += f_str_[i].dot(p.position[i] - x_mid_[i]);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    work_on_grains_ += f_str_[i].dot(p.position[i] - x_mid_[i]) + m_str_[i].dot(rotation_[i]);
   check_grains();
 }
 
@@ -170,13 +180,15 @@ void CoupledSimulation::advance() {
   if (world_) {
     const psy::ParticleStore& p = world_->particles();
     x_mid_ = p.position;
+    predict_rotations();
     world_->set_external_loads(f_new_, m_new_);
     const double before = drag_power();
     world_->step();
     drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
     double mismatch = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      work_on_grains_ += 0.5 * (f_str_[i] + f_new_[i]).dot(p.position[i] - x_mid_[i]);
+      work_on_grains_ += 0.5 * (f_str_[i] + f_new_[i]).dot(p.position[i] - x_mid_[i]) +
+                         0.5 * (m_str_[i] + m_new_[i]).dot(rotation_[i]);
       mismatch = std::max(mismatch, (p.position[i] - x_end_[i]).norm() /
                                         (1.0 + (p.position[i] - x_mid_[i]).norm()));
     }
@@ -318,6 +330,8 @@ SystemEnergy CoupledSimulation::energy() const {
     e.grain_gravity_work = initial_grain_potential_ - world_->potential_energy();
     e.grain_rod_work_on_grains = work_on_grains_;
     e.grain_drag_dissipated = drag_dissipated_;
+    e.grain_dissipated = world_->dissipated_energy();
+    e.grain_wall_work = world_->wall_work();
   }
   for (const Group& g : groups_) {
     const giraffe::Energies r = g.model->energies();

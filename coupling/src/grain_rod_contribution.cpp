@@ -35,6 +35,8 @@ void GrainRodContribution::assemble(const giraffe::TrialState& s,
     const GrainRodResponse r = grain_rod_contact(pair_state(s, c), law_, s.velocity_factor);
     if (!r.active) continue;
     sink.add_force(c.node, r.force);
+    // Internal-like: minus the physical friction moment on the rod, (-r_node n) x (-r_t).
+    if (law_.friction > 0.0) sink.add_moment(c.node, -r.node_moment);
     sink.add_stiffness(c.node, c.node, r.stiffness);
     sink.add_energy(r.energy);
     sink.add_dissipated_power(r.dissipated_power);

@@ -5,7 +5,7 @@
 //   /supports/reaction [F, S, 6]      force and moment on the rod at each support, rods in order
 //   /energy/{kinetic, strain, contact, dissipated, external_work, total} [F] (SystemEnergy),
 //   and the parts: grain_kinetic, rod_kinetic, grain_rod_contact, grain_rod_dissipated,
-//   grain_drag_dissipated,
+//   grain_drag_dissipated, grain_dissipated (grain-grain and grain-wall), grain_wall_work,
 //   grain_rod_work_on_grains, grain_rod_work_on_rods, coupling_error [F]; coupling_error =
 //   work of the grain-rod forces on grains and rods + the change of their potential + their
 //   dissipation, zero for an exact coupling.
@@ -21,7 +21,7 @@ namespace {
 
 using Series = std::pair<const char*, double>;
 
-std::array<Series, 14> energy_series(const SystemEnergy& e) {
+std::array<Series, 16> energy_series(const SystemEnergy& e) {
   return {{{"energy/kinetic", e.kinetic()},
            {"energy/strain", e.rod_strain},
            {"energy/contact", e.contact()},
@@ -33,6 +33,8 @@ std::array<Series, 14> energy_series(const SystemEnergy& e) {
            {"energy/grain_rod_contact", e.grain_rod_contact},
            {"energy/grain_rod_dissipated", e.grain_rod_dissipated},
            {"energy/grain_drag_dissipated", e.grain_drag_dissipated},
+           {"energy/grain_dissipated", e.grain_dissipated},
+           {"energy/grain_wall_work", e.grain_wall_work},
            {"energy/grain_rod_work_on_grains", e.grain_rod_work_on_grains},
            {"energy/grain_rod_work_on_rods", e.grain_rod_work_on_rods},
            {"energy/coupling_error", e.grain_rod_work_on_grains + e.grain_rod_work_on_rods +

@@ -69,6 +69,16 @@ class Sink final : public ContributionSink {
     a_.residual.segment<3>(e) += r;
     a_.extra_force.segment<3>(e) += r;
   }
+  // Xi^T m on the Rodrigues equations, stiffness d(Xi^T m)/d(Delta alpha) = V(Delta alpha, m)
+  // (the moment-load rule of note §5 with the internal-like sign); the spatial m is kept for
+  // the work bookkeeping
+  void add_moment(int node, const Vector3d& mo) override {
+    const int e = m_.eq(node, 3);
+    const Vector3d da = m_.dalpha(node);
+    a_.residual.segment<3>(e) += xi_matrix(da).transpose() * mo;
+    a_.extra_force.segment<3>(e) += mo;
+    add_block(m_, a_, node, 3, node, 3, v_matrix(da, mo));
+  }
   void add_stiffness(int row_node, int col_node, const Matrix3d& k) override { add_block(m_, a_, row_node, 0, col_node, 0, k); }
   void add_energy(double potential) override { a_.extra_energy += potential; }
   void add_dissipated_power(double power) override { a_.extra_power += power; }
@@ -243,6 +253,12 @@ std::vector<Vector3d> Model::Impl::trial_velocities() const {
   return p;
 }
 
+std::vector<Vector3d> Model::Impl::trial_angular_velocities() const {
+  std::vector<Vector3d> p(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) p[i] = trial_angular_velocity(static_cast<int>(i));
+  return p;
+}
+
 void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) {
   const Eigen::Index n = dq.size();
   a.residual.setZero(n);
@@ -326,8 +342,15 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
       const NodeRange r1 = rod_range[static_cast<std::size_t>(e1.rod)], r2 = rod_range[static_cast<std::size_t>(e2.rod)];
       const SegmentTips tips{nd[0] == r1.first, nd[1] == r1.first + r1.count - 1, nd[2] == r2.first,
                              nd[3] == r2.first + r2.count - 1};
+      // far ends of the following elements of the rods (elements of a rod are consecutive)
+      const auto next_end = [&](int element) {
+        const int nn = elements[static_cast<std::size_t>(element + 1)].nodes.back();
+        return Vector3d(x[static_cast<std::size_t>(nn)] + du(nn));
+      };
+      const Vector3d n1 = tips.hi1 ? Vector3d::Zero() : next_end(pair[0]);
+      const Vector3d n2 = tips.hi2 ? Vector3d::Zero() : next_end(pair[1]);
       const double rsum = radius[static_cast<std::size_t>(nd[0])] + radius[static_cast<std::size_t>(nd[2])];
-      const PairResponse p = pair_response(segment_gap(xs, rsum, tips), xdot, def.rod_rod.penalty, c_n, c_v);
+      const PairResponse p = pair_response(segment_gap(xs, rsum, tips, tips.hi1 ? nullptr : &n1, tips.hi2 ? nullptr : &n2), xdot, def.rod_rod.penalty, c_n, c_v);
       if (!p.active) continue;
       ++a.contacts;
       a.contact_energy += p.energy;
@@ -343,6 +366,7 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
   if (extra != nullptr) {
     const std::vector<Vector3d> pos = trial_positions();
     const std::vector<Vector3d> vel = trial_velocities();
+    const std::vector<Vector3d> omega = trial_angular_velocities();
     TrialState s;
     s.time = t_trial;
     s.dt = dynamic ? dt : 0.0;
@@ -350,6 +374,7 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
     s.iteration = iteration;
     s.position = &pos;
     s.velocity = &vel;
+    s.angular_velocity = &omega;
     s.contact_radius = &radius;
     Sink sink(*this, a);
     extra->assemble(s, sink);

@@ -45,6 +45,8 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
     if (!(s.rhoA >= 0.0) || !(s.rhoI1 >= 0.0) || !(s.rhoI2 >= 0.0) || !(s.radius >= 0.0))
       throw error(where, "section mass constants and radius must be >= 0");
     section.push_back(std::make_unique<LinearElasticSection>(diag));
+    max_axial_stiffness = std::max({max_axial_stiffness, diag[0], diag[1], diag[2]});
+    max_bending_stiffness = std::max({max_bending_stiffness, diag[3], diag[4], diag[5]});
     inertia.push_back({s.rhoA, Vector3d(s.rhoI1, s.rhoI2, s.rhoI1 + s.rhoI2)});
     rod_radius.push_back(s.radius);
     rod_range.push_back({node_total, count});
@@ -61,6 +63,9 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
       ref.rod = static_cast<int>(r);
       ref.order = per + 1;
       for (int k = 0; k <= per; ++k) ref.nodes.push_back(node_total + e * per + k);
+      ref.arc_start = e == 0 ? 0.0 : elements.back().arc_end;
+      ref.arc_end = ref.arc_start;
+      for (int k = 0; k < per; ++k) ref.arc_end += (x[ref.nodes[k + 1]] - x[ref.nodes[k]]).norm();
       if (per == 1) {
         ref.index = static_cast<int>(el2.size());
         el2.emplace_back(std::array<Vector3d, 2>{x[ref.nodes[0]], x[ref.nodes[1]]},
@@ -70,6 +75,7 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
         el3.emplace_back(std::array<Vector3d, 3>{x[ref.nodes[0]], x[ref.nodes[1]], x[ref.nodes[2]]},
                          std::array<Matrix3d, 3>{triad[ref.nodes[0]], triad[ref.nodes[1]], triad[ref.nodes[2]]});
       }
+      min_element_length = std::min(min_element_length, std::max(ref.arc_end - ref.arc_start, 1e-300));
       elements.push_back(std::move(ref));
     }
     node_total += count;

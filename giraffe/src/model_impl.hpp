@@ -26,6 +26,7 @@ struct ElementRef {
   int order = 2;      ///< node count: 2 or 3
   int index = 0;      ///< into Model::Impl::el2 / el3
   std::vector<int> nodes;  ///< global nodes
+  double arc_start = 0.0, arc_end = 0.0;  ///< reference arc length (sum of chords) of its ends along the rod [m]
 };
 
 /// A supported node (support reaction entry).
@@ -54,7 +55,7 @@ struct Assembly {
   double ref_force = 0.0, ref_moment = 0.0;  ///< norms of the force parts (for §10 references)
   double strain_energy = 0.0, contact_energy = 0.0, contact_power = 0.0;
   double extra_energy = 0.0, extra_power = 0.0;
-  VectorXd extra_force;                ///< ExternalContribution forces (all equations)
+  VectorXd extra_force;                ///< ExternalContribution forces and spatial moments (all equations)
   VectorXd load;                       ///< external loads incl. gravity (all equations)
   VectorXd damping_force;              ///< Rayleigh forces C v (all equations)
   int contacts = 0;                    ///< active rod-rod pairs
@@ -69,6 +70,9 @@ struct Model::Impl {
   std::vector<double> rod_radius;
   double run_ref_force = 0.0, run_ref_moment = 0.0, run_du = 0.0, run_da = 0.0, run_energy = 0.0;  ///< running maxima (§10 floors)
   double model_size = 1.0;  ///< [m] bounding-box diagonal of the reference nodes (norm floors)
+  double max_axial_stiffness = 0.0;    ///< [N] largest EA (or GA) of the rods (round-off floor of R_u)
+  double max_bending_stiffness = 0.0;  ///< [N m^2] largest EI (or GJ) of the rods (round-off floor of R_alpha)
+  double min_element_length = 1e300;   ///< [m] shortest reference element chord length
   // --- elements
   std::vector<RodElement<2>> el2;
   std::vector<RodElement<3>> el3;
@@ -137,6 +141,7 @@ struct Model::Impl {
   void initial_acceleration(double h, const ExternalContribution* extra);
   std::vector<Vector3d> trial_positions() const;
   std::vector<Vector3d> trial_velocities() const;
+  std::vector<Vector3d> trial_angular_velocities() const;
   Vector3d trial_velocity(int node) const;
   Vector3d trial_angular_velocity(int node) const;
   void form_rayleigh();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 
 namespace giraffe {
@@ -26,23 +27,18 @@ Eigen::Matrix<double, 3, 12> g_matrix(double z1, double z2) {
   return g;
 }
 
-// Clamp one coordinate to a tip if allowed; false if out of range at a non-tip end.
-bool clamp_to_tip(double& z, bool lo_tip, bool hi_tip, bool& fixed) {
-  if (z < -1.0) {
-    if (!lo_tip) return false;
-    z = -1.0;
-    fixed = true;
-  } else if (z > 1.0) {
-    if (!hi_tip) return false;
-    z = 1.0;
-    fixed = true;
-  }
-  return true;
-}
+// Node contacts are told apart from interior ones with this band of the element coordinate
+// (round-off of the closest-point solve, far below any physical resolution of the contact point).
+constexpr double kEndBand = 1e-9;
 
 }  // namespace
 
 SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, const SegmentTips& tips) {
+  return segment_gap(x, radius_sum, tips, nullptr, nullptr);
+}
+
+SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, const SegmentTips& tips,
+                       const Vector3d* next1, const Vector3d* next2) {
   SegmentGap out;
   const Vector3d t1 = 0.5 * (x[1] - x[0]);  // dz1/dzeta1
   const Vector3d t2 = 0.5 * (x[3] - x[2]);
@@ -50,26 +46,73 @@ SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, cons
   const Vector3d c2 = 0.5 * (x[2] + x[3]);
   const double a = t1.dot(t1), b = t1.dot(t2), c = t2.dot(t2);
   const Vector3d dc = c1 - c2;
-  // Eq. 20: (c1 + z1 t1 - c2 - z2 t2).t1 = 0, (...).t2 = 0
+  // Eq. 20: (c1 + z1 t1 - c2 - z2 t2).t1 = 0, (...).t2 = 0, over the closed segments [-1, 1]^2:
+  // the line solution when it lies inside, otherwise the best of the four edges of the box (one
+  // coordinate at an end, the other projected and clamped; |d|^2 is convex, so its minimum over
+  // the box is on an edge). Coplanar rods need this: their lines meet outside the elements.
   const double det = a * c - b * b;
+  // (sin^2 of the angle below 1e-14: nearly parallel pairs take the line solution or the edges,
+  // whose closest point sits at the right end; only truly parallel ones emulate a middle point)
+  const bool parallel = !(det > 1e-14 * a * c);
   double z1 = 0.0, z2 = 0.0;
-  bool fixed1 = false, fixed2 = false;
-  if (det > 1e-10 * a * c) {
+  bool fixed1 = false, fixed2 = false, inside = false;
+  if (!parallel) {
     z1 = (b * dc.dot(t2) - c * dc.dot(t1)) / det;
     z2 = (a * dc.dot(t2) - b * dc.dot(t1)) / det;
+    inside = std::abs(z1) <= 1.0 + kEndBand && std::abs(z2) <= 1.0 + kEndBand;
   } else {
-    fixed1 = true;  // parallel: emulate a point at the middle of element 1
-    z2 = dc.dot(t2) / c;
+    z2 = dc.dot(t2) / c;  // parallel: emulate a point at the middle of element 1
+    inside = std::abs(z2) <= 1.0 + kEndBand;
+    fixed1 = inside;
   }
-  const bool in1 = std::abs(z1) <= 1.0, in2 = std::abs(z2) <= 1.0;
-  if (!in1 || !in2) {
-    // Remark 1: clamp the coordinate that is further out to its tip, then re-project the other.
-    const bool first = std::abs(z1) - 1.0 >= std::abs(z2) - 1.0;
-    if (first ? !clamp_to_tip(z1, tips.lo1, tips.hi1, fixed1) : !clamp_to_tip(z2, tips.lo2, tips.hi2, fixed2))
-      return out;
-    if (first && !fixed2) z2 = (dc + z1 * t1).dot(t2) / c;
-    if (!first && !fixed1) z1 = -(dc - z2 * t2).dot(t1) / a;
-    if (!clamp_to_tip(z1, tips.lo1, tips.hi1, fixed1) || !clamp_to_tip(z2, tips.lo2, tips.hi2, fixed2)) return out;
+  if (inside) {
+    // a closest point on an element end where the rod runs on straight (within the band) slides:
+    // it keeps the point-to-segment linearisation (its coordinate stays free)
+    z1 = std::clamp(z1, -1.0, 1.0);
+    z2 = std::clamp(z2, -1.0, 1.0);
+  } else {
+    double best = std::numeric_limits<double>::infinity();
+    for (int edge = 0; edge < 4; ++edge) {
+      double e1, e2;
+      bool f1 = false, f2 = false;
+      if (edge < 2) {
+        e1 = edge == 0 ? -1.0 : 1.0;
+        f1 = true;
+        e2 = (dc + e1 * t1).dot(t2) / c;
+        f2 = std::abs(e2) > 1.0 + kEndBand;
+        e2 = std::clamp(e2, -1.0, 1.0);
+      } else {
+        e2 = edge == 2 ? -1.0 : 1.0;
+        f2 = true;
+        e1 = -(dc - e2 * t2).dot(t1) / a;
+        f1 = std::abs(e1) > 1.0 + kEndBand;
+        e1 = std::clamp(e1, -1.0, 1.0);
+      }
+      const double dist2 = (dc + e1 * t1 - e2 * t2).squaredNorm();
+      if (dist2 < best) {
+        best = dist2;
+        z1 = e1;
+        z2 = e2;
+        fixed1 = f1;
+        fixed2 = f2;
+      }
+    }
+  }
+  // Node contacts count once (Remark 1 extended): a closest point at a lower end that is not a rod
+  // tip belongs to the preceding element (as its upper end); one at a non-tip upper end is kept
+  // only where the following element (far end next1 / next2, when given) does not come closer,
+  // i.e. where that element's own closest point sits at its lower end and is dropped there. Both
+  // tests use the same band kEndBand, so exactly one of the two elements reports a node contact.
+  if ((z1 <= -1.0 + kEndBand && !tips.lo1) || (z2 <= -1.0 + kEndBand && !tips.lo2)) return out;
+  const Vector3d d0 = dc + z1 * t1 - z2 * t2;  // from the point on segment 2 to the one on 1
+  if (fixed1 && z1 >= 1.0 && !tips.hi1 && next1 != nullptr) {
+    const Vector3d e = *next1 - x[1];
+    // the next element's coordinate of this point is about -1 - 2 d0.e / |e|^2
+    if (-2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) return out;
+  }
+  if (fixed2 && z2 >= 1.0 && !tips.hi2 && next2 != nullptr) {
+    const Vector3d e = *next2 - x[3];
+    if (2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) return out;
   }
   const Eigen::Matrix<double, 3, 12> gm = g_matrix(z1, z2);
   Vector12d xv;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -90,7 +91,14 @@ void Model::Impl::find_contact_pairs() {
   for (const auto& p : pinball_pairs(centers, radii)) {
     const ElementRef& a = elements[static_cast<std::size_t>(p[0])];
     const ElementRef& b = elements[static_cast<std::size_t>(p[1])];
-    if (a.rod == b.rod && (!def.rod_rod.self_contact || std::abs(p[0] - p[1]) <= 1)) continue;  // Remark 2
+    // Remark 2, with neighbours excluded by arc length: elements closer along the rod than twice
+    // the contact diameter touch in the straight rod already whenever the elements are shorter
+    // than the diameter (a node of one and the next-but-one element are one element length apart)
+    if (a.rod == b.rod &&
+        (!def.rod_rod.self_contact || std::abs(p[0] - p[1]) <= 1 ||
+         std::max(a.arc_start, b.arc_start) - std::min(a.arc_end, b.arc_end) <
+             4.0 * rod_radius[static_cast<std::size_t>(a.rod)]))
+      continue;
     bool shared = false;  // welded neighbours
     for (int na : a.nodes)
       for (int nb : b.nodes) shared = shared || dof_node[static_cast<std::size_t>(na)] == dof_node[static_cast<std::size_t>(nb)];
@@ -103,6 +111,7 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
   NewtonStatus st;
   VectorXd rhs(free_equations), delta(free_equations);
   bool have_increment = false;
+  double step_increment_u = 0.0, step_increment_a = 0.0;  // norms of the step increment dq [m], [rad]
   double energy0 = 0.0, energy_prev = 0.0;
   const double a1 = dynamic ? nm.a1 : 0.0;  // identifies the Newmark / static form of K
   // modified Newton (NewtonDef::reuse_factorization): solve with the last factorisation while it
@@ -147,11 +156,38 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
     // A norm that sits at its round-off floor (EA / load ~ 1e7, note §10) is accepted through the
     // energy norm |dq . R|, which converges quadratically: |dq_k . R_k| <= tol^2 |dq_1 . R_0|.
     const double energy_rel = have_increment ? st.energy_norm / std::max({energy0, 1e-3 * run_energy, 1e-300}) : 1.0;
+    // Absolute round-off acceptance (it only adds acceptance). An element force is a difference of
+    // terms of size EA |x| / L_e, each with a relative error of eps_machine, so a rod at rest or in
+    // rigid motion leaves |R_u| ~ eps EA (model size / L_min) however exact the state; the moment
+    // part likewise ~ eps EI (model size / L_min) / L_min, or the round-off forces times L_min.
+    // c = 1e3 allows for the accumulation of that error over the summands of a node and over the
+    // nodes in the norm (random round-off grows like sqrt(n): 1e3 covers ~1e6 contributions) and for
+    // the triad updates, while still lying orders of magnitude below a physical out-of-balance.
+    constexpr double kRoundoffFactor = 1e3;
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double scale_ratio = model_size / min_element_length;
+    const double floor_f = kRoundoffFactor * eps * max_axial_stiffness * scale_ratio;
+    const double floor_m = std::max(kRoundoffFactor * eps * max_bending_stiffness * scale_ratio / min_element_length,
+                                    floor_f * min_element_length);
+    const bool force_roundoff = std::sqrt(rf) <= floor_f;
+    const bool moment_roundoff = std::sqrt(rm) <= floor_m;
     const bool residual_ok =
-        (st.force_residual <= nd.force_tolerance || energy_rel <= nd.force_tolerance * nd.force_tolerance) &&
-        (st.moment_residual <= nd.moment_tolerance || energy_rel <= nd.moment_tolerance * nd.moment_tolerance);
-    const bool increment_ok = !have_increment || (st.displacement_increment <= nd.increment_tolerance &&
-                                                  st.rotation_increment <= nd.increment_tolerance);
+        (st.force_residual <= nd.force_tolerance || energy_rel <= nd.force_tolerance * nd.force_tolerance ||
+         force_roundoff) &&
+        (st.moment_residual <= nd.moment_tolerance || energy_rel <= nd.moment_tolerance * nd.moment_tolerance ||
+         moment_roundoff);
+    // The increment test compares the last correction with the step increment; when the step
+    // increment itself is round-off of the model size (a body at rest, or one whose step is exactly
+    // predicted), the ratio is noise / noise: that part passes (the residual test still applies).
+    // Only where both residual parts pass on their own (not through the energy norm, which a
+    // contact switching within the iteration can fool).
+    const bool residual_direct = (st.force_residual <= nd.force_tolerance || force_roundoff) &&
+                                 (st.moment_residual <= nd.moment_tolerance || moment_roundoff);
+    const double roundoff_length = kRoundoffFactor * eps * model_size;
+    const bool increment_ok =
+        !have_increment ||
+        ((st.displacement_increment <= nd.increment_tolerance || (residual_direct && step_increment_u <= roundoff_length)) &&
+         (st.rotation_increment <= nd.increment_tolerance || (residual_direct && step_increment_a <= kRoundoffFactor * eps)));
     if (residual_ok && increment_ok) {
       st.converged = true;
       run_ref_force = std::max(run_ref_force, a.ref_force);
@@ -208,6 +244,8 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
       }
     }
     for (int n = 0; n < equation_nodes; ++n) rotmax = std::max(rotmax, dq.segment<3>(6 * n + 3).norm());
+    step_increment_u = std::sqrt(du2);
+    step_increment_a = std::sqrt(da2);
     st.displacement_increment = std::sqrt(ddu2) / std::max({std::sqrt(du2), 1e-3 * run_du, 1e-300});
     st.rotation_increment = std::sqrt(dda2) / std::max({std::sqrt(da2), 1e-3 * run_da, 1e-300});
     have_increment = true;
@@ -244,7 +282,8 @@ void Model::Impl::commit(const Assembly& a, double h) {
     // Rayleigh: trapezoidal work of C v, exact discrete balance of linear trapezoidal Newmark
     energy.dissipated += 0.5 * (last_damping_force.segment<3>(e) + a.damping_force.segment<3>(e)).dot(d_u) +
                          0.5 * (last_damping_force.segment<3>(e + 3) + a.damping_force.segment<3>(e + 3)).dot(d_th);
-    energy.external_contribution_work -= 0.5 * (last_extra_force.segment<3>(e) + a.extra_force.segment<3>(e)).dot(d_u);
+    energy.external_contribution_work -= 0.5 * (last_extra_force.segment<3>(e) + a.extra_force.segment<3>(e)).dot(d_u) +
+                                         0.5 * (last_extra_force.segment<3>(e + 3) + a.extra_force.segment<3>(e + 3)).dot(d_th);
     for (int k = 0; k < 3; ++k) {
       if (equation[static_cast<std::size_t>(e + k)] >= 0) continue;  // support work of prescribed motions
       const double rn = a.residual[e + k];
@@ -388,6 +427,7 @@ bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* ex
   if (extra != nullptr) {
     const std::vector<Vector3d> pos = trial_positions();
     const std::vector<Vector3d> vel = trial_velocities();
+    const std::vector<Vector3d> omega = trial_angular_velocities();
     TrialState s;
     s.time = t_trial;
     s.dt = dynamic ? dt : 0.0;
@@ -395,6 +435,7 @@ bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* ex
     s.iteration = st.newton.iterations;
     s.position = &pos;
     s.velocity = &vel;
+    s.angular_velocity = &omega;
     s.contact_radius = &radius;
     extra->converged(s);
   }

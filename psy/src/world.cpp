@@ -70,11 +70,15 @@ World::World(const SceneDef& def) : def_(def) {
   wall_touching_.assign(n * walls_.size(), 0);
   wall_velocity_.resize(walls_.size());
   wall_point_.resize(walls_.size());
+  dissipative_force_.assign(n, Vec3::Zero());
+  wall_dissipative_power_.assign(n, 0.0);
+  wall_power_.assign(n, 0.0);
 
   run_stage(Stage::neighbours);
   run_stage(Stage::body_loads);
   run_stage(Stage::pair_forces);
   run_stage(Stage::wall_loads);
+  last_power_ = load_power();
   for (std::size_t i = 0; i < n; ++i)
     particles_.force[i] += drag_force(def_.drag, particles_.velocity[i], def_.fluid_velocity);
 }
@@ -199,6 +203,8 @@ void World::run_stage(Stage s) {
   switch (s) {
     case Stage::opening_kick:
       kick_half(particles_, dt_, 0, n);
+      dissipated_ -= 0.5 * dt_ * last_power_.nonelastic;
+      wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
     case Stage::drift:
       drift(particles_, dt_, 0, n);
@@ -208,6 +214,7 @@ void World::run_stage(Stage s) {
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
         pair_force_.resize(neighbors_.size());
         pair_torque_.resize(neighbors_.size());
+        pair_dissipative_.resize(neighbors_.size());
         // A carried-over history marks a pair that touched last step: it must be cleared
         // if the pair has separated since.
         pair_active_.resize(neighbors_.size());
@@ -228,16 +235,21 @@ void World::run_stage(Stage s) {
       break;
     case Stage::closing_kick:
       kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
+      last_power_ = load_power();
+      dissipated_ -= 0.5 * dt_ * last_power_.nonelastic;
+      wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
   }
   stage_seconds_[static_cast<int>(s)] += omp_get_wtime() - t0;
 }
 
-void World::pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque) {
+void World::pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque,
+                      Vec3& dissipative) {
   const ContactLawDef& law = def_.grain_grain;
   const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
   force = Vec3::Zero();
   torque = Vec3::Zero();
+  dissipative = Vec3::Zero();
   const double dist = std::sqrt(g.dist2);
   if (g.contact) {
     const ParticleStore& p = particles_;
@@ -264,6 +276,7 @@ void World::pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque
       ft = sliding_friction(kin, fn, c.friction, dt_);  // Eq. (13)-(14)
     }
     force = ft - fn * n;
+    dissipative = ft - (fn - c.kn * overlap * roots.half) * n;
     torque = n.cross(ft);  // Eq. (16) without the lever arm r_i
   }
   if (g.near) force += near_field_force(dist, law.near_field) / dist * g.d;  // Eq. (5)
@@ -276,6 +289,7 @@ void World::compute_body_loads() {
   for (std::size_t i = 0; i < n; ++i) {
     p.force[i] = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
     p.moment[i] = external_moment_[i];
+    dissipative_force_[i] = Vec3::Zero();
   }
 }
 
@@ -300,6 +314,7 @@ void World::compute_pair_forces() {
     const double* r = p.radius.data();
     Vec3* f = p.force.data();
     Vec3* m = p.moment.data();
+    Vec3* fd = dissipative_force_.data();
     std::size_t count = 0;
     for (std::size_t k = 0; k < np; ++k) {
       const PairGap g = PairGap::of(x, r, first[k], second[k], near2);
@@ -307,15 +322,17 @@ void World::compute_pair_forces() {
       list[count] = static_cast<std::uint32_t>(k);
       count += g.interacts() ? 1 : 0;
     }
-    Vec3 force, torque;
+    Vec3 force, torque, dissipative;
     for (std::size_t q = 0; q < count; ++q) {
       const std::uint32_t k = list[q];
       const std::uint32_t i = first[k], j = second[k];
-      pair_load(k, PairGap::of(x, r, i, j, near2), force, torque);
+      pair_load(k, PairGap::of(x, r, i, j, near2), force, torque, dissipative);
       f[i] += force;
       m[i] += r[i] * torque;
+      fd[i] += dissipative;
       f[j] -= force;
       m[j] += r[j] * torque;
+      fd[j] -= dissipative;
     }
     return;
   }
@@ -327,24 +344,27 @@ void World::compute_pair_forces() {
       const PairGap g = PairGap::of(p.position.data(), p.radius.data(), neighbors_.first(k),
                                     neighbors_.second(k), near2);
       g.note(pair_active_[k], neighbors_.history()[k]);
-      if (g.interacts()) pair_load(k, g, pair_force_[k], pair_torque_[k]);
+      if (g.interacts()) pair_load(k, g, pair_force_[k], pair_torque_[k], pair_dissipative_[k]);
     }
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f = p.force[i], m = p.moment[i];
+      Vec3 f = p.force[i], m = p.moment[i], fd = dissipative_force_[i];
       const double ri = p.radius[i];
       for (std::uint32_t k : neighbors_.incoming(i)) {
         if (!pair_active_[k]) continue;
         f -= pair_force_[k];
         m += ri * pair_torque_[k];
+        fd -= pair_dissipative_[k];
       }
       for (std::uint32_t k = neighbors_.row_begin(i); k < neighbors_.row_begin(i + 1); ++k) {
         if (!pair_active_[k]) continue;
         f += pair_force_[k];
         m += ri * pair_torque_[k];
+        fd += pair_dissipative_[k];
       }
       p.force[i] = f;
       p.moment[i] = m;
+      dissipative_force_[i] = fd;
     }
   }
 }
@@ -363,7 +383,8 @@ void World::compute_wall_loads() {
 #pragma omp parallel for schedule(static) if (nc > detail::min_parallel_items)
   for (std::size_t q = 0; q < nc; ++q) {
     const std::size_t i = wall_particles_[q];
-    Vec3 f = p.force[i], m = p.moment[i];
+    Vec3 f = p.force[i], m = p.moment[i], fd = dissipative_force_[i];
+    double wall_dissipative = 0.0, wall = 0.0;  // powers at the walls' velocities [W]
     const double ri = p.radius[i];
     for (std::uint32_t c = wall_candidate_row_[i]; c < wall_candidate_row_[i + 1]; ++c) {
       const std::size_t w = wall_candidates_[c];
@@ -396,12 +417,35 @@ void World::compute_wall_loads() {
         kin.tangential_mass = k.tangential_mass;
         ft = sliding_friction(kin, fn, k.friction, dt_);
       }
-      f += ft - fn * normal;
+      const Vec3 load = ft - fn * normal;
+      const Vec3 nonelastic = ft - (fn - k.kn * overlap * roots.half) * normal;
+      f += load;
       m += ri * normal.cross(ft);
+      fd += nonelastic;
+      wall_dissipative += nonelastic.dot(wall_velocity_[w]);
+      wall += load.dot(wall_velocity_[w]);
     }
     p.force[i] = f;
     p.moment[i] = m;
+    dissipative_force_[i] = fd;
+    wall_dissipative_power_[i] = wall_dissipative;
+    wall_power_[i] = wall;
   }
+}
+
+// The power of the non-elastic loads on the grains, relative to the walls they touch:
+// sum f_d . v + m . omega (every contact moment comes from friction) - f_d,wall . v_wall.
+World::LoadPower World::load_power() const {
+  const ParticleStore& p = particles_;
+  LoadPower power;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    power.nonelastic += dissipative_force_[i].dot(p.velocity[i]) +
+                         (p.moment[i] - external_moment_[i]).dot(p.angular_velocity[i]);
+  for (std::uint32_t i : wall_particles_) {
+    power.nonelastic -= wall_dissipative_power_[i];
+    power.wall += wall_power_[i];
+  }
+  return power;
 }
 
 double World::kinetic_energy() const {

@@ -117,3 +117,77 @@ TEST_CASE("a grain passes between two rods only when the gap is large enough", "
   CHECK(v_hit.y() > -40.0 + 0.5);     // slowed down by both rods
   CHECK(std::abs(v_hit.x()) < 1e-6);  // symmetric squeeze
 }
+
+// 6.1's grain hits the post and is then hit obliquely by a second grain; a wall closing in at
+// 20 m/s sweeps both back. Grain-grain and grain-wall contacts are damped (xi = 0.3) and rough
+// (mu = 0.4): their dissipation and the wall's work come from psy (World::dissipated_energy,
+// wall_work), so /energy/total stays constant to the integrator's error. Measured max
+// |E - E0| / E0: 1.9e-3 (9.8e-4 without the coupling error), and 3.8e-4 (2.3e-4) at dt/2:
+// O(dt^2), from the stiff 60 m/s Hertz impacts resolved in ~20 steps. Without psy's ledger
+// the error would be the grains' dissipation and the wall work, 0.9 E0 and 0.4 E0.
+TEST_CASE("damped rough grains, a moving wall and a rod: total energy conserved", "[coupling]") {
+  coupling::CaseDef c = coupling_test::paper_6_1_elastic(1e-6, 4e-3);
+  psy::ParticleDef b = c.scene.particles[0];
+  b.position = {0.002, 0.08, 0.052};
+  c.scene.particles.push_back(b);
+  for (psy::ContactLawDef* law : {&c.scene.grain_grain, &c.scene.grain_wall}) {
+    law->damping_ratio = 0.3;
+    law->friction = 0.4;
+  }
+  psy::WallDef wall;
+  wall.point = {0, 0.16, 0};
+  wall.normal = {0, -1, 0};
+  wall.motion.type = psy::MotionDef::Type::linear;
+  wall.motion.velocity = {0, -20, 0};
+  c.scene.walls.push_back(wall);
+  auto sim = make(c);
+  const coupling::SystemEnergy e0 = sim->energy();
+  // Also the balance without the grain-rod coupling's own error (/energy/coupling_error,
+  // ~2e-3 E0 in the elastic 6.1 test above): what is left is psy's.
+  auto coupling_error = [](const coupling::SystemEnergy& e) {
+    return e.grain_rod_work_on_grains + e.grain_rod_work_on_rods + e.grain_rod_contact +
+           e.grain_rod_dissipated;
+  };
+  double worst = 0.0, worst_grains = 0.0;
+  while (sim->time() < 4e-3 - 0.5e-6) {
+    sim->advance();
+    const coupling::SystemEnergy e = sim->energy();
+    worst = std::max(worst, std::abs(e.total() - e0.total()));
+    worst_grains = std::max(worst_grains, std::abs(e.total() - coupling_error(e) - e0.total()));
+  }
+  const coupling::SystemEnergy e = sim->energy();
+  INFO("E0 " << e0.total() << " J, max |E - E0| " << worst << " J, without the coupling error "
+             << worst_grains << " J, dissipated by grains " << e.grain_dissipated
+             << " J, wall work " << e.grain_wall_work << " J");
+  CHECK(e.grain_dissipated > 0.05 * e0.total());
+  CHECK(std::abs(e.grain_wall_work) > 0.05 * e0.total());
+  CHECK(worst < 3e-3 * e0.total());
+  CHECK(worst_grains < 2e-3 * e0.total());
+}
+
+// 6.1 with a spinning grain that grazes the post with grain-rod friction mu = 0.3: the friction
+// moment goes to the rod (ContributionSink::add_moment) and to the grain (m_str), and the energy
+// balance, friction dissipation included, still closes to first order in dt: the spins of the
+// grain and the rod are held over the step. Measured max |E - E0| / E0 at dt = 1e-6 s: 8.0e-3,
+// as without the moment on the rod (which then spins 30 rad/s instead of 9500).
+TEST_CASE("grain-rod friction twists the rod and keeps the energy balance", "[coupling]") {
+  coupling::CaseDef c = coupling_test::paper_6_1_elastic(1e-6, 2e-3);
+  c.scene.particles[0].position = {0.008, 0.05, 0.04};
+  c.scene.particles[0].angular_velocity = {0, 0, 2000};
+  c.grain_rod->friction = 0.3;
+  auto sim = make(c);
+  const coupling::SystemEnergy e0 = sim->energy();
+  double worst = 0.0, twist = 0.0;
+  while (sim->time() < 2e-3 - 0.5e-6) {
+    sim->advance();
+    worst = std::max(worst, std::abs(sim->energy().total() - e0.total()));
+    for (int n = 0; n < sim->group_model(0).node_count(); ++n)
+      twist = std::max(twist, std::abs(sim->group_model(0).angular_velocity(n).z()));
+  }
+  const coupling::SystemEnergy e = sim->energy();
+  INFO("E0 " << e0.total() << " J, max |E - E0| " << worst << " J, grain-rod dissipated "
+             << e.grain_rod_dissipated << " J, peak rod spin about z " << twist << " rad/s");
+  CHECK(e.grain_rod_dissipated > 1e-3 * e0.total());
+  CHECK(twist > 1000.0);  // without add_moment: ~30 rad/s
+  CHECK(worst < 1e-2 * e0.total());
+}

@@ -73,6 +73,35 @@ TEST_CASE("rod-rod contact tangent matches finite differences", "[giraffe][tange
     x << -1, 0, 0.2, 1, 0, 0.2, -1, 0, 0, 1, 0, 0;
     check_pair(x, {}, 0.0);
   }
+  SECTION("closest point at the (non-tip) upper end of segment 1: point-to-segment") {
+    x << -1, 0, 0, 1, 0, 0, 1.15, -0.8, 0.05, 1.1, 1.0, 0.12;
+    check_pair(x, {}, 3.0);
+  }
+  SECTION("coplanar segments whose lines meet outside them: end-to-end") {
+    x << -1, 0, 0, 1, 0, 0, 1.1, 0.1, 0, 2.0, 0.9, 0;
+    check_pair(x, {false, false, true, false}, 0.0);
+  }
+}
+
+TEST_CASE("closed-segment closest points: a node contact is reported once", "[giraffe][contact]") {
+  const double rs = 0.3;
+  // point above the shared node of two collinear elements: the upper end of the first element
+  // (projection at its end, sliding linearisation) and not the lower end of the second
+  const std::array<Vector3d, 4> a{Vector3d(-1, 0, 0), Vector3d(0, 0, 0), Vector3d(0, -1, 0.2), Vector3d(0, 1, 0.2)};
+  const std::array<Vector3d, 4> b{Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, -1, 0.2), Vector3d(0, 1, 0.2)};
+  const Vector3d next_a(1, 0, 0);
+  const SegmentGap ga = segment_gap(a, rs, {}, &next_a, nullptr);
+  const SegmentGap gb = segment_gap(b, rs, {}, nullptr, nullptr);
+  CHECK(ga.valid + gb.valid == 1);
+  CHECK(ga.valid);
+  CHECK(ga.gap == Approx(0.2 - rs));
+  // upper end of segment 1 where the following element comes closer: left to that element
+  const std::array<Vector3d, 4> c{Vector3d(-1, 0, 0), Vector3d(1, 0, 0), Vector3d(1.15, -0.8, 0.05), Vector3d(1.1, 1.0, 0.12)};
+  const Vector3d on(2, 0, 0), away(1.5, 0, -1);
+  CHECK_FALSE(segment_gap(c, rs, {}, &on, nullptr).valid);
+  CHECK(segment_gap(c, rs, {}, &away, nullptr).valid);
+  // the same at a kink seen from the other side: node contact at a local minimum
+  CHECK(segment_gap(c, rs, {}, nullptr, nullptr).valid);
 }
 
 TEST_CASE("two crossing rods pressed together: contact force vs hand calculation", "[giraffe][contact]") {
@@ -224,4 +253,39 @@ TEST_CASE("self-contact (Remark 2): a looped rod pressed onto itself does not pa
   CHECK(force > f.norm());  // the last leg is a lever on the crossing point
   CHECK((reaction.head<3>() + f).norm() <= 1e-6 * f.norm());
   CHECK((reaction.tail<3>() + tip.cross(f)).norm() <= 1e-6 * tip.norm() * f.norm());
+}
+
+TEST_CASE("two coplanar cantilevers side by side: pushed together they do not interpenetrate",
+          "[giraffe][contact]") {
+  // Two vertical rods of 1 m in the x-z plane, 2r + 5 mm apart, clamped at both ends; A is pushed
+  // towards B at mid-height and presses on B's side there. The bent rods stay coplanar, so the
+  // lines of their elements meet outside the elements: the contact lives on element ends
+  // (closed-segment closest points). Before that fix: no contact, 17.8 mm interpenetration.
+  const double r = 0.01, eps = 1e4, gap0 = 0.005;
+  ModelDef d;
+  d.rods.push_back(beam(Vector3d(0, 0, 0), Vector3d(0, 0, 1), 0.1, r));
+  d.rods.push_back(beam(Vector3d(2 * r + gap0, 0, 0), Vector3d(2 * r + gap0, 0, 1), 0.1, r));
+  d.rods[0].supports.push_back(SupportDef{});
+  d.rods[1].supports.push_back(SupportDef{});
+  SupportDef top;
+  top.node = 16;
+  d.rods[0].supports.push_back(top);  // clamped at both ends: A bends with its largest deflection at mid-height
+  d.rods[1].supports.push_back(top);
+  d.loads.push_back({0, 8, Vector3d(1.0, 0, 0), Vector3d::Zero(), {}});  // alone: F L^3 / (192 EI) = 52 mm
+  d.rod_rod = {true, eps, 0.0, true};
+  Model m(d);
+  const StepStatus st = m.solve_static(50);  // ~1 mm of travel per increment
+  INFO(st.message);
+  REQUIRE(st.converged);
+  // exact distance of every element chord pair (closed segments, all ends admitted)
+  double worst = 1e300;
+  const SegmentTips all{true, true, true, true};
+  for (int i = 0; i < 16; i += 2)
+    for (int j = 17; j < 33; j += 2) {
+      const SegmentGap g = segment_gap({m.position(i), m.position(i + 2), m.position(j), m.position(j + 2)}, 2 * r, all);
+      if (g.valid) worst = std::min(worst, g.gap);
+    }
+  INFO("B mid node " << m.position(25).transpose() << ", smallest gap " << worst);
+  CHECK(m.position(25).x() > 2 * r + gap0 + 1e-3);  // B is pushed
+  CHECK(worst > -0.01 * 2 * r);
 }

@@ -124,3 +124,84 @@ TEST_CASE("starting accelerations: a free-falling rod starts at a0 = g and follo
   CHECK(worst_a <= 1e-6 * g.norm());
   CHECK(worst_w <= 1e-6);
 }
+
+namespace {
+
+// Internal-like end moment through the coupling hook: minus the physical moment `m` at `node`.
+class EndMoment final : public ExternalContribution {
+ public:
+  EndMoment(int node, const Vector3d& m) : node_(node), m_(m) {}
+  void assemble(const TrialState& s, ContributionSink& sink) const override {
+    REQUIRE(s.angular_velocity != nullptr);
+    sink.add_moment(node_, -s.time * m_);
+  }
+
+ private:
+  int node_;
+  Vector3d m_;
+};
+
+}  // namespace
+
+TEST_CASE("ContributionSink::add_moment acts as a moment load with its stiffness", "[giraffe][solver][coupling]") {
+  ModelDef d = skew_cantilever(8, 1.0);
+  const Vector3d m(0.0, 0.0, 0.5);
+  ModelDef loaded = d;
+  loaded.loads.push_back({0, static_cast<int>(loaded.rods[0].nodes.size()) - 1, Vector3d::Zero(), m, {}});
+  Model a(loaded), b(d);
+  const StepStatus sa = a.solve_static(4);
+  const EndMoment hook(b.node_count() - 1, m);
+  const StepStatus sb = b.solve_static(4, &hook);
+  REQUIRE(sa.converged);
+  REQUIRE(sb.converged);
+  CHECK(sb.iterations == sa.iterations);  // same (exact) tangent: same quadratic convergence
+  CHECK((b.position(b.node_count() - 1) - a.position(a.node_count() - 1)).norm() < 1e-10);
+}
+
+TEST_CASE("round-off acceptance: a clamped rod at rest and unloaded converges at once", "[giraffe][newton]") {
+  ModelDef d;
+  d.materials.push_back({"steel", 210e9, 0.3, 8000});
+  RodDef rod;
+  rod.material = 0;
+  rod.diameter = 0.005;
+  rod.nodes = straight_nodes(Vector3d(0.1, -0.2, 0.3), Vector3d(0.1, -0.2, 0.3) + 0.4 * Vector3d(1, 2, 3).normalized(), 10,
+                             ElementType::quadratic);
+  rod.supports.push_back(SupportDef{});
+  d.rods.push_back(rod);
+  Model m(d);
+  for (int k = 0; k < 10; ++k) {
+    const StepStatus st = m.step(1e-4);
+    INFO("step " << k << ": " << st.message << " iterations " << st.newton.iterations << " R_u " << st.newton.force_residual);
+    REQUIRE(st.converged);
+    CHECK(st.newton.iterations <= 1);
+    CHECK(st.cuts == 0);
+  }
+}
+
+TEST_CASE("round-off acceptance: a free rod flying at constant velocity", "[giraffe][newton]") {
+  ModelDef d;
+  // the paper's nylon rod; the velocity of a converged step carries the round-off of the positions
+  // and of the residual floor (~ eps EA) amplified by 1 / dt, so the 1e-12 check uses dt = 1e-2
+  // (1.9e-12 at dt = 1e-4, 1.2e-12 at 1e-3, 1.4e-13 at 1e-2)
+  d.materials.push_back({"nylon", 1e9, 0.45, 1300.0});
+  RodDef rod;
+  rod.material = 0;
+  rod.diameter = 0.005;
+  rod.nodes = straight_nodes(Vector3d(0.1, -0.2, 0.3), Vector3d(0.1, -0.2, 0.3) + 0.4 * Vector3d(1, 2, 3).normalized(), 10,
+                             ElementType::quadratic);
+  const Vector3d v0(1.5, -0.7, 2.0);
+  rod.initial_velocity = v0;
+  d.rods.push_back(rod);
+  Model m(d);
+  for (int k = 0; k < 10; ++k) {
+    const StepStatus st = m.step(1e-2);
+    INFO("step " << k << ": " << st.message << " iterations " << st.newton.iterations);
+    REQUIRE(st.converged);
+    CHECK(st.newton.iterations <= 2);
+    CHECK(st.cuts == 0);
+  }
+  double worst = 0.0;
+  for (int i = 0; i < m.node_count(); ++i) worst = std::max(worst, (m.velocity(i) - v0).norm() / v0.norm());
+  INFO("max |v - v0| / |v0| = " << worst);
+  CHECK(worst <= 1e-12);
+}

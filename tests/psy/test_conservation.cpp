@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -114,16 +115,22 @@ TEST_CASE("same trajectory with 1 and 2 threads, to the bit", "[psy][conservatio
   def.grain_grain.tangential = def.grain_wall.tangential = TangentialLaw::stick_slip;
   randomise_velocities(def, 9);
   std::size_t pairs = 0;
+  std::array<double, 2> dissipated{}, wall_work{};
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     World w(def);
     for (int s = 0; s < 300; ++s) w.step();
     pairs = w.neighbors().size();
+    dissipated[threads - 1] = w.dissipated_energy();
+    wall_work[threads - 1] = w.wall_work();
     return w.particles();
   };
   const int saved = omp_get_max_threads();
   const ParticleStore a = run(1), b = run(2);
   omp_set_num_threads(saved);
+  CHECK(dissipated[0] > 0.0);
+  CHECK(dissipated[0] == dissipated[1]);
+  CHECK(wall_work[0] == wall_work[1]);
   // Above 2048 pairs the 2-thread run takes the stored-then-gathered path, the 1-thread run
   // the direct one: the test covers both and their agreement.
   REQUIRE(pairs > 2048);

@@ -42,17 +42,20 @@ struct SystemEnergy {
   double rod_dissipated = 0.0;      // Rayleigh and rod-rod damping, giraffe
   double grain_rod_dissipated = 0.0;  // c_n (v.n)^2 (Eq. 34) and friction, time-integrated
   double grain_drag_dissipated = 0.0; // fluid drag of Eq. (4), time-integrated here
+  double grain_dissipated = 0.0;    // grain-grain and grain-wall damping and friction, psy
   double rod_external_work = 0.0;   // loads, rod gravity, prescribed support motions, giraffe
   double grain_gravity_work = 0.0;  // m g . (x - x0) summed over grains
-  double grain_rod_work_on_grains = 0.0;  // work of f_str on the grains (trapezoidal)
+  double grain_wall_work = 0.0;     // work of moving walls on the grains, psy
+  double grain_rod_work_on_grains = 0.0;  // work of f_str (trapezoidal) and m_str on the grains
   double grain_rod_work_on_rods = 0.0;    // work of the grain-rod forces on the rods, giraffe
 
   double kinetic() const { return grain_kinetic + rod_kinetic; }
   double contact() const { return grain_contact + rod_contact + grain_rod_contact; }
-  double dissipated() const { return rod_dissipated + grain_rod_dissipated + grain_drag_dissipated; }
-  double external_work() const { return rod_external_work + grain_gravity_work; }
-  // Conserved up to time-integration error when psy dissipates nothing in grain-grain and
-  // grain-wall contacts (damping, friction) and no wall moves: psy reports neither yet.
+  double dissipated() const {
+    return rod_dissipated + grain_rod_dissipated + grain_drag_dissipated + grain_dissipated;
+  }
+  double external_work() const { return rod_external_work + grain_gravity_work + grain_wall_work; }
+  // Conserved up to time-integration error.
   double total() const { return kinetic() + rod_strain + contact() + dissipated() - external_work(); }
 };
 
@@ -112,6 +115,8 @@ class CoupledSimulation final : public psy::io::Simulation {
 
   void build_rods(const giraffe::ModelDef& rods);
   void dem_substep();                                 // psy step with held loads + work
+  // rotation_ = the rotation vectors psy's coming step will drift the grains by.
+  void predict_rotations();
   void solve_rods(double t0, double t1, bool with_grains);
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
   void check_grains() const;
@@ -134,6 +139,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   GrainRodBroadPhase broad_;
   std::vector<Eigen::Vector3d> x_start_, x_end_, x_mid_;  // grains over the host step
   std::vector<Eigen::Vector3d> f_str_, m_str_, f_new_, m_new_;
+  std::vector<Eigen::Vector3d> rotation_;  // grain rotations over the coming psy step [rad]
   double grain_radius_max_ = 0.0, node_radius_max_ = 0.0;
   double half_travel_ = 0.0;  // largest half travel of a grain over the step [m]
   double initial_grain_potential_ = 0.0;

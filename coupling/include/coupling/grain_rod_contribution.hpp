@@ -5,7 +5,11 @@
 // at the end, x(t1), known before the rods are solved, with the velocity (x(t1) - x(t0)) / (t1 -
 // t0). A cut-back substep of giraffe (or an FEM substep, Remark 3) sees the grains where they
 // are at its own trial time. When giraffe reports convergence, the pair forces on the grains are
-// kept: they become f_str and m_str of Eq. (2)-(3) (Eq. 28 plus the friction option).
+// kept: they become f_str and m_str of Eq. (2)-(3) (Eq. 28 plus the friction option). The
+// friction moment on the rod goes to giraffe too (ContributionSink::add_moment). The slip
+// velocity uses the rods' angular velocities at t0, not TrialState::angular_velocity: the trial
+// omega depends on the rotation increment through 1/dt, a term the tangent leaves out, so Newton
+// stalls and giraffe's cut-backs make it worse (example 6.2 failed at t = 1.3 ms with it).
 #include <cstdint>
 #include <span>
 #include <vector>

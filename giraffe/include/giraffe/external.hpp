@@ -9,6 +9,12 @@
 //    r is an INTERNAL-like force, i.e. MINUS the physical force acting on the rod. A grain that
 //    penetrates a rod node along n (n pointing from the grain to the node, Eq. 27) with gap g < 0
 //    adds r = eps_n g n (Eq. 25-28): the physical force on the rod, -r, pushes the node away.
+//  * add_moment(node, m) ADDS the internal-like SPATIAL moment m [N m] (MINUS the physical
+//    moment on the rod, as for add_force) at the rotational equations of `node`. giraffe's
+//    rotational unknowns are the Rodrigues increments Delta alpha (design note §5), not angles, so
+//    the sink adds Xi(Delta alpha)^T m to R and, for m held fixed in space during the call, its
+//    stiffness V(Delta alpha, m) to K (exactly as a moment load, with the opposite sign).
+//    Reactions on fixed rotations report the physical moment.
 //  * add_stiffness(row, col, k) ADDS k = d r_row / d x_col [N/m] (x: trial node position; for a
 //    damping force c v use d r / d v * TrialState::velocity_factor), e.g. Eq. 33 as k(row=col).
 //  * Forces on fixed DOFs go into the support reactions; stiffness rows/columns of fixed DOFs
@@ -19,6 +25,7 @@
 
 #include <Eigen/Core>
 
+#include <stdexcept>
 #include <vector>
 
 namespace giraffe {
@@ -32,6 +39,8 @@ struct TrialState {
   int iteration = 0;            ///< Newton iteration index within the step (0 = predictor)
   const std::vector<Eigen::Vector3d>* position = nullptr; ///< [m] x_{i+1} of every global node
   const std::vector<Eigen::Vector3d>* velocity = nullptr; ///< [m/s] v_{i+1} of every global node
+  const std::vector<Eigen::Vector3d>* angular_velocity = nullptr; ///< [rad/s] spatial omega_{i+1} of
+                                                                   ///< every global node (0 in static)
   const std::vector<double>* contact_radius = nullptr;    ///< [m] per global node
 };
 
@@ -41,6 +50,14 @@ class ContributionSink {
   virtual ~ContributionSink() = default;
   /// Add the internal-like force r [N] to the translational residual of `node`.
   virtual void add_force(int node, const Eigen::Vector3d& r) = 0;
+  /// Add the internal-like spatial moment m [N m] (minus the physical moment) at `node`; the sink
+  /// converts it to the Rodrigues equations (Xi^T m) with its stiffness. Giraffe's sink implements
+  /// it; the default (for other sinks) throws std::logic_error.
+  virtual void add_moment(int node, const Eigen::Vector3d& m) {
+    (void)node;
+    (void)m;
+    throw std::logic_error("ContributionSink::add_moment is not implemented by this sink");
+  }
   /// Add d r_{row_node} / d x_{col_node} [N/m] (3x3, translational DOFs).
   virtual void add_stiffness(int row_node, int col_node, const Eigen::Matrix3d& k) = 0;
   /// Report potential energy [J] of the contribution at this trial state (summed over calls).

@@ -13,8 +13,9 @@ namespace giraffe {
 using Vector12d = Eigen::Matrix<double, 12, 1>;
 using Matrix12d = Eigen::Matrix<double, 12, 12>;
 
-/// Which ends of the two segments are rod tips (Remark 1): there a closest point outside
-/// (-1, 1) is clamped to the tip instead of discarding the pair.
+/// Which ends of the two segments are rod tips (Remark 1). Closest points are sought on the
+/// closed segments; one at a lower end that is not a rod tip is left to the preceding element
+/// (whose upper end it is), so a node contact counts once.
 struct SegmentTips {
   bool lo1 = false, hi1 = false, lo2 = false, hi2 = false;
 };
@@ -29,6 +30,12 @@ struct SegmentGap {
 };
 
 SegmentGap segment_gap(const std::array<Eigen::Vector3d, 4>& x, double radius_sum, const SegmentTips& tips);
+/// As above; next1 (next2), where not null, is the far end of the element that follows segment 1
+/// (2) at its upper end when that is not a tip: a closest point at that upper end is then kept only
+/// where it is a local minimum of the distance along the rod, i.e. not where the following element
+/// comes closer (that element reports the contact). Without it an upper end is always kept.
+SegmentGap segment_gap(const std::array<Eigen::Vector3d, 4>& x, double radius_sum, const SegmentTips& tips,
+                       const Eigen::Vector3d* next1, const Eigen::Vector3d* next2);
 
 /// Penalty + normal damping response of one pair: internal-like force r = (eps g + c gdot) dg/dx
 /// (only for g < 0) and its tangent for a Newmark velocity factor c_v = d xdot / dx.

@@ -10,7 +10,8 @@
 //                  directly; several: stored per pair, then gathered per particle in that
 //                  same order, so the sums do not depend on the thread count)
 //   wall_loads     rigid walls (Eq. 12) with their prescribed motion
-//   closing_kick   v += dt/2 f/m with the drag of Eq. (4) taken implicitly
+//   closing_kick   v += dt/2 f/m with the drag of Eq. (4) taken implicitly; then the energy
+//                  ledger (see dissipated_energy) takes the power of this step's loads
 // Every stage runs over an index range with OpenMP; no stage allocates once the lists are warm.
 #include <array>
 #include <cstdint>
@@ -62,6 +63,21 @@ class World {
   double potential_energy() const; // gravity, relative to the origin [J]
   double contact_energy() const;   // elastic Hertz energy of all grain and wall contacts [J]
   Vec3 linear_momentum() const;    // sum m v [kg m/s]
+  // Energy ledger of the grain-grain and grain-wall contacts since t = 0, so that
+  //   kinetic + potential + contact + dissipated - wall_work  (+ work of f_str, m_str, drag)
+  // stays at its initial value up to the integrator's error.
+  //   dissipated_energy: minus the work of the non-elastic part of every contact load (normal
+  //     dashpot of Eq. 10, friction force and its moment, Eq. 13-16), on the grains relative
+  //     to the wall they touch. With the stick-slip law it also holds the energy stored in the
+  //     tangential springs (k_t depends on the overlap, so that spring has no potential).
+  //   wall_work: work of the moving walls on the grains, the integral of f_wall . v_wall.
+  // Discretisation: velocity-Verlet's kicks change the kinetic energy by exactly
+  // dt f_n . v_n over [t_n-1/2, t_n+1/2] (v_n the full-step velocity), so the load of step n
+  // is booked as dt/2 f_n . v_n at its closing kick and again at the next opening kick.
+  // Summed per particle in index order: the same to the bit for any thread count.
+  // Not included: the near-field force of Eq. (5) (conservative, but no potential kept).
+  double dissipated_energy() const { return dissipated_; }  // [J]
+  double wall_work() const { return wall_work_; }            // [J]
 
   std::size_t pair_contacts() const;  // grain-grain pairs in contact now
   std::size_t wall_contacts() const;  // grain-wall contacts now
@@ -109,10 +125,18 @@ class World {
   };
   // Load of interacting pair k on its first particle (force, and n x f_t for the moments);
   // advances the pair's stick-slip history.
-  void pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque);
+  // `dissipative` (out): the non-elastic part of `force` (all but the Hertz spring and the
+  // near field).
+  void pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque, Vec3& dissipative);
   void compute_body_loads();
   void compute_pair_forces();
   void compute_wall_loads();
+  // Powers of the current contact loads at the current velocities [W]: of their non-elastic
+  // parts relative to the walls (negative while dissipating), and of the walls on the grains.
+  struct LoadPower {
+    double nonelastic = 0.0, wall = 0.0;
+  };
+  LoadPower load_power() const;
   PairProperties grain_pair(double ri, double mi, int ai, double rj, double mj, int aj) const;
   PairProperties grain_wall(std::size_t i, std::size_t w) const;
 
@@ -124,7 +148,12 @@ class World {
   std::vector<PairCoefficients> pair_coefficients_;  // per listed pair, set at each rebuild
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
+  std::vector<Vec3> pair_dissipative_;  // non-elastic part of pair_force_ [N]
   std::vector<unsigned char> pair_active_;  // 1: the pair exerted a load this step
+  // Per particle, from this step's contacts: the non-elastic force [N], and with the planes
+  // it touches sum f_nonelastic . v_wall and sum f_wall . v_wall [W] (set for wall_particles_).
+  std::vector<Vec3> dissipative_force_;
+  std::vector<double> wall_dissipative_power_, wall_power_;
   std::vector<std::uint32_t> interacting_;  // one thread: the pairs with pair_active_ set
   std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
   std::vector<Vec3> wall_history_;  // stick-slip h per (particle, plane), row-major [m]
@@ -139,6 +168,9 @@ class World {
   double skin_ = 0.0;
   double near_field_cutoff_ = 0.0;
   std::string dt_reason_;
+  LoadPower last_power_;    // load_power() after the last closing kick (or at t = 0)
+  double dissipated_ = 0.0;  // [J]
+  double wall_work_ = 0.0;   // [J]
   double position_time_ = 0.0;  // time the positions refer to while the stages run [s]
   double dt_ = 0.0;
   double time_ = 0.0;
