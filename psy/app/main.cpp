@@ -29,7 +29,9 @@ class GranularSimulation final : public Simulation {
 
   void describe_output(ResultFile& file) const override {
     describe_particle_output(file, world_.particles());
-    for (const char* name : {"energy/kinetic", "energy/external_work"}) file.add_series(name, {});
+    for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
+                             "energy/external_work", "energy/total"})
+      file.add_series(name, {});
     XdmfLayout layout;
     layout.particles = world_.particles().size();
     file.set_xdmf_layout(layout);
@@ -37,10 +39,18 @@ class GranularSimulation final : public Simulation {
 
   void write_frame(ResultFile& file) const override {
     write_particle_frame(file, world_.particles());
+    // Balance: kinetic + contact + dissipated - external_work stays at its initial value
+    // (external work: gravity and moving walls; drag is not booked, see World).
     const double kinetic = world_.kinetic_energy();
-    const double gravity_work = initial_potential_ - world_.potential_energy();
+    const double contact = world_.contact_energy();
+    const double dissipated = world_.dissipated_energy();
+    const double external = initial_potential_ - world_.potential_energy() + world_.wall_work();
+    const double total = kinetic + contact + dissipated - external;
     file.append("energy/kinetic", &kinetic);
-    file.append("energy/external_work", &gravity_work);
+    file.append("energy/contact", &contact);
+    file.append("energy/dissipated", &dissipated);
+    file.append("energy/external_work", &external);
+    file.append("energy/total", &total);
   }
 
  private:
