@@ -247,6 +247,22 @@ std::vector<Vector3d> Model::Impl::trial_positions() const {
   return p;
 }
 
+TrialState Model::Impl::trial_state(TrialBuffers& buffers, int iteration) const {
+  buffers.position = trial_positions();
+  buffers.velocity = trial_velocities();
+  buffers.angular_velocity = trial_angular_velocities();
+  TrialState s;
+  s.time = t_trial;
+  s.dt = dynamic ? dt : 0.0;
+  s.velocity_factor = dynamic ? nm.a4 : 0.0;
+  s.iteration = iteration;
+  s.position = &buffers.position;
+  s.velocity = &buffers.velocity;
+  s.angular_velocity = &buffers.angular_velocity;
+  s.contact_radius = &radius;
+  return s;
+}
+
 std::vector<Vector3d> Model::Impl::trial_velocities() const {
   std::vector<Vector3d> p(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) p[i] = trial_velocity(static_cast<int>(i));
@@ -364,18 +380,8 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
   }
 
   if (extra != nullptr) {
-    const std::vector<Vector3d> pos = trial_positions();
-    const std::vector<Vector3d> vel = trial_velocities();
-    const std::vector<Vector3d> omega = trial_angular_velocities();
-    TrialState s;
-    s.time = t_trial;
-    s.dt = dynamic ? dt : 0.0;
-    s.velocity_factor = dynamic ? nm.a4 : 0.0;
-    s.iteration = iteration;
-    s.position = &pos;
-    s.velocity = &vel;
-    s.angular_velocity = &omega;
-    s.contact_radius = &radius;
+    TrialBuffers buffers;
+    const TrialState s = trial_state(buffers, iteration);
     Sink sink(*this, a);
     extra->assemble(s, sink);
   }

@@ -142,6 +142,11 @@ struct Model::Impl {
   std::vector<Vector3d> trial_positions() const;
   std::vector<Vector3d> trial_velocities() const;
   std::vector<Vector3d> trial_angular_velocities() const;
+  /// Node arrays of the state handed to an ExternalContribution (the TrialState points into them).
+  struct TrialBuffers {
+    std::vector<Vector3d> position, velocity, angular_velocity;
+  };
+  TrialState trial_state(TrialBuffers& buffers, int iteration) const;
   Vector3d trial_velocity(int node) const;
   Vector3d trial_angular_velocity(int node) const;
   void form_rayleigh();

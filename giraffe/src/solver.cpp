@@ -425,18 +425,8 @@ bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* ex
   }
   compute_reactions(a);
   if (extra != nullptr) {
-    const std::vector<Vector3d> pos = trial_positions();
-    const std::vector<Vector3d> vel = trial_velocities();
-    const std::vector<Vector3d> omega = trial_angular_velocities();
-    TrialState s;
-    s.time = t_trial;
-    s.dt = dynamic ? dt : 0.0;
-    s.velocity_factor = dynamic ? nm.a4 : 0.0;
-    s.iteration = st.newton.iterations;
-    s.position = &pos;
-    s.velocity = &vel;
-    s.angular_velocity = &omega;
-    s.contact_radius = &radius;
+    TrialBuffers buffers;
+    const TrialState s = trial_state(buffers, st.newton.iterations);
     extra->converged(s);
   }
   commit(a, dynamic ? h : 0.0);
