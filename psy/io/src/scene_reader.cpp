@@ -164,7 +164,8 @@ ParticleDef read_particle(const JsonNode& node, int default_material,
   return p;
 }
 
-GenerateDef read_generate(const JsonNode& node, int material) {
+GenerateDef read_generate(const JsonNode& node, int default_material,
+                          const std::vector<MaterialDef>& materials) {
   GenerateDef g;
   const JsonNode region = node.at("region");
   g.region_min = region.at("min").vec3();
@@ -192,7 +193,9 @@ GenerateDef read_generate(const JsonNode& node, int material) {
   }
   if (auto seed = node.find("seed")) g.seed = static_cast<unsigned>(seed->non_negative_integer());
   g.velocity = node.vec3_or("velocity", Vec3::Zero());
-  g.material = material;
+  g.material = default_material;
+  if (auto m = node.find("material")) g.material = material_index(materials, *m);
+  if (g.material < 0) node.fail("missing \"material\" (give it here or in /particles/material)");
   return g;
 }
 
@@ -215,13 +218,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
     if (auto m = particles->find("material")) default_material = material_index(materials, *m);
     if (auto list = particles->find("list"))
       for (const JsonNode& p : list->items()) s.particles.push_back(read_particle(p, default_material, materials));
-    if (auto gen = particles->find("generate")) {
-      if (default_material < 0 && !gen->has("material"))
-        gen->fail("missing \"material\" (give it here or in /particles/material)");
-      GenerateDef g = read_generate(*gen, default_material);
-      if (auto m = gen->find("material")) g.material = material_index(materials, *m);
-      s.generate = g;
-    }
+    if (auto gen = particles->find("generate")) s.generate = read_generate(*gen, default_material, materials);
     if (!particles->has("list") && !particles->has("generate"))
       particles->fail("expected \"list\" and/or \"generate\"");
   }
