@@ -125,24 +125,28 @@ void assemble_element(const Model::Impl& m, std::size_t index, Assembly& a, Vect
     el->inertia(m.inertia[rod], t, rates, ri, kp);
     for (int i = 0; i < kDofs; ++i) inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
     r += ri;
-    const Eigen::MatrixXd& c = m.damping[index];
-    if (c.size() > 0) {
-      // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8)
+    const Eigen::MatrixXd& cd = m.damping[index];
+    if (cd.size() > 0) {
+      const Eigen::Map<const Mat> c(cd.data());
+      // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8);
+      // d v / d q is block diagonal: a4 I on translations, D_n = a4 Q - skew(w) Xi on rotations
       Vec vel;
-      Mat dv = Mat::Zero();
       for (int n = 0; n < NN; ++n) {
         const int g = e.nodes[static_cast<std::size_t>(n)];
         vel.template segment<3>(6 * n) = m.trial_velocity(g);
         vel.template segment<3>(6 * n + 3) = m.trial_angular_velocity(g);
-        const Vector3d da = t.dalpha[n];
-        dv.template block<3, 3>(6 * n, 6 * n).diagonal().setConstant(m.nm.a4);
-        dv.template block<3, 3>(6 * n + 3, 6 * n + 3) =
-            m.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
       }
       const Vec fd = c * vel;
       for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
       r += fd;
-      if (kp != nullptr) k.noalias() += c * dv;
+      if (kp != nullptr) {
+        for (int n = 0; n < NN; ++n) {
+          const Vector3d da = t.dalpha[n];
+          const Matrix3d dn = m.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
+          k.template middleCols<3>(6 * n) += m.nm.a4 * c.template middleCols<3>(6 * n);
+          k.template middleCols<3>(6 * n + 3).noalias() += c.template middleCols<3>(6 * n + 3) * dn;
+        }
+      }
     }
   }
   for (int i = 0; i < kDofs; ++i) a.residual[eqs[static_cast<std::size_t>(i)]] += r[i];

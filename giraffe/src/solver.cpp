@@ -63,13 +63,15 @@ void Model::Impl::form_rayleigh() {
       RodElement<2>::Vec rr = RodElement<2>::Vec::Zero();
       RodElement<2>::Mat k = RodElement<2>::Mat::Zero();
       el.internal(s, trial2(e), rr, &k);
-      damping[i] = r.alpha * el.mass_matrix(m) + r.beta * k;
+      damping[i] = r.beta * k;
+      if (r.alpha != 0.0) damping[i] += r.alpha * el.mass_matrix(m);
     } else {
       const RodElement<3>& el = el3[static_cast<std::size_t>(e.index)];
       RodElement<3>::Vec rr = RodElement<3>::Vec::Zero();
       RodElement<3>::Mat k = RodElement<3>::Mat::Zero();
       el.internal(s, trial3(e), rr, &k);
-      damping[i] = r.alpha * el.mass_matrix(m) + r.beta * k;
+      damping[i] = r.beta * k;
+      if (r.alpha != 0.0) damping[i] += r.alpha * el.mass_matrix(m);
     }
   }
 }
