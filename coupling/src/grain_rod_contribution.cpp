@@ -32,20 +32,21 @@ GrainRodPair GrainRodContribution::pair_state(const giraffe::TrialState& s,
 void GrainRodContribution::assemble(const giraffe::TrialState& s,
                                     giraffe::ContributionSink& sink) const {
   for (const CandidatePair& c : pairs_) {
+    if (!s.solves(c.node)) continue;
     const GrainRodResponse r = grain_rod_contact(pair_state(s, c), law_, s.velocity_factor);
     if (!r.active) continue;
     sink.add_force(c.node, r.force);
     // Internal-like: minus the physical friction moment on the rod, (-r_node n) x (-r_t).
     if (law_.friction > 0.0) sink.add_moment(c.node, -r.node_moment);
     sink.add_stiffness(c.node, c.node, r.stiffness);
-    sink.add_energy(r.energy);
-    sink.add_dissipated_power(r.dissipated_power);
+    sink.add_energy(c.node, r.energy);
+    sink.add_dissipated_power(c.node, r.dissipated_power);
   }
 }
 
 void GrainRodContribution::converged(const giraffe::TrialState& s) const {
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    converged_[k] = grain_rod_contact(pair_state(s, pairs_[k]), law_, s.velocity_factor);
+    if (s.solves(pairs_[k].node)) converged_[k] = grain_rod_contact(pair_state(s, pairs_[k]), law_, s.velocity_factor);
 }
 
 }  // namespace coupling

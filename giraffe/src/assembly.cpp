@@ -14,6 +14,7 @@
 #include "giraffe/rotation.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace giraffe {
 
@@ -46,9 +47,10 @@ std::array<int, 6 * NN> element_equations(const Model::Impl& m, const ElementRef
 // Adds a 3x3 block d r_{row, ki0..} / d q_{col, kj0..} to K: straight into the element pattern
 // when the block is there (values only with a tangent), otherwise as an extra block (always, so
 // the extra-block key of the iteration is known even without a tangent).
-void add_block(const Model::Impl& m, Assembly& a, int row_node, int ki0, int col_node, int kj0, const Matrix3d& k) {
+void add_block(const Model::Impl& m, const SolveSpace& sp, Assembly& a, int row_node, int ki0, int col_node, int kj0,
+               const Matrix3d& k) {
   const int rn = m.dof_node[static_cast<std::size_t>(row_node)], cn = m.dof_node[static_cast<std::size_t>(col_node)];
-  if (!m.element_pattern.has_block(rn, cn)) {
+  if (!sp.element_pattern.has_block(rn, cn)) {
     a.extra_blocks.push_back({rn, cn, ki0, kj0, k});
     return;
   }
@@ -56,15 +58,17 @@ void add_block(const Model::Impl& m, Assembly& a, int row_node, int ki0, int col
   double* values = a.k.valuePtr();
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
-      const int s = m.element_pattern.slot(rn, ki0 + i, cn, kj0 + j);
+      const int s = sp.element_pattern.slot(rn, ki0 + i, cn, kj0 + j);
       if (s >= 0) values[s] += k(i, j);
     }
 }
 
+// Filters by the solve space: what a contribution adds at nodes of other spaces is dropped.
 class Sink final : public ContributionSink {
  public:
-  Sink(const Model::Impl& m, Assembly& a) : m_(m), a_(a) {}
+  Sink(const Model::Impl& m, const SolveSpace& s, Assembly& a) : m_(m), s_(s), a_(a) {}
   void add_force(int node, const Vector3d& r) override {
+    if (!here(node)) return;
     const int e = m_.eq(node, 0);
     a_.residual.segment<3>(e) += r;
     a_.extra_force.segment<3>(e) += r;
@@ -73,18 +77,27 @@ class Sink final : public ContributionSink {
   // (the moment-load rule of note §5 with the internal-like sign); the spatial m is kept for
   // the work bookkeeping
   void add_moment(int node, const Vector3d& mo) override {
+    if (!here(node)) return;
     const int e = m_.eq(node, 3);
     const Vector3d da = m_.dalpha(node);
     a_.residual.segment<3>(e) += xi_matrix(da).transpose() * mo;
     a_.extra_force.segment<3>(e) += mo;
-    add_block(m_, a_, node, 3, node, 3, v_matrix(da, mo));
+    add_block(m_, s_, a_, node, 3, node, 3, v_matrix(da, mo));
   }
-  void add_stiffness(int row_node, int col_node, const Matrix3d& k) override { add_block(m_, a_, row_node, 0, col_node, 0, k); }
-  void add_energy(double potential) override { a_.extra_energy += potential; }
-  void add_dissipated_power(double power) override { a_.extra_power += power; }
+  void add_stiffness(int row_node, int col_node, const Matrix3d& k) override {
+    if (here(row_node) && here(col_node)) add_block(m_, s_, a_, row_node, 0, col_node, 0, k);
+  }
+  void add_energy(int node, double potential) override {
+    if (here(node)) a_.node_extra_energy[static_cast<std::size_t>(node)] += potential;
+  }
+  void add_dissipated_power(int node, double power) override {
+    if (here(node)) a_.node_extra_power[static_cast<std::size_t>(node)] += power;
+  }
 
  private:
+  bool here(int node) const { return s_.solves[static_cast<std::size_t>(node)] != 0; }
   const Model::Impl& m_;
+  const SolveSpace& s_;
   Assembly& a_;
 };
 
@@ -93,7 +106,7 @@ class Sink final : public ContributionSink {
 // a.element_energy. Writes only entries of its own equation nodes, so the elements of one colour
 // run concurrently and every sum is formed in the same order whatever the thread count.
 template <int NN>
-void assemble_element(const Model::Impl& m, std::size_t index, Assembly& a, VectorXd& inertial) {
+void assemble_element(const Model::Impl& m, const SolveSpace& sp, std::size_t index, Assembly& a) {
   using Vec = typename RodElement<NN>::Vec;
   using Mat = typename RodElement<NN>::Mat;
   constexpr int kDofs = 6 * NN;
@@ -123,7 +136,7 @@ void assemble_element(const Model::Impl& m, std::size_t index, Assembly& a, Vect
     }
     Vec ri = Vec::Zero();
     el->inertia(m.inertia[rod], t, rates, ri, kp);
-    for (int i = 0; i < kDofs; ++i) inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
+    for (int i = 0; i < kDofs; ++i) a.inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
     r += ri;
     const Eigen::MatrixXd& cd = m.damping[index];
     if (cd.size() > 0) {
@@ -151,7 +164,7 @@ void assemble_element(const Model::Impl& m, std::size_t index, Assembly& a, Vect
   }
   for (int i = 0; i < kDofs; ++i) a.residual[eqs[static_cast<std::size_t>(i)]] += r[i];
   if (kp == nullptr) return;
-  const int* slots = m.element_slots.data() + m.element_slot_offset[index];
+  const int* slots = sp.element_slots.data() + sp.element_slot_offset[index];
   double* values = a.k.valuePtr();
   for (int j = 0; j < kDofs; ++j)
     for (int i = 0; i < kDofs; ++i) {
@@ -165,70 +178,72 @@ void assemble_element(const Model::Impl& m, std::size_t index, Assembly& a, Vect
 ElementTrial<2> Model::Impl::trial2(const ElementRef& e) const { return make_trial<2>(*this, e); }
 ElementTrial<3> Model::Impl::trial3(const ElementRef& e) const { return make_trial<3>(*this, e); }
 
-void Model::Impl::build_element_pattern() {
-  numbering = FreeNumbering(equation);
+void Model::Impl::build_element_pattern(SolveSpace& sp) const {
+  sp.numbering = FreeNumbering(sp.equation);
   std::vector<std::vector<int>> rows(static_cast<std::size_t>(equation_nodes));
-  for (int n = 0; n < equation_nodes; ++n) rows[static_cast<std::size_t>(n)].push_back(n);
-  for (const ElementRef& e : elements)
-    for (int a : e.nodes)
-      for (int b : e.nodes)
+  for (int n : sp.equation_nodes) rows[static_cast<std::size_t>(n)].push_back(n);
+  for (int i : sp.elements)
+    for (int a : elements[static_cast<std::size_t>(i)].nodes)
+      for (int b : elements[static_cast<std::size_t>(i)].nodes)
         rows[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(b)])].push_back(dof_node[static_cast<std::size_t>(a)]);
-  element_pattern = BlockPattern(numbering, std::move(rows), free_equations);
+  sp.element_pattern = BlockPattern(sp.numbering, std::move(rows), sp.free_equations);
   // value slot of every entry of every element matrix (column-major, as Eigen stores it)
-  element_slot_offset.clear();
-  element_slots.clear();
-  for (const ElementRef& e : elements) {
-    element_slot_offset.push_back(static_cast<int>(element_slots.size()));
+  sp.element_slot_offset.assign(elements.size(), -1);
+  sp.element_slots.clear();
+  for (int i : sp.elements) {
+    const ElementRef& e = elements[static_cast<std::size_t>(i)];
+    sp.element_slot_offset[static_cast<std::size_t>(i)] = static_cast<int>(sp.element_slots.size());
     const int dofs = 6 * e.order;
     for (int j = 0; j < dofs; ++j) {
       const int cn = dof_node[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(j / 6)])];
-      for (int i = 0; i < dofs; ++i) {
-        const int rn = dof_node[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(i / 6)])];
-        element_slots.push_back(element_pattern.slot(rn, i % 6, cn, j % 6));
+      for (int r = 0; r < dofs; ++r) {
+        const int rn = dof_node[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(r / 6)])];
+        sp.element_slots.push_back(sp.element_pattern.slot(rn, r % 6, cn, j % 6));
       }
     }
   }
   // greedy colouring in element order: an element takes the lowest colour not used by any
   // element sharing one of its equation nodes (2 colours for a chain of elements)
-  element_colors.clear();
+  sp.element_colors.clear();
   std::vector<std::vector<int>> node_colors(static_cast<std::size_t>(equation_nodes));
-  for (std::size_t i = 0; i < elements.size(); ++i) {
+  for (int i : sp.elements) {
+    const ElementRef& e = elements[static_cast<std::size_t>(i)];
     std::vector<int> used;
-    for (int a : elements[i].nodes) {
+    for (int a : e.nodes) {
       const auto& c = node_colors[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(a)])];
       used.insert(used.end(), c.begin(), c.end());
     }
     int color = 0;
     while (std::find(used.begin(), used.end(), color) != used.end()) ++color;
-    if (color == static_cast<int>(element_colors.size())) element_colors.emplace_back();
-    element_colors[static_cast<std::size_t>(color)].push_back(static_cast<int>(i));
-    for (int a : elements[i].nodes) node_colors[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(a)])].push_back(color);
+    if (color == static_cast<int>(sp.element_colors.size())) sp.element_colors.emplace_back();
+    sp.element_colors[static_cast<std::size_t>(color)].push_back(i);
+    for (int a : e.nodes) node_colors[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(a)])].push_back(color);
   }
 }
 
-const SparseMatrix& Model::Impl::newton_matrix(Assembly& a, std::vector<std::pair<int, int>>& key) {
+const SparseMatrix& Model::Impl::newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) {
   key.clear();
   for (const ExtraBlock& b : a.extra_blocks) key.emplace_back(b.row, b.col);
   std::sort(key.begin(), key.end());
   key.erase(std::unique(key.begin(), key.end()), key.end());
   if (key.empty()) return a.k;
-  if (key != extended.key) {
-    std::vector<std::vector<int>> rows = element_pattern.rows();
+  if (key != sp.extended.key) {
+    std::vector<std::vector<int>> rows = sp.element_pattern.rows();
     for (const auto& [r, c] : key) rows[static_cast<std::size_t>(c)].push_back(r);
-    extended.pattern = BlockPattern(numbering, std::move(rows), free_equations);
-    extended.element_to_extended = embed_slots(element_pattern, extended.pattern, numbering);
-    extended.key = key;
-    ++extended.builds;
+    sp.extended.pattern = BlockPattern(sp.numbering, std::move(rows), sp.free_equations);
+    sp.extended.element_to_extended = embed_slots(sp.element_pattern, sp.extended.pattern, sp.numbering);
+    sp.extended.key = key;
+    ++sp.extended.builds;
   }
-  SparseMatrix& k = extended.pattern.matrix();
+  SparseMatrix& k = sp.extended.pattern.matrix();
   double* values = k.valuePtr();
   std::fill(values, values + k.nonZeros(), 0.0);
   const double* base = a.k.valuePtr();
-  for (std::size_t s = 0; s < extended.element_to_extended.size(); ++s) values[extended.element_to_extended[s]] = base[s];
+  for (std::size_t s = 0; s < sp.extended.element_to_extended.size(); ++s) values[sp.extended.element_to_extended[s]] = base[s];
   for (const ExtraBlock& b : a.extra_blocks)
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
-        const int s = extended.pattern.slot(b.row, b.ki0 + i, b.col, b.kj0 + j);
+        const int s = sp.extended.pattern.slot(b.row, b.ki0 + i, b.col, b.kj0 + j);
         if (s >= 0) values[s] += b.k(i, j);
       }
   return k;
@@ -245,77 +260,84 @@ Vector3d Model::Impl::trial_angular_velocity(int node) const {
   return rotation_matrix(da) * (nm.a4 * da + w_pred[static_cast<std::size_t>(node)]);
 }
 
-std::vector<Vector3d> Model::Impl::trial_positions() const {
-  std::vector<Vector3d> p(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) p[i] = x[i] + du(static_cast<int>(i));
-  return p;
-}
-
-TrialState Model::Impl::trial_state(TrialBuffers& buffers, int iteration) const {
-  buffers.position = trial_positions();
-  buffers.velocity = trial_velocities();
-  buffers.angular_velocity = trial_angular_velocities();
+TrialState Model::Impl::trial_state(SolveSpace& sp, int iteration) const {
+  const std::size_t n = x.size();
+  sp.trial_position.resize(n, Vector3d::Zero());
+  sp.trial_velocity.resize(n, Vector3d::Zero());
+  sp.trial_omega.resize(n, Vector3d::Zero());
+  for (int i : sp.nodes) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    sp.trial_position[k] = x[k] + du(i);
+    sp.trial_velocity[k] = trial_velocity(i);
+    sp.trial_omega[k] = trial_angular_velocity(i);
+  }
   TrialState s;
   s.time = t_trial;
   s.dt = dynamic ? dt : 0.0;
   s.velocity_factor = dynamic ? nm.a4 : 0.0;
   s.iteration = iteration;
-  s.position = &buffers.position;
-  s.velocity = &buffers.velocity;
-  s.angular_velocity = &buffers.angular_velocity;
+  s.position = &sp.trial_position;
+  s.velocity = &sp.trial_velocity;
+  s.angular_velocity = &sp.trial_omega;
   s.contact_radius = &radius;
+  s.solving = sp.whole ? nullptr : &sp.solves;
   return s;
 }
 
-std::vector<Vector3d> Model::Impl::trial_velocities() const {
-  std::vector<Vector3d> p(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) p[i] = trial_velocity(static_cast<int>(i));
-  return p;
-}
-
-std::vector<Vector3d> Model::Impl::trial_angular_velocities() const {
-  std::vector<Vector3d> p(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) p[i] = trial_angular_velocity(static_cast<int>(i));
-  return p;
-}
-
-void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) {
+void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) {
   const Eigen::Index n = dq.size();
-  a.residual.setZero(n);
-  a.load.setZero(n);
-  a.extra_force.setZero(n);
-  a.damping_force.setZero(n);
+  if (a.residual.size() != n) {
+    for (VectorXd* v : {&a.residual, &a.load, &a.extra_force, &a.damping_force, &a.inertial}) v->setZero(n);
+    a.element_energy.assign(elements.size(), 0.0);
+    a.element_contact_energy.assign(elements.size(), 0.0);
+    a.element_contact_power.assign(elements.size(), 0.0);
+    a.node_extra_energy.assign(x.size(), 0.0);
+    a.node_extra_power.assign(x.size(), 0.0);
+  } else {
+    for (int en : sp.equation_nodes)
+      for (VectorXd* v : {&a.residual, &a.load, &a.extra_force, &a.damping_force, &a.inertial}) v->segment<6>(6 * en).setZero();
+    for (int e : sp.elements) {
+      const std::size_t k = static_cast<std::size_t>(e);
+      a.element_energy[k] = a.element_contact_energy[k] = a.element_contact_power[k] = 0.0;
+    }
+    for (int i : sp.nodes) a.node_extra_energy[static_cast<std::size_t>(i)] = a.node_extra_power[static_cast<std::size_t>(i)] = 0.0;
+  }
   a.with_tangent = with_tangent;
   if (with_tangent) {
-    if (a.k.nonZeros() != element_pattern.matrix().nonZeros() || a.k.rows() != free_equations) a.k = element_pattern.matrix();
+    const SparseMatrix& pattern = sp.element_pattern.matrix();
+    if (a.k.nonZeros() != pattern.nonZeros() || a.k.rows() != sp.free_equations) a.k = pattern;
     std::fill(a.k.valuePtr(), a.k.valuePtr() + a.k.nonZeros(), 0.0);
   }
   a.extra_blocks.clear();
-  a.element_energy.assign(elements.size(), 0.0);
-  a.strain_energy = a.contact_energy = a.contact_power = a.extra_energy = a.extra_power = 0.0;
   a.contacts = 0;
-  VectorXd inertial = VectorXd::Zero(n);
 
   // colours in sequence, the elements of one colour in parallel (disjoint writes)
-  for (const std::vector<int>& color : element_colors) {
+  for (const std::vector<int>& color : sp.element_colors) {
     const int count = static_cast<int>(color.size());
 #pragma omp parallel for schedule(static) if (count >= kParallelMin)
     for (int i = 0; i < count; ++i) {
       const std::size_t e = static_cast<std::size_t>(color[static_cast<std::size_t>(i)]);
       if (elements[e].order == 2)
-        assemble_element<2>(*this, e, a, inertial);
+        assemble_element<2>(*this, sp, e, a);
       else
-        assemble_element<3>(*this, e, a, inertial);
+        assemble_element<3>(*this, sp, e, a);
     }
   }
-  for (double e : a.element_energy) a.strain_energy += e;
-  const VectorXd internal = a.residual - inertial;
+
+  // the internal (and Rayleigh) part of R, for the references below
+  double internal_force = 0.0, internal_moment = 0.0;
+  for (int en : sp.equation_nodes) {
+    internal_force += (a.residual.segment<3>(6 * en) - a.inertial.segment<3>(6 * en)).squaredNorm();
+    internal_moment += (a.residual.segment<3>(6 * en + 3) - a.inertial.segment<3>(6 * en + 3)).squaredNorm();
+  }
+  internal_force = std::sqrt(internal_force);
+  internal_moment = std::sqrt(internal_moment);
 
   // nodal loads: dead force, and fixed-axis moment m.dtheta = (Xi^T m).dalpha with stiffness -V(m)
-  for (std::size_t l = 0; l < def.loads.size(); ++l) {
-    const LoadDef& load = def.loads[l];
+  for (int l : sp.loads) {
+    const LoadDef& load = def.loads[static_cast<std::size_t>(l)];
     const double h = dynamic ? evaluate(load.history, t_trial) : load_scale;
-    const int g = load_node[l];
+    const int g = load_node[static_cast<std::size_t>(l)];
     const Vector3d f = h * load.force, mo = h * load.moment;
     a.residual.segment<3>(eq(g, 0)) -= f;
     a.load.segment<3>(eq(g, 0)) += f;
@@ -323,33 +345,37 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
     const Vector3d da = dalpha(g);
     a.residual.segment<3>(eq(g, 3)) -= xi_matrix(da).transpose() * mo;
     a.load.segment<3>(eq(g, 3)) += mo;
-    add_block(*this, a, g, 3, g, 3, -v_matrix(da, mo));
+    add_block(*this, sp, a, g, 3, g, 3, -v_matrix(da, mo));
   }
   // gravity: consistent loads of rhoA g
   if (def.gravity.squaredNorm() > 0.0) {
     const double h = dynamic ? 1.0 : load_scale;
-    VectorXd gl = VectorXd::Zero(n);
-    for (const ElementRef& e : elements) {
+    for (int i : sp.elements) {
+      const ElementRef& e = elements[static_cast<std::size_t>(i)];
       const Vector3d f = h * inertia[static_cast<std::size_t>(e.rod)].rhoA * def.gravity;
       if (e.order == 2) {
         const auto r = el2[static_cast<std::size_t>(e.index)].distributed_load(f);
         const auto eqs = element_equations<2>(*this, e);
-        for (int i = 0; i < 12; ++i) gl[eqs[static_cast<std::size_t>(i)]] += r[i];
+        for (int k = 0; k < 12; ++k) {
+          a.load[eqs[static_cast<std::size_t>(k)]] += r[k];
+          a.residual[eqs[static_cast<std::size_t>(k)]] -= r[k];
+        }
       } else {
         const auto r = el3[static_cast<std::size_t>(e.index)].distributed_load(f);
         const auto eqs = element_equations<3>(*this, e);
-        for (int i = 0; i < 18; ++i) gl[eqs[static_cast<std::size_t>(i)]] += r[i];
+        for (int k = 0; k < 18; ++k) {
+          a.load[eqs[static_cast<std::size_t>(k)]] += r[k];
+          a.residual[eqs[static_cast<std::size_t>(k)]] -= r[k];
+        }
       }
     }
-    a.load += gl;
-    a.residual -= gl;
   }
 
   // rod-rod contact (Sect. 3.2)
   if (def.rod_rod.enabled) {
     const double c_v = dynamic ? nm.a4 : 0.0;
     const double c_n = dynamic ? def.rod_rod.damping : 0.0;
-    for (const auto& pair : contact_pairs) {
+    for (const auto& pair : sp.contact_pairs) {
       const ElementRef& e1 = elements[static_cast<std::size_t>(pair[0])];
       const ElementRef& e2 = elements[static_cast<std::size_t>(pair[1])];
       const std::array<int, 4> nd{e1.nodes.front(), e1.nodes.back(), e2.nodes.front(), e2.nodes.back()};
@@ -373,30 +399,30 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
       const PairResponse p = pair_response(segment_gap(xs, rsum, tips, tips.hi1 ? nullptr : &n1, tips.hi2 ? nullptr : &n2), xdot, def.rod_rod.penalty, c_n, c_v);
       if (!p.active) continue;
       ++a.contacts;
-      a.contact_energy += p.energy;
-      a.contact_power += p.power;
+      a.element_contact_energy[static_cast<std::size_t>(pair[0])] += p.energy;
+      a.element_contact_power[static_cast<std::size_t>(pair[0])] += p.power;
       for (std::size_t k = 0; k < 4; ++k) {
         a.residual.segment<3>(eq(nd[k], 0)) += p.r.segment<3>(static_cast<Eigen::Index>(3 * k));
         for (std::size_t l = 0; l < 4; ++l)
-          add_block(*this, a, nd[k], 0, nd[l], 0, p.k.block<3, 3>(static_cast<Eigen::Index>(3 * k), static_cast<Eigen::Index>(3 * l)));
+          add_block(*this, sp, a, nd[k], 0, nd[l], 0, p.k.block<3, 3>(static_cast<Eigen::Index>(3 * k), static_cast<Eigen::Index>(3 * l)));
       }
     }
   }
 
   if (extra != nullptr) {
-    TrialBuffers buffers;
-    const TrialState s = trial_state(buffers, iteration);
-    Sink sink(*this, a);
+    const TrialState s = trial_state(sp, iteration);
+    Sink sink(*this, sp, a);
     extra->assemble(s, sink);
   }
 
   // references for the relative norms (§10): largest force-like part over all equations
-  a.ref_force = a.ref_moment = 0.0;
-  for (const VectorXd* part : std::array<const VectorXd*, 4>{&internal, &inertial, &a.load, &a.extra_force}) {
+  a.ref_force = internal_force;
+  a.ref_moment = internal_moment;
+  for (const VectorXd* part : std::array<const VectorXd*, 3>{&a.inertial, &a.load, &a.extra_force}) {
     double f = 0.0, mo = 0.0;
-    for (Eigen::Index i = 0; i < n; i += 6) {
-      f += part->segment<3>(i).squaredNorm();
-      mo += part->segment<3>(i + 3).squaredNorm();
+    for (int en : sp.equation_nodes) {
+      f += part->segment<3>(6 * en).squaredNorm();
+      mo += part->segment<3>(6 * en + 3).squaredNorm();
     }
     a.ref_force = std::max(a.ref_force, std::sqrt(f));
     a.ref_moment = std::max(a.ref_moment, std::sqrt(mo));

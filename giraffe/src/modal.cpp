@@ -17,11 +17,14 @@ std::vector<double> Model::natural_frequencies(int count) const {
   m.dynamic = false;
   m.load_scale = m.t;
   m.dq.setZero();
+  std::vector<int> rods(m.rod_range.size());
+  for (std::size_t r = 0; r < rods.size(); ++r) rods[r] = static_cast<int>(r);
+  SolveSpace& space = m.space_of(rods);
   Assembly a;
-  m.assemble(a, nullptr, 0);
+  m.assemble(space, a, nullptr, 0);
   m.dynamic = was_dynamic;
   std::vector<std::pair<int, int>> key;
-  Eigen::MatrixXd k = Eigen::MatrixXd(m.newton_matrix(a, key));
+  Eigen::MatrixXd k = Eigen::MatrixXd(m.newton_matrix(space, a, key));
   k = 0.5 * (k + k.transpose());  // symmetric at zero load stiffness (note §6)
   Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(n, n);
   for (const ElementRef& e : m.elements) {

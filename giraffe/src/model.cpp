@@ -25,7 +25,7 @@ std::invalid_argument error(const std::string& where, const std::string& what) {
 
 }  // namespace
 
-Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
+Model::Impl::Impl(const ModelDef& d) : def(d) {
   if (def.rods.empty()) throw error("rods", "a rod model needs at least one rod");
   if (def.solver.increments < 1) throw error("solver.increments", "must be >= 1");
   if (def.solver.newton.max_iterations < 1) throw error("solver.newton.max_iterations", "must be >= 1");
@@ -179,22 +179,33 @@ Model::Impl::Impl(const ModelDef& d) : def(d), lu(d.solver.linear_solver) {
   last_reaction_force = VectorXd::Zero(dq.size());
   last_damping_force = VectorXd::Zero(dq.size());
   damping.resize(elements.size());
-  energy.kinetic = kinetic_energy();
-  build_element_pattern();
+  element_strain.assign(elements.size(), 0.0);
+  element_contact.assign(elements.size(), 0.0);
+  element_contact_power.assign(elements.size(), 0.0);
+  node_extra_energy.assign(n, 0.0);
+  node_extra_power.assign(n, 0.0);
+  element_kinetic.resize(elements.size());
+  for (std::size_t e = 0; e < elements.size(); ++e) element_kinetic[e] = element_kinetic_energy(elements[e]);
+  sum_energies();
 }
 
-double Model::Impl::kinetic_energy() const {
-  double e = 0.0;
-  for (const ElementRef& el : elements) {
-    const SectionInertia& m = inertia[static_cast<std::size_t>(el.rod)];
-    const auto& nd = el.nodes;
-    if (el.order == 2)
-      e += el2[static_cast<std::size_t>(el.index)].kinetic_energy(m, {v[nd[0]], v[nd[1]]}, {w[nd[0]], w[nd[1]]});
-    else
-      e += el3[static_cast<std::size_t>(el.index)].kinetic_energy(m, {v[nd[0]], v[nd[1]], v[nd[2]]},
-                                                                  {w[nd[0]], w[nd[1]], w[nd[2]]});
+double Model::Impl::element_kinetic_energy(const ElementRef& el) const {
+  const SectionInertia& m = inertia[static_cast<std::size_t>(el.rod)];
+  const auto& nd = el.nodes;
+  if (el.order == 2)
+    return el2[static_cast<std::size_t>(el.index)].kinetic_energy(m, {v[nd[0]], v[nd[1]]}, {w[nd[0]], w[nd[1]]});
+  return el3[static_cast<std::size_t>(el.index)].kinetic_energy(m, {v[nd[0]], v[nd[1]], v[nd[2]]},
+                                                                {w[nd[0]], w[nd[1]], w[nd[2]]});
+}
+
+void Model::Impl::sum_energies() {
+  energy.kinetic = energy.strain = energy.contact = energy.external_contribution_potential = 0.0;
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    energy.kinetic += element_kinetic[e];
+    energy.strain += element_strain[e];
+    energy.contact += element_contact[e];
   }
-  return e;
+  for (double u : node_extra_energy) energy.external_contribution_potential += u;
 }
 
 Model::Model(const ModelDef& def) : impl_(std::make_unique<Impl>(def)) {}
@@ -229,7 +240,8 @@ void Model::set_velocity(int node, const Vector3d& vel, const Vector3d& omega) {
     m.v[i] = vel;
     m.w[i] = omega;
   }
-  m.energy.kinetic = m.kinetic_energy();
+  for (std::size_t e = 0; e < m.elements.size(); ++e) m.element_kinetic[e] = m.element_kinetic_energy(m.elements[e]);
+  m.sum_energies();
 }
 const std::vector<SupportReaction>& Model::reactions() const { return impl_->reactions; }
 Energies Model::energies() const { return impl_->energy; }

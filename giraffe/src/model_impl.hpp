@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -45,20 +46,64 @@ struct ExtraBlock {
   Matrix3d k;
 };
 
-/// Assembled system of one Newton iteration (all DOFs for R; free DOFs for K).
+/// Assembled system of one Newton iteration of one SolveSpace. The vectors span all 6 *
+/// dof-node equations of the model, but only the entries of the space's equation nodes are
+/// written (and zeroed) by its assembly; the others stay zero.
 struct Assembly {
-  VectorXd residual;                   ///< R over all 6 * dof-node equations
-  SparseMatrix k;                      ///< K over free equations on the element pattern (values)
+  VectorXd residual;                   ///< R (all 6 * dof-node equations)
+  SparseMatrix k;                      ///< K over the space's free equations on its element pattern (values)
   std::vector<ExtraBlock> extra_blocks;  ///< K blocks outside the element pattern
   bool with_tangent = true;            ///< false: only R was assembled (k, extra_blocks stale)
-  std::vector<double> element_energy;  ///< strain energy per element (summed in element order)
+  std::vector<double> element_energy;  ///< strain energy per element (model numbering)
+  std::vector<double> element_contact_energy;  ///< rod-rod penalty energy, per first element of a pair
+  std::vector<double> element_contact_power;   ///< rod-rod damping power, per first element of a pair
+  std::vector<double> node_extra_energy;       ///< ExternalContribution potential per node (add_energy)
+  std::vector<double> node_extra_power;        ///< ExternalContribution power per node
   double ref_force = 0.0, ref_moment = 0.0;  ///< norms of the force parts (for §10 references)
-  double strain_energy = 0.0, contact_energy = 0.0, contact_power = 0.0;
-  double extra_energy = 0.0, extra_power = 0.0;
+  VectorXd inertial;                   ///< inertia forces (all equations)
   VectorXd extra_force;                ///< ExternalContribution forces and spatial moments (all equations)
   VectorXd load;                       ///< external loads incl. gravity (all equations)
   VectorXd damping_force;              ///< Rayleigh forces C v (all equations)
   int contacts = 0;                    ///< active rod-rod pairs
+};
+
+/// Pattern with extra blocks, cached by the set of extra blocks (rod-rod contact pairs, coupling)
+struct ExtendedPattern {
+  std::vector<std::pair<int, int>> key;  ///< sorted (row, col) equation-node pairs outside the element pattern
+  BlockPattern pattern;
+  std::vector<int> element_to_extended;  ///< element pattern slot -> pattern slot
+  int builds = 0;                         ///< number of (re)builds
+};
+
+/// The equations of one Newton solve: the rods of one connected component of the step (rods
+/// joined by welds or by rod-rod contact candidates) or the whole model. Independent components
+/// are solved one after the other, each with its own free numbering, sparsity pattern and
+/// factorisation; a space is cached under its rod set (solve_space.cpp).
+struct SolveSpace {
+  explicit SolveSpace(LinearSolverType solver) : lu(solver) {}
+  std::vector<int> rods;            ///< sorted
+  bool whole = false;               ///< all rods of the model
+  std::vector<int> elements;        ///< model element indices (ascending)
+  std::vector<int> nodes;           ///< global nodes (ascending)
+  std::vector<int> equation_nodes;  ///< equation nodes (ascending, unique)
+  std::vector<char> solves;         ///< per global node: 1 in this space (TrialState::solving)
+  std::vector<int> supports;        ///< support entries at its nodes
+  std::vector<int> loads;           ///< LoadDef indices on its rods
+  std::vector<int> equation;        ///< 6 * equation node + k -> free equation of the space or -1
+  int free_equations = 0;
+  FreeNumbering numbering;
+  BlockPattern element_pattern;     ///< blocks between the nodes of every element (welds merged)
+  std::vector<int> element_slot_offset;  ///< per model element: first entry in element_slots (-1: not here)
+  std::vector<int> element_slots;   ///< per element, column-major (6NN)^2: value slot or -1 (fixed)
+  std::vector<std::vector<int>> element_colors;  ///< model elements grouped so no two of a group share an equation node
+  ExtendedPattern extended;
+  SparseLu lu;
+  bool factor_valid = false;        ///< lu holds a factorisation of a Newton matrix
+  double factor_a1 = 0.0;           ///< Newmark a1 (0: static) of that matrix
+  std::vector<std::pair<int, int>> factor_key;  ///< its extra-block key
+  std::vector<std::array<int, 2>> contact_pairs;  ///< this attempt's broad-phase pairs inside the space
+  Assembly work;                    ///< reused by every Newton solve (keeps its CSC arrays between steps)
+  std::vector<Vector3d> trial_position, trial_velocity, trial_omega;  ///< TrialState buffers (its nodes valid)
 };
 
 struct Model::Impl {
@@ -99,67 +144,57 @@ struct Model::Impl {
   double dt = 0.0;
   double load_scale = 1.0;  ///< static load factor at the trial (1 in dynamics)
   NewmarkCoefficients nm;
-  std::vector<std::array<int, 2>> contact_pairs;  ///< element pairs from the broad phase
   std::vector<std::array<int, 2>> active_pairs;   ///< pairs in contact at the last commit
-  SparseLu lu{LinearSolverType::klu};
-  Assembly work;  ///< reused by every Newton solve (keeps its CSC arrays between steps)
-  // --- Newton matrix pattern (assembly.cpp): fixed element pattern, computed once
-  FreeNumbering numbering;
-  BlockPattern element_pattern;   ///< blocks between the nodes of every element (welds merged)
-  std::vector<int> element_slot_offset;  ///< per element: first entry in element_slots
-  std::vector<int> element_slots;  ///< per element, column-major (6NN)^2: value slot or -1 (fixed)
-  std::vector<std::vector<int>> element_colors;  ///< elements grouped so no two of a group share an equation node
-  /// Pattern with extra blocks, cached by the set of extra blocks (rod-rod contact pairs, coupling)
-  struct ExtendedPattern {
-    std::vector<std::pair<int, int>> key;  ///< sorted (row, col) equation-node pairs outside element_pattern
-    BlockPattern pattern;
-    std::vector<int> element_to_extended;  ///< element_pattern slot -> pattern slot
-    int builds = 0;                         ///< number of (re)builds (tests)
-  } extended;
-  // --- factorisation reuse (NewtonDef::reuse_factorization)
-  bool factor_valid = false;        ///< lu holds a factorisation of a Newton matrix
-  double factor_a1 = 0.0;           ///< Newmark a1 (0: static) of that matrix
-  std::vector<std::pair<int, int>> factor_key;  ///< its extra-block key
   bool initial_acceleration_done = false;  ///< M a0 = F - R solved (first dynamic step)
   int step_count = 0;
+  // --- solve spaces (solve_space.cpp): the whole model, and connected components by rod set
+  std::unique_ptr<SolveSpace> whole;
+  std::map<std::vector<int>, std::unique_ptr<SolveSpace>> component_spaces;
+  std::vector<std::array<int, 2>> step_pairs;  ///< broad-phase pairs at the start of the step
   // --- energy bookkeeping (values at the last converged state)
   Energies energy;
   VectorXd last_load, last_extra_force, last_reaction_force, last_damping_force;
-  double last_contact_power = 0.0, last_extra_power = 0.0;
+  std::vector<double> element_strain, element_kinetic, element_contact, element_contact_power;  ///< per element
+  std::vector<double> node_extra_energy, node_extra_power;  ///< per node
 
   explicit Impl(const ModelDef& d);
 
   // assembly.cpp
   ElementTrial<2> trial2(const ElementRef& e) const;
   ElementTrial<3> trial3(const ElementRef& e) const;
-  void build_element_pattern();
-  void assemble(Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent = true);
+  void build_element_pattern(SolveSpace& s) const;
+  void assemble(SolveSpace& s, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent = true);
   /// The Newton matrix of `a` (element pattern, or the extended pattern when a has extra blocks);
   /// `key` receives the extra-block key.
-  const SparseMatrix& newton_matrix(Assembly& a, std::vector<std::pair<int, int>>& key);
+  const SparseMatrix& newton_matrix(SolveSpace& s, Assembly& a, std::vector<std::pair<int, int>>& key);
   /// M a0 = F_ext - R at the start of the first dynamic step (sets acc, wdot and their hats).
   void initial_acceleration(double h, const ExternalContribution* extra);
-  std::vector<Vector3d> trial_positions() const;
-  std::vector<Vector3d> trial_velocities() const;
-  std::vector<Vector3d> trial_angular_velocities() const;
-  /// Node arrays of the state handed to an ExternalContribution (the TrialState points into them).
-  struct TrialBuffers {
-    std::vector<Vector3d> position, velocity, angular_velocity;
-  };
-  TrialState trial_state(TrialBuffers& buffers, int iteration) const;
+  /// The state handed to an ExternalContribution, filled for the nodes of `s` (its buffers).
+  TrialState trial_state(SolveSpace& s, int iteration) const;
   Vector3d trial_velocity(int node) const;
   Vector3d trial_angular_velocity(int node) const;
-  void form_rayleigh();
+  void form_rayleigh(const SolveSpace& s);
+  /// Pinball broad phase at the committed positions (Sect. 3.2) into step_pairs.
   void find_contact_pairs();
 
-  // solver.cpp
-  NewtonStatus newton(const ExternalContribution* extra, Assembly& a);
-  bool attempt(double t_new, double h, const ExternalContribution* extra, StepStatus& st);
-  void set_prescribed(double t_old, double t_new);
-  void commit(const Assembly& a, double h);
-  void compute_reactions(const Assembly& a);
+  // solve_space.cpp
+  SolveSpace& space_of(const std::vector<int>& rods);
+  /// Rod sets solved independently in this step: welds and step_pairs join rods.
+  std::vector<std::vector<int>> components() const;
+  /// True when the rods of `s` are at rest, unloaded and undriven over [t, t + horizon], without
+  /// gravity and without contact candidates: the space's residual is zero at a zero increment.
+  bool space_at_rest(const SolveSpace& s, double horizon) const;
 
-  double kinetic_energy() const;
+  // solver.cpp
+  NewtonStatus newton(SolveSpace& s, const ExternalContribution* extra, Assembly& a);
+  bool attempt(SolveSpace& s, double t_old, double t_new, double h, const ExternalContribution* extra, StepStatus& st);
+  void set_prescribed(const SolveSpace& s, double t_old, double t_new);
+  void commit(const SolveSpace& s, const Assembly& a, double h);
+  void compute_reactions(const SolveSpace& s, const Assembly& a);
+
+  double element_kinetic_energy(const ElementRef& e) const;
+  /// Totals of the per-element and per-node energies into `energy`.
+  void sum_energies();
 
   // helpers
   int eq(int node, int k) const { return 6 * dof_node[static_cast<std::size_t>(node)] + k; }

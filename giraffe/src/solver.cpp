@@ -31,8 +31,8 @@ std::string describe(const NewtonStatus& s) {
 
 }  // namespace
 
-void Model::Impl::set_prescribed(double t_old, double t_new) {
-  for (int n = 0; n < equation_nodes; ++n) {
+void Model::Impl::set_prescribed(const SolveSpace& sp, double t_old, double t_new) {
+  for (int n : sp.equation_nodes) {
     for (int k = 0; k < 6; ++k) {
       const int e = 6 * n + k;
       if (equation[static_cast<std::size_t>(e)] >= 0) continue;
@@ -47,8 +47,9 @@ void Model::Impl::set_prescribed(double t_old, double t_new) {
   }
 }
 
-void Model::Impl::form_rayleigh() {
-  for (std::size_t i = 0; i < elements.size(); ++i) {
+void Model::Impl::form_rayleigh(const SolveSpace& sp) {
+  for (int ei : sp.elements) {
+    const std::size_t i = static_cast<std::size_t>(ei);
     const ElementRef& e = elements[i];
     const RayleighDef& r = def.rods[static_cast<std::size_t>(e.rod)].rayleigh;
     if (!dynamic || (r.alpha == 0.0 && r.beta == 0.0)) {
@@ -77,7 +78,7 @@ void Model::Impl::form_rayleigh() {
 }
 
 void Model::Impl::find_contact_pairs() {
-  contact_pairs.clear();
+  step_pairs.clear();
   if (!def.rod_rod.enabled) return;
   std::vector<Vector3d> centers(elements.size());
   std::vector<double> radii(elements.size());
@@ -104,14 +105,14 @@ void Model::Impl::find_contact_pairs() {
     bool shared = false;  // welded neighbours
     for (int na : a.nodes)
       for (int nb : b.nodes) shared = shared || dof_node[static_cast<std::size_t>(na)] == dof_node[static_cast<std::size_t>(nb)];
-    if (!shared) contact_pairs.push_back(p);
+    if (!shared) step_pairs.push_back(p);
   }
 }
 
-NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a) {
+NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* extra, Assembly& a) {
   const NewtonDef& nd = def.solver.newton;
   NewtonStatus st;
-  VectorXd rhs(free_equations), delta(free_equations);
+  VectorXd rhs(sp.free_equations), delta(sp.free_equations);
   bool have_increment = false;
   double step_increment_u = 0.0, step_increment_a = 0.0;  // norms of the step increment dq [m], [rad]
   double energy0 = 0.0, energy_prev = 0.0;
@@ -124,27 +125,28 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
   const auto seconds = [](clock::time_point a0) { return std::chrono::duration<double>(clock::now() - a0).count(); };
   for (int it = 0;; ++it) {
     auto t0 = clock::now();
-    bool reuse = !fresh_needed && factor_valid && factor_a1 == a1;
-    assemble(a, extra, it, !reuse);
+    bool reuse = !fresh_needed && sp.factor_valid && sp.factor_a1 == a1;
+    assemble(sp, a, extra, it, !reuse);
     if (reuse) {
       // the factorised matrix must have the same pattern (same extra blocks)
       key.clear();
       for (const ExtraBlock& b : a.extra_blocks) key.emplace_back(b.row, b.col);
       std::sort(key.begin(), key.end());
       key.erase(std::unique(key.begin(), key.end()), key.end());
-      if (key != factor_key) {
+      if (key != sp.factor_key) {
         reuse = false;
-        assemble(a, extra, it, true);
+        assemble(sp, a, extra, it, true);
       }
     }
     st.assembly_seconds += seconds(t0);
     double rf = 0.0, rm = 0.0;
-    for (std::size_t e = 0; e < equation.size(); ++e) {
-      const int f = equation[e];
-      if (f < 0) continue;
-      rhs[f] = -a.residual[static_cast<Eigen::Index>(e)];
-      (e % 6 < 3 ? rf : rm) += rhs[f] * rhs[f];
-    }
+    for (int en : sp.equation_nodes)
+      for (int k = 0; k < 6; ++k) {
+        const int f = sp.equation[static_cast<std::size_t>(6 * en + k)];
+        if (f < 0) continue;
+        rhs[f] = -a.residual[6 * en + k];
+        (k < 3 ? rf : rm) += rhs[f] * rhs[f];
+      }
     // references (§10): force and moment parts, each floored by the other times the model size
     // and by 1e-3 of the largest reference met so far in the run (a decaying motion keeps its scale)
     const double ref_f = std::max({a.ref_force, nd.reference_force_min, a.ref_moment / model_size, 1e-3 * run_ref_force});
@@ -195,7 +197,10 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
       run_ref_force = std::max(run_ref_force, a.ref_force);
       run_ref_moment = std::max(run_ref_moment, a.ref_moment);
       double du2 = 0.0, da2 = 0.0;
-      for (Eigen::Index e = 0; e < dq.size(); ++e) (e % 6 < 3 ? du2 : da2) += dq[e] * dq[e];
+      for (int en : sp.equation_nodes) {
+        du2 += dq.segment<3>(6 * en).squaredNorm();
+        da2 += dq.segment<3>(6 * en + 3).squaredNorm();
+      }
       run_du = std::max(run_du, std::sqrt(du2));
       run_da = std::max(run_da, std::sqrt(da2));
       return st;
@@ -206,20 +211,20 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
     }
     if (!reuse) {
       t0 = clock::now();
-      const SparseMatrix& k = newton_matrix(a, factor_key);
+      const SparseMatrix& k = newton_matrix(sp, a, sp.factor_key);
       st.assembly_seconds += seconds(t0);
       t0 = clock::now();
-      factor_valid = lu.factorize(k);
-      factor_a1 = a1;
+      sp.factor_valid = sp.lu.factorize(k);
+      sp.factor_a1 = a1;
       st.factor_seconds += seconds(t0);
-      if (!factor_valid) {
+      if (!sp.factor_valid) {
         st.diverged = "singular tangent matrix";
         return st;
       }
       ++st.factorizations;
     }
     t0 = clock::now();
-    lu.solve(rhs, delta);
+    sp.lu.solve(rhs, delta);
     st.factor_seconds += seconds(t0);
     ++st.iterations;
     double du2 = 0.0, da2 = 0.0, ddu2 = 0.0, dda2 = 0.0, rotmax = 0.0;
@@ -233,19 +238,21 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
     fresh_needed = !nd.reuse_factorization ||
                    (reuse && have_increment && st.energy_norm > kReuseContraction * kReuseContraction * energy_prev);
     energy_prev = st.energy_norm;
-    for (std::size_t e = 0; e < equation.size(); ++e) {
-      const int f = equation[e];
-      if (f >= 0) dq[static_cast<Eigen::Index>(e)] += delta[f];
-      const double d = f >= 0 ? delta[f] : 0.0, q = dq[static_cast<Eigen::Index>(e)];
-      if (e % 6 < 3) {
-        ddu2 += d * d;
-        du2 += q * q;
-      } else {
-        dda2 += d * d;
-        da2 += q * q;
+    for (int en : sp.equation_nodes)
+      for (int k = 0; k < 6; ++k) {
+        const Eigen::Index e = 6 * en + k;
+        const int f = sp.equation[static_cast<std::size_t>(e)];
+        if (f >= 0) dq[e] += delta[f];
+        const double d = f >= 0 ? delta[f] : 0.0, q = dq[e];
+        if (k < 3) {
+          ddu2 += d * d;
+          du2 += q * q;
+        } else {
+          dda2 += d * d;
+          da2 += q * q;
+        }
       }
-    }
-    for (int n = 0; n < equation_nodes; ++n) rotmax = std::max(rotmax, dq.segment<3>(6 * n + 3).norm());
+    for (int n : sp.equation_nodes) rotmax = std::max(rotmax, dq.segment<3>(6 * n + 3).norm());
     step_increment_u = std::sqrt(du2);
     step_increment_a = std::sqrt(da2);
     st.displacement_increment = std::sqrt(ddu2) / std::max({std::sqrt(du2), 1e-3 * run_du, 1e-300});
@@ -262,8 +269,9 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
   }
 }
 
-void Model::Impl::compute_reactions(const Assembly& a) {
-  for (std::size_t s = 0; s < supports.size(); ++s) {
+void Model::Impl::compute_reactions(const SolveSpace& sp, const Assembly& a) {
+  for (int si : sp.supports) {
+    const std::size_t s = static_cast<std::size_t>(si);
     const SupportEntry& sup = supports[s];
     const Vector3d ru = a.residual.segment<3>(eq(sup.node, 0));
     // physical moment Xi^{-T} r_alpha (note §9)
@@ -273,9 +281,9 @@ void Model::Impl::compute_reactions(const Assembly& a) {
   }
 }
 
-void Model::Impl::commit(const Assembly& a, double h) {
+void Model::Impl::commit(const SolveSpace& sp, const Assembly& a, double h) {
   // energies (trapezoidal in time; rotations through the rotation vector of each increment)
-  for (int n = 0; n < equation_nodes; ++n) {
+  for (int n : sp.equation_nodes) {
     const Eigen::Index e = 6 * n;
     const Vector3d d_u = dq.segment<3>(e);
     const Vector3d d_th = rotation_vector(rotation_matrix(dq.segment<3>(e + 3)));
@@ -291,28 +299,35 @@ void Model::Impl::commit(const Assembly& a, double h) {
       const double rn = a.residual[e + k];
       energy.external_work += 0.5 * (last_reaction_force[e + k] + rn) * d_u[k];
     }
+    for (int k = 0; k < 6; ++k)
+      last_reaction_force[e + k] = equation[static_cast<std::size_t>(e + k)] < 0 ? a.residual[e + k] : 0.0;
+    last_damping_force.segment<6>(e) = a.damping_force.segment<6>(e);
+    last_load.segment<6>(e) = a.load.segment<6>(e);
+    last_extra_force.segment<6>(e) = a.extra_force.segment<6>(e);
   }
-  for (std::size_t e = 0; e < equation.size(); ++e)
-    last_reaction_force[static_cast<Eigen::Index>(e)] = equation[e] < 0 ? a.residual[static_cast<Eigen::Index>(e)] : 0.0;
-  energy.dissipated += 0.5 * (last_contact_power + a.contact_power) * h;
-  energy.external_contribution_dissipated += 0.5 * (last_extra_power + a.extra_power) * h;
-  last_damping_force = a.damping_force;
-  last_contact_power = a.contact_power;
-  last_extra_power = a.extra_power;
-  last_load = a.load;
-  last_extra_force = a.extra_force;
-  energy.strain = a.strain_energy;
-  energy.contact = a.contact_energy;
-  energy.external_contribution_potential = a.extra_energy;
+  for (int ei : sp.elements) {
+    const std::size_t i = static_cast<std::size_t>(ei);
+    energy.dissipated += 0.5 * (element_contact_power[i] + a.element_contact_power[i]) * h;
+    element_contact_power[i] = a.element_contact_power[i];
+    element_contact[i] = a.element_contact_energy[i];
+    element_strain[i] = a.element_energy[i];
+  }
+  for (int n : sp.nodes) {
+    const std::size_t i = static_cast<std::size_t>(n);
+    energy.external_contribution_dissipated += 0.5 * (node_extra_power[i] + a.node_extra_power[i]) * h;
+    node_extra_power[i] = a.node_extra_power[i];
+    node_extra_energy[i] = a.node_extra_energy[i];
+  }
 
-  for (const ElementRef& e : elements) {
+  for (int ei : sp.elements) {
+    const ElementRef& e = elements[static_cast<std::size_t>(ei)];
     if (e.order == 2)
       el2[static_cast<std::size_t>(e.index)].commit(trial2(e));
     else
       el3[static_cast<std::size_t>(e.index)].commit(trial3(e));
   }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const int g = static_cast<int>(i);
+  for (int g : sp.nodes) {
+    const std::size_t i = static_cast<std::size_t>(g);
     const Vector3d d_u = du(g), d_a = dalpha(g);
     const Matrix3d q = rotation_matrix(d_a);
     x[i] += d_u;
@@ -331,20 +346,54 @@ void Model::Impl::commit(const Assembly& a, double h) {
     wdot_hat[i] = q * wh;
     wdot[i] = q * wa;
   }
-  active_pairs.clear();
-  if (a.contacts > 0) {
-    for (const auto& p : contact_pairs) active_pairs.push_back(p);
-  }
-  t = t_trial;
-  dq.setZero();
-  energy.kinetic = kinetic_energy();
-  ++step_count;
+  if (sp.whole) active_pairs.clear();
+  if (a.contacts > 0) active_pairs.insert(active_pairs.end(), sp.contact_pairs.begin(), sp.contact_pairs.end());
+  for (int en : sp.equation_nodes) dq.segment<6>(6 * en).setZero();
+  for (int ei : sp.elements) element_kinetic[static_cast<std::size_t>(ei)] = element_kinetic_energy(elements[static_cast<std::size_t>(ei)]);
+  if (sp.whole) sum_energies();
 }
+
+namespace {
+
+std::vector<int> all_rods(const Model::Impl& m) {
+  std::vector<int> r(m.rod_range.size());
+  for (std::size_t k = 0; k < r.size(); ++k) r[k] = static_cast<int>(k);
+  return r;
+}
+
+// The broad-phase pairs of the step that lie inside the space (all of them for the whole model).
+void space_pairs(const Model::Impl& m, SolveSpace& sp) {
+  sp.contact_pairs.clear();
+  for (const auto& p : m.step_pairs)
+    if (sp.whole || sp.solves[static_cast<std::size_t>(m.elements[static_cast<std::size_t>(p[0])].nodes.front())])
+      sp.contact_pairs.push_back(p);
+}
+
+// Records which nodes an ExternalContribution acts on (the touch test of a space at rest).
+class TouchProbe final : public ContributionSink {
+ public:
+  explicit TouchProbe(std::size_t nodes) : touched(nodes, 0) {}
+  void add_force(int node, const Vector3d&) override { mark(node); }
+  void add_moment(int node, const Vector3d&) override { mark(node); }
+  void add_stiffness(int row, int col, const Matrix3d&) override {
+    mark(row);
+    mark(col);
+  }
+  void add_energy(int, double) override {}
+  void add_dissipated_power(int, double) override {}
+  std::vector<char> touched;
+
+ private:
+  void mark(int node) { touched[static_cast<std::size_t>(node)] = 1; }
+};
+
+}  // namespace
 
 void Model::Impl::initial_acceleration(double h, const ExternalContribution* extra) {
   // Newmark needs the accelerations of the starting state (note §8): M a0 = F_ext(t0) - R(t0),
   // R = internal + Rayleigh C v0 + gyroscopic (w x J w) forces at q = 0, M = M0 on the free
   // DOFs. Assembled as a dynamic residual whose predictors give v = v0, w~ = w0, a = a~ = 0.
+  SolveSpace& sp = space_of(all_rods(*this));
   dynamic = true;
   dt = h;
   t_trial = t;
@@ -355,11 +404,12 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
   w_pred = w;
   a_pred.assign(x.size(), Vector3d::Zero());
   wdot_pred.assign(x.size(), Vector3d::Zero());
-  form_rayleigh();
+  form_rayleigh(sp);
   find_contact_pairs();
+  space_pairs(*this, sp);
   Assembly a;
-  assemble(a, extra, 0, false);
-  SparseMatrix mass = element_pattern.matrix();
+  assemble(sp, a, extra, 0, false);
+  SparseMatrix mass = sp.element_pattern.matrix();
   double* values = mass.valuePtr();
   std::fill(values, values + mass.nonZeros(), 0.0);
   for (std::size_t i = 0; i < elements.size(); ++i) {
@@ -367,23 +417,23 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
     const SectionInertia& in = inertia[static_cast<std::size_t>(e.rod)];
     const Eigen::MatrixXd me = e.order == 2 ? Eigen::MatrixXd(el2[static_cast<std::size_t>(e.index)].mass_matrix(in))
                                             : Eigen::MatrixXd(el3[static_cast<std::size_t>(e.index)].mass_matrix(in));
-    const int* slots = element_slots.data() + element_slot_offset[i];
+    const int* slots = sp.element_slots.data() + sp.element_slot_offset[i];
     for (Eigen::Index j = 0; j < me.cols(); ++j)
       for (Eigen::Index r = 0; r < me.rows(); ++r) {
         const int s = slots[j * me.rows() + r];
         if (s >= 0) values[s] += me(r, j);
       }
   }
-  factor_valid = false;  // lu now holds M
+  sp.factor_valid = false;  // lu now holds M
   // the energy bookkeeping starts from the forces of the initial state (trapezoidal rule)
   last_load = a.load;
   last_extra_force = a.extra_force;
   last_damping_force = a.damping_force;
-  if (!lu.factorize(mass)) return;  // singular mass (massless DOFs): keep a0 = 0
+  if (!sp.lu.factorize(mass)) return;  // singular mass (massless DOFs): keep a0 = 0
   VectorXd rhs(free_equations), a0(free_equations);
   for (std::size_t e = 0; e < equation.size(); ++e)
     if (equation[e] >= 0) rhs[equation[e]] = -a.residual[static_cast<Eigen::Index>(e)];
-  lu.solve(rhs, a0);
+  sp.lu.solve(rhs, a0);
   // fixed DOFs keep their (zero) acceleration; welded members share their equation node's value
   for (std::size_t i = 0; i < x.size(); ++i) {
     for (int k = 0; k < 6; ++k) {
@@ -396,11 +446,12 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
   }
 }
 
-bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* extra, StepStatus& st) {
+bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, const ExternalContribution* extra,
+                          StepStatus& st) {
   dt = h;
   t_trial = t_new;
   load_scale = dynamic ? 1.0 : t_new;
-  dq.setZero();
+  for (int en : sp.equation_nodes) dq.segment<6>(6 * en).setZero();
   if (dynamic) {
     nm = newmark_coefficients(def.solver.newmark, h);
     const std::size_t n = x.size();
@@ -408,42 +459,47 @@ bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* ex
     a_pred.resize(n);
     w_pred.resize(n);
     wdot_pred.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (int g : sp.nodes) {
+      const std::size_t i = static_cast<std::size_t>(g);
       v_pred[i] = nm.v_pred(v[i], acc_hat[i]);
       a_pred[i] = nm.acc_pred(v[i], acc_hat[i], acc[i]);
       w_pred[i] = nm.v_pred(w[i], wdot_hat[i]);
       wdot_pred[i] = nm.acc_pred(w[i], wdot_hat[i], wdot[i]);
     }
   }
-  form_rayleigh();
-  find_contact_pairs();
-  set_prescribed(t, t_new);
-  Assembly& a = work;
-  st.newton = newton(extra, a);
+  form_rayleigh(sp);
+  if (sp.whole) find_contact_pairs();  // a component keeps the pairs that defined it
+  space_pairs(*this, sp);
+  set_prescribed(sp, t_old, t_new);
+  Assembly& a = sp.work;
+  st.newton = newton(sp, extra, a);
   st.iterations += st.newton.iterations;
   if (!st.newton.converged) {
-    dq.setZero();
+    for (int en : sp.equation_nodes) dq.segment<6>(6 * en).setZero();
     return false;
   }
-  compute_reactions(a);
-  if (extra != nullptr) {
-    TrialBuffers buffers;
-    const TrialState s = trial_state(buffers, st.newton.iterations);
-    extra->converged(s);
-  }
-  commit(a, dynamic ? h : 0.0);
+  compute_reactions(sp, a);
+  if (extra != nullptr) extra->converged(trial_state(sp, st.newton.iterations));
+  commit(sp, a, dynamic ? h : 0.0);
   return true;
 }
 
 namespace {
 
-StepStatus advance(Model::Impl& m, double target, double h0, double min_h, const ExternalContribution* extra) {
-  StepStatus st;
-  double h = h0;
-  while (target - m.t > 1e-12 * std::max(1.0, std::abs(target))) {
-    h = std::min(h, target - m.t);
-    if (m.attempt(m.t + h, h, extra, st)) {
+// Takes space `sp` from time (load factor) t0 to `target` in steps of h0, halving on failure
+// down to min_h; the whole model carries the model clock along.
+bool advance(Model::Impl& m, SolveSpace& sp, double t0, double target, double h0, double min_h,
+             const ExternalContribution* extra, StepStatus& st) {
+  double h = h0, tc = t0;
+  while (target - tc > 1e-12 * std::max(1.0, std::abs(target))) {
+    h = std::min(h, target - tc);
+    if (m.attempt(sp, tc, tc + h, h, extra, st)) {
+      tc += h;
       ++st.substeps;
+      if (sp.whole) {
+        m.t = tc;
+        ++m.step_count;
+      }
       h = std::min(2.0 * h, h0);  // grow back after a cut
       continue;
     }
@@ -453,14 +509,15 @@ StepStatus advance(Model::Impl& m, double target, double h0, double min_h, const
     if (h < min_h) {
       std::ostringstream o;
       o << (m.dynamic ? "dynamic step " : "load increment ") << m.step_count + 1 << " from "
-        << (m.dynamic ? "t = " : "load factor ") << m.t << " with size " << failed
-        << " failed after " << st.cuts << " cut(s), minimum " << min_h << ": " << describe(st.newton);
+        << (m.dynamic ? "t = " : "load factor ") << tc << " with size " << failed << " failed after " << st.cuts
+        << " cut(s), minimum " << min_h;
+      if (!sp.whole) o << " (rods " << sp.rods.front() << (sp.rods.size() > 1 ? "..." : "") << " of the model)";
+      o << ": " << describe(st.newton);
       st.message = o.str();
-      return st;
+      return false;
     }
   }
-  st.converged = true;
-  return st;
+  return true;
 }
 
 }  // namespace
@@ -474,20 +531,65 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
   }
   m.dynamic = true;
   const double min_h = m.def.solver.min_dt > 0.0 ? m.def.solver.min_dt : dt / 1024.0;
-  return advance(m, m.t + dt, dt, min_h, extra);
+  StepStatus st;
+  const double t0 = m.t, target = m.t + dt;
+  m.find_contact_pairs();
+  const std::vector<std::vector<int>> parts = m.components();
+  if (parts.size() == 1) {
+    st.converged = advance(m, m.space_of(parts.front()), t0, target, dt, min_h, extra, st);
+    return st;
+  }
+  // Independent components, one after the other. One at rest that nothing touches keeps its
+  // state exactly: its residual vanishes at a zero increment.
+  std::vector<char> touched;
+  if (extra != nullptr) {
+    const NewmarkCoefficients c = newmark_coefficients(m.def.solver.newmark, dt);
+    TrialState probe_state;
+    probe_state.time = target;
+    probe_state.dt = dt;
+    probe_state.velocity_factor = c.a4;
+    probe_state.position = &m.x;
+    probe_state.velocity = &m.v;
+    probe_state.angular_velocity = &m.w;
+    probe_state.contact_radius = &m.radius;
+    TouchProbe probe(m.x.size());
+    extra->assemble(probe_state, probe);
+    touched = std::move(probe.touched);
+  }
+  m.active_pairs.clear();
+  for (const std::vector<int>& rods : parts) {
+    SolveSpace& sp = m.space_of(rods);
+    if (m.space_at_rest(sp, dt)) {
+      bool hit = false;
+      if (!touched.empty())
+        for (int i : sp.nodes) hit = hit || touched[static_cast<std::size_t>(i)] != 0;
+      if (!hit) {
+        ++st.skipped_components;
+        continue;
+      }
+    }
+    ++st.solved_components;
+    if (!advance(m, sp, t0, target, dt, min_h, extra, st)) return st;
+  }
+  m.t = target;
+  ++m.step_count;
+  m.sum_energies();
+  st.converged = true;
+  return st;
 }
 
 StepStatus Model::solve_static(int increments, const ExternalContribution* extra) {
   if (increments < 1) throw std::invalid_argument("Model::solve_static: increments must be >= 1");
   Impl& m = *impl_;
   m.dynamic = false;
+  StepStatus st;
   const double h = (1.0 - m.t) / increments;
   if (h <= 0.0) {
-    StepStatus st;
     st.converged = true;
     return st;
   }
-  return advance(m, 1.0, h, h / 1024.0, extra);
+  st.converged = advance(m, m.space_of(all_rods(m)), m.t, 1.0, h, h / 1024.0, extra, st);
+  return st;
 }
 
 }  // namespace giraffe

@@ -19,9 +19,14 @@
 //    damping force c v use d r / d v * TrialState::velocity_factor), e.g. Eq. 33 as k(row=col).
 //  * Forces on fixed DOFs go into the support reactions; stiffness rows/columns of fixed DOFs
 //    are dropped. Welded nodes share equations, so either member may be named.
-//  * add_energy(U) reports the contribution's potential [J] at this trial state;
-//    add_dissipated_power(P) its dissipated power [W] (P >= 0). The values of the converged
-//    iteration are kept and time-integrated by giraffe (Model::energies()).
+//  * add_energy(node, U) reports the contribution's potential [J] at this trial state;
+//    add_dissipated_power(node, P) its dissipated power [W] (P >= 0), each attributed to the node
+//    whose equations the force enters. The values of the converged iteration are kept and
+//    time-integrated by giraffe (Model::energies()).
+//  * Independent components: giraffe solves rods that cannot touch each other in this step one
+//    component after the other (Model::step). An evaluation then concerns only the nodes with
+//    TrialState::solves(node); the state of the other nodes is not filled, and the sink ignores
+//    what is added to them. `converged` is called once per component.
 
 #include <Eigen/Core>
 
@@ -42,6 +47,10 @@ struct TrialState {
   const std::vector<Eigen::Vector3d>* angular_velocity = nullptr; ///< [rad/s] spatial omega_{i+1} of
                                                                    ///< every global node (0 in static)
   const std::vector<double>* contact_radius = nullptr;    ///< [m] per global node
+  /// Per global node: non-zero where this evaluation solves the node; null: every node.
+  const std::vector<char>* solving = nullptr;
+  /// True for the nodes this evaluation is about (their state above is valid).
+  bool solves(int node) const { return solving == nullptr || (*solving)[static_cast<std::size_t>(node)] != 0; }
 };
 
 /// Receives the contributions of one evaluation (see the sign conventions above).
@@ -60,10 +69,10 @@ class ContributionSink {
   }
   /// Add d r_{row_node} / d x_{col_node} [N/m] (3x3, translational DOFs).
   virtual void add_stiffness(int row_node, int col_node, const Eigen::Matrix3d& k) = 0;
-  /// Report potential energy [J] of the contribution at this trial state (summed over calls).
-  virtual void add_energy(double potential) = 0;
-  /// Report dissipated power [W] at this trial state (summed over calls).
-  virtual void add_dissipated_power(double power) = 0;
+  /// Report potential energy [J] of the contribution at `node` at this trial state (summed over calls).
+  virtual void add_energy(int node, double potential) = 0;
+  /// Report dissipated power [W] at `node` at this trial state (summed over calls).
+  virtual void add_dissipated_power(int node, double power) = 0;
 };
 
 /// A force contribution evaluated at every Newton iteration (once per assembly).
@@ -73,8 +82,8 @@ class ExternalContribution {
  public:
   virtual ~ExternalContribution() = default;
   virtual void assemble(const TrialState& s, ContributionSink& sink) const = 0;
-  /// Called once when a (sub)step has converged, with the converged trial state, before giraffe
-  /// commits it. Default: nothing.
+  /// Called once when a (sub)step of a component has converged, with the converged trial state
+  /// (valid for the nodes it solves), before giraffe commits it. Default: nothing.
   virtual void converged(const TrialState& /*s*/) const {}
 };
 

@@ -39,6 +39,8 @@ struct StepStatus {
   int substeps = 0;        ///< converged substeps (1 without cut-back)
   int cuts = 0;            ///< number of halvings
   int iterations = 0;      ///< Newton iterations over all attempts
+  int solved_components = 0;   ///< independent components solved (Model::step; 0: one solve of the whole model)
+  int skipped_components = 0;  ///< components at rest that nothing touched (not solved)
   NewtonStatus newton;     ///< the last Newton solve
   std::string message;     ///< when !converged: step, time, step size and what diverged
 };
@@ -81,6 +83,10 @@ class Model {
 
   /// One dynamic (Newmark / generalized-alpha) step of size dt, cut back by halving down to
   /// SolverDef::min_dt. `extra` is evaluated at every Newton iteration.
+  /// Rods that cannot touch each other in the step (no weld, no overlapping pinball spheres at
+  /// its start) are solved as independent components, each with its own Newton solve and
+  /// cut-backs; a component at rest, unloaded and untouched by `extra` is not solved. If a
+  /// component fails, the ones solved before it have already reached the step's end.
   [[nodiscard]] StepStatus step(double dt, const ExternalContribution* extra = nullptr);
   /// Static solution: the load factor goes from its current value to 1 in `increments` equal
   /// increments (each cut back on failure); loads, gravity and prescribed motion amplitudes are
