@@ -295,6 +295,9 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     const giraffe::StepStatus st = model.step(step, g.pairs.empty() ? nullptr : &contribution);
     ++stats_.group_solves;
     stats_.newton_iterations += st.iterations;
+    stats_.components_solved += st.solved_components;
+    stats_.components_skipped += st.skipped_components;
+    stats_.cuts += st.cuts;
     if (!st.converged) fail(st);
   }
   // f_str, m_str (Eq. 2-3) from the converged pair forces.
@@ -320,6 +323,22 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
         break;
       }
   }
+}
+
+std::string CoupledSimulation::cost_summary() const {
+  if (groups_.empty()) return {};
+  const CouplingStats& c = stats_;
+  std::ostringstream o;
+  o << "rods: " << c.group_solves << " group solves, " << c.group_skips << " group steps skipped at rest, "
+    << c.newton_iterations << " Newton iterations";
+  if (c.group_solves > 0) o << " (" << static_cast<double>(c.newton_iterations) / static_cast<double>(c.group_solves) << " per solve)";
+  if (c.components_solved + c.components_skipped > 0)
+    o << ", " << c.components_solved << " independent components solved, " << c.components_skipped << " skipped";
+  o << ", " << c.cuts << " step cuts";
+  if (world_ && steps_ > 0)
+    o << "; grain-rod: " << static_cast<double>(c.candidate_pairs) / static_cast<double>(steps_) << " candidate pairs and "
+      << static_cast<double>(c.active_contacts) / static_cast<double>(steps_) << " contacts per step";
+  return o.str();
 }
 
 SystemEnergy CoupledSimulation::energy() const {

@@ -181,8 +181,8 @@ struct Model::Impl {
   SolveSpace& space_of(const std::vector<int>& rods);
   /// Rod sets solved independently in this step: welds and step_pairs join rods.
   std::vector<std::vector<int>> components() const;
-  /// True when the rods of `s` are at rest, unloaded and undriven over [t, t + horizon], without
-  /// gravity and without contact candidates: the space's residual is zero at a zero increment.
+  /// True when the rods of `s` are at rest, unloaded and undriven over [t, t + horizon] and
+  /// without gravity: nothing in the space changes, so its residual stays at its converged value.
   bool space_at_rest(const SolveSpace& s, double horizon) const;
 
   // solver.cpp

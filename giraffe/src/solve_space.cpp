@@ -111,10 +111,8 @@ bool Model::Impl::space_at_rest(const SolveSpace& s, double horizon) const {
     const MotionDef* motion = supports[static_cast<std::size_t>(k)].motion;
     if (motion != nullptr && motion->amplitude.squaredNorm() > 0.0) return false;
   }
-  std::vector<char> in_rod(rod_range.size(), 0);
-  for (int r : s.rods) in_rod[static_cast<std::size_t>(r)] = 1;
-  for (const auto& p : step_pairs)
-    if (in_rod[static_cast<std::size_t>(elements[static_cast<std::size_t>(p[0])].rod)]) return false;
+  // contact candidates inside the space do not matter: every rod they join is at rest, so no gap
+  // changes and no contact starts
   return true;
 }
 

@@ -29,6 +29,27 @@ std::string describe(const NewtonStatus& s) {
   return o.str();
 }
 
+/// Factor c of the round-off floors (see roundoff_floors).
+constexpr double kRoundoffFactor = 1e3;
+
+// Absolute round-off floors of the residual norms (they only add acceptance). An element force
+// is a difference of
+// terms of size EA |x| / L_e, each with a relative error of eps_machine, so a rod at rest or in
+// rigid motion leaves |R_u| ~ eps EA (model size / L_min) however exact the state; the moment
+// part likewise ~ eps EI (model size / L_min) / L_min, or the round-off forces times L_min.
+// c = 1e3 allows for the accumulation of that error over the summands of a node and over the
+// nodes in the norm (random round-off grows like sqrt(n): 1e3 covers ~1e6 contributions) and for
+// the triad updates, while still lying orders of magnitude below a physical out-of-balance.
+// Returns the floors (force [N], moment [N m]).
+std::pair<double, double> roundoff_floors(const Model::Impl& m) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double scale_ratio = m.model_size / m.min_element_length;
+  const double floor_f = kRoundoffFactor * eps * m.max_axial_stiffness * scale_ratio;
+  const double floor_m = std::max(kRoundoffFactor * eps * m.max_bending_stiffness * scale_ratio / m.min_element_length,
+                                  floor_f * m.min_element_length);
+  return {floor_f, floor_m};
+}
+
 }  // namespace
 
 void Model::Impl::set_prescribed(const SolveSpace& sp, double t_old, double t_new) {
@@ -160,19 +181,8 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     // A norm that sits at its round-off floor (EA / load ~ 1e7, note §10) is accepted through the
     // energy norm |dq . R|, which converges quadratically: |dq_k . R_k| <= tol^2 |dq_1 . R_0|.
     const double energy_rel = have_increment ? st.energy_norm / std::max({energy0, 1e-3 * run_energy, 1e-300}) : 1.0;
-    // Absolute round-off acceptance (it only adds acceptance). An element force is a difference of
-    // terms of size EA |x| / L_e, each with a relative error of eps_machine, so a rod at rest or in
-    // rigid motion leaves |R_u| ~ eps EA (model size / L_min) however exact the state; the moment
-    // part likewise ~ eps EI (model size / L_min) / L_min, or the round-off forces times L_min.
-    // c = 1e3 allows for the accumulation of that error over the summands of a node and over the
-    // nodes in the norm (random round-off grows like sqrt(n): 1e3 covers ~1e6 contributions) and for
-    // the triad updates, while still lying orders of magnitude below a physical out-of-balance.
-    constexpr double kRoundoffFactor = 1e3;
     const double eps = std::numeric_limits<double>::epsilon();
-    const double scale_ratio = model_size / min_element_length;
-    const double floor_f = kRoundoffFactor * eps * max_axial_stiffness * scale_ratio;
-    const double floor_m = std::max(kRoundoffFactor * eps * max_bending_stiffness * scale_ratio / min_element_length,
-                                    floor_f * min_element_length);
+    const auto [floor_f, floor_m] = roundoff_floors(*this);
     const bool force_roundoff = std::sqrt(rf) <= floor_f;
     const bool moment_roundoff = std::sqrt(rm) <= floor_m;
     const bool residual_ok =
@@ -431,8 +441,16 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
   last_damping_force = a.damping_force;
   if (!sp.lu.factorize(mass)) return;  // singular mass (massless DOFs): keep a0 = 0
   VectorXd rhs(free_equations), a0(free_equations);
-  for (std::size_t e = 0; e < equation.size(); ++e)
-    if (equation[e] >= 0) rhs[equation[e]] = -a.residual[static_cast<Eigen::Index>(e)];
+  // a node whose out-of-balance is round-off (a rod at rest) starts without acceleration: its
+  // a0 would be that round-off over a small nodal mass, and the rod would never count as at rest
+  const auto [floor_f, floor_m] = roundoff_floors(*this);
+  for (int n = 0; n < equation_nodes; ++n) {
+    const bool noise = a.residual.segment<3>(6 * n).norm() <= floor_f && a.residual.segment<3>(6 * n + 3).norm() <= floor_m;
+    for (int k = 0; k < 6; ++k) {
+      const int f = equation[static_cast<std::size_t>(6 * n + k)];
+      if (f >= 0) rhs[f] = noise ? 0.0 : -a.residual[6 * n + k];
+    }
+  }
   sp.lu.solve(rhs, a0);
   // fixed DOFs keep their (zero) acceleration; welded members share their equation node's value
   for (std::size_t i = 0; i < x.size(); ++i) {

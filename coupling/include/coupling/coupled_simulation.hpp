@@ -67,6 +67,9 @@ struct CouplingStats {
   long candidate_pairs = 0;  // summed over steps
   long active_contacts = 0;  // grain-rod pairs in contact at the end of a step, summed
   long missed_contact_risk = 0;  // steps in which a node moved farther than the search margin
+  long components_solved = 0;    // independent rod components solved inside the group solves
+  long components_skipped = 0;   // components at rest and untouched (not solved)
+  long cuts = 0;                 // step halvings in giraffe
 };
 
 class CoupledSimulation final : public psy::io::Simulation {
@@ -84,6 +87,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   double dt() const override { return dt_; }
   void describe_output(psy::io::ResultFile& file) const override;
   void write_frame(psy::io::ResultFile& file) const override;
+  std::string cost_summary() const override;
 
   SystemEnergy energy() const;
   const CouplingStats& stats() const { return stats_; }

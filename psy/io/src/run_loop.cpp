@@ -19,6 +19,13 @@ void write_frame(Simulation& sim, ResultFile& file) {
   file.end_frame(sim.time());
 }
 
+void record_cost(const Simulation& sim, ResultFile& file) {
+  const std::string cost = sim.cost_summary();
+  if (cost.empty()) return;
+  file.set_attribute("cost", cost);
+  std::cout << "cost: " << cost << "\n";
+}
+
 }  // namespace
 
 void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet) {
@@ -36,10 +43,12 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
       progress.update(sim.time(), sim.steps());
     }
   } catch (const RunFailure&) {
+    record_cost(sim, file);
     file.finish(progress.elapsed(), sim.steps(), "stopped");
     progress.finish(sim.steps(), file.path(), "stopped");
     throw;
   }
+  record_cost(sim, file);
   file.finish(progress.elapsed(), sim.steps(), status);
   progress.finish(sim.steps(), file.path(), status);
 }

@@ -30,6 +30,9 @@ class Simulation {
   virtual void describe_output(ResultFile& file) const = 0;
   // Fills every declared series for the current state (not /time).
   virtual void write_frame(ResultFile& file) const = 0;
+  // One line on what the run cost beyond wall time (solver counters), printed after the run
+  // and stored as the root attribute "cost"; empty: none.
+  virtual std::string cost_summary() const { return {}; }
 };
 
 struct CaseInput {
