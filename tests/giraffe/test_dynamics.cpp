@@ -78,18 +78,26 @@ TEST_CASE("undamped free vibration conserves energy with trapezoidal Newmark", "
 }
 
 TEST_CASE("generalized-alpha dissipates, trapezoidal does not", "[giraffe][dynamics]") {
-  ModelDef d = nylon_rod(5);
-  d.loads.push_back({0, 10, Vector3d(0.01, 0, 0), Vector3d::Zero(), {HistoryType::triangle, 0, 5e-5, 1e-4, 0, 0, {}, {}}});
-  d.solver.newmark.rho_inf = 0.0;  // strongest dissipation
-  Model m(d);
-  double e_peak = 0.0;
-  for (int k = 0; k < 200; ++k) {
-    const StepStatus st = m.step(4e-4);  // coarse: ~10 steps per period
-    INFO(st.message);
-    REQUIRE(st.converged);
-    e_peak = std::max(e_peak, m.energies().kinetic + m.energies().strain);
-  }
-  CHECK(m.energies().kinetic + m.energies().strain < 1e-3 * e_peak);
+  // a tip force pulse over one period (~4 ms) sets the rod vibrating; then 19 periods free
+  const auto remaining = [](double rho_inf) {
+    ModelDef d = nylon_rod(5);
+    d.loads.push_back({0, 10, Vector3d(0.01, 0, 0), Vector3d::Zero(), {HistoryType::triangle, 0, 2e-3, 4e-3, 0, 0, {}, {}}});
+    d.solver.newmark.rho_inf = rho_inf;
+    Model m(d);
+    double e_peak = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      const StepStatus st = m.step(4e-4);  // coarse: ~10 steps per period
+      INFO(st.message);
+      REQUIRE(st.converged);
+      e_peak = std::max(e_peak, m.energies().kinetic + m.energies().strain);
+    }
+    REQUIRE(e_peak > 1e-7);  // the pulse did work
+    return (m.energies().kinetic + m.energies().strain) / e_peak;
+  };
+  const double alpha = remaining(0.0), trapezoidal = remaining(1.0);
+  INFO("energy left / peak: generalized-alpha (rho_inf 0) " << alpha << ", trapezoidal " << trapezoidal);
+  CHECK(alpha < 1e-3);
+  CHECK(trapezoidal > 0.5);  // conserves the energy of the free vibration (the peak lies within the pulse)
 }
 
 TEST_CASE("Rayleigh calibration of the paper: beta = 2 xi / omega1 and log decrement", "[giraffe][dynamics][damping]") {
