@@ -529,7 +529,11 @@ bool advance(Model::Impl& m, SolveSpace& sp, double t0, double target, double h0
       o << (m.dynamic ? "dynamic step " : "load increment ") << m.step_count + 1 << " from "
         << (m.dynamic ? "t = " : "load factor ") << tc << " with size " << failed << " failed after " << st.cuts
         << " cut(s), minimum " << min_h;
-      if (!sp.whole) o << " (rods " << sp.rods.front() << (sp.rods.size() > 1 ? "..." : "") << " of the model)";
+      if (!sp.whole) {
+        o << " in the component of rod(s)";
+        for (std::size_t k = 0; k < sp.rods.size() && k < 6; ++k) o << " \"" << m.def.rods[static_cast<std::size_t>(sp.rods[k])].name << "\"";
+        if (sp.rods.size() > 6) o << " and " << sp.rods.size() - 6 << " more";
+      }
       o << ": " << describe(st.newton);
       st.message = o.str();
       return false;
