@@ -147,18 +147,20 @@ double CoupledSimulation::drag_power() const {
 
 void CoupledSimulation::advance() {
   if (static_) {
-    // Static rods (no grains): giraffe takes every load increment in one call, so the result
-    // file holds the unloaded and the fully loaded frames.
+    // Static rods (no grains): one load increment per step, so every increment is a frame; the
+    // load factor stands in for the time.
     const int increments = def_.rods.solver.increments;
+    const double factor = steps_ + 1 >= increments ? 1.0 : static_cast<double>(steps_ + 1) / increments;
     for (Group& g : groups_) {
-      const giraffe::StepStatus st = g.model->solve_static(increments, nullptr);
+      const giraffe::StepStatus st = g.model->solve_static_to(factor, nullptr);
       stats_.newton_iterations += st.iterations;
+      stats_.cuts += st.cuts;
       ++stats_.group_solves;
       if (!st.converged)
         throw psy::io::RunFailure("static solution did not converge: " + st.message);
     }
-    steps_ += increments;
-    time_ = 1.0;
+    ++steps_;
+    time_ = factor;
     return;
   }
   const double t0 = time_;

@@ -602,15 +602,31 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
 
 StepStatus Model::solve_static(int increments, const ExternalContribution* extra) {
   if (increments < 1) throw std::invalid_argument("Model::solve_static: increments must be >= 1");
+  const double start = impl_->t, h = (1.0 - start) / increments;
+  StepStatus st;
+  st.converged = true;
+  for (int k = 1; k <= increments && st.converged && h > 0.0; ++k) {
+    const StepStatus inc = solve_static_to(k == increments ? 1.0 : start + k * h, extra);
+    st.converged = inc.converged;
+    st.substeps += inc.substeps;
+    st.cuts += inc.cuts;
+    st.iterations += inc.iterations;
+    st.newton = inc.newton;
+    st.message = inc.message;
+  }
+  return st;
+}
+
+StepStatus Model::solve_static_to(double factor, const ExternalContribution* extra) {
   Impl& m = *impl_;
   m.dynamic = false;
   StepStatus st;
-  const double h = (1.0 - m.t) / increments;
+  const double h = factor - m.t;
   if (h <= 0.0) {
     st.converged = true;
     return st;
   }
-  st.converged = advance(m, m.space_of(all_rods(m)), m.t, 1.0, h, h / 1024.0, extra, st);
+  st.converged = advance(m, m.space_of(all_rods(m)), m.t, factor, h, h / 1024.0, extra, st);
   return st;
 }
 

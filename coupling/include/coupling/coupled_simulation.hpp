@@ -150,7 +150,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   double work_on_grains_ = 0.0;
   double drag_dissipated_ = 0.0;  // [J]
   bool quiet_ = true;
-  bool static_ = false;  // static rod analysis: advance() solves all load increments
+  bool static_ = false;  // static rod analysis: advance() solves one load increment
   bool warned_prediction_ = false, warned_margin_ = false;
   CouplingStats stats_;
 };

@@ -92,6 +92,9 @@ class Model {
   /// increments (each cut back on failure); loads, gravity and prescribed motion amplitudes are
   /// scaled by the load factor. time() then holds the load factor.
   [[nodiscard]] StepStatus solve_static(int increments, const ExternalContribution* extra = nullptr);
+  /// One static load increment from the current load factor to `factor` (cut back by halving on
+  /// failure, down to 1/1024 of the increment).
+  [[nodiscard]] StepStatus solve_static_to(double factor, const ExternalContribution* extra = nullptr);
 
   double time() const;
   int node_count() const;
