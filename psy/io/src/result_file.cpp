@@ -76,7 +76,14 @@ ResultFile::ResultFile(const std::string& path) : path_(path) {
   add_series("time", {});
 }
 
-ResultFile::~ResultFile() { close_all(); }
+ResultFile::~ResultFile() {
+  try {
+    if (file_ >= 0) flush_frames();  // an unfinished run (exception) keeps its last frames too
+  } catch (const std::exception&) {
+    // the file is being abandoned on an error already: keep what the last flush wrote
+  }
+  close_all();
+}
 
 void ResultFile::close_all() {
   for (auto& [name, s] : series_)
@@ -180,16 +187,25 @@ void ResultFile::end_frame(double time) {
   for (auto& [name, s] : series_)
     if (name != "time" && s.written != frames_ + 1)
       throw std::logic_error("ResultFile::end_frame: series " + name + " not filled this frame");
-  // Two flushes: the frame's data first, then /time, whose length is the number of complete
-  // frames. A kill during the first flush leaves /time one frame short, never one too long.
-  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frame");
-  append("time", &time);
-  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frame time");
-  times_.push_back(time);
+  pending_times_.push_back(time);
   ++frames_;
-  // The sidecar lists every frame; rewriting it costs O(frames), so at most once a second.
+  // A flush costs a metadata write of every series: at most once a second (and for the first
+  // frame), so a killed run loses at most the last second of frames.
   const auto now = std::chrono::steady_clock::now();
-  if (now - last_sidecar_ > std::chrono::seconds(1)) write_xdmf_sidecar();
+  if (frames_ == 1 || now - last_flush_ >= std::chrono::seconds(1)) flush_frames();
+}
+
+void ResultFile::flush_frames() {
+  if (pending_times_.empty()) return;
+  // Two flushes: the frames' data first, then /time, whose length is the number of complete
+  // frames. A kill during the first flush leaves /time short, never too long.
+  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frames");
+  for (double t : pending_times_) append("time", &t);
+  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frame times");
+  times_.insert(times_.end(), pending_times_.begin(), pending_times_.end());
+  pending_times_.clear();
+  last_flush_ = std::chrono::steady_clock::now();
+  write_xdmf_sidecar();  // lists the flushed frames only
 }
 
 void ResultFile::write_xdmf_sidecar() {
@@ -203,11 +219,11 @@ void ResultFile::write_xdmf_sidecar() {
     if (!out) throw OutputError("cannot write " + tmp.string());
   }
   std::filesystem::rename(tmp, xmf);  // atomic: a reader never sees half a sidecar
-  last_sidecar_ = std::chrono::steady_clock::now();
 }
 
 void ResultFile::finish(double wall_time, long steps, const std::string& status) {
   if (file_ < 0) return;
+  flush_frames();
   write_number_attribute(file_, "wall_time", H5T_NATIVE_DOUBLE, wall_time);
   write_number_attribute(file_, "steps", H5T_NATIVE_LONG, steps);
   write_string_attribute(file_, "status", status);

@@ -1,9 +1,10 @@
 #pragma once
 // One HDF5 result file per run, laid out as in case-format.md, with an XDMF sidecar.
 // Static datasets and root attributes are written first; then every frame is appended to its
-// series and the file is flushed (metadata cache evictions are off, so nothing reaches the
-// disk between flushes): a run killed at any instant leaves a file that opens and holds every
-// completed frame. `finish()` records wall time, step count and status.
+// series, and the file is flushed after the first frame and then at most once a second of wall
+// time (metadata cache evictions are off, so nothing reaches the disk between flushes): a run
+// killed at any instant leaves a file that opens and holds every frame completed up to the last
+// flush, /time telling how many. `finish()` flushes and records wall time, step count and status.
 #include <chrono>
 #include <map>
 #include <string>
@@ -41,7 +42,7 @@ class ResultFile {
   void set_xdmf_layout(const XdmfLayout& layout) { layout_ = layout; }
   void begin_frames();
 
-  // During frames: fill every series, then end_frame(time) appends /time and flushes.
+  // During frames: fill every series, then end_frame(time) (appends /time at the next flush).
   void append(const std::string& dataset, const double* data);
   void end_frame(double time);
 
@@ -56,16 +57,18 @@ class ResultFile {
     long written = 0;
   };
   void write_xdmf_sidecar();
+  void flush_frames();  // data, then the pending /time entries, then the sidecar
   void close_all();
 
   std::string path_;
   hid_t file_ = -1;
   std::map<std::string, Series> series_;
-  std::vector<double> times_;
+  std::vector<double> times_;          // flushed frames
+  std::vector<double> pending_times_;  // frames ended since the last flush
   long frames_ = 0;
   bool appending_ = false;
   XdmfLayout layout_;
-  std::chrono::steady_clock::time_point last_sidecar_{};
+  std::chrono::steady_clock::time_point last_flush_{};
 };
 
 }  // namespace psy::io
