@@ -135,6 +135,7 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
   NewtonStatus st;
   VectorXd rhs(sp.free_equations), delta(sp.free_equations);
   bool have_increment = false;
+  double previous_u = 0.0, previous_a = 0.0;  // relative size of the correction before the last one
   double step_increment_u = 0.0, step_increment_a = 0.0;  // norms of the step increment dq [m], [rad]
   double energy0 = 0.0, energy_prev = 0.0;
   const double a1 = dynamic ? nm.a1 : 0.0;  // identifies the Newmark / static form of K
@@ -198,10 +199,21 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     const bool residual_direct = (st.force_residual <= nd.force_tolerance || force_roundoff) &&
                                  (st.moment_residual <= nd.moment_tolerance || moment_roundoff);
     const double roundoff_length = kRoundoffFactor * eps * model_size;
+    // Where the residual passes directly and the corrections contract (rate rho = d_k / d_{k-1}
+    // < 1/2), the error left in the current state is at most rho / (1 - rho) d_k (contraction
+    // bound): that estimate, not d_k itself, is compared with the tolerance. It spares the
+    // iteration that would only confirm a quadratically converged state.
+    const auto settled = [&](double d, double d_prev) {
+      if (!residual_direct || !(d_prev > 0.0)) return false;
+      const double rho = d / d_prev;
+      return rho < 0.5 && rho / (1.0 - rho) * d <= nd.increment_tolerance;
+    };
     const bool increment_ok =
         !have_increment ||
-        ((st.displacement_increment <= nd.increment_tolerance || (residual_direct && step_increment_u <= roundoff_length)) &&
-         (st.rotation_increment <= nd.increment_tolerance || (residual_direct && step_increment_a <= kRoundoffFactor * eps)));
+        ((st.displacement_increment <= nd.increment_tolerance || settled(st.displacement_increment, previous_u) ||
+          (residual_direct && step_increment_u <= roundoff_length)) &&
+         (st.rotation_increment <= nd.increment_tolerance || settled(st.rotation_increment, previous_a) ||
+          (residual_direct && step_increment_a <= kRoundoffFactor * eps)));
     if (residual_ok && increment_ok) {
       st.converged = true;
       run_ref_force = std::max(run_ref_force, a.ref_force);
@@ -265,6 +277,8 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     for (int n : sp.equation_nodes) rotmax = std::max(rotmax, dq.segment<3>(6 * n + 3).norm());
     step_increment_u = std::sqrt(du2);
     step_increment_a = std::sqrt(da2);
+    previous_u = have_increment ? st.displacement_increment : 0.0;
+    previous_a = have_increment ? st.rotation_increment : 0.0;
     st.displacement_increment = std::sqrt(ddu2) / std::max({std::sqrt(du2), 1e-3 * run_du, 1e-300});
     st.rotation_increment = std::sqrt(dda2) / std::max({std::sqrt(da2), 1e-3 * run_da, 1e-300});
     have_increment = true;
@@ -488,6 +502,18 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
   form_rayleigh(sp);
   if (sp.whole) find_contact_pairs();  // a component keeps the pairs that defined it
   space_pairs(*this, sp);
+  if (dynamic && def.solver.extrapolated_predictor) {
+    // start Newton from the Taylor prediction u + h v + h^2/2 a (rotations likewise): the
+    // initial out-of-balance is then O(h^3) instead of the O(h) of a zero increment
+    for (int g : sp.nodes) {
+      const std::size_t i = static_cast<std::size_t>(g);
+      const int en = dof_node[i];
+      for (int k = 0; k < 3; ++k) {
+        if (equation[static_cast<std::size_t>(6 * en + k)] >= 0) dq[6 * en + k] = h * v[i][k] + 0.5 * h * h * acc[i][k];
+        if (equation[static_cast<std::size_t>(6 * en + 3 + k)] >= 0) dq[6 * en + 3 + k] = h * w[i][k] + 0.5 * h * h * wdot[i][k];
+      }
+    }
+  }
   set_prescribed(sp, t_old, t_new);
   Assembly& a = sp.work;
   st.newton = newton(sp, extra, a);

@@ -174,6 +174,7 @@ struct SolverDef {
   NewtonDef newton;
   double min_dt = 0.0;           ///< [s] smallest cut-back step; 0 -> dt / 1024
   double max_rotation_increment = 2.0; ///< |Delta alpha| per step above which the step is cut (note §7)
+  bool extrapolated_predictor = true;  ///< Newton starts from u + h v + h^2 a / 2 (else from a zero increment)
   LinearSolverType linear_solver = LinearSolverType::klu;
 };
 
