@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace giraffe {
 
 namespace {
@@ -312,15 +314,20 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
   a.contacts = 0;
 
   // colours in sequence, the elements of one colour in parallel (disjoint writes)
+  const auto element = [&](int e) {
+    if (elements[static_cast<std::size_t>(e)].order == 2)
+      assemble_element<2>(*this, sp, static_cast<std::size_t>(e), a);
+    else
+      assemble_element<3>(*this, sp, static_cast<std::size_t>(e), a);
+  };
+  const bool threads = omp_get_max_threads() > 1;
   for (const std::vector<int>& color : sp.element_colors) {
     const int count = static_cast<int>(color.size());
-#pragma omp parallel for schedule(static) if (count >= kParallelMin)
-    for (int i = 0; i < count; ++i) {
-      const std::size_t e = static_cast<std::size_t>(color[static_cast<std::size_t>(i)]);
-      if (elements[e].order == 2)
-        assemble_element<2>(*this, sp, e, a);
-      else
-        assemble_element<3>(*this, sp, e, a);
+    if (threads && count >= kParallelMin) {
+#pragma omp parallel for schedule(static)
+      for (int i = 0; i < count; ++i) element(color[static_cast<std::size_t>(i)]);
+    } else {  // no region at all: libgomp pays a system call even for a team of one
+      for (int e : color) element(e);
     }
   }
 

@@ -9,23 +9,21 @@ namespace psy {
 
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
-#pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
-  for (std::size_t i = begin; i < end; ++i) {
+  detail::parallel_for(begin, end, [&](std::size_t i) {
     p.velocity[i] += h * p.inv_mass[i] * p.force[i];
     p.angular_velocity[i] += h * p.inv_inertia[i] * p.moment[i];
-  }
+  });
 }
 
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
-#pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
-  for (std::size_t i = begin; i < end; ++i) {
+  detail::parallel_for(begin, end, [&](std::size_t i) {
     p.position[i] += dt * p.velocity[i];
     const Vec3 increment = dt * p.angular_velocity[i];
-    if (increment.x() == 0.0 && increment.y() == 0.0 && increment.z() == 0.0) continue;
+    if (increment.x() == 0.0 && increment.y() == 0.0 && increment.z() == 0.0) return;
     Quat q = quaternion_of(increment) * p.orientation[i];
     q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
     p.orientation[i] = q;
-  }
+  });
 }
 
 void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3& v_fluid,
@@ -35,15 +33,14 @@ void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3
     kick_half(p, dt, begin, end);
     return;
   }
-#pragma omp parallel for schedule(static) if (end - begin > detail::min_parallel_items)
-  for (std::size_t i = begin; i < end; ++i) {
+  detail::parallel_for(begin, end, [&](std::size_t i) {
     // v1 = v + h/m (f - c (v1 - vF))  =>  v1 (1 + h c/m) = v + h/m (f + c vF)
     const double hc = h * c_fluid * p.inv_mass[i];
     p.velocity[i] = (p.velocity[i] + h * p.inv_mass[i] * (p.force[i] + c_fluid * v_fluid)) /
                     (1.0 + hc);
     p.force[i] -= c_fluid * (p.velocity[i] - v_fluid);
     p.angular_velocity[i] += h * p.inv_inertia[i] * p.moment[i];
-  }
+  });
 }
 
 Vec3 rotation_vector_of(const Quat& q) {

@@ -156,8 +156,7 @@ void World::build_pair_coefficients() {
   const bool contact_point =
       def_.grain_grain.sliding_velocity == SlidingVelocity::contact_point;
   pair_coefficients_.resize(np);
-#pragma omp parallel for schedule(static) if (np > detail::min_parallel_items)
-  for (std::size_t k = 0; k < np; ++k) {
+  detail::parallel_for(0, np, [&](std::size_t k) {
     const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
     // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
     double inv_mt = p.inv_mass[i] + p.inv_mass[j];
@@ -167,7 +166,7 @@ void World::build_pair_coefficients() {
     pair_coefficients_[k] = pair_coefficients(
         grain_pair(p.radius[i], p.mass[i], p.material[i], p.radius[j], p.mass[j], p.material[j]),
         1.0 / inv_mt);
-  }
+  });
 }
 
 void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec3> moments) {
@@ -285,12 +284,11 @@ void World::pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque
 void World::compute_body_loads() {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n > detail::min_parallel_items)
-  for (std::size_t i = 0; i < n; ++i) {
+  detail::parallel_for(0, n, [&](std::size_t i) {
     p.force[i] = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
     p.moment[i] = external_moment_[i];
     dissipative_force_[i] = Vec3::Zero();
-  }
+  });
 }
 
 // Both paths add, to each particle, its pairs in ascending pair order (pairs where it is the
@@ -380,8 +378,7 @@ void World::compute_wall_loads() {
     wall_point_[w] = walls_[w].point + wall_offset(walls_[w].motion, position_time_);
   }
   const std::size_t nc = wall_particles_.size();
-#pragma omp parallel for schedule(static) if (nc > detail::min_parallel_items)
-  for (std::size_t q = 0; q < nc; ++q) {
+  detail::parallel_for(0, nc, [&](std::size_t q) {
     const std::size_t i = wall_particles_[q];
     Vec3 f = p.force[i], m = p.moment[i], fd = dissipative_force_[i];
     double wall_dissipative = 0.0, wall = 0.0;  // powers at the walls' velocities [W]
@@ -430,7 +427,7 @@ void World::compute_wall_loads() {
     dissipative_force_[i] = fd;
     wall_dissipative_power_[i] = wall_dissipative;
     wall_power_[i] = wall;
-  }
+  });
 }
 
 // The power of the non-elastic loads on the grains, relative to the walls they touch:
