@@ -307,6 +307,7 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   for (std::size_t k = 0; k < g.pairs.size(); ++k) {
     const GrainRodResponse& r = responses[k];
     if (!r.active) continue;
+    if (stats_.active_contacts == 0) stats_.first_contact_time = t1;
     ++stats_.active_contacts;
     f_new_[g.pairs[k].grain] += r.force;
     m_new_[g.pairs[k].grain] += r.grain_moment;
@@ -337,6 +338,7 @@ std::string CoupledSimulation::cost_summary() const {
   if (c.components_solved + c.components_skipped > 0)
     o << ", " << c.components_solved << " independent components solved, " << c.components_skipped << " skipped";
   o << ", " << c.cuts << " step cuts";
+  if (stats_.active_contacts > 0) o << "; first grain-rod contact at t = " << stats_.first_contact_time << " s";
   if (world_ && steps_ > 0)
     o << "; grain-rod: " << static_cast<double>(c.candidate_pairs) / static_cast<double>(steps_) << " candidate pairs and "
       << static_cast<double>(c.active_contacts) / static_cast<double>(steps_) << " contacts per step";

@@ -70,6 +70,7 @@ struct CouplingStats {
   long components_solved = 0;    // independent rod components solved inside the group solves
   long components_skipped = 0;   // components at rest and untouched (not solved)
   long cuts = 0;                 // step halvings in giraffe
+  double first_contact_time = 0.0;  // [s] end of the first step with a grain-rod contact
 };
 
 class CoupledSimulation final : public psy::io::Simulation {
