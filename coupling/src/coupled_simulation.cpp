@@ -35,7 +35,7 @@ CoupledSimulation::CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::Wo
     const psy::ParticleStore& p = world_->particles();
     const std::size_t n = p.size();
     f_str_.assign(n, Eigen::Vector3d::Zero());
-    m_str_ = f_new_ = m_new_ = f_str_;
+    m_str_ = f_new_ = m_new_ = f_prev_ = m_prev_ = f_sub_ = m_sub_ = f_applied_ = m_applied_ = f_str_;
     for (double r : p.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
     initial_grain_potential_ = world_->potential_energy();
   }
@@ -122,15 +122,32 @@ void CoupledSimulation::predict_rotations() {
     rotation_[i] = h * (p.angular_velocity[i] + 0.5 * h * p.inv_inertia[i] * p.moment[i]);
 }
 
-void CoupledSimulation::dem_substep() {
+void CoupledSimulation::dem_substep(int k) {
   const psy::ParticleStore& p = world_->particles();
+  // The reaction at the substep's end, extrapolated linearly from the last two FEM steps (the
+  // rods are solved for the step's end only). A contact that has just started (no previous
+  // reaction) holds its reaction; an extrapolation that would reverse it ends at zero.
+  const double theta = static_cast<double>(k) / dem_substeps_;
+  const auto extrapolate = [theta](const Eigen::Vector3d& now, const Eigen::Vector3d& before) {
+    if (now.squaredNorm() == 0.0 || before.squaredNorm() == 0.0) return Eigen::Vector3d(now);
+    const Eigen::Vector3d f = now + theta * (now - before);
+    return f.dot(now) > 0.0 ? f : Eigen::Vector3d(Eigen::Vector3d::Zero());
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    f_sub_[i] = extrapolate(f_str_[i], f_prev_[i]);
+    m_sub_[i] = extrapolate(m_str_[i], m_prev_[i]);
+  }
   x_mid_ = p.position;  // scratch: positions before the substep
   predict_rotations();
+  world_->set_external_loads(f_sub_, m_sub_);
   const double before = drag_power();
   world_->step();
   drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
   for (std::size_t i = 0; i < p.size(); ++i)
-    work_on_grains_ += f_str_[i].dot(p.position[i] - x_mid_[i]) + m_str_[i].dot(rotation_[i]);
+    work_on_grains_ += 0.5 * (f_applied_[i] + f_sub_[i]).dot(p.position[i] - x_mid_[i]) +
+                       0.5 * (m_applied_[i] + m_sub_[i]).dot(rotation_[i]);
+  f_applied_ = f_sub_;
+  m_applied_ = m_sub_;
   check_grains();
 }
 
@@ -169,7 +186,7 @@ void CoupledSimulation::advance() {
   if (grains) {
     const psy::ParticleStore& p = world_->particles();
     x_start_ = p.position;
-    for (int k = 1; k < dem_substeps_; ++k) dem_substep();
+    for (int k = 1; k < dem_substeps_; ++k) dem_substep(k);
     // The drift of psy's coming (last) step, exactly as psy computes it (integrator.hpp).
     const double h = world_->dt();
     x_end_.resize(p.size());
@@ -189,13 +206,15 @@ void CoupledSimulation::advance() {
     drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
     double mismatch = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      work_on_grains_ += 0.5 * (f_str_[i] + f_new_[i]).dot(p.position[i] - x_mid_[i]) +
-                         0.5 * (m_str_[i] + m_new_[i]).dot(rotation_[i]);
+      work_on_grains_ += 0.5 * (f_applied_[i] + f_new_[i]).dot(p.position[i] - x_mid_[i]) +
+                         0.5 * (m_applied_[i] + m_new_[i]).dot(rotation_[i]);
       mismatch = std::max(mismatch, (p.position[i] - x_end_[i]).norm() /
                                         (1.0 + (p.position[i] - x_mid_[i]).norm()));
     }
-    f_str_ = f_new_;
-    m_str_ = m_new_;
+    f_prev_.swap(f_str_);
+    m_prev_.swap(m_str_);
+    f_str_ = f_applied_ = f_new_;
+    m_str_ = m_applied_ = m_new_;
     check_grains();
     if (mismatch > 1e-9 && !warned_prediction_) {
       warned_prediction_ = true;

@@ -2,8 +2,10 @@
 // The coupled DEM-FEM step of Sect. 5 with giraffe as the host (Fig. 6).
 //
 // One host step [t0, t1] (the FEM step; with fem_substeps > 1 the DEM step):
-//   1. DEM substeps but the last (dem_substeps > 1, Remark 3) advance the grains with the held
-//      reactions f_str, m_str of the previous step;
+//   1. DEM substeps but the last (dem_substeps > 1, Remark 3) advance the grains with the
+//      reactions f_str, m_str of the previous step extrapolated linearly in time from the two
+//      previous FEM steps (held where a contact has just started, zero where the extrapolation
+//      would reverse them);
 //   2. the grains' end positions x(t1) are known before the last DEM (sub)step runs: psy's
 //      velocity-Verlet drift is x(t1) = x + h (v + h/2 f/m) with the loads of the previous step
 //      (the paper: "evaluated as a particle dynamics problem at the beginning of every time
@@ -16,7 +18,7 @@
 //   4. the opposite of the converged contact reactions on the rods, i.e. the pair forces on the
 //      grains (Eq. 28) and the friction moments, become f_str, m_str; psy completes the last
 //      (sub)step with them, so its closing half-kick uses the reaction at x(t1) (a consistent
-//      velocity-Verlet step; with dem_substeps > 1 the earlier substeps hold the old reaction).
+//      velocity-Verlet step).
 // Grain-grain, grain-wall (psy), rod-rod (giraffe) and grain-rod contacts are all active.
 #include <memory>
 #include <string>
@@ -119,7 +121,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   };
 
   void build_rods(const giraffe::ModelDef& rods);
-  void dem_substep();                                 // psy step with held loads + work
+  void dem_substep(int k);  // k-th of dem_substeps (the last is taken in advance()), with its work
   // rotation_ = the rotation vectors psy's coming step will drift the grains by.
   void predict_rotations();
   void solve_rods(double t0, double t1, bool with_grains);
@@ -144,6 +146,8 @@ class CoupledSimulation final : public psy::io::Simulation {
   GrainRodBroadPhase broad_;
   std::vector<Eigen::Vector3d> x_start_, x_end_, x_mid_;  // grains over the host step
   std::vector<Eigen::Vector3d> f_str_, m_str_, f_new_, m_new_;
+  // dem_substeps: the reactions one FEM step earlier, those of the substep, those applied now
+  std::vector<Eigen::Vector3d> f_prev_, m_prev_, f_sub_, m_sub_, f_applied_, m_applied_;
   std::vector<Eigen::Vector3d> rotation_;  // grain rotations over the coming psy step [rad]
   double grain_radius_max_ = 0.0, node_radius_max_ = 0.0;
   double half_travel_ = 0.0;  // largest half travel of a grain over the step [m]
