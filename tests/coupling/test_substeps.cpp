@@ -64,6 +64,9 @@ TEST_CASE("dem_substeps and fem_substeps converge to the single-rate run", "[cou
                          << ", fem " << fem2.tip_peak << " / " << fem4.tip_peak);
   CHECK(fine.grain_velocity.y() > 10.0);  // thrown back
   CHECK(fine.worst_energy < 3e-3);
+  // the extrapolated reaction inside the FEM step (holding it gave 0.058 and 0.20)
+  CHECK(dem2.worst_energy < 2e-2);
+  CHECK(dem4.worst_energy < 1e-1);
   for (const auto* pair : {&dem2, &fem2}) {
     const Outcome& half = *pair;
     const Outcome& full = pair == &dem2 ? dem4 : fem4;
