@@ -10,6 +10,7 @@
 #include "model_impl.hpp"
 
 #include "giraffe/history.hpp"
+#include "giraffe/line_contact.hpp"
 #include "giraffe/rod_contact.hpp"
 #include "giraffe/rotation.hpp"
 
@@ -275,6 +276,38 @@ std::vector<Vector3d> Model::Impl::trial_angular_velocities() const {
   return p;
 }
 
+Model::Impl::PairGeometry Model::Impl::pair_geometry(const std::array<int, 2>& pair) const {
+  PairGeometry g;
+  const ElementRef& e1 = elements[static_cast<std::size_t>(pair[0])];
+  const ElementRef& e2 = elements[static_cast<std::size_t>(pair[1])];
+  g.nodes = {e1.nodes.front(), e1.nodes.back(), e2.nodes.front(), e2.nodes.back()};
+  const auto at = [&](int node) { return Vector3d(x[static_cast<std::size_t>(node)] + du(node)); };
+  for (std::size_t k = 0; k < 4; ++k) g.x[k] = at(g.nodes[k]);
+  const NodeRange r1 = rod_range[static_cast<std::size_t>(e1.rod)], r2 = rod_range[static_cast<std::size_t>(e2.rod)];
+  g.tips = {g.nodes[0] == r1.first, g.nodes[1] == r1.first + r1.count - 1, g.nodes[2] == r2.first,
+            g.nodes[3] == r2.first + r2.count - 1};
+  // far ends of the following elements of the rods (elements of a rod are consecutive)
+  if (!g.tips.hi1) g.n1 = at(elements[static_cast<std::size_t>(pair[0] + 1)].nodes.back());
+  if (!g.tips.hi2) g.n2 = at(elements[static_cast<std::size_t>(pair[1] + 1)].nodes.back());
+  g.radius_sum = radius[static_cast<std::size_t>(g.nodes[0])] + radius[static_cast<std::size_t>(g.nodes[2])];
+  return g;
+}
+
+int Model::Impl::recheck_contact_ownership() {
+  int changed = 0;
+  for (std::size_t k = 0; k < contact_pairs.size(); ++k) {
+    if (pair_ownership[k] < 0) continue;  // not decided: the point contact was not needed
+    const PairGeometry g = pair_geometry(contact_pairs[k]);
+    if (!(line_weight(g.x).v < 1.0)) continue;
+    const SegmentGap s = closest_segment_gap(g.x, g.radius_sum, g.tips, g.next1(), g.next2());
+    const signed char now = s.owned ? 1 : 0;
+    if (now == pair_ownership[k]) continue;
+    if (s.valid && s.gap < 0.0) ++changed;  // only a penetrating pair changes the solution
+    pair_ownership[k] = now;
+  }
+  return changed;
+}
+
 void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) {
   const Eigen::Index n = dq.size();
   a.residual.setZero(n);
@@ -345,36 +378,23 @@ void Model::Impl::assemble(Assembly& a, const ExternalContribution* extra, int i
   if (def.rod_rod.enabled) {
     const double c_v = dynamic ? nm.a4 : 0.0;
     const double c_n = dynamic ? def.rod_rod.damping : 0.0;
-    for (const auto& pair : contact_pairs) {
-      const ElementRef& e1 = elements[static_cast<std::size_t>(pair[0])];
-      const ElementRef& e2 = elements[static_cast<std::size_t>(pair[1])];
-      const std::array<int, 4> nd{e1.nodes.front(), e1.nodes.back(), e2.nodes.front(), e2.nodes.back()};
-      std::array<Vector3d, 4> xs;
+    for (std::size_t k = 0; k < contact_pairs.size(); ++k) {
+      const PairGeometry g = pair_geometry(contact_pairs[k]);
+      const std::array<int, 4>& nd = g.nodes;
       Vector12d xdot;
-      for (int k = 0; k < 4; ++k) {
-        xs[static_cast<std::size_t>(k)] = x[static_cast<std::size_t>(nd[static_cast<std::size_t>(k)])] + du(nd[static_cast<std::size_t>(k)]);
-        xdot.segment<3>(3 * k) = trial_velocity(nd[static_cast<std::size_t>(k)]);
-      }
-      const NodeRange r1 = rod_range[static_cast<std::size_t>(e1.rod)], r2 = rod_range[static_cast<std::size_t>(e2.rod)];
-      const SegmentTips tips{nd[0] == r1.first, nd[1] == r1.first + r1.count - 1, nd[2] == r2.first,
-                             nd[3] == r2.first + r2.count - 1};
-      // far ends of the following elements of the rods (elements of a rod are consecutive)
-      const auto next_end = [&](int element) {
-        const int nn = elements[static_cast<std::size_t>(element + 1)].nodes.back();
-        return Vector3d(x[static_cast<std::size_t>(nn)] + du(nn));
-      };
-      const Vector3d n1 = tips.hi1 ? Vector3d::Zero() : next_end(pair[0]);
-      const Vector3d n2 = tips.hi2 ? Vector3d::Zero() : next_end(pair[1]);
-      const double rsum = radius[static_cast<std::size_t>(nd[0])] + radius[static_cast<std::size_t>(nd[2])];
-      const PairResponse p = pair_response(segment_gap(xs, rsum, tips, tips.hi1 ? nullptr : &n1, tips.hi2 ? nullptr : &n2), xdot, def.rod_rod.penalty, c_n, c_v);
+      for (std::size_t l = 0; l < 4; ++l) xdot.segment<3>(static_cast<Eigen::Index>(3 * l)) = trial_velocity(nd[l]);
+      // point contact (Eq. 19-22) blended into a line contact for nearly parallel elements; the
+      // node rule of the point contact stays as decided at the first iteration of the solve
+      const PairResponse p = rod_pair_contact(g.x, g.radius_sum, g.tips, g.next1(), g.next2(), xdot, def.rod_rod.penalty,
+                                              c_n, c_v, &pair_ownership[k]);
       if (!p.active) continue;
       ++a.contacts;
       a.contact_energy += p.energy;
       a.contact_power += p.power;
-      for (std::size_t k = 0; k < 4; ++k) {
-        a.residual.segment<3>(eq(nd[k], 0)) += p.r.segment<3>(static_cast<Eigen::Index>(3 * k));
-        for (std::size_t l = 0; l < 4; ++l)
-          add_block(*this, a, nd[k], 0, nd[l], 0, p.k.block<3, 3>(static_cast<Eigen::Index>(3 * k), static_cast<Eigen::Index>(3 * l)));
+      for (std::size_t i = 0; i < 4; ++i) {
+        a.residual.segment<3>(eq(nd[i], 0)) += p.r.segment<3>(static_cast<Eigen::Index>(3 * i));
+        for (std::size_t j = 0; j < 4; ++j)
+          add_block(*this, a, nd[i], 0, nd[j], 0, p.k.block<3, 3>(static_cast<Eigen::Index>(3 * i), static_cast<Eigen::Index>(3 * j)));
       }
     }
   }

@@ -6,6 +6,7 @@
 #include "giraffe/linear_solver.hpp"
 #include "giraffe/model.hpp"
 #include "giraffe/newmark.hpp"
+#include "giraffe/rod_contact.hpp"
 #include "pattern.hpp"
 
 #include <Eigen/Core>
@@ -101,6 +102,9 @@ struct Model::Impl {
   NewmarkCoefficients nm;
   std::vector<std::array<int, 2>> contact_pairs;  ///< element pairs from the broad phase
   std::vector<std::array<int, 2>> active_pairs;   ///< pairs in contact at the last commit
+  /// per contact pair: node-rule decision of its point contact for the current Newton solve
+  /// (-1 undecided, 0 left to the neighbouring pair, 1 owned), see rod_pair_contact
+  std::vector<signed char> pair_ownership;
   SparseLu lu{LinearSolverType::klu};
   Assembly work;  ///< reused by every Newton solve (keeps its CSC arrays between steps)
   // --- Newton matrix pattern (assembly.cpp): fixed element pattern, computed once
@@ -151,6 +155,21 @@ struct Model::Impl {
   Vector3d trial_angular_velocity(int node) const;
   void form_rayleigh();
   void find_contact_pairs();
+  /// Geometry of a rod-rod contact pair at the trial state: end nodes, their positions, rod tips,
+  /// far ends of the following elements (where not a tip), sum of the contact radii.
+  struct PairGeometry {
+    std::array<int, 4> nodes{};
+    std::array<Vector3d, 4> x;
+    SegmentTips tips;
+    Vector3d n1 = Vector3d::Zero(), n2 = Vector3d::Zero();
+    double radius_sum = 0.0;
+    const Vector3d* next1() const { return tips.hi1 ? nullptr : &n1; }
+    const Vector3d* next2() const { return tips.hi2 ? nullptr : &n2; }
+  };
+  PairGeometry pair_geometry(const std::array<int, 2>& pair) const;
+  /// Re-evaluates the node rules of the decided pairs at the trial state, stores the new decisions
+  /// and returns how many changed for a penetrating pair.
+  int recheck_contact_ownership();
 
   // solver.cpp
   NewtonStatus newton(const ExternalContribution* extra, Assembly& a);

@@ -39,6 +39,12 @@ SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, cons
 
 SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, const SegmentTips& tips,
                        const Vector3d* next1, const Vector3d* next2) {
+  const SegmentGap g = closest_segment_gap(x, radius_sum, tips, next1, next2);
+  return g.owned ? g : SegmentGap{};
+}
+
+SegmentGap closest_segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, const SegmentTips& tips,
+                               const Vector3d* next1, const Vector3d* next2) {
   SegmentGap out;
   const Vector3d t1 = 0.5 * (x[1] - x[0]);  // dz1/dzeta1
   const Vector3d t2 = 0.5 * (x[3] - x[2]);
@@ -103,17 +109,18 @@ SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, cons
   // only where the following element (far end next1 / next2, when given) does not come closer,
   // i.e. where that element's own closest point sits at its lower end and is dropped there. Both
   // tests use the same band kEndBand, so exactly one of the two elements reports a node contact.
-  if ((z1 <= -1.0 + kEndBand && !tips.lo1) || (z2 <= -1.0 + kEndBand && !tips.lo2)) return out;
+  bool owned = !((z1 <= -1.0 + kEndBand && !tips.lo1) || (z2 <= -1.0 + kEndBand && !tips.lo2));
   const Vector3d d0 = dc + z1 * t1 - z2 * t2;  // from the point on segment 2 to the one on 1
-  if (fixed1 && z1 >= 1.0 && !tips.hi1 && next1 != nullptr) {
+  if (owned && fixed1 && z1 >= 1.0 && !tips.hi1 && next1 != nullptr) {
     const Vector3d e = *next1 - x[1];
     // the next element's coordinate of this point is about -1 - 2 d0.e / |e|^2
-    if (-2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) return out;
+    if (-2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) owned = false;
   }
-  if (fixed2 && z2 >= 1.0 && !tips.hi2 && next2 != nullptr) {
+  if (owned && fixed2 && z2 >= 1.0 && !tips.hi2 && next2 != nullptr) {
     const Vector3d e = *next2 - x[3];
-    if (2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) return out;
+    if (2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) owned = false;
   }
+  out.owned = owned;
   const Eigen::Matrix<double, 3, 12> gm = g_matrix(z1, z2);
   Vector12d xv;
   for (int k = 0; k < 4; ++k) xv.segment<3>(3 * k) = x[k];

@@ -21,6 +21,11 @@ namespace {
 /// iteration, i.e. while the residual contracts linearly at this rate or faster.
 constexpr double kReuseContraction = 0.2;
 
+/// A converged solve whose rod-rod node-rule decisions (rod_pair_contact) no longer hold at the
+/// solution is continued with the new decisions at most this many times; then it is accepted (the
+/// decisions flip back and forth at a node where neighbouring pairs hand a contact over).
+constexpr int kOwnershipRedos = 2;
+
 std::string describe(const NewtonStatus& s) {
   std::ostringstream o;
   o << s.diverged << " (iterations " << s.iterations << ", force residual " << s.force_residual
@@ -104,6 +109,7 @@ void Model::Impl::find_contact_pairs() {
       for (int nb : b.nodes) shared = shared || dof_node[static_cast<std::size_t>(na)] == dof_node[static_cast<std::size_t>(nb)];
     if (!shared) contact_pairs.push_back(p);
   }
+  pair_ownership.assign(contact_pairs.size(), -1);
 }
 
 NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a) {
@@ -120,6 +126,7 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
   std::vector<std::pair<int, int>> key;
   using clock = std::chrono::steady_clock;
   const auto seconds = [](clock::time_point a0) { return std::chrono::duration<double>(clock::now() - a0).count(); };
+  int redos = 0, it_base = 0;  // re-solves for changed node-rule decisions, iteration where the last began
   for (int it = 0;; ++it) {
     auto t0 = clock::now();
     bool reuse = !fresh_needed && factor_valid && factor_a1 == a1;
@@ -188,6 +195,13 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
         !have_increment ||
         ((st.displacement_increment <= nd.increment_tolerance || (residual_direct && step_increment_u <= roundoff_length)) &&
          (st.rotation_increment <= nd.increment_tolerance || (residual_direct && step_increment_a <= kRoundoffFactor * eps)));
+    if (residual_ok && increment_ok && def.rod_rod.enabled && redos < kOwnershipRedos &&
+        recheck_contact_ownership() > 0) {
+      ++redos;  // continue from this state with the decisions that hold here
+      it_base = it;
+      fresh_needed = true;
+      continue;
+    }
     if (residual_ok && increment_ok) {
       st.converged = true;
       run_ref_force = std::max(run_ref_force, a.ref_force);
@@ -198,7 +212,7 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
       run_da = std::max(run_da, std::sqrt(da2));
       return st;
     }
-    if (it >= nd.max_iterations) {
+    if (it - it_base >= nd.max_iterations) {
       st.diverged = "no convergence in " + std::to_string(nd.max_iterations) + " iterations";
       return st;
     }

@@ -25,6 +25,7 @@ struct SegmentGap {
   bool valid = false;  ///< false: no admissible closest-point pair (outside the elements)
   double gap = 0.0;    ///< g_n = |z1 - z2| - (R1 + R2)  [m]
   double zeta1 = 0.0, zeta2 = 0.0;
+  bool owned = true;   ///< the node rules below give this contact to this pair (closest_segment_gap)
   Vector12d grad = Vector12d::Zero();   ///< dg/dx
   Matrix12d hess = Matrix12d::Zero();   ///< d2g/dx2
 };
@@ -36,6 +37,11 @@ SegmentGap segment_gap(const std::array<Eigen::Vector3d, 4>& x, double radius_su
 /// comes closer (that element reports the contact). Without it an upper end is always kept.
 SegmentGap segment_gap(const std::array<Eigen::Vector3d, 4>& x, double radius_sum, const SegmentTips& tips,
                        const Eigen::Vector3d* next1, const Eigen::Vector3d* next2);
+/// As segment_gap, but the gap of the closest points is returned whether or not the node rules
+/// give the contact to this pair; `owned` tells. The rules are discontinuous (a node contact moves
+/// to the neighbouring pair): a Newton solve keeps each pair's decision fixed (rod_pair_contact).
+SegmentGap closest_segment_gap(const std::array<Eigen::Vector3d, 4>& x, double radius_sum, const SegmentTips& tips,
+                               const Eigen::Vector3d* next1, const Eigen::Vector3d* next2);
 
 /// Penalty + normal damping response of one pair: internal-like force r = (eps g + c gdot) dg/dx
 /// (only for g < 0) and its tangent for a Newmark velocity factor c_v = d xdot / dx.
