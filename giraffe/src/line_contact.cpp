@@ -107,7 +107,8 @@ Scalar12 line_weight(const std::array<Vector3d, 4>& x) {
   const double k = 1.0 / (s1 - s0);
   const V6 dw = st1 * k * df;
   w.d = m.transpose() * dw;
-  w.h = m.transpose() * (st1 * k * hf - st2 * k * k * df * df.transpose()) * m;
+  const M6 hw = st1 * k * hf - st2 * k * k * df * df.transpose();
+  w.h = m.transpose().lazyProduct(hw.lazyProduct(m));
   return w;
 }
 
@@ -131,24 +132,27 @@ PointLineGap point_line_gap(const std::array<Vector3d, 4>& x, double xi, double 
   // zeta = q.t2 / c (second relation of Eq. 20 with zeta1 = xi fixed) and its derivatives:
   // c zeta = q.t2 differentiated once and twice
   const double zeta = q.dot(t2) / c;
-  const Vector12d dn = qm.transpose() * t2 + tm.transpose() * q, dcv = 2.0 * tm.transpose() * t2;
-  const Matrix12d hn = qm.transpose() * tm + tm.transpose() * qm, hc = 2.0 * tm.transpose() * tm;
   out.zeta.v = zeta;
-  out.zeta.d = (dn - zeta * dcv) / c;
-  out.zeta.h = (hn - zeta * hc - out.zeta.d * dcv.transpose() - dcv * out.zeta.d.transpose()) / c;
-  // d = z1(xi) - z2(zeta) = (qm - zeta tm) x; phi = |d|^2 / 2 with zeta eliminated (envelope):
-  // Hessian phi_xx - phi_xz phi_xz^T / phi_zz, phi_xz = -(qm - zeta tm)^T t2 - tm^T d, phi_zz = c
+  // d = z1(xi) - z2(zeta) = (qm - zeta tm) x
   const Mat3x12 gm = qm - zeta * tm;
-  const Vector3d d = gm * xv;
+  const Vector3d d = q - zeta * t2;
   const double dist = d.norm();
   if (!(dist > 1e-14 * std::sqrt(c))) return out;
-  const Vector12d pxz = -gm.transpose() * t2 - tm.transpose() * d;
-  const Matrix12d h = gm.transpose() * gm - pxz * pxz.transpose() / c;
   SegmentGap& g = out.gap;
   g.valid = true;
   g.zeta1 = xi;
   g.zeta2 = zeta;
   g.gap = dist - radius_sum;
+  if (g.gap >= 0.0) return out;  // no contact: the derivatives are not needed
+  const Vector12d dn = qm.transpose() * t2 + tm.transpose() * q, dcv = 2.0 * tm.transpose() * t2;
+  const Matrix12d hn = qm.transpose().lazyProduct(tm) + tm.transpose().lazyProduct(qm),
+                  hc = 2.0 * tm.transpose().lazyProduct(tm);
+  out.zeta.d = (dn - zeta * dcv) / c;
+  out.zeta.h = (hn - zeta * hc - out.zeta.d * dcv.transpose() - dcv * out.zeta.d.transpose()) / c;
+  // phi = |d|^2 / 2 with zeta eliminated (envelope): Hessian phi_xx - phi_xz phi_xz^T / phi_zz,
+  // phi_xz = -(qm - zeta tm)^T t2 - tm^T d, phi_zz = c
+  const Vector12d pxz = -gm.transpose() * t2 - tm.transpose() * d;
+  const Matrix12d h = gm.transpose().lazyProduct(gm) - pxz * pxz.transpose() / c;
   g.grad = gm.transpose() * d / dist;
   g.hess = (h - g.grad * g.grad.transpose()) / dist;
   return out;
@@ -158,6 +162,10 @@ PairResponse rod_pair_contact(const std::array<Vector3d, 4>& x, double radius_su
                               const Vector3d* next1, const Vector3d* next2, const Vector12d& xdot, double penalty,
                               double damping, double c_v, signed char* ownership) {
   PairResponse out;
+  // no point of segment 1 within reach of segment 2 or of its line over the share band
+  const Vector3d t1 = 0.5 * (x[1] - x[0]), t2 = 0.5 * (x[3] - x[2]);
+  if ((0.5 * (x[0] + x[1] - x[2] - x[3])).norm() - t1.norm() - (1.0 + kShareBand) * t2.norm() >= radius_sum)
+    return out;
   const Scalar12 w = line_weight(x);
   if (w.v < 1.0) {
     SegmentGap g = closest_segment_gap(x, radius_sum, tips, next1, next2);

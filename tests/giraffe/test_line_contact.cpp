@@ -116,8 +116,8 @@ TEST_CASE("line contact: blend weight, projection and share have exact derivativ
   SECTION("projection coordinate of a point of segment 1 on the line of segment 2") {
     const Vector12d x = tilted(0.3, 0.2, 0.4) + 0.02 * Vector12d::LinSpaced(12, 1, -1);
     for (double xi : {-0.8, 0.1, 0.7})
-      check_scalar(x, [xi](const Vector12d& v) { return point_line_gap(points(v), xi, 0.3).zeta.v; },
-                   [xi](const Vector12d& v) { return point_line_gap(points(v), xi, 0.3).zeta; }, 1e-6);
+      check_scalar(x, [xi](const Vector12d& v) { return point_line_gap(points(v), xi, 10.0).zeta.v; },
+                   [xi](const Vector12d& v) { return point_line_gap(points(v), xi, 10.0).zeta; }, 1e-6);
   }
   SECTION("element share: partition of unity across an element end") {
     double d1, d2, e1, e2;

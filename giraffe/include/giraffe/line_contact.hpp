@@ -39,7 +39,8 @@ double element_share(double zeta, double& d1, double& d2);
 
 /// Point xi (fixed) of segment 1 to the line of segment 2: gap (Eq. 21) with gradient and Hessian
 /// (zeta eliminated, as in segment_gap), and the coordinate zeta of the projection with its
-/// gradient and Hessian. gap.valid is false where the point lies on the line.
+/// gradient and Hessian; the derivatives only where the point penetrates (gap < 0). gap.valid is
+/// false where the point lies on the line.
 struct PointLineGap {
   SegmentGap gap;
   Scalar12 zeta;
