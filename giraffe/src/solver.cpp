@@ -21,6 +21,11 @@ namespace {
 /// iteration, i.e. while the residual contracts linearly at this rate or faster.
 constexpr double kReuseContraction = 0.2;
 
+/// A converged solve whose rod-rod node-rule decisions (rod_pair_contact) no longer hold at the
+/// solution is continued with the new decisions at most this many times; then it is accepted (the
+/// decisions flip back and forth at a node where neighbouring pairs hand a contact over).
+constexpr int kOwnershipRedos = 2;
+
 std::string describe(const NewtonStatus& s) {
   std::ostringstream o;
   o << s.diverged << " (iterations " << s.iterations << ", force residual " << s.force_residual
@@ -145,6 +150,7 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
   std::vector<std::pair<int, int>> key;
   using clock = std::chrono::steady_clock;
   const auto seconds = [](clock::time_point a0) { return std::chrono::duration<double>(clock::now() - a0).count(); };
+  int redos = 0, it_base = 0;  // re-solves for changed node-rule decisions, iteration where the last began
   for (int it = 0;; ++it) {
     auto t0 = clock::now();
     bool reuse = !fresh_needed && sp.factor_valid && sp.factor_a1 == a1;
@@ -214,6 +220,13 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
           (residual_direct && step_increment_u <= roundoff_length)) &&
          (st.rotation_increment <= nd.increment_tolerance || settled(st.rotation_increment, previous_a) ||
           (residual_direct && step_increment_a <= kRoundoffFactor * eps)));
+    if (residual_ok && increment_ok && def.rod_rod.enabled && redos < kOwnershipRedos &&
+        recheck_contact_ownership(sp) > 0) {
+      ++redos;  // continue from this state with the decisions that hold here
+      it_base = it;
+      fresh_needed = true;
+      continue;
+    }
     if (residual_ok && increment_ok) {
       st.converged = true;
       run_ref_force = std::max(run_ref_force, a.ref_force);
@@ -227,7 +240,7 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
       run_da = std::max(run_da, std::sqrt(da2));
       return st;
     }
-    if (it >= nd.max_iterations) {
+    if (it - it_base >= nd.max_iterations) {
       st.diverged = "no convergence in " + std::to_string(nd.max_iterations) + " iterations";
       return st;
     }
@@ -391,6 +404,7 @@ void space_pairs(const Model::Impl& m, SolveSpace& sp) {
   for (const auto& p : m.step_pairs)
     if (sp.whole || sp.solves[static_cast<std::size_t>(m.elements[static_cast<std::size_t>(p[0])].nodes.front())])
       sp.contact_pairs.push_back(p);
+  sp.pair_ownership.assign(sp.contact_pairs.size(), -1);  // node rules decided afresh each solve
 }
 
 // Records which nodes an ExternalContribution acts on (the touch test of a space at rest).
