@@ -128,8 +128,8 @@ void assemble_element(const Model::Impl& m, const SolveSpace& sp, std::size_t in
   a.element_energy[index] = el->internal(*m.section[rod], t, r, kp);
   if (m.dynamic) {
     ElementRates<NN> rates;
-    rates.c_v = m.nm.a4;
-    rates.c_a = m.nm.c1 * m.nm.a1;
+    rates.c_v = sp.nm.a4;
+    rates.c_a = sp.nm.c1 * sp.nm.a1;
     for (int n = 0; n < NN; ++n) {
       const std::size_t g = static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(n)]);
       rates.v_pred[n] = m.v_pred[g];
@@ -149,8 +149,8 @@ void assemble_element(const Model::Impl& m, const SolveSpace& sp, std::size_t in
       Vec vel;
       for (int n = 0; n < NN; ++n) {
         const int g = e.nodes[static_cast<std::size_t>(n)];
-        vel.template segment<3>(6 * n) = m.trial_velocity(g);
-        vel.template segment<3>(6 * n + 3) = m.trial_angular_velocity(g);
+        vel.template segment<3>(6 * n) = m.trial_velocity(sp, g);
+        vel.template segment<3>(6 * n + 3) = m.trial_angular_velocity(sp, g);
       }
       const Vec fd = c * vel;
       for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
@@ -158,8 +158,8 @@ void assemble_element(const Model::Impl& m, const SolveSpace& sp, std::size_t in
       if (kp != nullptr) {
         for (int n = 0; n < NN; ++n) {
           const Vector3d da = t.dalpha[n];
-          const Matrix3d dn = m.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
-          k.template middleCols<3>(6 * n) += m.nm.a4 * c.template middleCols<3>(6 * n);
+          const Matrix3d dn = sp.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
+          k.template middleCols<3>(6 * n) += sp.nm.a4 * c.template middleCols<3>(6 * n);
           k.template middleCols<3>(6 * n + 3).noalias() += c.template middleCols<3>(6 * n + 3) * dn;
         }
       }
@@ -252,15 +252,15 @@ const SparseMatrix& Model::Impl::newton_matrix(SolveSpace& sp, Assembly& a, std:
   return k;
 }
 
-Vector3d Model::Impl::trial_velocity(int node) const {
+Vector3d Model::Impl::trial_velocity(const SolveSpace& sp, int node) const {
   if (!dynamic) return Vector3d::Zero();
-  return nm.a4 * du(node) + v_pred[static_cast<std::size_t>(node)];
+  return sp.nm.a4 * du(node) + v_pred[static_cast<std::size_t>(node)];
 }
 
-Vector3d Model::Impl::trial_angular_velocity(int node) const {
+Vector3d Model::Impl::trial_angular_velocity(const SolveSpace& sp, int node) const {
   if (!dynamic) return Vector3d::Zero();
   const Vector3d da = dalpha(node);
-  return rotation_matrix(da) * (nm.a4 * da + w_pred[static_cast<std::size_t>(node)]);
+  return rotation_matrix(da) * (sp.nm.a4 * da + w_pred[static_cast<std::size_t>(node)]);
 }
 
 TrialState Model::Impl::trial_state(SolveSpace& sp, int iteration) const {
@@ -271,13 +271,13 @@ TrialState Model::Impl::trial_state(SolveSpace& sp, int iteration) const {
   for (int i : sp.nodes) {
     const std::size_t k = static_cast<std::size_t>(i);
     sp.trial_position[k] = x[k] + du(i);
-    sp.trial_velocity[k] = trial_velocity(i);
-    sp.trial_omega[k] = trial_angular_velocity(i);
+    sp.trial_velocity[k] = trial_velocity(sp, i);
+    sp.trial_omega[k] = trial_angular_velocity(sp, i);
   }
   TrialState s;
-  s.time = t_trial;
-  s.dt = dynamic ? dt : 0.0;
-  s.velocity_factor = dynamic ? nm.a4 : 0.0;
+  s.time = sp.t_trial;
+  s.dt = dynamic ? sp.dt : 0.0;
+  s.velocity_factor = dynamic ? sp.nm.a4 : 0.0;
   s.iteration = iteration;
   s.position = &sp.trial_position;
   s.velocity = &sp.trial_velocity;
@@ -353,7 +353,7 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
     else
       assemble_element<3>(*this, sp, static_cast<std::size_t>(e), a);
   };
-  const bool threads = omp_get_max_threads() > 1;
+  const bool threads = omp_get_max_threads() > 1 && !omp_in_parallel();
   for (const std::vector<int>& color : sp.element_colors) {
     const int count = static_cast<int>(color.size());
     if (threads && count >= kParallelMin) {
@@ -376,7 +376,7 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
   // nodal loads: dead force, and fixed-axis moment m.dtheta = (Xi^T m).dalpha with stiffness -V(m)
   for (int l : sp.loads) {
     const LoadDef& load = def.loads[static_cast<std::size_t>(l)];
-    const double h = dynamic ? evaluate(load.history, t_trial) : load_scale;
+    const double h = dynamic ? evaluate(load.history, sp.t_trial) : sp.load_scale;
     const int g = load_node[static_cast<std::size_t>(l)];
     const Vector3d f = h * load.force, mo = h * load.moment;
     a.residual.segment<3>(eq(g, 0)) -= f;
@@ -389,7 +389,7 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
   }
   // gravity: consistent loads of rhoA g
   if (def.gravity.squaredNorm() > 0.0) {
-    const double h = dynamic ? 1.0 : load_scale;
+    const double h = dynamic ? 1.0 : sp.load_scale;
     for (int i : sp.elements) {
       const ElementRef& e = elements[static_cast<std::size_t>(i)];
       const Vector3d f = h * inertia[static_cast<std::size_t>(e.rod)].rhoA * def.gravity;
@@ -413,14 +413,14 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
 
   // rod-rod contact (Sect. 3.2)
   if (def.rod_rod.enabled) {
-    const double c_v = dynamic ? nm.a4 : 0.0;
+    const double c_v = dynamic ? sp.nm.a4 : 0.0;
     const double c_n = dynamic ? def.rod_rod.damping : 0.0;
     for (std::size_t k = 0; k < sp.contact_pairs.size(); ++k) {
       const std::array<int, 2>& pair = sp.contact_pairs[k];
       const PairGeometry g = pair_geometry(pair);
       const std::array<int, 4>& nd = g.nodes;
       Vector12d xdot;
-      for (std::size_t l = 0; l < 4; ++l) xdot.segment<3>(static_cast<Eigen::Index>(3 * l)) = trial_velocity(nd[l]);
+      for (std::size_t l = 0; l < 4; ++l) xdot.segment<3>(static_cast<Eigen::Index>(3 * l)) = trial_velocity(sp, nd[l]);
       // point contact (Eq. 19-22) blended into a line contact for nearly parallel elements; the
       // node rule of the point contact stays as decided at the first iteration of the solve
       const PairResponse p = rod_pair_contact(g.x, g.radius_sum, g.tips, g.next1(), g.next2(), xdot, def.rod_rod.penalty,

@@ -15,11 +15,11 @@ std::vector<double> Model::natural_frequencies(int count) const {
   // tangent stiffness at the committed state (static assembly, no increments)
   const bool was_dynamic = m.dynamic;
   m.dynamic = false;
-  m.load_scale = m.t;
   m.dq.setZero();
   std::vector<int> rods(m.rod_range.size());
   for (std::size_t r = 0; r < rods.size(); ++r) rods[r] = static_cast<int>(r);
   SolveSpace& space = m.space_of(rods);
+  space.load_scale = m.t;
   Assembly a;
   m.assemble(space, a, nullptr, 0);
   m.dynamic = was_dynamic;

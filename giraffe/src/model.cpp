@@ -179,6 +179,7 @@ Model::Impl::Impl(const ModelDef& d) : def(d) {
   last_reaction_force = VectorXd::Zero(dq.size());
   last_damping_force = VectorXd::Zero(dq.size());
   damping.resize(elements.size());
+  rod_references.assign(def.rods.size(), RunningReferences{});
   element_strain.assign(elements.size(), 0.0);
   element_contact.assign(elements.size(), 0.0);
   element_contact_power.assign(elements.size(), 0.0);

@@ -108,6 +108,14 @@ struct SolveSpace {
   std::vector<signed char> pair_ownership;
   Assembly work;                    ///< reused by every Newton solve (keeps its CSC arrays between steps)
   std::vector<Vector3d> trial_position, trial_velocity, trial_omega;  ///< TrialState buffers (its nodes valid)
+  // --- the attempt in progress (set by Model::Impl::attempt)
+  double dt = 0.0;          ///< step size of the attempt
+  double t_trial = 0.0;     ///< time (load factor) of the trial state
+  double load_scale = 1.0;  ///< static load factor at the trial (1 in dynamics)
+  NewmarkCoefficients nm;
+  // --- what its commits add, merged into the model by Model::Impl::merge_space (fixed order)
+  Energies energy_delta;    ///< increments of the time-integrated energies
+  std::vector<std::array<int, 2>> active_pairs;  ///< pairs in contact at its last commit
 };
 
 struct Model::Impl {
@@ -117,7 +125,11 @@ struct Model::Impl {
   std::vector<std::unique_ptr<RodSection>> section;  ///< per rod
   std::vector<SectionInertia> inertia;                ///< per rod
   std::vector<double> rod_radius;
-  double run_ref_force = 0.0, run_ref_moment = 0.0, run_du = 0.0, run_da = 0.0, run_energy = 0.0;  ///< running maxima (§10 floors)
+  /// Running maxima of the Newton references per rod (§10 floors); a solve uses the largest over its rods.
+  struct RunningReferences {
+    double force = 0.0, moment = 0.0, du = 0.0, da = 0.0, energy = 0.0;
+  };
+  std::vector<RunningReferences> rod_references;
   double model_size = 1.0;  ///< [m] bounding-box diagonal of the reference nodes (norm floors)
   double max_axial_stiffness = 0.0;    ///< [N] largest EA (or GA) of the rods (round-off floor of R_u)
   double max_bending_stiffness = 0.0;  ///< [N m^2] largest EI (or GJ) of the rods (round-off floor of R_alpha)
@@ -141,13 +153,9 @@ struct Model::Impl {
   std::vector<int> load_node;  ///< LoadDef -> global node
   // --- step state
   double t = 0.0;           ///< time, or load factor in static analysis
-  double t_trial = 0.0;     ///< time (load factor) of the trial state
   std::vector<Vector3d> v_pred, a_pred, w_pred, wdot_pred;  ///< Newmark predictors of the step
   VectorXd dq;              ///< trial increments per equation (6 * equation_nodes)
   bool dynamic = false;     ///< current solve is dynamic
-  double dt = 0.0;
-  double load_scale = 1.0;  ///< static load factor at the trial (1 in dynamics)
-  NewmarkCoefficients nm;
   std::vector<std::array<int, 2>> active_pairs;   ///< pairs in contact at the last commit
   bool initial_acceleration_done = false;  ///< M a0 = F - R solved (first dynamic step)
   int step_count = 0;
@@ -175,8 +183,8 @@ struct Model::Impl {
   void initial_acceleration(double h, const ExternalContribution* extra);
   /// The state handed to an ExternalContribution, filled for the nodes of `s` (its buffers).
   TrialState trial_state(SolveSpace& s, int iteration) const;
-  Vector3d trial_velocity(int node) const;
-  Vector3d trial_angular_velocity(int node) const;
+  Vector3d trial_velocity(const SolveSpace& s, int node) const;
+  Vector3d trial_angular_velocity(const SolveSpace& s, int node) const;
   void form_rayleigh(const SolveSpace& s);
   /// Pinball broad phase at the committed positions (Sect. 3.2) into step_pairs.
   void find_contact_pairs();
@@ -208,7 +216,9 @@ struct Model::Impl {
   NewtonStatus newton(SolveSpace& s, const ExternalContribution* extra, Assembly& a);
   bool attempt(SolveSpace& s, double t_old, double t_new, double h, const ExternalContribution* extra, StepStatus& st);
   void set_prescribed(const SolveSpace& s, double t_old, double t_new);
-  void commit(const SolveSpace& s, const Assembly& a, double h);
+  void commit(SolveSpace& s, const Assembly& a, double h);
+  /// Adds what the space's commits recorded (energies, active pairs) to the model and clears it.
+  void merge_space(SolveSpace& s);
   void compute_reactions(const SolveSpace& s, const Assembly& a);
 
   double element_kinetic_energy(const ElementRef& e) const;

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace giraffe {
 
 namespace {
@@ -143,7 +145,17 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
   double previous_u = 0.0, previous_a = 0.0;  // relative size of the correction before the last one
   double step_increment_u = 0.0, step_increment_a = 0.0;  // norms of the step increment dq [m], [rad]
   double energy0 = 0.0, energy_prev = 0.0;
-  const double a1 = dynamic ? nm.a1 : 0.0;  // identifies the Newmark / static form of K
+  const double a1 = dynamic ? sp.nm.a1 : 0.0;  // identifies the Newmark / static form of K
+  // the running maxima of the references over the space's rods (they grow as the run goes)
+  RunningReferences run;
+  for (int r : sp.rods) {
+    const RunningReferences& q = rod_references[static_cast<std::size_t>(r)];
+    run.force = std::max(run.force, q.force);
+    run.moment = std::max(run.moment, q.moment);
+    run.du = std::max(run.du, q.du);
+    run.da = std::max(run.da, q.da);
+    run.energy = std::max(run.energy, q.energy);
+  }
   // modified Newton (NewtonDef::reuse_factorization): solve with the last factorisation while it
   // contracts fast; `fresh_needed` asks for a new tangent at the next iteration
   bool fresh_needed = !nd.reuse_factorization;
@@ -177,8 +189,8 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
       }
     // references (§10): force and moment parts, each floored by the other times the model size
     // and by 1e-3 of the largest reference met so far in the run (a decaying motion keeps its scale)
-    const double ref_f = std::max({a.ref_force, nd.reference_force_min, a.ref_moment / model_size, 1e-3 * run_ref_force});
-    const double ref_m = std::max({a.ref_moment, nd.reference_moment_min, a.ref_force * model_size, 1e-3 * run_ref_moment});
+    const double ref_f = std::max({a.ref_force, nd.reference_force_min, a.ref_moment / model_size, 1e-3 * run.force});
+    const double ref_m = std::max({a.ref_moment, nd.reference_moment_min, a.ref_force * model_size, 1e-3 * run.moment});
     st.force_residual = std::sqrt(rf) / ref_f;
     st.moment_residual = std::sqrt(rm) / ref_m;
     if (!std::isfinite(st.force_residual) || !std::isfinite(st.moment_residual)) {
@@ -187,7 +199,7 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     }
     // A norm that sits at its round-off floor (EA / load ~ 1e7, note §10) is accepted through the
     // energy norm |dq . R|, which converges quadratically: |dq_k . R_k| <= tol^2 |dq_1 . R_0|.
-    const double energy_rel = have_increment ? st.energy_norm / std::max({energy0, 1e-3 * run_energy, 1e-300}) : 1.0;
+    const double energy_rel = have_increment ? st.energy_norm / std::max({energy0, 1e-3 * run.energy, 1e-300}) : 1.0;
     const double eps = std::numeric_limits<double>::epsilon();
     const auto [floor_f, floor_m] = roundoff_floors(*this);
     const bool force_roundoff = std::sqrt(rf) <= floor_f;
@@ -229,15 +241,16 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     }
     if (residual_ok && increment_ok) {
       st.converged = true;
-      run_ref_force = std::max(run_ref_force, a.ref_force);
-      run_ref_moment = std::max(run_ref_moment, a.ref_moment);
+      run.force = std::max(run.force, a.ref_force);
+      run.moment = std::max(run.moment, a.ref_moment);
       double du2 = 0.0, da2 = 0.0;
       for (int en : sp.equation_nodes) {
         du2 += dq.segment<3>(6 * en).squaredNorm();
         da2 += dq.segment<3>(6 * en + 3).squaredNorm();
       }
-      run_du = std::max(run_du, std::sqrt(du2));
-      run_da = std::max(run_da, std::sqrt(da2));
+      run.du = std::max(run.du, std::sqrt(du2));
+      run.da = std::max(run.da, std::sqrt(da2));
+      for (int r : sp.rods) rod_references[static_cast<std::size_t>(r)] = run;
       return st;
     }
     if (it - it_base >= nd.max_iterations) {
@@ -266,7 +279,7 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     st.energy_norm = std::abs(delta.dot(rhs));
     if (!have_increment) {
       energy0 = st.energy_norm;
-      run_energy = std::max(run_energy, energy0);
+      run.energy = std::max(run.energy, energy0);
     }
     // an old factorisation is kept while the energy norm contracts by kReuseContraction^2 per
     // iteration (linear rate kReuseContraction); otherwise the next iteration forms the tangent
@@ -292,8 +305,8 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     step_increment_a = std::sqrt(da2);
     previous_u = have_increment ? st.displacement_increment : 0.0;
     previous_a = have_increment ? st.rotation_increment : 0.0;
-    st.displacement_increment = std::sqrt(ddu2) / std::max({std::sqrt(du2), 1e-3 * run_du, 1e-300});
-    st.rotation_increment = std::sqrt(dda2) / std::max({std::sqrt(da2), 1e-3 * run_da, 1e-300});
+    st.displacement_increment = std::sqrt(ddu2) / std::max({std::sqrt(du2), 1e-3 * run.du, 1e-300});
+    st.rotation_increment = std::sqrt(dda2) / std::max({std::sqrt(da2), 1e-3 * run.da, 1e-300});
     have_increment = true;
     if (!delta.allFinite()) {
       st.diverged = "correction is not finite";
@@ -318,7 +331,8 @@ void Model::Impl::compute_reactions(const SolveSpace& sp, const Assembly& a) {
   }
 }
 
-void Model::Impl::commit(const SolveSpace& sp, const Assembly& a, double h) {
+void Model::Impl::commit(SolveSpace& sp, const Assembly& a, double h) {
+  Energies& energy = sp.energy_delta;  // merged into the model by merge_space
   // energies (trapezoidal in time; rotations through the rotation vector of each increment)
   for (int n : sp.equation_nodes) {
     const Eigen::Index e = 6 * n;
@@ -371,23 +385,32 @@ void Model::Impl::commit(const SolveSpace& sp, const Assembly& a, double h) {
     triad[i] = orthonormalize(q * triad[i]);
     if (!dynamic) continue;
     // note §8: translations, then rotations transported by Q(Delta alpha)
-    const Vector3d v_new = nm.a4 * d_u + v_pred[i];
-    const Vector3d ah_new = nm.a1 * d_u - nm.a2 * v[i] - nm.a3 * acc_hat[i];
-    acc[i] = nm.c1 * nm.a1 * d_u + a_pred[i];
+    const Vector3d v_new = sp.nm.a4 * d_u + v_pred[i];
+    const Vector3d ah_new = sp.nm.a1 * d_u - sp.nm.a2 * v[i] - sp.nm.a3 * acc_hat[i];
+    acc[i] = sp.nm.c1 * sp.nm.a1 * d_u + a_pred[i];
     v[i] = v_new;
     acc_hat[i] = ah_new;
-    const Vector3d wt = nm.a4 * d_a + w_pred[i];
-    const Vector3d wh = nm.a1 * d_a - nm.a2 * w[i] - nm.a3 * wdot_hat[i];
-    const Vector3d wa = nm.c1 * nm.a1 * d_a + wdot_pred[i];
+    const Vector3d wt = sp.nm.a4 * d_a + w_pred[i];
+    const Vector3d wh = sp.nm.a1 * d_a - sp.nm.a2 * w[i] - sp.nm.a3 * wdot_hat[i];
+    const Vector3d wa = sp.nm.c1 * sp.nm.a1 * d_a + wdot_pred[i];
     w[i] = q * wt;
     wdot_hat[i] = q * wh;
     wdot[i] = q * wa;
   }
-  if (sp.whole) active_pairs.clear();
-  if (a.contacts > 0) active_pairs.insert(active_pairs.end(), sp.contact_pairs.begin(), sp.contact_pairs.end());
+  sp.active_pairs.clear();
+  if (a.contacts > 0) sp.active_pairs = sp.contact_pairs;
   for (int en : sp.equation_nodes) dq.segment<6>(6 * en).setZero();
   for (int ei : sp.elements) element_kinetic[static_cast<std::size_t>(ei)] = element_kinetic_energy(elements[static_cast<std::size_t>(ei)]);
-  if (sp.whole) sum_energies();
+}
+
+void Model::Impl::merge_space(SolveSpace& sp) {
+  energy.external_work += sp.energy_delta.external_work;
+  energy.dissipated += sp.energy_delta.dissipated;
+  energy.external_contribution_work += sp.energy_delta.external_contribution_work;
+  energy.external_contribution_dissipated += sp.energy_delta.external_contribution_dissipated;
+  sp.energy_delta = Energies{};
+  active_pairs.insert(active_pairs.end(), sp.active_pairs.begin(), sp.active_pairs.end());
+  sp.active_pairs.clear();
 }
 
 namespace {
@@ -433,10 +456,10 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
   // DOFs. Assembled as a dynamic residual whose predictors give v = v0, w~ = w0, a = a~ = 0.
   SolveSpace& sp = space_of(all_rods(*this));
   dynamic = true;
-  dt = h;
-  t_trial = t;
-  load_scale = 1.0;
-  nm = newmark_coefficients(def.solver.newmark, h);
+  sp.dt = h;
+  sp.t_trial = t;
+  sp.load_scale = 1.0;
+  sp.nm = newmark_coefficients(def.solver.newmark, h);
   dq.setZero();
   v_pred = v;
   w_pred = w;
@@ -494,18 +517,13 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
 
 bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, const ExternalContribution* extra,
                           StepStatus& st) {
-  dt = h;
-  t_trial = t_new;
-  load_scale = dynamic ? 1.0 : t_new;
+  sp.dt = h;
+  sp.t_trial = t_new;
+  sp.load_scale = dynamic ? 1.0 : t_new;
   for (int en : sp.equation_nodes) dq.segment<6>(6 * en).setZero();
   if (dynamic) {
-    nm = newmark_coefficients(def.solver.newmark, h);
-    const std::size_t n = x.size();
-    v_pred.resize(n);
-    a_pred.resize(n);
-    w_pred.resize(n);
-    wdot_pred.resize(n);
-    for (int g : sp.nodes) {
+    const NewmarkCoefficients& nm = sp.nm = newmark_coefficients(def.solver.newmark, h);
+    for (int g : sp.nodes) {  // (the predictor arrays are sized by Model::step / solve_static_to)
       const std::size_t i = static_cast<std::size_t>(g);
       v_pred[i] = nm.v_pred(v[i], acc_hat[i]);
       a_pred[i] = nm.acc_pred(v[i], acc_hat[i], acc[i]);
@@ -584,6 +602,26 @@ bool advance(Model::Impl& m, SolveSpace& sp, double t0, double target, double h0
 
 }  // namespace
 
+namespace {
+
+void size_predictors(Model::Impl& m) {
+  const std::size_t n = m.x.size();
+  m.v_pred.resize(n);
+  m.a_pred.resize(n);
+  m.w_pred.resize(n);
+  m.wdot_pred.resize(n);
+}
+
+// Sums the counters of one component's solve into the step's status.
+void add_status(StepStatus& st, const StepStatus& part) {
+  st.substeps += part.substeps;
+  st.cuts += part.cuts;
+  st.iterations += part.iterations;
+  st.newton = part.newton;
+}
+
+}  // namespace
+
 StepStatus Model::step(double dt, const ExternalContribution* extra) {
   if (!(dt > 0.0)) throw std::invalid_argument("Model::step: dt must be > 0");
   Impl& m = *impl_;
@@ -592,17 +630,22 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
     m.initial_acceleration_done = true;
   }
   m.dynamic = true;
+  size_predictors(m);
   const double min_h = m.def.solver.min_dt > 0.0 ? m.def.solver.min_dt : dt / 1024.0;
   StepStatus st;
   const double t0 = m.t, target = m.t + dt;
   m.find_contact_pairs();
   const std::vector<std::vector<int>> parts = m.components();
+  m.active_pairs.clear();
   if (parts.size() == 1) {
-    st.converged = advance(m, m.space_of(parts.front()), t0, target, dt, min_h, extra, st);
+    SolveSpace& sp = m.space_of(parts.front());
+    st.converged = advance(m, sp, t0, target, dt, min_h, extra, st);
+    m.merge_space(sp);
+    m.sum_energies();
     return st;
   }
-  // Independent components, one after the other. One at rest that nothing touches keeps its
-  // state exactly: its residual vanishes at a zero increment.
+  // Independent components. One at rest that nothing touches keeps its state exactly: its
+  // residual vanishes at a zero increment.
   std::vector<char> touched;
   if (extra != nullptr) {
     const NewmarkCoefficients c = newmark_coefficients(m.def.solver.newmark, dt);
@@ -618,7 +661,7 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
     extra->assemble(probe_state, probe);
     touched = std::move(probe.touched);
   }
-  m.active_pairs.clear();
+  std::vector<SolveSpace*> work;
   for (const std::vector<int>& rods : parts) {
     SolveSpace& sp = m.space_of(rods);
     if (m.space_at_rest(sp, dt)) {
@@ -630,12 +673,33 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
         continue;
       }
     }
-    ++st.solved_components;
-    if (!advance(m, sp, t0, target, dt, min_h, extra, st)) return st;
+    work.push_back(&sp);
   }
+  // The components share no node, element or pair: they are solved concurrently, each on one
+  // thread, and merged in component order, so the result does not depend on the thread count.
+  const int count = static_cast<int>(work.size());
+  std::vector<StepStatus> part(work.size());
+  std::vector<char> ok(work.size(), 0);
+  const auto solve = [&](int k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    ok[i] = advance(m, *work[i], t0, target, dt, min_h, extra, part[i]) ? 1 : 0;
+  };
+  if (count > 1 && omp_get_max_threads() > 1 && !omp_in_parallel()) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int k = 0; k < count; ++k) solve(k);
+  } else {
+    for (int k = 0; k < count; ++k) solve(k);
+  }
+  st.solved_components = count;
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    add_status(st, part[i]);
+    m.merge_space(*work[i]);
+    if (!ok[i] && st.message.empty()) st.message = part[i].message;
+  }
+  m.sum_energies();
+  if (!st.message.empty()) return st;
   m.t = target;
   ++m.step_count;
-  m.sum_energies();
   st.converged = true;
   return st;
 }
@@ -666,7 +730,12 @@ StepStatus Model::solve_static_to(double factor, const ExternalContribution* ext
     st.converged = true;
     return st;
   }
-  st.converged = advance(m, m.space_of(all_rods(m)), m.t, factor, h, h / 1024.0, extra, st);
+  size_predictors(m);
+  m.active_pairs.clear();
+  SolveSpace& sp = m.space_of(all_rods(m));
+  st.converged = advance(m, sp, m.t, factor, h, h / 1024.0, extra, st);
+  m.merge_space(sp);
+  m.sum_energies();
   return st;
 }
 
