@@ -27,7 +27,7 @@ def load(path):
         d["r"] = f["particles/radius"][:]
         d["xr"] = f["rods/position"][:frames]
         d["elements"] = f["rods/elements"][:]
-        for k in ("grain_rod_contact", "contact", "grain_kinetic", "total"):
+        for k in ("grain_rod_contact", "rod_contact", "grain_kinetic", "total"):
             d[k] = f["energy/" + k][:frames] if "energy/" + k in f else np.zeros(frames)
         text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
         d["status"] = text(f.attrs.get("status", ""))
@@ -71,7 +71,7 @@ def main():
     print(f"largest tip deflection: {deflection[k, j]:.4g} m at t = {t[k]:.6g} s (node {tips[j]}); "
           f"rods whose tip moved > 1 mm: {(deflection.max(axis=0) > 1e-3).sum()} of {len(ends) // 2 or len(ends)}")
 
-    touch = np.flatnonzero(d["contact"] > 0)
+    touch = np.flatnonzero(d["rod_contact"] > 0)
     if len(touch):
         print(f"rods touch each other in {len(touch)} of {len(t)} frames, first at t = {t[touch[0]]:.6g} s, "
               f"largest rod-rod penalty energy {d['contact'].max():.4g} J")
@@ -96,7 +96,7 @@ def main():
         ax[0].set_ylabel("largest tip deflection [mm]")
         ax[1].plot(t * 1e3, d["grain_kinetic"], label="beads")
         ax[1].set_ylabel("bead kinetic energy [J]")
-        ax[2].plot(t * 1e3, d["contact"], label="rod-rod")
+        ax[2].plot(t * 1e3, d["rod_contact"], label="rod-rod")
         ax[2].plot(t * 1e3, d["grain_rod_contact"], label="grain-rod")
         ax[2].set_ylabel("penalty energy [J]")
         ax[2].set_xlabel("t [ms]")

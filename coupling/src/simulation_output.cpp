@@ -4,7 +4,8 @@
 //   /rods/position, /rods/rotation, /rods/velocity [F, M, 3]
 //   /supports/reaction [F, S, 6]      force and moment on the rod at each support, rods in order
 //   /energy/{kinetic, strain, contact, dissipated, external_work, total} [F] (SystemEnergy),
-//   and the parts: grain_kinetic, rod_kinetic, grain_rod_contact, grain_rod_dissipated,
+//   and the parts: grain_kinetic, rod_kinetic, grain_contact (grain-grain and grain-wall),
+//   rod_contact (rod-rod), grain_rod_contact, grain_rod_dissipated,
 //   grain_drag_dissipated, grain_dissipated (grain-grain and grain-wall), grain_wall_work,
 //   grain_rod_work_on_grains, grain_rod_work_on_rods, coupling_error [F]; coupling_error =
 //   work of the grain-rod forces on grains and rods + the change of their potential + their
@@ -21,7 +22,7 @@ namespace {
 
 using Series = std::pair<const char*, double>;
 
-std::array<Series, 16> energy_series(const SystemEnergy& e) {
+std::array<Series, 18> energy_series(const SystemEnergy& e) {
   return {{{"energy/kinetic", e.kinetic()},
            {"energy/strain", e.rod_strain},
            {"energy/contact", e.contact()},
@@ -30,6 +31,8 @@ std::array<Series, 16> energy_series(const SystemEnergy& e) {
            {"energy/total", e.total()},
            {"energy/grain_kinetic", e.grain_kinetic},
            {"energy/rod_kinetic", e.rod_kinetic},
+           {"energy/grain_contact", e.grain_contact},
+           {"energy/rod_contact", e.rod_contact},
            {"energy/grain_rod_contact", e.grain_rod_contact},
            {"energy/grain_rod_dissipated", e.grain_rod_dissipated},
            {"energy/grain_drag_dissipated", e.grain_drag_dissipated},
