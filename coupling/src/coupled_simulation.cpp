@@ -1,7 +1,9 @@
 #include "coupling/coupled_simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -17,7 +19,41 @@ namespace {
 // contact that starts during the step moves it by a small fraction of its radius [-].
 constexpr double kRestMargin = 0.05;
 
+// Adds the wall time of its scope to `total` [s] (CouplingStats).
+class ScopedSeconds {
+ public:
+  explicit ScopedSeconds(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedSeconds() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  ScopedSeconds(const ScopedSeconds&) = delete;
+  ScopedSeconds& operator=(const ScopedSeconds&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Adds the process CPU time of its scope to `total` [s].
+class ScopedCpuSeconds {
+ public:
+  explicit ScopedCpuSeconds(double& total) : total_(total), start_(std::clock()) {}
+  ~ScopedCpuSeconds() { total_ += static_cast<double>(std::clock() - start_) / CLOCKS_PER_SEC; }
+  ScopedCpuSeconds(const ScopedCpuSeconds&) = delete;
+  ScopedCpuSeconds& operator=(const ScopedCpuSeconds&) = delete;
+
+ private:
+  double& total_;
+  std::clock_t start_;
+};
+
 }  // namespace
+
+void CoupledSimulation::count_rod_step(const giraffe::StepStatus& st) {
+  ++stats_.group_solves;
+  stats_.newton_iterations += st.iterations;
+  stats_.factorizations += st.factorizations;
+  stats_.rod_assembly_seconds += st.assembly_seconds;
+  stats_.rod_linear_seconds += st.factor_seconds;
+}
 
 CoupledSimulation::CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::World> grains,
                                      GrainRodLaw law, double dt, bool quiet)
@@ -127,7 +163,10 @@ void CoupledSimulation::dem_substep() {
   x_mid_ = p.position;  // scratch: positions before the substep
   predict_rotations();
   const double before = drag_power();
-  world_->step();
+  {
+    const ScopedSeconds timer(stats_.dem_seconds);
+    world_->step();
+  }
   drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
   for (std::size_t i = 0; i < p.size(); ++i)
     work_on_grains_ += f_str_[i].dot(p.position[i] - x_mid_[i]) + m_str_[i].dot(rotation_[i]);
@@ -146,14 +185,16 @@ double CoupledSimulation::drag_power() const {
 }
 
 void CoupledSimulation::advance() {
+  const ScopedSeconds timer(stats_.step_seconds);
+  const ScopedCpuSeconds cpu_timer(stats_.step_cpu_seconds);
   if (static_) {
     // Static rods (no grains): giraffe takes every load increment in one call, so the result
     // file holds the unloaded and the fully loaded frames.
     const int increments = def_.rods.solver.increments;
     for (Group& g : groups_) {
+      const ScopedSeconds rod_timer(stats_.rod_seconds);
       const giraffe::StepStatus st = g.model->solve_static(increments, nullptr);
-      stats_.newton_iterations += st.iterations;
-      ++stats_.group_solves;
+      count_rod_step(st);
       if (!st.converged)
         throw psy::io::RunFailure("static solution did not converge: " + st.message);
     }
@@ -183,7 +224,10 @@ void CoupledSimulation::advance() {
     predict_rotations();
     world_->set_external_loads(f_new_, m_new_);
     const double before = drag_power();
-    world_->step();
+    {
+      const ScopedSeconds dem_timer(stats_.dem_seconds);
+      world_->step();
+    }
     drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
     double mismatch = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -227,6 +271,7 @@ void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
         node_travel = std::max(node_travel, 2.0 * g.model->velocity(n).norm() * H +
                                                 g.model->acceleration(n).norm() * H * H);
     margin = half_travel_ + node_travel + kRestMargin * node_radius_max_;
+    const ScopedSeconds timer(stats_.broad_phase_seconds);
     broad_.bin(x_mid_, grain_radius_max_ + node_radius_max_ + margin);
   }
   for (Group& g : groups_) solve_group(g, t0, t1, with_grains, margin);
@@ -239,8 +284,10 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   g.pairs.clear();
   g.scratch.resize(nodes);
   for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
-  if (with_grains)
+  if (with_grains) {
+    const ScopedSeconds timer(stats_.broad_phase_seconds);
     broad_.query(g.scratch, g.radius, x_mid_, world_->particles().radius, margin, g.pairs);
+  }
   stats_.candidate_pairs += static_cast<long>(g.pairs.size());
 
   auto fail = [&](const giraffe::StepStatus& st) {
@@ -273,7 +320,9 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   // not depend on time, so it goes on from its own clock; otherwise it catches up first (at
   // rest and unloaded until t0: that step is exact).
   if (!g.time_invariant && model.time() < t0 - 1e-9 * dt_) {
+    const ScopedSeconds timer(stats_.rod_seconds);
     const giraffe::StepStatus st = model.step(t0 - model.time(), nullptr);
+    count_rod_step(st);
     if (!st.converged) fail(st);
   }
   const double m0 = model.time(), m1 = m0 + (t1 - t0);  // the step on the model's clock
@@ -292,9 +341,12 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   for (int k = 0; k < fem_substeps_; ++k) {
     // The last substep lands exactly on t1.
     const double step = k + 1 == fem_substeps_ ? m1 - model.time() : h;
-    const giraffe::StepStatus st = model.step(step, g.pairs.empty() ? nullptr : &contribution);
-    ++stats_.group_solves;
-    stats_.newton_iterations += st.iterations;
+    giraffe::StepStatus st;
+    {
+      const ScopedSeconds timer(stats_.rod_seconds);
+      st = model.step(step, g.pairs.empty() ? nullptr : &contribution);
+    }
+    count_rod_step(st);
     if (!st.converged) fail(st);
   }
   // f_str, m_str (Eq. 2-3) from the converged pair forces.

@@ -9,6 +9,10 @@
 //   grain_rod_work_on_grains, grain_rod_work_on_rods, coupling_error [F]; coupling_error =
 //   work of the grain-rod forces on grains and rods + the change of their potential + their
 //   dissipation, zero for an exact coupling.
+//   /stats/* [F]                      CouplingStats so far: wall seconds (step, step_cpu, dem, broad_phase,
+//   rod, rod_assembly, rod_linear) and counts (rod_solves, rod_skips, newton_iterations,
+//   factorizations, candidate_pairs, active_contacts); differences between frames give the cost
+//   of a window of the run.
 #include <array>
 #include <utility>
 
@@ -41,6 +45,22 @@ std::array<Series, 16> energy_series(const SystemEnergy& e) {
                                          e.grain_rod_contact + e.grain_rod_dissipated}}};
 }
 
+std::array<Series, 13> stats_series(const CouplingStats& s) {
+  return {{{"stats/step_seconds", s.step_seconds},
+           {"stats/step_cpu_seconds", s.step_cpu_seconds},
+           {"stats/dem_seconds", s.dem_seconds},
+           {"stats/broad_phase_seconds", s.broad_phase_seconds},
+           {"stats/rod_seconds", s.rod_seconds},
+           {"stats/rod_assembly_seconds", s.rod_assembly_seconds},
+           {"stats/rod_linear_seconds", s.rod_linear_seconds},
+           {"stats/rod_solves", static_cast<double>(s.group_solves)},
+           {"stats/rod_skips", static_cast<double>(s.group_skips)},
+           {"stats/newton_iterations", static_cast<double>(s.newton_iterations)},
+           {"stats/factorizations", static_cast<double>(s.factorizations)},
+           {"stats/candidate_pairs", static_cast<double>(s.candidate_pairs)},
+           {"stats/active_contacts", static_cast<double>(s.active_contacts)}}};
+}
+
 }  // namespace
 
 void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
@@ -63,6 +83,7 @@ void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
   }
   if (support_count_ > 0) file.add_series("supports/reaction", {static_cast<hsize_t>(support_count_), 6});
   for (const Series& s : energy_series(SystemEnergy{})) file.add_series(s.first, {});
+  for (const Series& s : stats_series(CouplingStats{})) file.add_series(s.first, {});
   file.set_xdmf_layout(layout);
 }
 
@@ -92,6 +113,7 @@ void CoupledSimulation::write_frame(psy::io::ResultFile& file) const {
     file.append("supports/reaction", s.data());
   }
   for (const Series& s : energy_series(energy())) file.append(s.first, &s.second);
+  for (const Series& s : stats_series(stats_)) file.append(s.first, &s.second);
 }
 
 }  // namespace coupling

@@ -419,6 +419,9 @@ bool Model::Impl::attempt(double t_new, double h, const ExternalContribution* ex
   Assembly& a = work;
   st.newton = newton(extra, a);
   st.iterations += st.newton.iterations;
+  st.factorizations += st.newton.factorizations;
+  st.assembly_seconds += st.newton.assembly_seconds;
+  st.factor_seconds += st.newton.factor_seconds;
   if (!st.newton.converged) {
     dq.setZero();
     return false;

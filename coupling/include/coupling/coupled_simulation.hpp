@@ -59,14 +59,23 @@ struct SystemEnergy {
   double total() const { return kinetic() + rod_strain + contact() + dissipated() - external_work(); }
 };
 
-// Counters for benchmarks and tests.
+// Counters and wall-clock costs for benchmarks and tests (recorded as /stats/* series, see
+// simulation_output.cpp). Seconds are wall time, summed from the start of the run.
 struct CouplingStats {
-  long group_solves = 0;     // Model::step calls with a grain-rod contribution or motion
+  long group_solves = 0;     // Model::step calls (group-steps solved, catch-up steps included)
   long group_skips = 0;      // group-steps skipped (at rest, no grain nearby)
   long newton_iterations = 0;
+  long factorizations = 0;   // numeric LU factorisations of the rod Newton matrices
   long candidate_pairs = 0;  // summed over steps
   long active_contacts = 0;  // grain-rod pairs in contact at the end of a step, summed
   long missed_contact_risk = 0;  // steps in which a node moved farther than the search margin
+  double step_seconds = 0.0;         // whole host steps (advance)
+  double step_cpu_seconds = 0.0;     // their process CPU time (all threads, spin-waits included)
+  double dem_seconds = 0.0;          // psy steps
+  double broad_phase_seconds = 0.0;  // grain binning and grain-rod candidate queries
+  double rod_seconds = 0.0;          // Model::step calls
+  double rod_assembly_seconds = 0.0; // of which assembly (residual, tangent, coupling hook)
+  double rod_linear_seconds = 0.0;   // of which LU factorisations and solves
 };
 
 class CoupledSimulation final : public psy::io::Simulation {
@@ -120,6 +129,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   void solve_rods(double t0, double t1, bool with_grains);
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
   void check_grains() const;
+  void count_rod_step(const giraffe::StepStatus& st);  // adds a Model::step result to stats_
   double drag_power() const;  // [W]
 
   CaseDef def_;

@@ -39,6 +39,9 @@ struct StepStatus {
   int substeps = 0;        ///< converged substeps (1 without cut-back)
   int cuts = 0;            ///< number of halvings
   int iterations = 0;      ///< Newton iterations over all attempts
+  int factorizations = 0;  ///< numeric LU factorisations over all attempts
+  double assembly_seconds = 0.0;  ///< wall time in assembly over all attempts
+  double factor_seconds = 0.0;    ///< wall time in LU factorisation + solves over all attempts
   NewtonStatus newton;     ///< the last Newton solve
   std::string message;     ///< when !converged: step, time, step size and what diverged
 };
