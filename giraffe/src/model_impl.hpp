@@ -120,6 +120,8 @@ struct Model::Impl {
   bool factor_valid = false;        ///< lu holds a factorisation of a Newton matrix
   double factor_a1 = 0.0;           ///< Newmark a1 (0: static) of that matrix
   std::vector<std::pair<int, int>> factor_key;  ///< its extra-block key
+  int reuse_baseline = 0;  ///< solves of the last converged step after its newest factorisation
+  int reuse_excess = 0;    ///< solves above reuse_baseline summed over the steps since (solver.cpp)
   bool initial_acceleration_done = false;  ///< M a0 = F - R solved (first dynamic step)
   int step_count = 0;
   // --- energy bookkeeping (values at the last converged state)

@@ -21,6 +21,21 @@ namespace {
 /// iteration, i.e. while the residual contracts linearly at this rate or faster.
 constexpr double kReuseContraction = 0.2;
 
+/// A factorisation is reused for a Newton matrix of the same Newmark step size: a1 = 1 / (beta h^2)
+/// equal to this relative tolerance. Not exact equality: a host that lands its steps on
+/// t_{n+1} = (n + 1) dt passes step sizes t_{n+1} - t_n that differ in the last bits from step
+/// to step, and that round-off must not force a new factorisation (it did in every few steps).
+/// A cut-back (h / 2: a1 x 4) still does.
+constexpr double kSameStepSize = 1e-9;
+
+/// Across steps an old tangent ages (geometric stiffness, contacts): the iterations per step grow
+/// above those of the step right after the last factorisation. A fresh tangent is formed at the
+/// start of a step once the extra iterations since the last factorisation add up to this many,
+/// i.e. about the cost of one tangent assembly and LU in residual-and-solve iterations (measured
+/// on the sieve screen, 30k equations: tangent 30-40 ms + LU 65 ms against 2 ms + 3 ms per
+/// iteration, ~20; smaller and chain-like models factorise relatively cheaper, hence 10).
+constexpr int kRefreshIterations = 10;
+
 std::string describe(const NewtonStatus& s) {
   std::ostringstream o;
   o << s.diverged << " (iterations " << s.iterations << ", force residual " << s.force_residual
@@ -116,13 +131,14 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
   const double a1 = dynamic ? nm.a1 : 0.0;  // identifies the Newmark / static form of K
   // modified Newton (NewtonDef::reuse_factorization): solve with the last factorisation while it
   // contracts fast; `fresh_needed` asks for a new tangent at the next iteration
-  bool fresh_needed = !nd.reuse_factorization;
+  bool fresh_needed = !nd.reuse_factorization || reuse_excess >= kRefreshIterations;
+  int since_factor = 0;  // solves with the newest factorisation of this Newton solve
   std::vector<std::pair<int, int>> key;
   using clock = std::chrono::steady_clock;
   const auto seconds = [](clock::time_point a0) { return std::chrono::duration<double>(clock::now() - a0).count(); };
   for (int it = 0;; ++it) {
     auto t0 = clock::now();
-    bool reuse = !fresh_needed && factor_valid && factor_a1 == a1;
+    bool reuse = !fresh_needed && factor_valid && std::abs(factor_a1 - a1) <= kSameStepSize * std::abs(a1);
     assemble(a, extra, it, !reuse);
     if (reuse) {
       // the factorised matrix must have the same pattern (same extra blocks)
@@ -190,6 +206,12 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
          (st.rotation_increment <= nd.increment_tolerance || (residual_direct && step_increment_a <= kRoundoffFactor * eps)));
     if (residual_ok && increment_ok) {
       st.converged = true;
+      if (st.factorizations > 0) {
+        reuse_baseline = since_factor;
+        reuse_excess = 0;
+      } else {
+        reuse_excess += std::max(0, st.iterations - reuse_baseline);
+      }
       run_ref_force = std::max(run_ref_force, a.ref_force);
       run_ref_moment = std::max(run_ref_moment, a.ref_moment);
       double du2 = 0.0, da2 = 0.0;
@@ -215,7 +237,9 @@ NewtonStatus Model::Impl::newton(const ExternalContribution* extra, Assembly& a)
         return st;
       }
       ++st.factorizations;
+      since_factor = 0;
     }
+    ++since_factor;
     t0 = clock::now();
     lu.solve(rhs, delta);
     st.factor_seconds += seconds(t0);

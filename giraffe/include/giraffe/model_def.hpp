@@ -159,10 +159,13 @@ struct NewtonDef {
   int max_iterations = 20;
   double reference_force_min = 1e-9;  ///< [N]  floor of the force reference
   double reference_moment_min = 1e-12; ///< [N m] floor of the moment reference
-  /// Modified Newton: keep solving with the last LU factorisation (also across steps of equal dt)
-  /// while |dq.R| falls at least 25x per iteration (a linear rate of 0.2 or better); a slower
-  /// iteration makes the next one form and factorise the tangent. Off by default: it pays only
-  /// where the tangent barely changes (stiff, nearly linear rods), see scripts/bench_rod_newton.sh.
+  /// Modified Newton: keep solving with the last LU factorisation (also across steps of equal dt,
+  /// equal to round-off) while |dq.R| falls at least 25x per iteration (a linear rate of 0.2 or
+  /// better); a slower iteration makes the next one form and factorise the tangent, and so does
+  /// the start of a step once the old tangent has cost about 10 iterations more, summed over the
+  /// steps since, than the step right after its factorisation (solver.cpp). The acceptance tests
+  /// are those of full Newton. Off by default: it pays only where the tangent barely changes
+  /// (stiff, nearly linear rods such as the sieve screen), see scripts/bench_rod_newton.sh.
   bool reuse_factorization = false;
 };
 
