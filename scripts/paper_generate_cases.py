@@ -126,8 +126,9 @@ def sieve(sample, shaken):
         "rods": rods,
         "joints": welds,
         "solver": {"analysis": "dynamic",
+                   # modified Newton: the stiff screen's tangent barely changes (README)
                    "newton": {"force_tolerance": 1e-8, "increment_tolerance": 1e-6,
-                              "max_iterations": 20}}})
+                              "max_iterations": 20, "reuse_factorization": True}}})
 
 
 if __name__ == "__main__":
