@@ -257,7 +257,12 @@ void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
   double margin = 0.0;
   if (with_grains) {
     // Search margin [m]: half the grain travel over the step (grains are binned at mid-step)
-    // plus what a rod node can move: twice its predicted travel, or a share of its radius.
+    // plus what a rod node can move: twice its travel over the group's last solved step (before
+    // any: twice the travel predicted from its velocity and acceleration), or a share of its
+    // radius. Not the prediction in every step: the trapezoidal rule keeps the undamped
+    // high-frequency modes of a stiff rod, whose nodal accelerations (and velocities) change sign
+    // from step to step with little travel; on the shaken sieve screen |a| H^2 grew to decimetres
+    // and the margin took in millions of grain-node pairs per step (5.6 M at t = 0.25 s).
     const double H = t1 - t0;
     double node_travel = 0.0;
     half_travel_ = 0.0;
@@ -266,10 +271,15 @@ void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
       x_mid_[i] = 0.5 * (x_start_[i] + x_end_[i]);
       half_travel_ = std::max(half_travel_, 0.5 * (x_end_[i] - x_start_[i]).norm());
     }
-    for (const Group& g : groups_)
+    for (const Group& g : groups_) {
+      if (g.last_travel >= 0.0) {
+        node_travel = std::max(node_travel, 2.0 * g.last_travel);
+        continue;
+      }
       for (int n = 0; n < g.model->node_count(); ++n)
         node_travel = std::max(node_travel, 2.0 * g.model->velocity(n).norm() * H +
                                                 g.model->acceleration(n).norm() * H * H);
+    }
     margin = half_travel_ + node_travel + kRestMargin * node_radius_max_;
     const ScopedSeconds timer(stats_.broad_phase_seconds);
     broad_.bin(x_mid_, grain_radius_max_ + node_radius_max_ + margin);
@@ -314,6 +324,7 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   }
   if (rest) {
     ++stats_.group_skips;
+    g.last_travel = 0.0;
     return;
   }
   // A skipped group is behind the host. Without loads or prescribed motions its equations do
@@ -358,6 +369,9 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     f_new_[g.pairs[k].grain] += r.force;
     m_new_[g.pairs[k].grain] += r.grain_moment;
   }
+  g.last_travel = 0.0;
+  for (std::size_t n = 0; n < nodes; ++n)
+    g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());
   if (with_grains) {
     // A node that moved farther than its share of the margin may have met an unlisted grain.
     const double budget = margin - half_travel_;

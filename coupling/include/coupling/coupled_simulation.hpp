@@ -117,6 +117,7 @@ class CoupledSimulation final : public psy::io::Simulation {
     std::vector<double> radius;            // contact radius per model node
     std::vector<Eigen::Vector3d> scratch;  // node positions / angular velocities
     bool time_invariant = true;            // no loads, no prescribed motions: may lag the host
+    double last_travel = -1.0;             // largest node travel of the last host step [m]; < 0: none yet
   };
   struct NodeRef {
     int group = 0, node = 0;
