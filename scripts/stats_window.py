@@ -16,7 +16,7 @@ import numpy as np
 SECONDS = ["step_seconds", "step_cpu_seconds", "dem_seconds", "broad_phase_seconds",
            "rod_seconds", "rod_assembly_seconds", "rod_linear_seconds"]
 COUNTS = ["rod_solves", "newton_iterations", "factorizations", "candidate_pairs",
-          "active_contacts"]
+          "active_contacts", "missed_contact_risk"]
 
 
 def main():

@@ -9,10 +9,10 @@
 //   grain_rod_work_on_grains, grain_rod_work_on_rods, coupling_error [F]; coupling_error =
 //   work of the grain-rod forces on grains and rods + the change of their potential + their
 //   dissipation, zero for an exact coupling.
-//   /stats/* [F]                      CouplingStats so far: wall seconds (step, step_cpu, dem, broad_phase,
-//   rod, rod_assembly, rod_linear) and counts (rod_solves, rod_skips, newton_iterations,
-//   factorizations, candidate_pairs, active_contacts); differences between frames give the cost
-//   of a window of the run.
+//   /stats/* [F]                      CouplingStats so far: seconds (step wall and CPU, dem,
+//   broad_phase, rod, rod_assembly, rod_linear) and counts (rod_solves, rod_skips,
+//   newton_iterations, factorizations, candidate_pairs, active_contacts, missed_contact_risk);
+//   differences between frames give the cost of a window of the run (scripts/stats_window.py).
 #include <array>
 #include <utility>
 
@@ -45,7 +45,7 @@ std::array<Series, 16> energy_series(const SystemEnergy& e) {
                                          e.grain_rod_contact + e.grain_rod_dissipated}}};
 }
 
-std::array<Series, 13> stats_series(const CouplingStats& s) {
+std::array<Series, 14> stats_series(const CouplingStats& s) {
   return {{{"stats/step_seconds", s.step_seconds},
            {"stats/step_cpu_seconds", s.step_cpu_seconds},
            {"stats/dem_seconds", s.dem_seconds},
@@ -58,7 +58,8 @@ std::array<Series, 13> stats_series(const CouplingStats& s) {
            {"stats/newton_iterations", static_cast<double>(s.newton_iterations)},
            {"stats/factorizations", static_cast<double>(s.factorizations)},
            {"stats/candidate_pairs", static_cast<double>(s.candidate_pairs)},
-           {"stats/active_contacts", static_cast<double>(s.active_contacts)}}};
+           {"stats/active_contacts", static_cast<double>(s.active_contacts)},
+           {"stats/missed_contact_risk", static_cast<double>(s.missed_contact_risk)}}};
 }
 
 }  // namespace
