@@ -1,7 +1,9 @@
 #include "coupling/coupled_simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -17,7 +19,44 @@ namespace {
 // contact that starts during the step moves it by a small fraction of its radius [-].
 constexpr double kRestMargin = 0.05;
 
+// Adds the wall time of its scope to `total` [s] (CouplingStats).
+class ScopedSeconds {
+ public:
+  explicit ScopedSeconds(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedSeconds() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  ScopedSeconds(const ScopedSeconds&) = delete;
+  ScopedSeconds& operator=(const ScopedSeconds&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// Adds the process CPU time of its scope to `total` [s].
+class ScopedCpuSeconds {
+ public:
+  explicit ScopedCpuSeconds(double& total) : total_(total), start_(std::clock()) {}
+  ~ScopedCpuSeconds() { total_ += static_cast<double>(std::clock() - start_) / CLOCKS_PER_SEC; }
+  ScopedCpuSeconds(const ScopedCpuSeconds&) = delete;
+  ScopedCpuSeconds& operator=(const ScopedCpuSeconds&) = delete;
+
+ private:
+  double& total_;
+  std::clock_t start_;
+};
+
 }  // namespace
+
+void CoupledSimulation::count_rod_step(const giraffe::StepStatus& st) {
+  ++stats_.group_solves;
+  stats_.newton_iterations += st.iterations;
+  stats_.factorizations += st.factorizations;
+  stats_.rod_assembly_seconds += st.assembly_seconds;
+  stats_.rod_linear_seconds += st.factor_seconds;
+  stats_.components_solved += st.solved_components;
+  stats_.components_skipped += st.skipped_components;
+  stats_.cuts += st.cuts;
+}
 
 CoupledSimulation::CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::World> grains,
                                      GrainRodLaw law, double dt, bool quiet)
@@ -141,7 +180,10 @@ void CoupledSimulation::dem_substep(int k) {
   predict_rotations();
   world_->set_external_loads(f_sub_, m_sub_);
   const double before = drag_power();
-  world_->step();
+  {
+    const ScopedSeconds timer(stats_.dem_seconds);
+    world_->step();
+  }
   drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
   for (std::size_t i = 0; i < p.size(); ++i)
     work_on_grains_ += 0.5 * (f_applied_[i] + f_sub_[i]).dot(p.position[i] - x_mid_[i]) +
@@ -163,16 +205,17 @@ double CoupledSimulation::drag_power() const {
 }
 
 void CoupledSimulation::advance() {
+  const ScopedSeconds timer(stats_.step_seconds);
+  const ScopedCpuSeconds cpu_timer(stats_.step_cpu_seconds);
   if (static_) {
     // Static rods (no grains): one load increment per step, so every increment is a frame; the
     // load factor stands in for the time.
     const int increments = def_.rods.solver.increments;
     const double factor = steps_ + 1 >= increments ? 1.0 : static_cast<double>(steps_ + 1) / increments;
     for (Group& g : groups_) {
+      const ScopedSeconds rod_timer(stats_.rod_seconds);
       const giraffe::StepStatus st = g.model->solve_static_to(factor, nullptr);
-      stats_.newton_iterations += st.iterations;
-      stats_.cuts += st.cuts;
-      ++stats_.group_solves;
+      count_rod_step(st);
       if (!st.converged)
         throw psy::io::RunFailure("static solution did not converge: " + st.message);
     }
@@ -202,7 +245,10 @@ void CoupledSimulation::advance() {
     predict_rotations();
     world_->set_external_loads(f_new_, m_new_);
     const double before = drag_power();
-    world_->step();
+    {
+      const ScopedSeconds dem_timer(stats_.dem_seconds);
+      world_->step();
+    }
     drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
     double mismatch = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -234,7 +280,12 @@ void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
   double margin = 0.0;
   if (with_grains) {
     // Search margin [m]: half the grain travel over the step (grains are binned at mid-step)
-    // plus what a rod node can move: twice its predicted travel, or a share of its radius.
+    // plus what a rod node can move: twice its travel over the group's last solved step (before
+    // any: twice the travel predicted from its velocity and acceleration), or a share of its
+    // radius. Not the prediction in every step: the trapezoidal rule keeps the undamped
+    // high-frequency modes of a stiff rod, whose nodal accelerations (and velocities) change sign
+    // from step to step with little travel; on the shaken sieve screen |a| H^2 grew to decimetres
+    // and the margin took in millions of grain-node pairs per step (5.6 M at t = 0.25 s).
     const double H = t1 - t0;
     double node_travel = 0.0;
     half_travel_ = 0.0;
@@ -243,11 +294,17 @@ void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
       x_mid_[i] = 0.5 * (x_start_[i] + x_end_[i]);
       half_travel_ = std::max(half_travel_, 0.5 * (x_end_[i] - x_start_[i]).norm());
     }
-    for (const Group& g : groups_)
+    for (const Group& g : groups_) {
+      if (g.last_travel >= 0.0) {
+        node_travel = std::max(node_travel, 2.0 * g.last_travel);
+        continue;
+      }
       for (int n = 0; n < g.model->node_count(); ++n)
         node_travel = std::max(node_travel, 2.0 * g.model->velocity(n).norm() * H +
                                                 g.model->acceleration(n).norm() * H * H);
+    }
     margin = half_travel_ + node_travel + kRestMargin * node_radius_max_;
+    const ScopedSeconds timer(stats_.broad_phase_seconds);
     broad_.bin(x_mid_, grain_radius_max_ + node_radius_max_ + margin);
   }
   for (Group& g : groups_) solve_group(g, t0, t1, with_grains, margin);
@@ -260,8 +317,10 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   g.pairs.clear();
   g.scratch.resize(nodes);
   for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
-  if (with_grains)
+  if (with_grains) {
+    const ScopedSeconds timer(stats_.broad_phase_seconds);
     broad_.query(g.scratch, g.radius, x_mid_, world_->particles().radius, margin, g.pairs);
+  }
   stats_.candidate_pairs += static_cast<long>(g.pairs.size());
 
   auto fail = [&](const giraffe::StepStatus& st) {
@@ -288,13 +347,16 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   }
   if (rest) {
     ++stats_.group_skips;
+    g.last_travel = 0.0;
     return;
   }
   // A skipped group is behind the host. Without loads or prescribed motions its equations do
   // not depend on time, so it goes on from its own clock; otherwise it catches up first (at
   // rest and unloaded until t0: that step is exact).
   if (!g.time_invariant && model.time() < t0 - 1e-9 * dt_) {
+    const ScopedSeconds timer(stats_.rod_seconds);
     const giraffe::StepStatus st = model.step(t0 - model.time(), nullptr);
+    count_rod_step(st);
     if (!st.converged) fail(st);
   }
   const double m0 = model.time(), m1 = m0 + (t1 - t0);  // the step on the model's clock
@@ -313,12 +375,12 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   for (int k = 0; k < fem_substeps_; ++k) {
     // The last substep lands exactly on t1.
     const double step = k + 1 == fem_substeps_ ? m1 - model.time() : h;
-    const giraffe::StepStatus st = model.step(step, g.pairs.empty() ? nullptr : &contribution);
-    ++stats_.group_solves;
-    stats_.newton_iterations += st.iterations;
-    stats_.components_solved += st.solved_components;
-    stats_.components_skipped += st.skipped_components;
-    stats_.cuts += st.cuts;
+    giraffe::StepStatus st;
+    {
+      const ScopedSeconds timer(stats_.rod_seconds);
+      st = model.step(step, g.pairs.empty() ? nullptr : &contribution);
+    }
+    count_rod_step(st);
     if (!st.converged) fail(st);
   }
   // f_str, m_str (Eq. 2-3) from the converged pair forces.
@@ -331,6 +393,9 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     f_new_[g.pairs[k].grain] += r.force;
     m_new_[g.pairs[k].grain] += r.grain_moment;
   }
+  g.last_travel = 0.0;
+  for (std::size_t n = 0; n < nodes; ++n)
+    g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());
   if (with_grains) {
     // A node that moved farther than its share of the margin may have met an unlisted grain.
     const double budget = margin - half_travel_;

@@ -102,6 +102,8 @@ struct SolveSpace {
   bool factor_valid = false;        ///< lu holds a factorisation of a Newton matrix
   double factor_a1 = 0.0;           ///< Newmark a1 (0: static) of that matrix
   std::vector<std::pair<int, int>> factor_key;  ///< its extra-block key
+  int reuse_baseline = 0;  ///< solves of the last converged step after its newest factorisation
+  int reuse_excess = 0;    ///< solves above reuse_baseline summed over the steps since (solver.cpp)
   std::vector<std::array<int, 2>> contact_pairs;  ///< this attempt's broad-phase pairs inside the space
   /// per contact pair: node-rule decision of its point contact for the current Newton solve
   /// (-1 undecided, 0 left to the neighbouring pair, 1 owned), see rod_pair_contact

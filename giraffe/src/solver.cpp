@@ -28,6 +28,21 @@ constexpr double kReuseContraction = 0.2;
 /// decisions flip back and forth at a node where neighbouring pairs hand a contact over).
 constexpr int kOwnershipRedos = 2;
 
+/// A factorisation is reused for a Newton matrix of the same Newmark step size: a1 = 1 / (beta h^2)
+/// equal to this relative tolerance. Not exact equality: a host that lands its steps on
+/// t_{n+1} = (n + 1) dt passes step sizes t_{n+1} - t_n that differ in the last bits from step
+/// to step, and that round-off must not force a new factorisation (it did in every few steps).
+/// A cut-back (h / 2: a1 x 4) still does.
+constexpr double kSameStepSize = 1e-9;
+
+/// Across steps an old tangent ages (geometric stiffness, contacts): the iterations per step grow
+/// above those of the step right after the last factorisation. A fresh tangent is formed at the
+/// start of a step once the extra iterations since the last factorisation add up to this many,
+/// i.e. about the cost of one tangent assembly and LU in residual-and-solve iterations (measured
+/// on the sieve screen, 30k equations: tangent 30-40 ms + LU 65 ms against 2 ms + 3 ms per
+/// iteration, ~20; smaller and chain-like models factorise relatively cheaper, hence 10).
+constexpr int kRefreshIterations = 10;
+
 std::string describe(const NewtonStatus& s) {
   std::ostringstream o;
   o << s.diverged << " (iterations " << s.iterations << ", force residual " << s.force_residual
@@ -158,14 +173,15 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
   }
   // modified Newton (NewtonDef::reuse_factorization): solve with the last factorisation while it
   // contracts fast; `fresh_needed` asks for a new tangent at the next iteration
-  bool fresh_needed = !nd.reuse_factorization;
+  bool fresh_needed = !nd.reuse_factorization || sp.reuse_excess >= kRefreshIterations;
+  int since_factor = 0;  // solves with the newest factorisation of this Newton solve
   std::vector<std::pair<int, int>> key;
   using clock = std::chrono::steady_clock;
   const auto seconds = [](clock::time_point a0) { return std::chrono::duration<double>(clock::now() - a0).count(); };
   int redos = 0, it_base = 0;  // re-solves for changed node-rule decisions, iteration where the last began
   for (int it = 0;; ++it) {
     auto t0 = clock::now();
-    bool reuse = !fresh_needed && sp.factor_valid && sp.factor_a1 == a1;
+    bool reuse = !fresh_needed && sp.factor_valid && std::abs(sp.factor_a1 - a1) <= kSameStepSize * std::abs(a1);
     assemble(sp, a, extra, it, !reuse);
     if (reuse) {
       // the factorised matrix must have the same pattern (same extra blocks)
@@ -241,6 +257,12 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     }
     if (residual_ok && increment_ok) {
       st.converged = true;
+      if (st.factorizations > 0) {
+        sp.reuse_baseline = since_factor;
+        sp.reuse_excess = 0;
+      } else {
+        sp.reuse_excess += std::max(0, st.iterations - sp.reuse_baseline);
+      }
       run.force = std::max(run.force, a.ref_force);
       run.moment = std::max(run.moment, a.ref_moment);
       double du2 = 0.0, da2 = 0.0;
@@ -270,7 +292,9 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
         return st;
       }
       ++st.factorizations;
+      since_factor = 0;
     }
+    ++since_factor;
     t0 = clock::now();
     sp.lu.solve(rhs, delta);
     st.factor_seconds += seconds(t0);
@@ -550,6 +574,9 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
   Assembly& a = sp.work;
   st.newton = newton(sp, extra, a);
   st.iterations += st.newton.iterations;
+  st.factorizations += st.newton.factorizations;
+  st.assembly_seconds += st.newton.assembly_seconds;
+  st.factor_seconds += st.newton.factor_seconds;
   if (!st.newton.converged) {
     for (int en : sp.equation_nodes) dq.segment<6>(6 * en).setZero();
     return false;
