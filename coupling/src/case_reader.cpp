@@ -189,7 +189,11 @@ giraffe::SolverDef read_solver(const JsonNode& node) {
     s.newton.max_iterations = nt->positive_integer_or("max_iterations", s.newton.max_iterations);
     s.newton.reuse_factorization = nt->boolean_or("reuse_factorization", s.newton.reuse_factorization);
   }
-  if (auto p = node.find("predictor")) s.extrapolated_predictor = p->one_of({"extrapolated", "zero"}) == "extrapolated";
+  if (auto p = node.find("predictor")) {
+    const std::string v = p->one_of({"auto", "zero", "extrapolated"});
+    s.predictor = v == "zero" ? giraffe::Predictor::zero
+                : v == "extrapolated" ? giraffe::Predictor::extrapolated : giraffe::Predictor::automatic;
+  }
   s.min_dt = node.non_negative_or("min_dt", s.min_dt);
   s.max_rotation_increment = node.positive_or("max_rotation_increment", s.max_rotation_increment);
   if (auto ls = node.find("linear_solver"))

@@ -76,6 +76,7 @@ Model::Impl::Impl(const ModelDef& d) : def(d) {
                          std::array<Matrix3d, 3>{triad[ref.nodes[0]], triad[ref.nodes[1]], triad[ref.nodes[2]]});
       }
       min_element_length = std::min(min_element_length, std::max(ref.arc_end - ref.arc_start, 1e-300));
+      if (s.rhoA > 0.0) axial_transit_time = std::min(axial_transit_time, (ref.arc_end - ref.arc_start) / per * std::sqrt(s.rhoA / s.EA));
       elements.push_back(std::move(ref));
     }
     node_total += count;

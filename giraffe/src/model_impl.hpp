@@ -136,6 +136,7 @@ struct Model::Impl {
   double max_axial_stiffness = 0.0;    ///< [N] largest EA (or GA) of the rods (round-off floor of R_u)
   double max_bending_stiffness = 0.0;  ///< [N m^2] largest EI (or GJ) of the rods (round-off floor of R_alpha)
   double min_element_length = 1e300;   ///< [m] shortest reference element chord length
+  double axial_transit_time = 1e300;   ///< [s] shortest node spacing over the axial wave speed sqrt(E / rho)
   // --- elements
   std::vector<RodElement<2>> el2;
   std::vector<RodElement<3>> el3;

@@ -51,6 +51,11 @@ std::string describe(const NewtonStatus& s) {
   return o.str();
 }
 
+/// Predictor::automatic extrapolates while the step is below this many axial transit times over
+/// a node spacing (measured: a steel rod at 2 transits saves 0.45 iterations per step, a nylon
+/// rod at 3.5 transits costs 2).
+constexpr double kExtrapolationTransits = 3.0;
+
 /// Factor c of the round-off floors (see roundoff_floors).
 constexpr double kRoundoffFactor = 1e3;
 
@@ -558,9 +563,10 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
   form_rayleigh(sp);
   if (sp.whole) find_contact_pairs();  // a component keeps the pairs that defined it
   space_pairs(*this, sp);
-  if (dynamic && def.solver.extrapolated_predictor) {
-    // start Newton from the Taylor prediction u + h v + h^2/2 a (rotations likewise): the
-    // initial out-of-balance is then O(h^3) instead of the O(h) of a zero increment
+  const Predictor predictor = def.solver.predictor;
+  if (dynamic && (predictor == Predictor::extrapolated || (predictor == Predictor::automatic && h < kExtrapolationTransits * axial_transit_time))) {
+    // start Newton from the Taylor prediction u + h v + h^2/2 a (rotations likewise; see
+    // Predictor for when it pays)
     for (int g : sp.nodes) {
       const std::size_t i = static_cast<std::size_t>(g);
       const int en = dof_node[i];

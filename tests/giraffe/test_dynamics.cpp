@@ -191,3 +191,38 @@ TEST_CASE("high-intensity impulse of the paper (Fig. 10): overdamped large motio
   CHECK(xi_late == Approx(0.2).margin(0.01));
   CHECK(xi_early > xi_late + 0.05);
 }
+
+TEST_CASE("Newton predictors reach the same solution; auto extrapolates only below 3 axial transit times", "[giraffe][dynamics][newton]") {
+  // the nylon rod swinging after a tip push, Rayleigh-damped as in 6.1; node spacing 2.5 mm,
+  // axial wave 877 m/s: transit time 2.85e-6 s
+  const auto run = [](Predictor predictor, double dt, int steps, int& iterations) {
+    ModelDef d = nylon_rod(10);
+    d.rods[0].rayleigh.beta = 2.55e-4;
+    d.solver.predictor = predictor;
+    Model m(d);
+    for (int i = 0; i < m.node_count(); ++i) {
+      const double z = m.position(i).z() / 0.05;
+      m.set_velocity(i, Vector3d(0, 10.0 * z * z, 0), Vector3d::Zero());
+    }
+    iterations = 0;
+    for (int k = 0; k < steps; ++k) {
+      const StepStatus st = m.step(dt);
+      REQUIRE(st.converged);
+      iterations += st.iterations;
+    }
+    return m.position(m.node_count() - 1);
+  };
+  for (const double dt : {1e-6, 1e-5}) {
+    const int steps = static_cast<int>(std::lround(4e-3 / dt));
+    int zero = 0, extrapolated = 0, automatic = 0;
+    const Vector3d a = run(Predictor::zero, dt, steps, zero);
+    const Vector3d b = run(Predictor::extrapolated, dt, steps, extrapolated);
+    const Vector3d c = run(Predictor::automatic, dt, steps, automatic);
+    INFO("dt " << dt << ": tip " << a.transpose() << " / " << b.transpose() << "; iterations zero " << zero
+               << ", extrapolated " << extrapolated << ", auto " << automatic);
+    CHECK((a - b).norm() < 1e-8 * 0.05);  // the Newton tolerance (1e-8 relative increments)
+    CHECK((a - c).norm() < 1e-8 * 0.05);
+    CHECK(automatic == (dt < 3 * 2.85e-6 ? extrapolated : zero));
+    CHECK(automatic <= zero);
+  }
+}

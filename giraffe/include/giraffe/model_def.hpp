@@ -170,6 +170,15 @@ struct NewtonDef {
 };
 
 /// JSON: solver.{analysis, increments, min_dt, max_rotation_increment, linear_solver, newmark, newton}.
+/// zero: a zero increment (the textbook Newmark start); extrapolated: u + h v + h^2 a / 2, whose
+/// initial out-of-balance is O(h^3) where inertia dominates but which stretches a rotating rod's
+/// chords (its translations are linear) and meets the axial stiffness EA / l where it does not;
+/// automatic: extrapolated while h is below three transit times of the axial wave over the
+/// shortest node spacing, 3 l sqrt(rho / E) (6.1: 2.45 -> 2 iterations per step at 2 transits,
+/// 6.1 damped 3 -> 2, 6.2 9.2 -> 6.1 per solve; a nylon rod at 3.5 transits 2 -> 4; the steel
+/// sieve screen at 400: cut-backs).
+enum class Predictor { automatic, zero, extrapolated };
+
 struct SolverDef {
   Analysis analysis = Analysis::dynamic;
   int increments = 1;            ///< static: number of load increments
@@ -177,7 +186,8 @@ struct SolverDef {
   NewtonDef newton;
   double min_dt = 0.0;           ///< [s] smallest cut-back step; 0 -> dt / 1024
   double max_rotation_increment = 2.0; ///< |Delta alpha| per step above which the step is cut (note §7)
-  bool extrapolated_predictor = true;  ///< Newton starts from u + h v + h^2 a / 2 (else from a zero increment)
+  /// Newton's starting point in dynamics (JSON "predictor": "auto" | "zero" | "extrapolated").
+  Predictor predictor = Predictor::automatic;
   LinearSolverType linear_solver = LinearSolverType::klu;
 };
 
