@@ -67,6 +67,9 @@ ResultFile::ResultFile(const std::string& path) : path_(path) {
   // The case JSON of a large scene exceeds the 64 KiB of a compact attribute: the 1.8 format
   // with dense attribute storage on the root group lifts the limit.
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+  // No file lock: ParaView, h5py and the scripts may read a running result (every flush leaves a
+  // consistent file; a reader sees the frames up to the last one, /time telling how many).
+  H5Pset_file_locking(fapl, false, true);
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_attr_phase_change(fcpl, 0, 0);
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
