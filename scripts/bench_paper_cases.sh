@@ -2,6 +2,7 @@
 # Wall time of each paper case on this machine (paper: 6.1 took ~20 s on a desktop).
 # Targets: 6.1 < 0.5 s, 6.2 < 2 min, each 10 s sieving run < 5 min on 2 cores.
 # Usage: scripts/bench_paper_cases.sh [--threads N] [case names...]   (default: all, 2 threads)
+# Each case's run log and result go to out/bench/; its cost line is printed under its time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${GIRAFFE:-build/bin/giraffe}
@@ -20,4 +21,5 @@ for c in "${cases[@]}"; do
   then status=ok; else status="rc=$?"; fi
   wall=$(echo "$(date +%s.%N) - $start" | bc)
   printf '%-28s %10.2f %8s  %s\n' "$c" "$wall" "$status" "$target"
+  grep '^cost:' "$out/$c.log" | sed 's/^/    /' || true  # Newton iterations, components, pairs
 done
