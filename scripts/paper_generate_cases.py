@@ -57,8 +57,9 @@ def grass():
                     "rod_rod": {"penalty": 1.46e6, "damping": 0}},
         "rods": rods,
         "solver": {"analysis": "dynamic",
+                   # modified Newton: to 3 ms, 26 % less CPU, the same state to 1e-11 m (README)
                    "newton": {"force_tolerance": 1e-8, "increment_tolerance": 1e-8,
-                              "max_iterations": 20}}})
+                              "max_iterations": 20, "reuse_factorization": True}}})
 
 
 def sieve(sample, shaken):
