@@ -74,7 +74,7 @@ def main():
     touch = np.flatnonzero(d["rod_contact"] > 0)
     if len(touch):
         print(f"rods touch each other in {len(touch)} of {len(t)} frames, first at t = {t[touch[0]]:.6g} s, "
-              f"largest rod-rod penalty energy {d['contact'].max():.4g} J")
+              f"largest rod-rod penalty energy {d['rod_contact'].max():.4g} J")
     else:
         print("rods never touch each other in the frames")
 
