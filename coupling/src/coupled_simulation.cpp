@@ -176,20 +176,26 @@ void CoupledSimulation::dem_substep(int k) {
     f_sub_[i] = extrapolate(f_str_[i], f_prev_[i]);
     m_sub_[i] = extrapolate(m_str_[i], m_prev_[i]);
   }
-  x_mid_ = p.position;  // scratch: positions before the substep
+  dem_step(f_sub_, m_sub_);
+}
+
+void CoupledSimulation::dem_step(const std::vector<Eigen::Vector3d>& f, const std::vector<Eigen::Vector3d>& m) {
+  const psy::ParticleStore& p = world_->particles();
+  x_mid_ = p.position;  // positions before the step (advance() compares them with the drift)
   predict_rotations();
-  world_->set_external_loads(f_sub_, m_sub_);
+  world_->set_external_loads(f, m);
   const double before = drag_power();
   {
     const ScopedSeconds timer(stats_.dem_seconds);
     world_->step();
   }
   drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
+  // trapezoidal work of the grain-rod loads: f_applied_ at the step's start, f at its end
   for (std::size_t i = 0; i < p.size(); ++i)
-    work_on_grains_ += 0.5 * (f_applied_[i] + f_sub_[i]).dot(p.position[i] - x_mid_[i]) +
-                       0.5 * (m_applied_[i] + m_sub_[i]).dot(rotation_[i]);
-  f_applied_ = f_sub_;
-  m_applied_ = m_sub_;
+    work_on_grains_ += 0.5 * (f_applied_[i] + f[i]).dot(p.position[i] - x_mid_[i]) +
+                       0.5 * (m_applied_[i] + m[i]).dot(rotation_[i]);
+  f_applied_ = f;
+  m_applied_ = m;
   check_grains();
 }
 
@@ -241,27 +247,15 @@ void CoupledSimulation::advance() {
   if (!groups_.empty()) solve_rods(t0, t1, grains);
   if (world_) {
     const psy::ParticleStore& p = world_->particles();
-    x_mid_ = p.position;
-    predict_rotations();
-    world_->set_external_loads(f_new_, m_new_);
-    const double before = drag_power();
-    {
-      const ScopedSeconds dem_timer(stats_.dem_seconds);
-      world_->step();
-    }
-    drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
+    dem_step(f_new_, m_new_);
     double mismatch = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      work_on_grains_ += 0.5 * (f_applied_[i] + f_new_[i]).dot(p.position[i] - x_mid_[i]) +
-                         0.5 * (m_applied_[i] + m_new_[i]).dot(rotation_[i]);
+    for (std::size_t i = 0; i < p.size(); ++i)
       mismatch = std::max(mismatch, (p.position[i] - x_end_[i]).norm() /
                                         (1.0 + (p.position[i] - x_mid_[i]).norm()));
-    }
     f_prev_.swap(f_str_);
     m_prev_.swap(m_str_);
-    f_str_ = f_applied_ = f_new_;
-    m_str_ = m_applied_ = m_new_;
-    check_grains();
+    f_str_ = f_new_;
+    m_str_ = m_new_;
     if (mismatch > 1e-9 && !warned_prediction_) {
       warned_prediction_ = true;
       if (!quiet_)

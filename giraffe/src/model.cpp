@@ -249,38 +249,45 @@ const std::vector<SupportReaction>& Model::reactions() const { return impl_->rea
 Energies Model::energies() const { return impl_->energy; }
 const ModelDef& Model::definition() const { return impl_->def; }
 
+bool Model::Impl::rods_at_rest(const std::vector<char>& in_rod, double horizon, double tol) const {
+  if (def.gravity.squaredNorm() > 0.0) return false;
+  for (std::size_t r = 0; r < rod_range.size(); ++r) {
+    if (!in_rod[r]) continue;
+    const NodeRange range = rod_range[r];
+    for (int i = range.first; i < range.first + range.count; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      if (v[k].norm() > tol || w[k].norm() > tol || acc[k].norm() > tol || wdot[k].norm() > tol) return false;
+    }
+  }
+  for (const LoadDef& load : def.loads) {
+    if (!in_rod[static_cast<std::size_t>(load.rod)] || (load.force.squaredNorm() == 0.0 && load.moment.squaredNorm() == 0.0)) continue;
+    // sampled over [t, t + horizon]: any non-zero value counts as active
+    for (int k = 0; k <= 8; ++k)
+      if (evaluate(load.history, t + horizon * k / 8.0) != 0.0) return false;
+  }
+  for (const SupportEntry& s : supports)
+    if (in_rod[static_cast<std::size_t>(s.rod)] && s.motion != nullptr && s.motion->amplitude.squaredNorm() > 0.0) return false;
+  return true;
+}
+
 bool Model::rod_at_rest(int rod, double horizon, double tol) const {
   const Impl& m = *impl_;
-  if (m.def.gravity.squaredNorm() > 0.0) return false;
   // the rod and every rod welded to it
-  std::vector<bool> group(m.rod_range.size(), false);
-  group.at(static_cast<std::size_t>(rod)) = true;
+  std::vector<char> group(m.rod_range.size(), 0);
+  group.at(static_cast<std::size_t>(rod)) = 1;
   for (bool grown = true; grown;) {
     grown = false;
     for (const WeldDef& weld : m.def.joints) {
       bool any = false;
       for (const auto& mem : weld.members) any = any || group[static_cast<std::size_t>(mem.rod)];
       for (const auto& mem : weld.members)
-        if (any && !group[static_cast<std::size_t>(mem.rod)]) grown = group[static_cast<std::size_t>(mem.rod)] = true;
+        if (any && !group[static_cast<std::size_t>(mem.rod)]) {
+          group[static_cast<std::size_t>(mem.rod)] = 1;
+          grown = true;
+        }
     }
   }
-  for (std::size_t r = 0; r < group.size(); ++r) {
-    if (!group[r]) continue;
-    const NodeRange range = m.rod_range[r];
-    for (int i = range.first; i < range.first + range.count; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      if (m.v[k].norm() > tol || m.w[k].norm() > tol || m.acc[k].norm() > tol || m.wdot[k].norm() > tol) return false;
-    }
-  }
-  for (std::size_t l = 0; l < m.def.loads.size(); ++l) {
-    const LoadDef& load = m.def.loads[l];
-    if (!group[static_cast<std::size_t>(load.rod)] || (load.force.squaredNorm() == 0.0 && load.moment.squaredNorm() == 0.0)) continue;
-    // sampled over [t, t + horizon]: any non-zero value counts as active
-    for (int k = 0; k <= 8; ++k)
-      if (evaluate(load.history, m.t + horizon * k / 8.0) != 0.0) return false;
-  }
-  for (const SupportEntry& s : m.supports)
-    if (group[static_cast<std::size_t>(s.rod)] && s.motion != nullptr && s.motion->amplitude.squaredNorm() > 0.0) return false;
+  if (!m.rods_at_rest(group, horizon, tol)) return false;
   for (const auto& pair : m.active_pairs)
     if (group[static_cast<std::size_t>(m.elements[static_cast<std::size_t>(pair[0])].rod)] ||
         group[static_cast<std::size_t>(m.elements[static_cast<std::size_t>(pair[1])].rod)])

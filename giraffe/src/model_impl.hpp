@@ -166,6 +166,8 @@ struct Model::Impl {
   std::unique_ptr<SolveSpace> whole;
   std::map<std::vector<int>, std::unique_ptr<SolveSpace>> component_spaces;
   std::vector<std::array<int, 2>> step_pairs;  ///< broad-phase pairs at the start of the step
+  int step_pairs_state = -1;      ///< step_count when step_pairs were found (committed positions of then)
+  double step_pairs_time = 0.0;   ///< and the time t then
   // --- energy bookkeeping (values at the last converged state)
   Energies energy;
   VectorXd last_load, last_extra_force, last_reaction_force, last_damping_force;
@@ -214,6 +216,9 @@ struct Model::Impl {
   /// True when the rods of `s` are at rest, unloaded and undriven over [t, t + horizon] and
   /// without gravity: nothing in the space changes, so its residual stays at its converged value.
   bool space_at_rest(const SolveSpace& s, double horizon) const;
+  /// The rods marked in `in_rod` are motionless (|v|, |omega|, |a|, |omega dot| <= tol), with no
+  /// gravity, no active load over [t, t + horizon] and no driven support (model.cpp).
+  bool rods_at_rest(const std::vector<char>& in_rod, double horizon, double tol) const;
 
   // solver.cpp
   NewtonStatus newton(SolveSpace& s, const ExternalContribution* extra, Assembly& a);

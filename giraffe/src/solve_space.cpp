@@ -5,8 +5,6 @@
 // solves, and a space at rest that nothing touches is not solved at all.
 #include "model_impl.hpp"
 
-#include "giraffe/history.hpp"
-
 #include <algorithm>
 #include <numeric>
 
@@ -95,25 +93,11 @@ std::vector<std::vector<int>> Model::Impl::components() const {
 }
 
 bool Model::Impl::space_at_rest(const SolveSpace& s, double horizon) const {
-  constexpr double tol = 1e-12;
-  if (def.gravity.squaredNorm() > 0.0) return false;
-  for (int i : s.nodes) {
-    const std::size_t k = static_cast<std::size_t>(i);
-    if (v[k].norm() > tol || w[k].norm() > tol || acc[k].norm() > tol || wdot[k].norm() > tol) return false;
-  }
-  for (int l : s.loads) {
-    const LoadDef& load = def.loads[static_cast<std::size_t>(l)];
-    if (load.force.squaredNorm() == 0.0 && load.moment.squaredNorm() == 0.0) continue;
-    for (int k = 0; k <= 8; ++k)  // sampled over [t, t + horizon]: any non-zero value counts
-      if (evaluate(load.history, t + horizon * k / 8.0) != 0.0) return false;
-  }
-  for (int k : s.supports) {
-    const MotionDef* motion = supports[static_cast<std::size_t>(k)].motion;
-    if (motion != nullptr && motion->amplitude.squaredNorm() > 0.0) return false;
-  }
   // contact candidates inside the space do not matter: every rod they join is at rest, so no gap
   // changes and no contact starts
-  return true;
+  std::vector<char> in_rod(rod_range.size(), 0);
+  for (int r : s.rods) in_rod[static_cast<std::size_t>(r)] = 1;
+  return rods_at_rest(in_rod, horizon, 1e-12);
 }
 
 }  // namespace giraffe

@@ -127,6 +127,8 @@ void Model::Impl::form_rayleigh(const SolveSpace& sp) {
 
 void Model::Impl::find_contact_pairs() {
   step_pairs.clear();
+  step_pairs_state = step_count;
+  step_pairs_time = t;
   if (!def.rod_rod.enabled) return;
   std::vector<Vector3d> centers(elements.size());
   std::vector<double> radii(elements.size());
@@ -561,7 +563,9 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
     }
   }
   form_rayleigh(sp);
-  if (sp.whole) find_contact_pairs();  // a component keeps the pairs that defined it
+  // the whole model searches at each substep's start (Model::step has searched at its own start);
+  // a component keeps the pairs that defined it
+  if (sp.whole && !(step_pairs_state == step_count && step_pairs_time == t_old)) find_contact_pairs();
   space_pairs(*this, sp);
   const Predictor predictor = def.solver.predictor;
   if (dynamic && (predictor == Predictor::extrapolated || (predictor == Predictor::automatic && h < kExtrapolationTransits * axial_transit_time))) {

@@ -2,6 +2,7 @@
 // two crossing rods pressed together vs a hand calculation, a rod tip sliding over another.
 #include "giraffe/model.hpp"
 #include "giraffe/rod_contact.hpp"
+#include "section_beam.hpp"
 
 #include <Eigen/Geometry>
 
@@ -43,18 +44,9 @@ void check_pair(const Vector12d& xv, const SegmentTips& tips, double c) {
   CHECK((p.k - kfd).norm() / p.k.norm() < 1e-6);
 }
 
-// Straight rod of 8 quadratic elements with EI, EA = GA = 1e4 EI and a contact radius.
+// Straight rod of 8 quadratic elements with EI and a contact radius (section_beam.hpp).
 RodDef beam(const Vector3d& from, const Vector3d& to, double ei, double radius) {
-  RodDef r;
-  r.nodes = straight_nodes(from, to, 8, ElementType::quadratic);
-  SectionDef s;
-  s.EI1 = s.EI2 = s.GJ = ei;
-  s.EA = s.GA1 = s.GA2 = 1e4 * ei;
-  s.rhoA = 1.0;
-  s.rhoI1 = s.rhoI2 = 1e-3;
-  s.radius = radius;
-  r.section = s;
-  return r;
+  return test::section_beam(from, to, 8, ei, radius, 1e-3);
 }
 
 }  // namespace

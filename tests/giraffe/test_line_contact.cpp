@@ -4,6 +4,7 @@
 // parallel cantilevers colliding without damping.
 #include "giraffe/line_contact.hpp"
 #include "giraffe/model.hpp"
+#include "section_beam.hpp"
 
 #include <Eigen/Geometry>
 
@@ -83,18 +84,9 @@ Vector12d tilted(double theta, double z0, double s) {
   return stack({c - e, c + e, Vector3d(-1, 0, 0), Vector3d(1, 0, 0)});
 }
 
-// Straight rod of `elements` quadratic elements with EI, EA = GA = 1e4 EI and a contact radius.
+// Straight rod of `elements` quadratic elements with EI and a contact radius (section_beam.hpp).
 RodDef beam(const Vector3d& from, const Vector3d& to, int elements, double ei, double radius) {
-  RodDef r;
-  r.nodes = straight_nodes(from, to, elements, ElementType::quadratic);
-  SectionDef s;
-  s.EI1 = s.EI2 = s.GJ = ei;
-  s.EA = s.GA1 = s.GA2 = 1e4 * ei;
-  s.rhoA = 1.0;
-  s.rhoI1 = s.rhoI2 = 1e-4;
-  s.radius = radius;
-  r.section = s;
-  return r;
+  return test::section_beam(from, to, elements, ei, radius, 1e-4);
 }
 
 }  // namespace

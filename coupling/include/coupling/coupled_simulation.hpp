@@ -131,7 +131,9 @@ class CoupledSimulation final : public psy::io::Simulation {
   };
 
   void build_rods(const giraffe::ModelDef& rods);
-  void dem_substep(int k);  // k-th of dem_substeps (the last is taken in advance()), with its work
+  void dem_substep(int k);  // k-th of dem_substeps (the last is taken in advance())
+  // One psy step ending with the grain-rod loads f, m; books their work and the drag.
+  void dem_step(const std::vector<Eigen::Vector3d>& f, const std::vector<Eigen::Vector3d>& m);
   // rotation_ = the rotation vectors psy's coming step will drift the grains by.
   void predict_rotations();
   void solve_rods(double t0, double t1, bool with_grains);
