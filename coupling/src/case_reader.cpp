@@ -187,7 +187,16 @@ giraffe::SolverDef read_solver(const JsonNode& node) {
     s.newton.moment_tolerance = nt->positive_or("moment_tolerance", s.newton.force_tolerance);
     s.newton.increment_tolerance = nt->positive_or("increment_tolerance", s.newton.increment_tolerance);
     s.newton.max_iterations = nt->positive_integer_or("max_iterations", s.newton.max_iterations);
-    s.newton.reuse_factorization = nt->boolean_or("reuse_factorization", s.newton.reuse_factorization);
+    if (auto r = nt->find("reuse_factorization")) {
+      if (!r->is_string() && !r->raw().is_boolean()) r->fail_expected("true, false or \"auto\"");
+      if (r->is_string()) {
+        r->one_of({"auto"});
+        s.newton.reuse_factorization = giraffe::ReuseFactorization::automatic;
+      } else {
+        s.newton.reuse_factorization =
+            r->boolean() ? giraffe::ReuseFactorization::always : giraffe::ReuseFactorization::never;
+      }
+    }
   }
   if (auto p = node.find("predictor")) {
     const std::string v = p->one_of({"auto", "zero", "extrapolated"});

@@ -10,6 +10,7 @@
 
 #include "coupling/grain_rod_contribution.hpp"
 #include "coupling/rod_groups.hpp"
+#include "coupling/thread_choice.hpp"
 
 namespace coupling {
 
@@ -56,6 +57,7 @@ void CoupledSimulation::count_rod_step(const giraffe::StepStatus& st) {
   stats_.components_solved += st.solved_components;
   stats_.components_skipped += st.skipped_components;
   stats_.cuts += st.cuts;
+  stats_.full_newton_retries += st.full_newton_retries;
 }
 
 CoupledSimulation::CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::World> grains,
@@ -406,6 +408,10 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   }
 }
 
+psy::io::ThreadChoice CoupledSimulation::threads_that_pay(int available) const {
+  return coupling::threads_that_pay(available, world_ ? world_->particles().size() : 0, def_.rods);
+}
+
 std::string CoupledSimulation::cost_summary() const {
   if (groups_.empty()) return {};
   const CouplingStats& c = stats_;
@@ -415,7 +421,8 @@ std::string CoupledSimulation::cost_summary() const {
   if (c.group_solves > 0) o << " (" << static_cast<double>(c.newton_iterations) / static_cast<double>(c.group_solves) << " per solve)";
   if (c.components_solved + c.components_skipped > 0)
     o << ", " << c.components_solved << " independent components solved, " << c.components_skipped << " skipped";
-  o << ", " << c.cuts << " step cuts";
+  o << ", " << c.factorizations << " LU factorisations, " << c.cuts << " step cuts";
+  if (c.full_newton_retries > 0) o << ", " << c.full_newton_retries << " modified-Newton solves redone with full Newton";
   if (stats_.active_contacts > 0) o << "; first grain-rod contact at t = " << stats_.first_contact_time << " s";
   if (world_ && steps_ > 0)
     o << "; grain-rod: " << static_cast<double>(c.candidate_pairs) / static_cast<double>(steps_) << " candidate pairs and "

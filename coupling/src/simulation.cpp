@@ -84,6 +84,11 @@ std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
     for (double r : world->particles().radius) r_min = std::min(r_min, r);
     for (const SpacingFinding& f : check_node_spacing(def.rods, r_min)) say(quiet, describe(f));
   }
+  if (rods && def.rods.solver.newton.reuse_factorization == giraffe::ReuseFactorization::automatic)
+    say(quiet, def.rods.solver.analysis == giraffe::Analysis::dynamic
+                   ? "solver.newton.reuse_factorization \"auto\": modified Newton (dynamics: the factorisation is kept "
+                     "while the residual contracts 5x per iteration; a solve that fails with it is redone with full Newton)"
+                   : "solver.newton.reuse_factorization \"auto\": full Newton (statics: load increments change the tangent)");
   return std::make_unique<CoupledSimulation>(def, std::move(world), law, dt, quiet);
 }
 

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
       d.rods.push_back(rod);
       d.loads.push_back({0, 2 * n, force, Eigen::Vector3d::Zero(), {}});
       d.solver.linear_solver = type;
-      d.solver.newton.reuse_factorization = reuse;
+      d.solver.newton.reuse_factorization = reuse ? giraffe::ReuseFactorization::always : giraffe::ReuseFactorization::never;
       Model m(d);
       int iters = 0, factors = 0;
       const int steps = 5;

@@ -221,8 +221,11 @@ struct Model::Impl {
   bool rods_at_rest(const std::vector<char>& in_rod, double horizon, double tol) const;
 
   // solver.cpp
-  NewtonStatus newton(SolveSpace& s, const ExternalContribution* extra, Assembly& a);
-  bool attempt(SolveSpace& s, double t_old, double t_new, double h, const ExternalContribution* extra, StepStatus& st);
+  /// `modified`: reuse the space's factorisation while it contracts (NewtonDef::reuse_factorization)
+  NewtonStatus newton(SolveSpace& s, const ExternalContribution* extra, Assembly& a, bool modified);
+  /// `full_newton`: a fresh tangent every iteration whatever NewtonDef::reuse_factorization says
+  bool attempt(SolveSpace& s, double t_old, double t_new, double h, const ExternalContribution* extra, StepStatus& st,
+               bool full_newton = false);
   void set_prescribed(const SolveSpace& s, double t_old, double t_new);
   void commit(SolveSpace& s, const Assembly& a, double h);
   /// Adds what the space's commits recorded (energies, active pairs) to the model and clears it.

@@ -159,7 +159,7 @@ void Model::Impl::find_contact_pairs() {
   }
 }
 
-NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* extra, Assembly& a) {
+NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* extra, Assembly& a, bool modified) {
   const NewtonDef& nd = def.solver.newton;
   NewtonStatus st;
   VectorXd rhs(sp.free_equations), delta(sp.free_equations);
@@ -180,7 +180,7 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
   }
   // modified Newton (NewtonDef::reuse_factorization): solve with the last factorisation while it
   // contracts fast; `fresh_needed` asks for a new tangent at the next iteration
-  bool fresh_needed = !nd.reuse_factorization || sp.reuse_excess >= kRefreshIterations;
+  bool fresh_needed = !modified || sp.reuse_excess >= kRefreshIterations;
   int since_factor = 0;  // solves with the newest factorisation of this Newton solve
   std::vector<std::pair<int, int>> key;
   using clock = std::chrono::steady_clock;
@@ -314,7 +314,7 @@ NewtonStatus Model::Impl::newton(SolveSpace& sp, const ExternalContribution* ext
     }
     // an old factorisation is kept while the energy norm contracts by kReuseContraction^2 per
     // iteration (linear rate kReuseContraction); otherwise the next iteration forms the tangent
-    fresh_needed = !nd.reuse_factorization ||
+    fresh_needed = !modified ||
                    (reuse && have_increment && st.energy_norm > kReuseContraction * kReuseContraction * energy_prev);
     energy_prev = st.energy_norm;
     for (int en : sp.equation_nodes)
@@ -547,7 +547,7 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
 }
 
 bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, const ExternalContribution* extra,
-                          StepStatus& st) {
+                          StepStatus& st, bool full_newton) {
   sp.dt = h;
   sp.t_trial = t_new;
   sp.load_scale = dynamic ? 1.0 : t_new;
@@ -582,13 +582,22 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
   }
   set_prescribed(sp, t_old, t_new);
   Assembly& a = sp.work;
-  st.newton = newton(sp, extra, a);
+  const ReuseFactorization reuse = def.solver.newton.reuse_factorization;
+  const bool modified = !full_newton && (reuse == ReuseFactorization::always ||
+                                         (reuse == ReuseFactorization::automatic && dynamic));
+  st.newton = newton(sp, extra, a, modified);
   st.iterations += st.newton.iterations;
   st.factorizations += st.newton.factorizations;
   st.assembly_seconds += st.newton.assembly_seconds;
   st.factor_seconds += st.newton.factor_seconds;
   if (!st.newton.converged) {
     for (int en : sp.equation_nodes) dq.segment<6>(6 * en).setZero();
+    // "auto": a modified solve that fails (an aged tangent far from the solution) is redone at
+    // once with full Newton, from the same start, before the step is cut
+    if (modified && reuse == ReuseFactorization::automatic && st.newton.factorizations < st.newton.iterations) {
+      ++st.full_newton_retries;
+      return attempt(sp, t_old, t_new, h, extra, st, true);
+    }
     return false;
   }
   compute_reactions(sp, a);
@@ -653,7 +662,11 @@ void size_predictors(Model::Impl& m) {
 void add_status(StepStatus& st, const StepStatus& part) {
   st.substeps += part.substeps;
   st.cuts += part.cuts;
+  st.full_newton_retries += part.full_newton_retries;
   st.iterations += part.iterations;
+  st.factorizations += part.factorizations;
+  st.assembly_seconds += part.assembly_seconds;
+  st.factor_seconds += part.factor_seconds;
   st.newton = part.newton;
 }
 
@@ -751,7 +764,11 @@ StepStatus Model::solve_static(int increments, const ExternalContribution* extra
     st.converged = inc.converged;
     st.substeps += inc.substeps;
     st.cuts += inc.cuts;
+    st.full_newton_retries += inc.full_newton_retries;
     st.iterations += inc.iterations;
+    st.factorizations += inc.factorizations;
+    st.assembly_seconds += inc.assembly_seconds;
+    st.factor_seconds += inc.factor_seconds;
     st.newton = inc.newton;
     st.message = inc.message;
   }

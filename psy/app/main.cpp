@@ -26,6 +26,9 @@ class GranularSimulation final : public Simulation {
   double time() const override { return world_.time(); }
   long steps() const override { return world_.steps(); }
   double dt() const override { return world_.dt(); }
+  ThreadChoice threads_that_pay(int available) const override {
+    return grain_threads(available, world_.particles().size());
+  }
 
   void describe_output(ResultFile& file) const override {
     describe_particle_output(file, world_.particles());

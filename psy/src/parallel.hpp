@@ -1,14 +1,15 @@
 #pragma once
-// Threading policy of psy's loops (internal). Loops over fewer items than this run on one
-// thread: a fork-join costs microseconds, more than a small system's whole stage. Results do
-// not depend on it: every loop writes per-item results in a fixed order.
+// Threading of psy's loops (internal; the cut-off is psy/threading.hpp). Results do not depend
+// on it: every loop writes per-item results in a fixed order.
 #include <cstddef>
 
 #include <omp.h>
 
+#include "psy/threading.hpp"
+
 namespace psy::detail {
 
-inline constexpr std::size_t min_parallel_items = 2048;
+using psy::min_parallel_items;
 
 // body(i) for i in [begin, end): statically scheduled over the threads when the range is long
 // enough, otherwise a plain loop. (A region with a false `if` clause is still entered: libgomp

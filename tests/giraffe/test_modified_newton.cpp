@@ -110,8 +110,9 @@ TEST_CASE("modified Newton on a welded screen: full-Newton solution with few fac
   d.solver.newton.increment_tolerance = 1e-6;  // the sieve cases' tolerances
   const int steps = 120;
   const double dt = 1e-3;
+  d.solver.newton.reuse_factorization = giraffe::ReuseFactorization::never;
   const Run full = run(d, steps, dt);
-  d.solver.newton.reuse_factorization = true;
+  d.solver.newton.reuse_factorization = giraffe::ReuseFactorization::always;
   const Run mod = run(d, steps, dt);
   INFO("full Newton: " << full.iterations << " iterations, " << full.factorizations << " LUs; modified: "
                        << mod.iterations << " iterations, " << mod.factorizations << " LUs");

@@ -68,9 +68,10 @@ TEST_CASE("parallel assembly gives bitwise identical results for any thread coun
 
 TEST_CASE("modified Newton reuses the factorisation and reaches the full-Newton solution", "[giraffe][solver]") {
   ModelDef d = skew_cantilever(20, 0.1);
+  d.solver.newton.reuse_factorization = giraffe::ReuseFactorization::never;
   int f_full = 0, i_full = 0, f_mod = 0, i_mod = 0;
   const std::vector<Vector3d> full = run(d, 20, 1e-5, &f_full, &i_full);
-  d.solver.newton.reuse_factorization = true;
+  d.solver.newton.reuse_factorization = giraffe::ReuseFactorization::always;
   const std::vector<Vector3d> mod = run(d, 20, 1e-5, &f_mod, &i_mod);
   INFO("full Newton: " << i_full << " iterations, " << f_full << " LUs; modified: " << i_mod << " iterations, "
                        << f_mod << " LUs");
@@ -206,4 +207,49 @@ TEST_CASE("round-off acceptance: a free rod flying at constant velocity", "[gira
   for (int i = 0; i < m.node_count(); ++i) worst = std::max(worst, (m.velocity(i) - v0).norm() / v0.norm());
   INFO("max |v - v0| / |v0| = " << worst);
   CHECK(worst <= 1e-12);
+}
+
+TEST_CASE("reuse_factorization auto: modified Newton in dynamics, full Newton in statics, a failing "
+          "modified solve redone with full Newton before any cut-back", "[giraffe][solver][modified_newton]") {
+  // dynamics: the factorisation is kept across steps
+  ModelDef d = skew_cantilever(20, 0.1);
+  REQUIRE(d.solver.newton.reuse_factorization == ReuseFactorization::automatic);  // the default
+  int f_auto = 0, i_auto = 0;
+  run(d, 20, 1e-5, &f_auto, &i_auto);
+  INFO("auto, dynamics: " << i_auto << " iterations, " << f_auto << " LUs");
+  CHECK(f_auto < i_auto / 3);
+
+  // statics: a fresh tangent every iteration (large load increments change it too much)
+  ModelDef s = skew_cantilever(20, 0.1);
+  s.solver.analysis = Analysis::static_analysis;
+  s.gravity.setZero();
+  s.loads[0].force = Vector3d(20.0, -10.0, 5.0);
+  Model ms(s);
+  const StepStatus sst = ms.solve_static(4);
+  REQUIRE(sst.converged);
+  CHECK(sst.factorizations == sst.iterations);
+
+  // a Newton budget that modified Newton cannot meet but full Newton can: "always" cuts the step,
+  // "auto" redoes the solve with full Newton and takes the step whole
+  ModelDef t = skew_cantilever(20, 0.1);
+  t.loads[0].force = Vector3d(200.0, -100.0, 50.0);
+  t.solver.newton.max_iterations = 4;
+  const auto run_cuts = [](const ModelDef& def, int& cuts, int& retries) {
+    Model m(def);
+    for (int k = 0; k < 10; ++k) {
+      const StepStatus st = m.step(2e-5);
+      INFO(st.message);
+      REQUIRE(st.converged);
+      cuts += st.cuts;
+      retries += st.full_newton_retries;
+    }
+  };
+  int cuts_auto = 0, retries_auto = 0, cuts_always = 0, retries_always = 0;
+  run_cuts(t, cuts_auto, retries_auto);
+  t.solver.newton.reuse_factorization = ReuseFactorization::always;
+  run_cuts(t, cuts_always, retries_always);
+  INFO("auto: " << cuts_auto << " cuts, " << retries_auto << " full-Newton retries; always: " << cuts_always << " cuts");
+  CHECK(retries_always == 0);
+  CHECK(retries_auto > 0);
+  CHECK(cuts_auto < cuts_always);
 }

@@ -74,6 +74,7 @@ struct CouplingStats {
   long components_solved = 0;    // independent rod components solved inside the group solves
   long components_skipped = 0;   // components at rest and untouched (not solved)
   long cuts = 0;                 // step halvings in giraffe
+  long full_newton_retries = 0;  // ReuseFactorization::automatic: failed modified solves redone with full Newton
   double first_contact_time = 0.0;  // [s] end of the first step with a grain-rod contact
   double step_seconds = 0.0;         // whole host steps (advance)
   double step_cpu_seconds = 0.0;     // their process CPU time (all threads, spin-waits included)
@@ -100,6 +101,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   void describe_output(psy::io::ResultFile& file) const override;
   void write_frame(psy::io::ResultFile& file) const override;
   std::string cost_summary() const override;
+  psy::io::ThreadChoice threads_that_pay(int available) const override;
 
   SystemEnergy energy() const;
   const CouplingStats& stats() const { return stats_; }

@@ -38,6 +38,7 @@ struct StepStatus {
   bool converged = false;  ///< false: the model stays at its last converged (sub)step, time() tells where
   int substeps = 0;        ///< converged substeps (1 without cut-back)
   int cuts = 0;            ///< number of halvings
+  int full_newton_retries = 0;  ///< ReuseFactorization::automatic: modified solves that failed and were redone with full Newton
   int iterations = 0;      ///< Newton iterations over all attempts
   int solved_components = 0;   ///< independent components solved (Model::step; 0: one solve of the whole model)
   int skipped_components = 0;  ///< components at rest that nothing touched (not solved)

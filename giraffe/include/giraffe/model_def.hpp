@@ -146,6 +146,15 @@ struct NewmarkDef {
   std::optional<double> rho_inf; ///< spectral radius at infinite frequency, in [0, 1]
 };
 
+/// JSON solver.newton.reuse_factorization: false (full Newton: a fresh tangent every iteration),
+/// true (modified Newton, see NewtonDef), or "auto" (the default): modified Newton in dynamics,
+/// where the Newmark matrix is dominated by M / (beta h^2) and barely changes from step to step
+/// (measured, one thread: 6.1 0.95 -> 0.47 s CPU, 13_damping_calibration 0.31 -> 0.23 s, the
+/// sieve screen ~10x in the rod solve), with a failing modified solve redone at once with full
+/// Newton before the step is cut; full Newton in statics, whose load increments change the
+/// tangent far more (the 45-degree bend: 61 -> 128 iterations and 17 cut-backs when reused).
+enum class ReuseFactorization { never, always, automatic };
+
 /// JSON: solver.newton.{..}. Convergence (design note §10): relative force AND moment residual
 /// norms, AND relative displacement AND rotation increment norms. The force reference is the
 /// largest of the internal, inertial, external and coupling force norms (moments alike), floored
@@ -164,9 +173,8 @@ struct NewtonDef {
   /// better); a slower iteration makes the next one form and factorise the tangent, and so does
   /// the start of a step once the old tangent has cost about 10 iterations more, summed over the
   /// steps since, than the step right after its factorisation (solver.cpp). The acceptance tests
-  /// are those of full Newton. Off by default: it pays only where the tangent barely changes
-  /// (stiff, nearly linear rods such as the sieve screen), see scripts/bench_rod_newton.sh.
-  bool reuse_factorization = false;
+  /// are those of full Newton. See ReuseFactorization for the choice.
+  ReuseFactorization reuse_factorization = ReuseFactorization::automatic;
 };
 
 /// JSON: solver.{analysis, increments, min_dt, max_rotation_increment, linear_solver, newmark, newton}.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -9,6 +10,7 @@
 
 #include "psy/io/command_line.hpp"
 #include "psy/io/progress.hpp"
+#include "psy/threading.hpp"
 
 namespace psy::io {
 
@@ -53,6 +55,14 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   progress.finish(sim.steps(), file.path(), status);
 }
 
+ThreadChoice grain_threads(int available, std::size_t grains) {
+  const std::string n = std::to_string(grains) + (grains == 1 ? " grain" : " grains");
+  if (available > 1 && psy::grains_pay_for_threads(grains)) return {available, n + " share psy's loops"};
+  if (available == 1) return {1, "one core"};
+  return {1, n + (grains == 1 ? " is" : " are") + " too few to share psy's loops (more than " +
+                 std::to_string(2 * psy::min_parallel_items) + " pay)"};
+}
+
 int run_program(int argc, const char* const* argv, const std::string& program,
                 const std::string& purpose, const SimulationFactory& factory) {
   CommandLine cl;
@@ -89,6 +99,13 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     file.set_attribute("case_file", cl.case_file);
     file.set_attribute("code_version", code_version());
     file.set_attribute("description", input.run.description);
+    if (cl.threads == 0 && std::getenv("OMP_NUM_THREADS") == nullptr) {
+      const ThreadChoice choice = sim->threads_that_pay(omp_get_max_threads());
+      omp_set_num_threads(choice.threads);
+      if (!cl.quiet)
+        std::cerr << program << ": threads: " << choice.threads << " (auto: " << choice.reason
+                  << "; --threads N overrides)\n";
+    }
     sim->describe_output(file);
     file.begin_frames();
     if (!cl.quiet) {

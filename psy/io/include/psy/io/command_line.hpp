@@ -17,7 +17,7 @@ struct CommandLine {
   std::string case_file;
   std::string output;                  // -o/--output; empty -> the case's /output/file
   std::vector<std::string> overrides;  // --set /json/pointer=value, in order
-  int threads = 0;                     // --threads N; 0 -> OpenMP's default
+  int threads = 0;                     // --threads N; 0 -> Simulation::threads_that_pay
   bool quiet = false;                  // --quiet: no progress, only errors and the summary
   bool check = false;                  // --check: read and validate the case, run nothing
   bool help = false, version = false;

@@ -18,6 +18,16 @@ class RunFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// How many OpenMP threads a run uses by default, and why (printed at the start of the run).
+struct ThreadChoice {
+  int threads = 1;
+  std::string reason;
+};
+
+// The grains' share of the choice: all of `available` where psy's loops have work to share
+// (psy::grains_pay_for_threads), else one.
+ThreadChoice grain_threads(int available, std::size_t grains);
+
 // A simulation as the time loop sees it.
 class Simulation {
  public:
@@ -33,6 +43,9 @@ class Simulation {
   // One line on what the run cost beyond wall time (solver counters), printed after the run
   // and stored as the root attribute "cost"; empty: none.
   virtual std::string cost_summary() const { return {}; }
+  // The threads that pay for this run's work per step, of `available` (used when neither
+  // --threads nor OMP_NUM_THREADS is given; results are bit-identical for any count).
+  virtual ThreadChoice threads_that_pay(int available) const = 0;
 };
 
 struct CaseInput {
