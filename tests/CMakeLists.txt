@@ -28,3 +28,7 @@ endforeach()
 add_test(NAME cases_schema_and_parser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cases.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cases_schema_and_parser PROPERTIES LABELS cli)
+# scripts/study.py: a small dt sweep with runs that stop, rows and fitted orders checked.
+add_test(NAME cli_study
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_study.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(cli_study PROPERTIES LABELS cli)
