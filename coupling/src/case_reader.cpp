@@ -1,6 +1,7 @@
 #include "coupling/case_reader.hpp"
 
 #include <map>
+#include <numbers>
 
 namespace coupling {
 
@@ -129,12 +130,22 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
                     : giraffe::ElementType::quadratic;
   const bool quadratic = rod.element == giraffe::ElementType::quadratic;
   if (node.has("nodes")) {
-    if (node.has("from") || node.has("to") || node.has("elements"))
+    if (node.has("from") || node.has("to") || node.has("elements") || node.has("arc"))
       node.fail("give either \"nodes\" or \"from\"/\"to\"/\"elements\", not both");
     const JsonNode nodes = node.at("nodes");
     for (const JsonNode& x : nodes.items(quadratic ? 3 : 2)) rod.nodes.push_back(x.vec3());
     if (quadratic && rod.nodes.size() % 2 == 0)
       nodes.fail_expected("an odd number of nodes for quadratic elements (mid-nodes included)");
+  } else if (auto arc = node.find("arc")) {
+    if (node.has("to")) node.fail("give either \"to\" or \"arc\", not both");
+    const psy::Vec3 from = node.at("from").vec3();
+    const psy::Vec3 center = arc->at("center").vec3();
+    const psy::Vec3 axis = arc->at("axis").unit_vec3();
+    if (!((from - center).cross(axis).norm() > 0.0))
+      arc->at("center").fail_expected("a centre off the axis line through \"from\"");
+    const double angle = arc->at("angle").positive() * std::numbers::pi / 180.0;
+    rod.nodes = giraffe::arc_nodes(from, center, axis, angle, node.at("elements").positive_integer(),
+                                   rod.element);
   } else {
     const psy::Vec3 from = node.at("from").vec3();
     const psy::Vec3 to = node.at("to").vec3();

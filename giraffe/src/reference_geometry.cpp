@@ -21,6 +21,13 @@ std::vector<Vector3d> straight_nodes(const Vector3d& from, const Vector3d& to, i
   return nodes;
 }
 
+std::vector<Vector3d> arc_nodes(const Vector3d& from, const Vector3d& center, const Vector3d& axis,
+                               double angle, int elements, ElementType type) {
+  std::vector<Vector3d> nodes = straight_nodes(Vector3d::Zero(), Vector3d::UnitX(), elements, type);
+  for (Vector3d& x : nodes) x = center + Eigen::AngleAxisd(angle * x.x(), axis) * (from - center);
+  return nodes;
+}
+
 std::vector<Matrix3d> nodal_triads(const std::vector<Vector3d>& nodes, ElementType type,
                                    const std::optional<Vector3d>& hint) {
   const int per = type == ElementType::linear ? 1 : 2;

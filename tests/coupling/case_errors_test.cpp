@@ -2,7 +2,9 @@
 // and what was found. The corpus is tests/data/broken_cases.json.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
+#include <numbers>
 
 #include "coupling/case_reader.hpp"
 #include "psy/io/scene_reader.hpp"
@@ -82,4 +84,27 @@ TEST_CASE("command-line overrides (--set) replace values by JSON pointer before 
   CHECK(doc.json()["output"]["file"].get<std::string>() == "sweep.h5");
   CHECK_THROWS_AS(doc.apply_override("time/dt=1"), CaseError);
   CHECK_THROWS_AS(doc.apply_override("/time/dt"), CaseError);
+}
+
+TEST_CASE("a rod along an arc: nodes on the circle, equally spaced, mid-nodes included", "[io]") {
+  // The 45-degree bend of cases/12_bathe_bend: radius 100 about (0, 100, 0), axis z.
+  const std::string text = R"({"solver": {"analysis": "static"},
+    "rods": [{"from": [0, 0, 0], "arc": {"center": [0, 100, 0], "axis": [0, 0, 2], "angle": 45},
+              "elements": 8, "element": "quadratic",
+              "section": {"EA": 1, "GA": 1, "EI": 1, "GJ": 1, "rhoA": 1, "rhoI": 1, "radius": 1}}]})";
+  Document doc = Document::from_text(text, "arc.json");
+  const psy::io::RunDef run = psy::io::read_run(doc.root(), doc.file());
+  const coupling::CaseDef c = coupling::read_case(doc.root(), run);
+  const auto& nodes = c.rods.rods.at(0).nodes;
+  REQUIRE(nodes.size() == 17);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const double phi = std::numbers::pi / 4.0 * static_cast<double>(i) / 16.0;
+    CHECK((nodes[i] - Eigen::Vector3d(100 * std::sin(phi), 100 * (1 - std::cos(phi)), 0)).norm() < 1e-12);
+  }
+  Document both = Document::from_text(
+      R"({"time": {"end": 1}, "rods": [{"from": [0, 0, 0], "to": [1, 0, 0], "elements": 2,
+          "arc": {"center": [0, 1, 0], "axis": [0, 0, 1], "angle": 90}, "material": "m", "diameter": 1}]})",
+      "both.json");
+  CHECK_THROWS_WITH(coupling::read_case(both.root(), psy::io::read_run(both.root(), both.file())),
+                    Catch::Contains("give either \"to\" or \"arc\", not both"));
 }

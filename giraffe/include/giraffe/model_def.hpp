@@ -106,6 +106,13 @@ struct RodDef {
 std::vector<Eigen::Vector3d> straight_nodes(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                                             int elements, ElementType type);
 
+/// Nodes of a circular arc: `from` rotated about the line through `center` along the unit
+/// vector `axis` by angles 0 .. `angle` [rad], equally spaced (mid-nodes included for quadratic
+/// elements). JSON "from", "arc": {"center", "axis", "angle" [deg]}, "elements".
+std::vector<Eigen::Vector3d> arc_nodes(const Eigen::Vector3d& from, const Eigen::Vector3d& center,
+                                       const Eigen::Vector3d& axis, double angle, int elements,
+                                       ElementType type);
+
 /// Rigid joint: all members share position and rotation (same equations). The member nodes
 /// must coincide in the reference configuration. JSON: joints[].weld = [{"rod", "node"}, ..].
 struct WeldDef {
