@@ -19,6 +19,8 @@ Quantities, named by the result layout (README "Result files"):
   supports/reaction:S:C        component C (0-5: force x y z, moment x y z) of support S
   energy/total                 the drift |E(t) - E0| / |E0| (needs no reference)
   any dataset with indices after the frame axis (energy/kinetic, ...); Q@end: the end value only.
+  FILE.py:FUNCTION             FUNCTION(result path) -> (times, values, ...), e.g.
+                               scripts/sieve_retained.py:retained (the retained fraction)
 
 Error of a quantity against its reference:
   history: max over the output frames both runs have (same time) of |q(t) - q_ref(t)|
@@ -49,6 +51,7 @@ against the swept value, the fitted slope in the legend); result files in DIR/ru
 """
 import argparse
 import csv
+import importlib.util
 import json
 import math
 import os
@@ -97,6 +100,14 @@ class Quantity:
         self.name = text
         self.at_end = text.endswith("@end")
         spec = text[:-4] if self.at_end else text
+        self.function = None
+        if ".py:" in spec:  # FILE.py:FUNCTION, a quantity computed from the result file
+            file_name, function = spec.rsplit(":", 1)
+            loader = importlib.util.spec_from_file_location("quantity_module", file_name)
+            module = importlib.util.module_from_spec(loader)
+            loader.loader.exec_module(module)
+            self.function = getattr(module, function)
+            spec = "derived"
         parts = spec.split(":")
         self.dataset = parts[0]
         self.indices = tuple(int(p) for p in parts[1:])
@@ -104,6 +115,9 @@ class Quantity:
 
     def series(self, path):
         """(times, values[F, components]) of this quantity in a result file."""
+        if self.function:
+            times, values = self.function(path)[:2]
+            return np.asarray(times, float), np.asarray(values, float).reshape(len(times), -1)
         with h5py.File(path, "r") as f:
             times = f["time"][:]
             if self.dataset not in f:
@@ -215,40 +229,48 @@ def fitted_slope(xs, ys):
 
 
 def plot(rows, quantities, families, out):
+    """work_precision.png: a panel per quantity; convergence.png: a row per quantity and a
+    column per swept pointer. Stopped, failed and blown-up runs: red crosses."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    n = len(quantities)
-    fig, axes = plt.subplots(1, n, figsize=(5.2 * n, 4.2), squeeze=False)
-    fig2, axes2 = plt.subplots(1, n, figsize=(5.2 * n, 4.2), squeeze=False)
+    swept_pointers = list(dict.fromkeys(swept for _, swept in families))
+    n, m = len(quantities), len(swept_pointers)
+    fig, axes = plt.subplots(1, n, figsize=(5.4 * n, 4.4), squeeze=False)
+    fig2, axes2 = plt.subplots(n, m, figsize=(5.4 * m, 4.2 * n), squeeze=False)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, q in enumerate(quantities):
-        ax, ax2 = axes[0][k], axes2[0][k]
-        for name, swept in families:
+        key = "error:" + q.name
+        ax = axes[0][k]
+        for c, (name, swept) in enumerate(families):
+            colour = colours[c % len(colours)]
+            ax2 = axes2[k][swept_pointers.index(swept)]
             mine = [r for r in rows if r["family"] == name]
-            good = [r for r in mine if r["outcome"] == "completed" and r["error:" + q.name] > 0]
-            bad = [r for r in mine if r["outcome"] != "completed"]
-            xs = [r["cpu_s"] for r in good]
-            ys = [r["error:" + q.name] for r in good]
-            line, = ax.loglog(xs, ys, "o-", label=name)
+            good = [r for r in mine if r["outcome"] == "completed" and r[key] > 0]
+            ys = [r[key] for r in good]
+            ax.loglog([r["cpu_s"] for r in good], ys, "o-", color=colour, label=name)
             hs = [abs(number(r[swept])) for r in good]
-            slope = fitted_slope(hs, ys)
-            ax2.loglog(hs, ys, "o-", color=line.get_color(),
-                       label="%s (%s): slope %.2f" % (name, swept, slope))
-            for r in bad:
-                e = r["error:" + q.name]
-                y = e if math.isfinite(e) and e > 0 else (max(ys) if ys else 1.0)
+            ax2.loglog(hs, ys, "o-", color=colour, label="%s: slope %.2f" % (name, fitted_slope(hs, ys)))
+            top = max([r[key] for r in rows if math.isfinite(r[key]) and r[key] > 0] or [1.0])
+            for r in mine:
+                if r["outcome"] == "completed":
+                    continue
+                e = r[key]
+                y = e if math.isfinite(e) and 0 < e <= top else top
                 ax.loglog([r["cpu_s"]], [y], "x", color="red", ms=9)
                 ax2.loglog([abs(number(r[swept]))], [y], "x", color="red", ms=9)
         ax.set_xlabel("CPU time [s]")
         ax.set_ylabel("error of " + q.name)
-        ax2.set_xlabel("swept value")
-        ax2.set_ylabel("error of " + q.name)
-        for a in (ax, ax2):
-            a.grid(True, which="both", alpha=0.3)
+        for j, swept in enumerate(swept_pointers):
+            axes2[k][j].set_xlabel(swept)
+            axes2[k][j].set_ylabel("error of " + q.name)
+    for a in list(axes.flat) + list(axes2.flat):
+        a.grid(True, which="both", alpha=0.3)
+        if a.lines:
             a.legend(fontsize=7)
     if any(r["outcome"] != "completed" for r in rows):
-        fig.suptitle("red x: stopped, failed or blown-up run", fontsize=8)
+        fig.suptitle("red x: stopped, failed or blown-up run (at its error, or at the top)", fontsize=8)
     fig.tight_layout()
     fig2.tight_layout()
     fig.savefig(os.path.join(out, "work_precision.png"), dpi=120)
@@ -266,7 +288,7 @@ def parse_arguments(argv):
     p.add_argument("--family", nargs="+", action="append", metavar=("NAME", "PTR=VALUE"),
                    help="a named set of overrides, its own curve (repeatable)")
     p.add_argument("--quantity", action="append", required=True, help="quantity of interest (repeatable)")
-    p.add_argument("--reference", default="finest")
+    p.add_argument("--reference", default="finest", help="finest, richardson, FILE.h5 or a JSON value")
     p.add_argument("--repeat", type=int, default=1, help="runs per point; costs are the median")
     p.add_argument("--jobs", type=int, default=1, help="runs at once (1 for timings)")
     p.add_argument("--set", action="append", default=[], metavar="PTR=VALUE", help="override for every run")

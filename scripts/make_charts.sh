@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# Regenerate the speed-against-accuracy charts (issue 10), each beside its case: NAME.csv (the
+# rows scripts/study.py wrote), NAME_work_precision.png, NAME_convergence.png. Not run in CI.
+#
+# Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3
+#                                            (default: all; about 25 min on one free core)
+# Env:   REPEAT (default 3: costs are the median of 3 runs), BUILD_DIR (default build).
+# Every run is serial (--jobs 1, --threads 1): the cost charted is CPU seconds (user + sys) of
+# the child process, which a shared machine disturbs far less than wall time.
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD_DIR=${BUILD_DIR:-$ROOT/build}
+BIN=$BUILD_DIR/bin
+REPEAT=${REPEAT:-3}
+CHARTS=("$@")
+[ ${#CHARTS[@]} -eq 0 ] && CHARTS=(hertz elastica bend vibration 6.1 6.2 6.3)
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+export OMP_WAIT_POLICY=passive
+
+cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD_DIR" --target psy_exe giraffe_exe -j2 >/dev/null
+
+# study CASE_DIR NAME STUDY_ARGS...: one study, its CSV and charts copied beside the case.
+study() {
+  local dir=$ROOT/$1 name=$2
+  echo "== $1/$name"
+  shift 2
+  /usr/bin/python3 "$ROOT/scripts/study.py" "$dir/case.json" --bin "$BIN" --repeat "$REPEAT" \
+    --jobs 1 --out "$WORK/$name" "$@"
+  cp "$WORK/$name/study.csv" "$dir/$name.csv"
+  cp "$WORK/$name/work_precision.png" "$dir/${name}_work_precision.png"
+  cp "$WORK/$name/convergence.png" "$dir/${name}_convergence.png"
+}
+
+# reference CASE_DIR NAME OVERRIDES...: one fine giraffe run, the reference of a study.
+reference() {
+  local case=$ROOT/$1/case.json out=$WORK/$2.h5
+  shift 2
+  local sets=()
+  for o in "$@"; do sets+=(--set "$o"); done
+  echo "== reference $out: $*"
+  "$BIN/giraffe" --quiet --threads 1 "${sets[@]}" -o "$out" "$case" >/dev/null
+}
+
+for chart in "${CHARTS[@]}"; do
+  case $chart in
+    hertz)  # psy against LIGGGHTS, dt = t_c/5 .. t_c/500, closed-form Hertz reference
+      /usr/bin/python3 "$ROOT/scripts/chart_hertz_impact.py" --repeat "$REPEAT" ;;
+    elastica)  # tip against the extensible, shearable elastica; 2- and 3-node elements
+      study cases/10_elastica elements --sweep /rods/0/elements=1,2,4,8,16,32,64,128 \
+        --family 3-node /rods/0/element=quadratic --family 2-node /rods/0/element=linear \
+        --quantity rods/position:-1@end \
+        --reference "$(/usr/bin/python3 "$ROOT/scripts/reissner_tip.py" "$ROOT/cases/10_elastica/case.json")" ;;
+    bend)  # 45-degree bend, tip against Richardson of the three finest 3-node meshes
+      study cases/12_bathe_bend elements --sweep /rods/0/elements=1,2,4,8,16,32,64,128 \
+        --family 3-node /rods/0/element=quadratic --family 2-node /rods/0/element=linear \
+        --quantity rods/position:-1@end --reference richardson ;;
+    vibration)  # trapezoidal Newmark against generalized-alpha, reference Richardson
+      study cases/14_cantilever_vibration dt \
+        --sweep /time/dt=2e-3,1e-3,5e-4,2.5e-4,1.25e-4,6.25e-5,3.125e-5 \
+        --family trapezoidal --family "alpha 0.9" /solver/newmark/rho_inf=0.9 \
+        --family "alpha 0.5" /solver/newmark/rho_inf=0.5 \
+        --quantity rods/position:-1 --quantity energy/total --reference richardson ;;
+    6.1)  # grain velocity history and base reaction; the dt families against a run at dt/64
+      # on the same mesh (the time-integration error), the meshes against the finest mesh
+      reference cases/paper/6.1_elastic ref61 /time/dt=6.25e-8 /solver/newton/reuse_factorization=false
+      study cases/paper/6.1_elastic dt --reference "$WORK/ref61.h5" \
+        --sweep /time/dt=4e-6,2e-6,1e-6,5e-7,2.5e-7,1.25e-7 \
+        --family "modified Newton" /solver/newton/reuse_factorization=true \
+        --family "full Newton" /solver/newton/reuse_factorization=false \
+        --family "dem_substeps at dt 4e-6" /time/dt=4e-6 /coupling/dem_substeps=1,2,4 \
+        --quantity particles/velocity:0 --quantity supports/reaction:0:1
+      study cases/paper/6.1_elastic elements --sweep /rods/0/elements=5,10,20,40,80 \
+        --set /time/dt=2.5e-7 --quantity particles/velocity:0 --quantity supports/reaction:0:1 ;;
+    6.2)  # a 5 ms window (first hit at 0.63 ms): bead kinetic energy, the total energy's drift
+      study cases/paper/6.2_grass dt --set /time/end=0.005 --repeat 1 \
+        --sweep /time/dt=4e-6,2e-6,1e-6,5e-7 \
+        --family dt --family "dem_substeps at dt 4e-6" /time/dt=4e-6 /coupling/dem_substeps=1,2,4 \
+        --quantity energy/grain_kinetic --quantity energy/total ;;
+    6.3)  # the small screen (6 x 6 voids, 108 grains, 2 s): the retained fraction's history
+      study cases/paper/6.3_sieve_small_shaken_sample1 dt --repeat 1 \
+        --sweep /time/dt=2e-3,1e-3,5e-4,2.5e-4 \
+        --family "dem_substeps 4" /coupling/dem_substeps=4 \
+        --family "dem_substeps at dt 1e-3" /time/dt=1e-3 /coupling/dem_substeps=1,2,4,8 \
+        --quantity "$ROOT/scripts/sieve_retained.py:retained" --quantity energy/total ;;
+    *) echo "unknown chart $chart" >&2; exit 2 ;;
+  esac
+done
