@@ -17,6 +17,7 @@ CHARTS=("$@")
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 export OMP_WAIT_POLICY=passive
+cd "$ROOT"  # quantities name scripts by relative paths (they are the CSV's column names)
 
 cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD_DIR" --target psy_exe giraffe_exe -j2 >/dev/null
@@ -83,7 +84,8 @@ for chart in "${CHARTS[@]}"; do
         --sweep /time/dt=2e-3,1e-3,5e-4,2.5e-4 \
         --family "dem_substeps 4" /coupling/dem_substeps=4 \
         --family "dem_substeps at dt 1e-3" /time/dt=1e-3 /coupling/dem_substeps=1,2,4,8 \
-        --quantity "$ROOT/scripts/sieve_retained.py:retained" --quantity energy/total ;;
+        --quantity scripts/sieve_retained.py:retained --quantity scripts/sieve_retained.py:retained@end \
+        --quantity energy/total ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
   esac
 done

@@ -17,7 +17,9 @@ Quantities, named by the result layout (README "Result files"):
   particles/position:I, particles/velocity:I, particles/angular_velocity:I   grain I's history
   rods/position:NODE, rods/velocity:NODE, rods/rotation:NODE                  rod node's history
   supports/reaction:S:C        component C (0-5: force x y z, moment x y z) of support S
-  energy/total                 the drift |E(t) - E0| / |E0| (needs no reference)
+  energy/total                 the drift |E(t) - E0| / |E0| (needs no reference; over the
+                               largest kinetic energy where that is larger: a scene that
+                               starts at rest under gravity has E0 = 0)
   any dataset with indices after the frame axis (energy/kinetic, ...); Q@end: the end value only.
   FILE.py:FUNCTION             FUNCTION(result path) -> (times, values, ...), e.g.
                                scripts/sieve_retained.py:retained (the retained fraction)
@@ -126,8 +128,11 @@ class Quantity:
         values = data[(slice(None),) + self.indices]
         values = values.reshape(len(times), -1).astype(float)
         if self.drift:
+            with h5py.File(path, "r") as f:
+                kinetic = f["energy/kinetic"][: len(times)] if "energy/kinetic" in f else np.zeros(1)
             e0 = values[0, 0] if len(values) else 0.0
-            values = np.abs(values - e0) / (abs(e0) if e0 != 0 else 1.0)
+            scale = max(abs(e0), float(np.max(np.abs(kinetic))) if len(kinetic) else 0.0) or 1.0
+            values = np.abs(values - e0) / scale
         return times, values
 
 
