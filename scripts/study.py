@@ -169,9 +169,9 @@ class Reference:
 
     def error(self, k, q, path):
         times, values = q.series(path)
+        if len(values) == 0:
+            return float("nan")
         if q.drift:
-            if len(values) == 0:
-                return float("nan")
             return float(values[-1, 0] if q.at_end else np.max(values))
         if self.values is not None:
             return end_error(values[-1], np.atleast_1d(np.asarray(self.values[k], float)))
