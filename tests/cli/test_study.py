@@ -4,7 +4,8 @@
 Run by CTest (label `cli`) as: test_study.py BIN_DIR. Checks one CSV row per run with its
 costs, the fitted order of velocity-Verlet (2) from the convergence of the grain's velocity
 history and of the energy drift, the Richardson order printed, and that runs which stop
-(exit 1, a contact too stiff for the step) or blow up are rows, marked, with their message.
+(exit 1, a contact too stiff for the step) or blow up are rows, marked, with their message;
+then a closed-form reference (the elastic rebound speed) for an @end quantity.
 """
 import csv
 import os
@@ -56,4 +57,16 @@ for r in stopped:
 expect(all(r["outcome"] in ("stopped", "blow-up") for r in stiff), "stiff runs are marked")
 for name in ("work_precision.png", "convergence.png"):
     expect(os.path.getsize(os.path.join(OUT, name)) > 1000, name)
+
+# A closed-form reference: grain 0 leaves at -5 m/s (elastic). @end compares the last frame.
+p = subprocess.run(
+    ["/usr/bin/python3", os.path.join(ROOT, "scripts", "study.py"),
+     os.path.join(ROOT, "cases", "04_hertz_impact", "case.json"), "--bin", BIN,
+     "--set", "/time/output_interval=4e-6", "--sweep", "/time/dt=4e-6,2e-6,1e-6",
+     "--quantity", "particles/velocity:0@end", "--reference", "[-5, 0, 0]", "--out", OUT + "/value"],
+    capture_output=True, text=True, timeout=60)
+expect(p.returncode == 0, "study.py failed:\n" + p.stdout + p.stderr)
+rows = list(csv.DictReader(open(os.path.join(OUT, "value", "study.csv"))))
+errors = [float(r["error:particles/velocity:0@end"]) for r in rows]
+expect(len(rows) == 3 and all(0 < e < 1e-3 for e in errors), "rebound errors %s" % errors)
 print("ok: study")
