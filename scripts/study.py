@@ -18,8 +18,8 @@ Quantities, named by the result layout (README "Result files"):
   rods/position:NODE, rods/velocity:NODE, rods/rotation:NODE                  rod node's history
   supports/reaction:S:C        component C (0-5: force x y z, moment x y z) of support S
   energy/total                 the drift |E(t) - E0| / |E0| (needs no reference; over the
-                               largest kinetic energy where that is larger: a scene that
-                               starts at rest under gravity has E0 = 0)
+                               largest kinetic energy or external work where that is larger:
+                               a scene that starts at rest has E0 = 0)
   any dataset with indices after the frame axis (energy/kinetic, ...); Q@end: the end value only.
   FILE.py:FUNCTION             FUNCTION(result path) -> (times, values, ...), e.g.
                                scripts/sieve_retained.py:retained (the retained fraction)
@@ -44,8 +44,8 @@ Cost of a run: CPU seconds of the child (user + sys), wall seconds, steps (root 
 Use `--jobs 1` for timings (parallel runs share the cores and the memory bandwidth).
 
 Outcome of a run: completed; stopped (exit 1, the message after "run stopped:" kept);
-failed (exit 2 or 3, or a signal); blow-up (completed, but an error above 1: the run left the
-quantity's whole range, or doubled its energy). Every run is a row; none is dropped.
+failed (exit 2 or 3, or a signal); blow-up (completed, but a history or end error above 1:
+the run left the quantity's whole range; the energy drift is reported, not judged). Every run is a row; none is dropped.
 
 Writes DIR/study.csv (one row per run), DIR/work_precision.png (log error against log CPU
 seconds, one curve per family, one panel per quantity) and DIR/convergence.png (log error
@@ -128,11 +128,13 @@ class Quantity:
         values = data[(slice(None),) + self.indices]
         values = values.reshape(len(times), -1).astype(float)
         if self.drift:
-            with h5py.File(path, "r") as f:
-                kinetic = f["energy/kinetic"][: len(times)] if "energy/kinetic" in f else np.zeros(1)
             e0 = values[0, 0] if len(values) else 0.0
-            scale = max(abs(e0), float(np.max(np.abs(kinetic))) if len(kinetic) else 0.0) or 1.0
-            values = np.abs(values - e0) / scale
+            scale = abs(e0)
+            with h5py.File(path, "r") as f:
+                for name in ("energy/kinetic", "energy/external_work"):
+                    if name in f and len(times):
+                        scale = max(scale, float(np.max(np.abs(f[name][: len(times)]))))
+            values = np.abs(values - e0) / (scale or 1.0)
         return times, values
 
 
@@ -216,6 +218,7 @@ def frames(path):
 
 
 def classify(outcome, errors):
+    """errors: those of the history and end quantities (an energy drift is reported as is)."""
     if outcome.exit_status == 1:
         return "stopped"
     if outcome.exit_status != 0:
@@ -374,7 +377,8 @@ def main(argv):
         for k, q in enumerate(quantities):
             e = reference.error(k, q, first.result) if os.path.exists(first.result) else float("nan")
             row["error:" + q.name] = e
-            errors.append(e)
+            if not q.drift:
+                errors.append(e)
         row["frames"] = frames(first.result)
         row["exit_status"] = first.exit_status
         row["outcome"] = classify(first, errors)
