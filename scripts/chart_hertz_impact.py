@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Hertz impact work-precision chart, psy against LIGGGHTS (cases/04_hertz_impact).
 
-  scripts/chart_hertz_impact.py [--repeat 3] [--out cases/04_hertz_impact]
+  scripts/chart_hertz_impact.py [--repeat 3] [--out cases/04_hertz_impact] [--bin build/bin]
 
 Two identical elastic spheres meet head-on (Chung & Ooi 2011, test 1 style). dt sweeps from
 t_c/5 to t_c/500; both codes write every step, and the same post-processing measures the
@@ -100,10 +100,10 @@ def measure(times, x0, x1, v0, v1, radius):
     return {"contact_time": end - start, "peak_overlap": peak, "rebound_speed": abs(v1[-1] - v0[-1])}
 
 
-def psy_run(case, dt, steps, work, repeat):
+def psy_run(case, dt, steps, work, repeat, bin_dir):
     out = os.path.join(work, "psy.h5")
     overrides = {"/time/dt": repr(dt), "/time/output_interval": repr(dt), "/time/end": repr(steps * dt)}
-    outcomes = [runlib.run_case("psy", CASE, overrides, out) for _ in range(repeat)]
+    outcomes = [runlib.run_case("psy", CASE, overrides, out, bin_dir) for _ in range(repeat)]
     if outcomes[0].exit_status != 0:
         return outcomes, None
     with h5py.File(out, "r") as f:
@@ -112,7 +112,7 @@ def psy_run(case, dt, steps, work, repeat):
     return outcomes, measure(t, x[:, 0], x[:, 1], v[:, 0], v[:, 1], case["particles"]["list"][0]["radius"])
 
 
-def liggghts_run(case, dt, steps, work, repeat):
+def liggghts_run(case, dt, steps, work, repeat, _):
     mat = next(iter(case["materials"].values()))
     a, b = case["particles"]["list"]
     dump = os.path.join(work, "lig.dump")
@@ -145,6 +145,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--out", default=os.path.dirname(CASE))
+    p.add_argument("--bin", help="folder of psy (default build/bin)")
     args = p.parse_args()
     with open(CASE) as f:
         case = json.load(f)
@@ -157,7 +158,7 @@ def main():
         dt = exact["contact_time"] / n
         steps = int(math.ceil(1.6 * exact["contact_time"] / dt)) + 2
         for code, runner in (("psy", psy_run), ("LIGGGHTS", liggghts_run)):
-            runs, got = runner(case, dt, steps, work, args.repeat)
+            runs, got = runner(case, dt, steps, work, args.repeat, args.bin)
             if code == "psy":
                 cpu, wall, peak, status = ([getattr(o, c) for o in runs] for c in ("cpu_s", "wall_s", "peak_mb", "exit_status"))
             else:

@@ -3,7 +3,7 @@
 # rows scripts/study.py wrote), NAME_work_precision.png, NAME_convergence.png. Not run in CI.
 #
 # Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3
-#                                            (default: all; about 25 min on one free core)
+#                                            (default: all; about 15 min of CPU)
 # Env:   REPEAT (default 3: costs are the median of 3 runs), BUILD_DIR (default build).
 # Every run is serial (--jobs 1, --threads 1): the cost charted is CPU seconds (user + sys) of
 # the child process, which a shared machine disturbs far less than wall time.
@@ -47,7 +47,7 @@ reference() {
 for chart in "${CHARTS[@]}"; do
   case $chart in
     hertz)  # psy against LIGGGHTS, dt = t_c/5 .. t_c/500, closed-form Hertz reference
-      /usr/bin/python3 "$ROOT/scripts/chart_hertz_impact.py" --repeat "$REPEAT" ;;
+      /usr/bin/python3 "$ROOT/scripts/chart_hertz_impact.py" --repeat "$REPEAT" --bin "$BIN" ;;
     elastica)  # tip against the extensible, shearable elastica; 2- and 3-node elements
       study cases/10_elastica elements --sweep /rods/0/elements=1,2,4,8,16,32,64,128 \
         --family 3-node /rods/0/element=quadratic --family 2-node /rods/0/element=linear \
