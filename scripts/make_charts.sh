@@ -84,6 +84,7 @@ for chart in "${CHARTS[@]}"; do
         --sweep /time/dt=2e-3,1e-3,5e-4,2.5e-4 \
         --family "dem_substeps 4" /coupling/dem_substeps=4 \
         --family "dem_substeps at dt 1e-3" /time/dt=1e-3 /coupling/dem_substeps=1,2,4,8 \
+        --family "other seeds at dt 1e-3" /time/dt=1e-3 /particles/generate/seed=2,3,4,5 \
         --quantity scripts/sieve_retained.py:retained --quantity scripts/sieve_retained.py:retained@end \
         --quantity energy/total ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
