@@ -1,11 +1,12 @@
-"""Run one of the executables (psy, giraffe) on a case with --set overrides and collect the outcome.
+"""Run one of the executables (psy, giraffe) on a case with --set overrides; collect the outcome.
 
-Used by scripts/study.py (and the chart scripts). One function, `run_case`, returns an
-`Outcome`: the exit status, the stop message of a run that stopped (exit 1, "run stopped: ..."
-on stderr), the child's CPU seconds (user + sys from os.wait4), wall seconds, peak resident
-memory (ru_maxrss, through /usr/bin/time), and the root attributes of the result file (steps, status, Newton
-iterations parsed from the `cost` attribute). A run that fails is an outcome like any other,
-never an exception: the caller decides what to do with it.
+Used by scripts/study.py and scripts/chart_hertz_impact.py. `run_case` returns an `Outcome`:
+the exit status, the stop message of a run that stopped (exit 1, "run stopped: ..." on
+stderr), the child's CPU seconds (user + sys from os.wait4), wall seconds, peak resident memory
+(ru_maxrss, through /usr/bin/time), and the root attributes of the result file (steps, status,
+Newton iterations parsed from the `cost` attribute). `run_command` does the same for any
+program (LIGGGHTS). A run that fails is an outcome like any other, never an exception: the
+caller decides what to do with it.
 """
 import os
 import re
