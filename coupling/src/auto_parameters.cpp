@@ -168,6 +168,8 @@ GrainRodAuto derive_grain_rod(const GrainRodContactDef& law, const psy::SceneDef
     }
   }
   out.time_step = tc / 20.0;
+  out.v_rel = v_rel;
+  out.v_reason = v_reason;
   out.lines.push_back(format(
       "grain-rod Eq. (37): t_c = %.4g s for %s, v_rel = %.4g m/s (%s) -> dt <= %.4g s; the linear "
       "penalty spring's own contact time pi sqrt(m*/eps_n) = %.4g s",

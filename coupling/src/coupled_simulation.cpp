@@ -387,6 +387,9 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     f_new_[g.pairs[k].grain] += r.force;
     m_new_[g.pairs[k].grain] += r.grain_moment;
   }
+  if (with_grains && !g.pairs.empty())
+    note_contacts(inspect_contacts(g.pairs, responses, x_start_, x_end_, world_->particles().radius,
+                                   g.scratch, g.radius, model), t1);
   g.last_travel = 0.0;
   for (std::size_t n = 0; n < nodes; ++n)
     g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());

@@ -10,6 +10,7 @@
 #include "coupling/auto_parameters.hpp"
 #include "coupling/coupled_simulation.hpp"
 #include "coupling/spacing_check.hpp"
+#include "coupling/stability_report.hpp"
 
 namespace coupling {
 
@@ -84,7 +85,9 @@ std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
     for (double r : world->particles().radius) r_min = std::min(r_min, r);
     for (const SpacingFinding& f : check_node_spacing(def.rods, r_min)) say(quiet, describe(f));
   }
-  return std::make_unique<CoupledSimulation>(def, std::move(world), law, dt, quiet);
+  auto sim = std::make_unique<CoupledSimulation>(def, std::move(world), law, dt, quiet);
+  sim->set_step_limits(coupled_step_limits(def, *sim, law, have_derived ? &derived : nullptr));
+  return sim;
 }
 
 }  // namespace

@@ -12,7 +12,8 @@
 //   dissipation, zero for an exact coupling.
 //   /stats/* [F]                      CouplingStats so far: seconds (step wall and CPU, dem,
 //   broad_phase, rod, rod_assembly, rod_linear) and counts (rod_solves, rod_skips,
-//   newton_iterations, factorizations, candidate_pairs, active_contacts, missed_contact_risk);
+//   newton_iterations, factorizations, candidate_pairs, active_contacts, missed_contact_risk,
+//   pass_through, deep_first_contact: contact_watch.hpp);
 //   differences between frames give the cost of a window of the run (scripts/stats_window.py).
 #include <array>
 #include <utility>
@@ -48,7 +49,7 @@ std::array<Series, 18> energy_series(const SystemEnergy& e) {
                                          e.grain_rod_contact + e.grain_rod_dissipated}}};
 }
 
-std::array<Series, 14> stats_series(const CouplingStats& s) {
+std::array<Series, 16> stats_series(const CouplingStats& s) {
   return {{{"stats/step_seconds", s.step_seconds},
            {"stats/step_cpu_seconds", s.step_cpu_seconds},
            {"stats/dem_seconds", s.dem_seconds},
@@ -62,10 +63,18 @@ std::array<Series, 14> stats_series(const CouplingStats& s) {
            {"stats/factorizations", static_cast<double>(s.factorizations)},
            {"stats/candidate_pairs", static_cast<double>(s.candidate_pairs)},
            {"stats/active_contacts", static_cast<double>(s.active_contacts)},
-           {"stats/missed_contact_risk", static_cast<double>(s.missed_contact_risk)}}};
+           {"stats/missed_contact_risk", static_cast<double>(s.missed_contact_risk)},
+           {"stats/pass_through", static_cast<double>(s.pass_through)},
+           {"stats/deep_first_contact", static_cast<double>(s.deep_first_contact)}}};
 }
 
 }  // namespace
+
+std::optional<psy::io::EnergyLedger> CoupledSimulation::energy_ledger() const {
+  if (static_) return std::nullopt;
+  const SystemEnergy e = energy();
+  return psy::io::EnergyLedger{e.total(), e.kinetic() + e.rod_strain + e.contact(), e.external_work()};
+}
 
 void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
   psy::io::XdmfLayout layout;

@@ -216,6 +216,7 @@ Model::Model(Model&&) noexcept = default;
 Model& Model::operator=(Model&&) noexcept = default;
 
 double Model::time() const { return impl_->t; }
+double Model::axial_transit_time() const { return impl_->axial_transit_time; }
 int Model::node_count() const { return static_cast<int>(impl_->x.size()); }
 int Model::rod_count() const { return static_cast<int>(impl_->rod_range.size()); }
 int Model::element_count() const { return static_cast<int>(impl_->elements.size()); }

@@ -37,14 +37,26 @@ class GranularSimulation final : public Simulation {
     file.set_xdmf_layout(layout);
   }
 
+  std::vector<StepLimit> step_limits() const override {
+    return granular_step_limits(world_.definition(), world_.dt());
+  }
+
+  // Balance: kinetic + contact + dissipated - external_work stays at its initial value
+  // (external work: gravity and moving walls; drag is not booked, see World).
+  std::optional<EnergyLedger> energy_ledger() const override {
+    EnergyLedger e;
+    e.stored = world_.kinetic_energy() + world_.contact_energy();
+    e.external_work = external_work();
+    e.total = e.stored + world_.dissipated_energy() - e.external_work;
+    return e;
+  }
+
   void write_frame(ResultFile& file) const override {
     write_particle_frame(file, world_.particles());
-    // Balance: kinetic + contact + dissipated - external_work stays at its initial value
-    // (external work: gravity and moving walls; drag is not booked, see World).
     const double kinetic = world_.kinetic_energy();
     const double contact = world_.contact_energy();
     const double dissipated = world_.dissipated_energy();
-    const double external = initial_potential_ - world_.potential_energy() + world_.wall_work();
+    const double external = external_work();
     const double total = kinetic + contact + dissipated - external;
     file.append("energy/kinetic", &kinetic);
     file.append("energy/contact", &contact);
@@ -54,6 +66,10 @@ class GranularSimulation final : public Simulation {
   }
 
  private:
+  double external_work() const {
+    return initial_potential_ - world_.potential_energy() + world_.wall_work();
+  }
+
   void check_state() const {
     if (auto problem = find_runaway_particle(world_.particles(), world_.dt())) {
       std::ostringstream msg;

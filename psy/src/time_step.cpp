@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "psy/pair_law.hpp"
 #include "psy/pair_properties.hpp"
 #include "psy/walls.hpp"
 
@@ -39,17 +40,18 @@ std::string format(const char* fmt, auto... args) {
 
 }  // namespace
 
-TimeStepChoice choose_time_step(const SceneDef& def) {
-  if (def.dt > 0.0) return {def.dt, format("dt = %.6g s, given in the case", def.dt)};
+StiffestPair stiffest_pair(const SceneDef& def) {
   if (def.particles.empty())
     throw std::invalid_argument("psy: dt \"auto\" needs at least one particle");
 
   // Smallest radius present per material.
   const std::size_t nm = def.materials.size();
   std::vector<double> r_min(nm, std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> count(nm, 0);
   double vmax = 0.0;
   for (const ParticleDef& p : def.particles) {
     r_min.at(p.material) = std::min(r_min[p.material], p.radius);
+    ++count[p.material];
     vmax = std::max(vmax, p.velocity.norm());
   }
   const std::vector<PlaneWall> walls = expand_walls(def.walls);
@@ -85,14 +87,22 @@ TimeStepChoice choose_time_step(const SceneDef& def) {
     }
   }
 
-  double tc_min = std::numeric_limits<double>::infinity();
-  std::string pair;
-  auto consider = [&](double tc, const std::string& what) {
-    if (tc < tc_min) {
-      tc_min = tc;
-      pair = what;
+  StiffestPair out;
+  out.contact_time = std::numeric_limits<double>::infinity();
+  out.v_rel = v_rel;
+  out.v_reason = v_reason;
+  auto consider = [&](const PairProperties& p, const std::string& what) {
+    const double tc = hertz_contact_time(p.mass, p.radius, p.modulus, v_rel);
+    if (tc < out.contact_time) {
+      out.contact_time = tc;
+      out.pair = p;
+      out.pair_text = what;
     }
   };
+  // A grain alone in its material meets no grain of it; a single grain without walls meets
+  // nothing, and then its copy stands in (so that "auto" still has a scale).
+  const bool lone = def.particles.size() == 1 && walls.empty();
+  out.possible = !lone;
   auto mass = [&](std::size_t m, double r) {
     return def.materials[m].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   };
@@ -100,14 +110,18 @@ TimeStepChoice choose_time_step(const SceneDef& def) {
     if (!std::isfinite(r_min[a])) continue;
     const MaterialDef& ma = def.materials[a];
     for (std::size_t b = a; b < nm; ++b) {
-      if (!std::isfinite(r_min[b])) continue;
+      if (!std::isfinite(r_min[b]) || (b == a && count[a] < 2 && !lone)) continue;
       const MaterialDef& mb = def.materials[b];
       const double rs = effective_radius(r_min[a], r_min[b]);
       const double ms = effective_mass(mass(a, r_min[a]), mass(b, r_min[b]));
       const double Es = effective_modulus(ma.youngs_modulus, ma.poisson_ratio,
                                           mb.youngs_modulus, mb.poisson_ratio);
-      consider(hertz_contact_time(ms, rs, Es, v_rel),
-               format("grain %s (r = %.4g m) - grain %s (r = %.4g m), E* = %.4g Pa",
+      PairProperties pp;
+      pp.radius = rs;
+      pp.mass = ms;
+      pp.modulus = Es;
+      pp.damping_ratio = pair_law(def.grain_grain, static_cast<int>(a), static_cast<int>(b), true).first;
+      consider(pp, format("grain %s (r = %.4g m) - grain %s (r = %.4g m), E* = %.4g Pa",
                       ma.name.c_str(), r_min[a], mb.name.c_str(), r_min[b], Es));
     }
     for (const PlaneWall& w : walls) {
@@ -116,14 +130,24 @@ TimeStepChoice choose_time_step(const SceneDef& def) {
                             : effective_modulus(ma.youngs_modulus, ma.poisson_ratio,
                                                 def.materials.at(w.material).youngs_modulus,
                                                 def.materials[w.material].poisson_ratio);
-      consider(hertz_contact_time(mass(a, r_min[a]), r_min[a], Es, v_rel),
-               format("grain %s (r = %.4g m) - wall %d, E* = %.4g Pa", ma.name.c_str(),
+      PairProperties pp;
+      pp.radius = r_min[a];
+      pp.mass = mass(a, r_min[a]);
+      pp.modulus = Es;
+      pp.damping_ratio = pair_law(def.grain_wall, static_cast<int>(a), w.material, false).first;
+      consider(pp, format("grain %s (r = %.4g m) - wall %d, E* = %.4g Pa", ma.name.c_str(),
                       r_min[a], w.source, Es));
     }
   }
-  const double dt = tc_min / 20.0;
-  return {dt, format("dt = %.6g s = t_c/20, Eq. (37): t_c = %.6g s for %s; %s", dt, tc_min,
-                     pair.c_str(), v_reason.c_str())};
+  return out;
+}
+
+TimeStepChoice choose_time_step(const SceneDef& def) {
+  if (def.dt > 0.0) return {def.dt, format("dt = %.6g s, given in the case", def.dt)};
+  const StiffestPair s = stiffest_pair(def);
+  const double dt = s.contact_time / 20.0;
+  return {dt, format("dt = %.6g s = t_c/20, Eq. (37): t_c = %.6g s for %s; %s", dt,
+                     s.contact_time, s.pair_text.c_str(), s.v_reason.c_str())};
 }
 
 }  // namespace psy

@@ -9,6 +9,7 @@
 #include "psy/contact_laws.hpp"
 #include "psy/generate.hpp"
 #include "psy/integrator.hpp"
+#include "psy/pair_law.hpp"
 #include "parallel.hpp"
 
 namespace psy {
@@ -25,19 +26,6 @@ const char* stage_name(Stage s) {
   }
   return "?";
 }
-
-namespace {
-
-// xi and mu_d for materials (a, b): the first matching override of the law, else its defaults.
-std::pair<double, double> law_for(const ContactLawDef& law, int a, int b, bool symmetric) {
-  for (const MaterialPairDef& p : law.pairs)
-    if ((p.material_a == a && p.material_b == b) ||
-        (symmetric && p.material_a == b && p.material_b == a))
-      return {p.damping_ratio, p.friction};
-  return {law.damping_ratio, law.friction};
-}
-
-}  // namespace
 
 World::World(const SceneDef& def) : def_(def) {
   if (def_.generate) {
@@ -91,7 +79,7 @@ void World::build_material_tables() {
       const MaterialDef& ma = def_.materials[a];
       const MaterialDef& mb = def_.materials[b];
       const auto [xi, mu] =
-          law_for(def_.grain_grain, static_cast<int>(a), static_cast<int>(b), true);
+          pair_law(def_.grain_grain, static_cast<int>(a), static_cast<int>(b), true);
       grain_materials_[a * nm + b] = {
           effective_modulus(ma.youngs_modulus, ma.poisson_ratio, mb.youngs_modulus,
                             mb.poisson_ratio),
@@ -104,7 +92,7 @@ void World::build_material_tables() {
     for (std::size_t a = 0; a < nm; ++a) {
       const MaterialDef& ma = def_.materials[a];
       const int wm = walls_[w].material;
-      const auto [xi, mu] = law_for(def_.grain_wall, static_cast<int>(a), wm, false);
+      const auto [xi, mu] = pair_law(def_.grain_wall, static_cast<int>(a), wm, false);
       PairMaterial& pm = wall_materials_[w * nm + a];
       pm.damping_ratio = xi;
       pm.friction = mu;

@@ -43,6 +43,8 @@ struct GrainRodAuto {
   double penalty = 0.0;      // [N/m]
   double damping = 0.0;      // [N s/m]
   double time_step = 0.0;    // Eq. (37) over grain-rod pairs [s]; 0 -> no grain-rod pair
+  double v_rel = 0.0;        // the impact speed of Eq. (37) [m/s] and where it came from
+  std::string v_reason;
   std::vector<std::string> lines;
 };
 

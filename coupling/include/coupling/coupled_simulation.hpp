@@ -21,10 +21,12 @@
 //      velocity-Verlet step).
 // Grain-grain, grain-wall (psy), rod-rod (giraffe) and grain-rod contacts are all active.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "coupling/broad_phase.hpp"
+#include "coupling/contact_watch.hpp"
 #include "coupling/coupling_def.hpp"
 #include "coupling/grain_rod_contact.hpp"
 #include "giraffe/model.hpp"
@@ -71,6 +73,8 @@ struct CouplingStats {
   long candidate_pairs = 0;  // summed over steps
   long active_contacts = 0;  // grain-rod pairs in contact at the end of a step, summed
   long missed_contact_risk = 0;  // steps in which a node moved farther than the search margin
+  long pass_through = 0;         // grains whose centre crossed a touching rod's axis (contact_watch.hpp)
+  long deep_first_contact = 0;   // grain-rod pairs first seen deeper than the smaller radius
   long components_solved = 0;    // independent rod components solved inside the group solves
   long components_skipped = 0;   // components at rest and untouched (not solved)
   long cuts = 0;                 // step halvings in giraffe
@@ -100,6 +104,9 @@ class CoupledSimulation final : public psy::io::Simulation {
   void describe_output(psy::io::ResultFile& file) const override;
   void write_frame(psy::io::ResultFile& file) const override;
   std::string cost_summary() const override;
+  std::vector<psy::StepLimit> step_limits() const override { return limits_; }
+  std::optional<psy::io::EnergyLedger> energy_ledger() const override;  // none in statics
+  void set_step_limits(std::vector<psy::StepLimit> limits) { limits_ = std::move(limits); }
 
   SystemEnergy energy() const;
   const CouplingStats& stats() const { return stats_; }
@@ -140,6 +147,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
   void check_grains() const;
   void count_rod_step(const giraffe::StepStatus& st);  // adds a Model::step result to stats_
+  void note_contacts(const ContactFindings& found, double t);  // stats_ and one warning each
   double drag_power() const;  // [W]
 
   CaseDef def_;
@@ -170,6 +178,8 @@ class CoupledSimulation final : public psy::io::Simulation {
   bool quiet_ = true;
   bool static_ = false;  // static rod analysis: advance() solves one load increment
   bool warned_prediction_ = false, warned_margin_ = false;
+  bool warned_pass_through_ = false, warned_deep_contact_ = false;
+  std::vector<psy::StepLimit> limits_;
   CouplingStats stats_;
 };
 

@@ -100,6 +100,9 @@ class Model {
   [[nodiscard]] StepStatus solve_static_to(double factor, const ExternalContribution* extra = nullptr);
 
   double time() const;
+  /// Shortest node spacing over the axial wave speed, l sqrt(rhoA / EA) [s] (the predictor's
+  /// "auto" threshold and the rod line of the step report).
+  double axial_transit_time() const;
   int node_count() const;
   int rod_count() const;
   int element_count() const;

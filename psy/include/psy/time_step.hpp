@@ -3,6 +3,7 @@
 // the stiffest contacting pair of the case.
 #include <string>
 
+#include "psy/pair_properties.hpp"
 #include "psy/scene_def.hpp"
 
 namespace psy {
@@ -14,6 +15,21 @@ struct TimeStepChoice {
   double dt = 0.0;     // [s]
   std::string reason;  // one human-readable line: where dt came from
 };
+
+// The pair of Eq. (37) with the shortest Hertz contact time: every pair of materials present
+// (each with its smallest particle; a material with a single grain does not pair with itself)
+// and every grain-wall pair, at the impact speed v_rel below.
+struct StiffestPair {
+  double contact_time = 0.0;  // t_c of Eq. (37) [s]
+  PairProperties pair;        // m*, r*, E* and the damping ratio xi of that pair
+  double v_rel = 0.0;         // [m/s]
+  std::string pair_text;      // which pair ("grain glass (r = ...) - wall 0, E* = ...")
+  std::string v_reason;       // where v_rel came from
+  bool possible = true;       // false: a single grain without walls (the pair is the grain and
+                              // a copy of it, a scale for dt "auto" only)
+};
+// Throws std::invalid_argument when no particle exists.
+StiffestPair stiffest_pair(const SceneDef& def);
 
 // dt of the case: def.dt when positive, else t_c/20 of Eq. (37) minimised over every pair of
 // materials present (each with its smallest particle: the shortest t_c) and every grain-wall

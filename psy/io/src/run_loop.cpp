@@ -9,6 +9,7 @@
 
 #include "psy/io/command_line.hpp"
 #include "psy/io/progress.hpp"
+#include "psy/io/step_report.hpp"
 
 namespace psy::io {
 
@@ -29,6 +30,12 @@ void record_cost(const Simulation& sim, ResultFile& file) {
 }  // namespace
 
 void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet) {
+  const std::vector<StepLimit> limits = sim.step_limits();
+  const std::optional<EnergyLedger> ledger = sim.energy_ledger();
+  EnergyGuard guard(ledger ? run.energy_guard : 0.0, limits);
+  if (ledger) guard.start(*ledger);
+  if (!limits.empty()) file.set_attribute("step_limits", step_limits_json(limits));
+  if (!quiet && (!limits.empty() || ledger)) print_step_report(std::cerr, limits, guard);
   Progress progress(run.end, quiet);
   double next_output = run.output_interval;
   write_frame(sim, file);
@@ -36,6 +43,11 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   try {
     while (sim.time() < run.end - 0.5 * sim.dt()) {
       sim.advance();
+      if (guard.active())
+        if (auto blow_up = guard.check(*sim.energy_ledger(), sim.steps(), sim.time())) {
+          write_frame(sim, file);  // the state that tripped the guard
+          throw RunFailure(*blow_up);
+        }
       if (sim.time() >= next_output - 0.5 * sim.dt()) {
         write_frame(sim, file);
         while (next_output <= sim.time() + 0.5 * sim.dt()) next_output += run.output_interval;

@@ -4,6 +4,21 @@
 
 namespace psy::io {
 
+namespace {
+
+// A positive number (the threshold), true (the default), or false / "off".
+double read_energy_guard(const JsonNode& node) {
+  if (node.raw().is_boolean()) return node.boolean() ? kDefaultEnergyGuard : 0.0;
+  if (node.is_string()) {
+    node.one_of({"off"});
+    return 0.0;
+  }
+  if (!node.is_number()) node.fail_expected("a positive number, true, false or \"off\"");
+  return node.positive();
+}
+
+}  // namespace
+
 RunDef read_run(const JsonNode& root, const std::string& case_path) {
   RunDef run;
   run.description = root.string_or("description", "");
@@ -26,6 +41,9 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
     if (!run.dt_auto && run.dt > run.end)
       time->at("dt").fail_expected("a step no longer than /time/end");
   }
+
+  if (auto solver = root.find("solver"))
+    if (auto guard = solver->find("energy_guard")) run.energy_guard = read_energy_guard(*guard);
 
   std::filesystem::path out = std::filesystem::path(case_path).stem().string() + ".h5";
   if (std::filesystem::path(case_path).stem() == "case")

@@ -3,12 +3,16 @@
 // output cadence and progress line, and the mapping of failures to exit statuses.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "psy/io/energy_guard.hpp"
 #include "psy/io/json_input.hpp"
 #include "psy/io/result_file.hpp"
 #include "psy/io/scene_reader.hpp"
+#include "psy/step_limits.hpp"
 
 namespace psy::io {
 
@@ -33,6 +37,10 @@ class Simulation {
   // One line on what the run cost beyond wall time (solver counters), printed after the run
   // and stored as the root attribute "cost"; empty: none.
   virtual std::string cost_summary() const { return {}; }
+  // What limits dt (printed before the first step, named by the energy guard); empty: nothing.
+  virtual std::vector<StepLimit> step_limits() const { return {}; }
+  // The energy ledger now (energy_guard.hpp); nothing: the run has none (static analyses).
+  virtual std::optional<EnergyLedger> energy_ledger() const { return std::nullopt; }
 };
 
 struct CaseInput {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "psy/io/energy_guard.hpp"
 #include "psy/io/json_input.hpp"
 #include "psy/scene_def.hpp"
 
@@ -19,9 +20,10 @@ struct RunDef {
   std::string output_file;       // /output/file; default: the case name with .h5
   double impact_velocity = 0.0;  // /time/impact_velocity [m/s]: v_rel of Eq. (37); 0 -> estimated
   bool has_time = false;         // /time was given (static rod analyses may leave it out)
+  double energy_guard = kDefaultEnergyGuard;  // /solver/energy_guard (energy_guard.hpp); 0: off
 };
 
-// `description`, `output` and, when present, `time`. `case_path` gives the default output name.
+// `description`, `output`, `/solver/energy_guard` and, when present, `time`. `case_path` gives the default output name.
 RunDef read_run(const JsonNode& root, const std::string& case_path);
 
 // `materials`: name -> definition, in file order.

@@ -1,0 +1,32 @@
+#pragma once
+// The step limits of a whole case (psy::StepLimit, printed before the first step by the run
+// loop and named by its energy guard):
+//   grains:    psy's (Hertz contact time, Hertz stiffness, Rayleigh time), for psy's step;
+//   grain-rod: the penalty spring eps_n on the pair's m* (the smallest grain of each material
+//              against every rod, m* with the rod element's mass as in auto_parameters.hpp):
+//              explicit velocity-Verlet on the grain is stable while omega dt <
+//              2 (sqrt(1 + zeta^2) - zeta), omega = sqrt(eps_n / m*), zeta = c_n / (2 sqrt(eps_n
+//              m*)), i.e. dt < 2 sqrt(m* / eps_n) undamped (host step);
+//              the pass-through speed: the peak penetration of a linear spring, 1/2 m* v^2 =
+//              1/2 eps_n delta^2, reaches the rod radius at v = R_rod sqrt(eps_n / m*): faster
+//              grains push their surface past the rod's axis (the contact no longer resolves
+//              the rod), and the centre itself reaches the axis of a head-on hit on a node at
+//              (R_rod + r) sqrt(eps_n / m*); compared with the v_rel of Eq. (37);
+//   rods:      the axial transit time l sqrt(rho / E) over the shortest node spacing (FEM step):
+//              implicit Newmark is unconditionally stable for linear dynamics, so this is a
+//              resolution scale; without numerical damping (trapezoidal rule) unresolved high
+//              frequencies of a nonlinear rod may still gain energy (Simo, Tarnow & Doblare 1995).
+// Static analyses: none.
+#include <vector>
+
+#include "coupling/auto_parameters.hpp"
+#include "coupling/coupled_simulation.hpp"
+#include "psy/step_limits.hpp"
+
+namespace coupling {
+
+// `derived`: the grain-rod values of the case (v_rel); null without grains or rods.
+std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const CoupledSimulation& sim,
+                                                const GrainRodLaw& law, const GrainRodAuto* derived);
+
+}  // namespace coupling

@@ -1,0 +1,59 @@
+#include "coupling/contact_watch.hpp"
+
+#include <algorithm>
+#include <iostream>
+#include <vector>
+
+#include "coupling/coupled_simulation.hpp"
+
+namespace coupling {
+
+ContactFindings inspect_contacts(std::span<const CandidatePair> pairs,
+                                 std::span<const GrainRodResponse> responses,
+                                 std::span<const Vec3> grain_start, std::span<const Vec3> grain_end,
+                                 std::span<const double> grain_radius,
+                                 std::span<const Vec3> node_start,
+                                 std::span<const double> node_radius, const giraffe::Model& model) {
+  ContactFindings out;
+  std::vector<std::uint32_t> passed, deep;  // grains counted in this solve
+  auto once = [](std::vector<std::uint32_t>& seen, std::uint32_t grain) {
+    if (std::find(seen.begin(), seen.end(), grain) != seen.end()) return false;
+    seen.push_back(grain);
+    return true;
+  };
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const GrainRodResponse& r = responses[k];
+    if (!r.active) continue;
+    const std::uint32_t i = pairs[k].grain;
+    const auto n = static_cast<std::size_t>(pairs[k].node);
+    const Vec3 axis = model.triad(pairs[k].node).col(2);
+    const Vec3 d0 = grain_start[i] - node_start[n];
+    const Vec3 d1 = grain_end[i] - model.position(pairs[k].node);
+    const Vec3 p0 = d0 - d0.dot(axis) * axis, p1 = d1 - d1.dot(axis) * axis;
+    if (p0.dot(p1) < 0.0 && once(passed, i)) ++out.pass_through;
+    const double reach = node_radius[n] + grain_radius[i];
+    const double smaller = std::min(node_radius[n], grain_radius[i]);
+    if (d0.squaredNorm() >= reach * reach && -r.gap > smaller) {
+      out.deepest = std::max(out.deepest, -r.gap / smaller);
+      if (once(deep, i)) ++out.deep_first_contact;
+    }
+  }
+  return out;
+}
+
+void CoupledSimulation::note_contacts(const ContactFindings& found, double t) {
+  stats_.pass_through += found.pass_through;
+  stats_.deep_first_contact += found.deep_first_contact;
+  if (found.pass_through > 0 && !warned_pass_through_ && !quiet_)
+    std::cerr << "coupling: warning: at t = " << t << " s a grain's centre crossed the axis of a rod "
+              << "it touches (pass-through; counted in /stats/pass_through): the grain-rod penalty "
+              << "is too soft for the impact speed (see the pass-through speed above)\n";
+  warned_pass_through_ = warned_pass_through_ || found.pass_through > 0;
+  if (found.deep_first_contact > 0 && !warned_deep_contact_ && !quiet_)
+    std::cerr << "coupling: warning: at t = " << t << " s a grain-rod contact was first seen at a "
+              << "penetration of " << found.deepest << " x the smaller radius (missed contact; "
+              << "counted in /stats/deep_first_contact): decrease time.dt\n";
+  warned_deep_contact_ = warned_deep_contact_ || found.deep_first_contact > 0;
+}
+
+}  // namespace coupling

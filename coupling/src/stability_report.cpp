@@ -1,0 +1,114 @@
+#include "coupling/stability_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+
+namespace coupling {
+
+namespace {
+
+template <class... A>
+std::string format(const char* fmt, A... args) {
+  char buf[768];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const CoupledSimulation& sim,
+                                                const GrainRodLaw& law, const GrainRodAuto* derived) {
+  std::vector<psy::StepLimit> out;
+  if (def.rods.solver.analysis == giraffe::Analysis::static_analysis && sim.group_count() > 0)
+    return out;
+  const psy::World* world = sim.world();
+  if (world && world->particles().size() > 0)
+    out = psy::granular_step_limits(world->definition(), world->dt());
+
+  if (derived && world && world->particles().size() > 0 && sim.group_count() > 0) {
+    // Smallest grain of each material against every rod (the pairs of Eq. 37 in
+    // derive_grain_rod).
+    const psy::SceneDef& scene = world->definition();
+    std::vector<double> r_min(scene.materials.size(), std::numeric_limits<double>::infinity());
+    for (const psy::ParticleDef& g : scene.particles)
+      r_min.at(static_cast<std::size_t>(g.material)) = std::min(r_min[g.material], g.radius);
+    double spring = std::numeric_limits<double>::infinity(), pass = spring, axis = spring;
+    std::string spring_pair, pass_pair;
+    for (std::size_t m = 0; m < r_min.size(); ++m) {
+      if (!std::isfinite(r_min[m])) continue;
+      const psy::MaterialDef& gm = scene.materials[m];
+      const double mass = gm.density * 4.0 / 3.0 * std::numbers::pi * std::pow(r_min[m], 3);
+      for (int r = 0; r < static_cast<int>(def.rods.rods.size()); ++r) {
+        const RodSphere rod = rod_sphere(def.rods, r);
+        const double m_eff = psy::effective_mass(mass, rod.element_mass);
+        const double omega = std::sqrt(law.penalty / m_eff);
+        const double zeta = law.damping / (2.0 * std::sqrt(law.penalty * m_eff));
+        const std::string which = format("grain %s r = %.4g m - rod \"%s\" (R = %.4g m), m* = %.4g kg",
+                                         gm.name.c_str(), r_min[m],
+                                         def.rods.rods[static_cast<std::size_t>(r)].name.c_str(),
+                                         rod.radius, m_eff);
+        const double t = psy::verlet_stability_limit(zeta) / omega;
+        if (t < spring) {
+          spring = t;
+          spring_pair = format("%s, zeta = %.3g", which.c_str(), zeta);
+        }
+        if (rod.radius * omega < pass) {
+          pass = rod.radius * omega;
+          axis = (rod.radius + r_min[m]) * omega;
+          pass_pair = which;
+        }
+      }
+    }
+    out.push_back({.key = "grain_rod_spring",
+                   .name = "grain-rod penalty spring",
+                   .formula = format("omega dt < 2 (sqrt(1 + zeta^2) - zeta), omega = sqrt(eps_n/m*), "
+                                     "eps_n = %.4g N/m, %s; undamped 2 sqrt(m*/eps_n)",
+                                     law.penalty, spring_pair.c_str()),
+                   .limit = spring,
+                   .unit = "s",
+                   .value = sim.dt(),
+                   .stability = true,
+                   .consequence = "the explicit grain update on the penalty spring is unstable: "
+                                  "grain-rod contacts gain energy"});
+    out.push_back({.key = "pass_through",
+                   .name = "grain-rod pass-through speed",
+                   .formula = format("1/2 m* v^2 = 1/2 eps_n R_rod^2: the peak penetration reaches "
+                                     "the rod radius (the grain's centre reaches the axis of a "
+                                     "head-on hit on a node at %.4g m/s), %s; v_rel = %.4g m/s (%s)",
+                                     axis, pass_pair.c_str(), derived->v_rel,
+                                     derived->v_reason.c_str()),
+                   .limit = pass,
+                   .unit = "m/s",
+                   .value = derived->v_rel,
+                   .stability = true,
+                   .consequence = "grains can push through the rods (counted in /stats/pass_through); "
+                                  "raise /contact/grain_rod/penalty"});
+  }
+
+  double transit = std::numeric_limits<double>::infinity();
+  for (int g = 0; g < sim.group_count(); ++g)
+    transit = std::min(transit, sim.group_model(g).axial_transit_time());
+  if (std::isfinite(transit)) {
+    const giraffe::NewmarkDef& nm = def.rods.solver.newmark;
+    const std::string scheme =
+        nm.rho_inf ? format("generalized-alpha rho_inf = %.3g", *nm.rho_inf)
+                   : std::string("trapezoidal Newmark (no numerical damping: unresolved high "
+                                 "frequencies of a nonlinear rod may gain energy, Simo, Tarnow & "
+                                 "Doblare 1995)");
+    out.push_back({.key = "rod_axial_transit",
+                   .name = "rod axial transit time",
+                   .formula = format("l sqrt(rho/E) over the shortest node spacing; %s", scheme.c_str()),
+                   .limit = transit,
+                   .unit = "s",
+                   .value = sim.dt() / def.stepping.fem_substeps,
+                   .stability = false,
+                   .consequence = {}});
+  }
+  return out;
+}
+
+}  // namespace coupling

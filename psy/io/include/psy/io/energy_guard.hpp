@@ -1,0 +1,57 @@
+#pragma once
+// The energy guard of the time loop: a run whose total energy grows beyond what its ledger
+// explains is stopped (exit status 1), with the step, the time, the growth and the likely cause.
+//
+// Ledger: total = kinetic + strain + contact + dissipated - external_work stays at its initial
+// value E0 up to the integrators' error (README, "Energy bookkeeping"). Growth is measured
+// against the energy scale
+//   S(t) = stored(0) + max over s <= t of |external_work(s)|,   stored = kinetic + strain + contact,
+// the energy the case held at the start plus the most its loads, gravity and moving walls have
+// put in or taken out: (E(t) - E0) / S(t) > threshold stops the run. An unstable step creates
+// energy out of nothing, so it grows without bound while S does not; a loss (dissipation not in
+// the ledger, e.g. psy's drag) never trips it. While S = 0 (nothing moves, nothing loads) there
+// is nothing to compare with and the guard waits.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "psy/step_limits.hpp"
+
+namespace psy::io {
+
+// The ledger as the guard needs it [J].
+struct EnergyLedger {
+  double total = 0.0;          // kinetic + strain + contact + dissipated - external_work
+  double stored = 0.0;         // kinetic + strain + contact
+  double external_work = 0.0;  // loads, gravity, prescribed motions, moving walls
+};
+
+// Default of /solver/energy_guard: the largest growth (E - E0) / S accepted.
+inline constexpr double kDefaultEnergyGuard = 0.2;
+
+class EnergyGuard {
+ public:
+  // threshold <= 0: off. `limits`: the run's step limits, named as the likely cause.
+  EnergyGuard(double threshold, std::vector<StepLimit> limits);
+
+  bool active() const { return threshold_ > 0.0; }
+  // The line printed before the first step (what the guard does, or that it is off).
+  std::string describe() const;
+  // Records the state at t = 0.
+  void start(const EnergyLedger& e);
+  // The stop message when the growth exceeds the threshold (step, time: of the state `e`),
+  // else nothing.
+  std::optional<std::string> check(const EnergyLedger& e, long step, double time);
+  double largest_growth() const { return largest_growth_; }  // so far [-]
+
+ private:
+  std::string likely_cause() const;
+
+  double threshold_ = 0.0;
+  std::vector<StepLimit> limits_;
+  bool started_ = false;
+  double e0_ = 0.0, stored0_ = 0.0, work_max_ = 0.0;
+  double largest_growth_ = 0.0;
+};
+
+}  // namespace psy::io
