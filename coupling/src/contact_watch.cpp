@@ -1,6 +1,7 @@
 #include "coupling/contact_watch.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <vector>
 
@@ -30,7 +31,13 @@ ContactFindings inspect_contacts(std::span<const CandidatePair> pairs,
     const Vec3 d0 = grain_start[i] - node_start[n];
     const Vec3 d1 = grain_end[i] - model.position(pairs[k].node);
     const Vec3 p0 = d0 - d0.dot(axis) * axis, p1 = d1 - d1.dot(axis) * axis;
-    if (p0.dot(p1) < 0.0 && once(passed, i)) ++out.pass_through;
+    if (p0.dot(p1) < 0.0) {
+      // Where the centre crossed the axis line (linear in the step): within the node's sphere
+      // along the axis, i.e. through the rod, not past a free end.
+      const double s = p0.norm() / (p0.norm() + p1.norm());
+      const double along = d0.dot(axis) + s * (d1.dot(axis) - d0.dot(axis));
+      if (std::abs(along) < node_radius[n] && once(passed, i)) ++out.pass_through;
+    }
     const double reach = node_radius[n] + grain_radius[i];
     const double smaller = std::min(node_radius[n], grain_radius[i]);
     if (d0.squaredNorm() >= reach * reach && -r.gap > smaller) {

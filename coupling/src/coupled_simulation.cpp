@@ -426,11 +426,11 @@ std::string CoupledSimulation::cost_summary() const {
   return o.str();
 }
 
-SystemEnergy CoupledSimulation::energy() const {
+SystemEnergy CoupledSimulation::energy(bool grain_contact) const {
   SystemEnergy e;
   if (world_) {
     e.grain_kinetic = world_->kinetic_energy();
-    e.grain_contact = world_->contact_energy();
+    e.grain_contact = grain_contact ? world_->contact_energy() : 0.0;
     e.grain_gravity_work = initial_grain_potential_ - world_->potential_energy();
     e.grain_rod_work_on_grains = work_on_grains_;
     e.grain_drag_dissipated = drag_dissipated_;

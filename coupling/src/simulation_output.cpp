@@ -70,9 +70,9 @@ std::array<Series, 16> stats_series(const CouplingStats& s) {
 
 }  // namespace
 
-std::optional<psy::io::EnergyLedger> CoupledSimulation::energy_ledger() const {
+std::optional<psy::io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_bound) const {
   if (static_) return std::nullopt;
-  const SystemEnergy e = energy();
+  const SystemEnergy e = energy(!lower_bound);
   return psy::io::EnergyLedger{e.total(), e.kinetic() + e.rod_strain + e.contact(), e.external_work()};
 }
 

@@ -76,17 +76,26 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
                                   "grain-rod contacts gain energy"});
     out.push_back({.key = "pass_through",
                    .name = "grain-rod pass-through speed",
-                   .formula = format("1/2 m* v^2 = 1/2 eps_n R_rod^2: the peak penetration reaches "
-                                     "the rod radius (the grain's centre reaches the axis of a "
-                                     "head-on hit on a node at %.4g m/s), %s; v_rel = %.4g m/s (%s)",
-                                     axis, pass_pair.c_str(), derived->v_rel,
-                                     derived->v_reason.c_str()),
-                   .limit = pass,
+                   .formula = format("1/2 m* v^2 = 1/2 eps_n (R_rod + r)^2: the grain's centre "
+                                     "reaches the axis of a head-on hit on a node, %s; v_rel = "
+                                     "%.4g m/s (%s)",
+                                     pass_pair.c_str(), derived->v_rel, derived->v_reason.c_str()),
+                   .limit = axis,
                    .unit = "m/s",
                    .value = derived->v_rel,
                    .stability = true,
-                   .consequence = "grains can push through the rods (counted in /stats/pass_through); "
-                                  "raise /contact/grain_rod/penalty"});
+                   .consequence = "grains can pass through the rods (counted in "
+                                  "/stats/pass_through); raise /contact/grain_rod/penalty"});
+    out.push_back({.key = "rod_radius_penetration",
+                   .name = "grain-rod penetration of a rod radius",
+                   .formula = format("1/2 m* v^2 = 1/2 eps_n R_rod^2: the peak penetration reaches "
+                                     "the rod radius (the grain's surface reaches the axis) for %s",
+                                     pass_pair.c_str()),
+                   .limit = pass,
+                   .unit = "m/s",
+                   .value = derived->v_rel,
+                   .stability = false,
+                   .consequence = {}});
   }
 
   double transit = std::numeric_limits<double>::infinity();

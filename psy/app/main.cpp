@@ -43,9 +43,9 @@ class GranularSimulation final : public Simulation {
 
   // Balance: kinetic + contact + dissipated - external_work stays at its initial value
   // (external work: gravity and moving walls; drag is not booked, see World).
-  std::optional<EnergyLedger> energy_ledger() const override {
+  std::optional<EnergyLedger> energy_ledger(bool lower_bound) const override {
     EnergyLedger e;
-    e.stored = world_.kinetic_energy() + world_.contact_energy();
+    e.stored = world_.kinetic_energy() + (lower_bound ? 0.0 : world_.contact_energy());
     e.external_work = external_work();
     e.total = e.stored + world_.dissipated_energy() - e.external_work;
     return e;

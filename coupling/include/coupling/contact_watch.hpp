@@ -2,8 +2,10 @@
 // What a converged grain-rod solve reveals about contacts the step could not resolve:
 //   pass-through:       a grain in contact at the step's end whose centre crossed the axis of
 //                       the rod at a touching node during the step (the component of its
-//                       offset from the node normal to the node's axis t3 changed sign), i.e.
-//                       the penalty did not stop it (stability_report.hpp: pass-through speed);
+//                       offset from the node normal to the node's axis t3 changed sign, at a
+//                       point within the node's radius along the axis: through the rod, not
+//                       past a free end), i.e. the penalty did not stop it
+//                       (stability_report.hpp: pass-through speed);
 //   deep first contact: a pair in contact at the step's end that was apart at its start, first
 //                       seen at a penetration deeper than the smaller radius (the step is too
 //                       long for the approach speed: the contact started far inside).

@@ -105,10 +105,11 @@ class CoupledSimulation final : public psy::io::Simulation {
   void write_frame(psy::io::ResultFile& file) const override;
   std::string cost_summary() const override;
   std::vector<psy::StepLimit> step_limits() const override { return limits_; }
-  std::optional<psy::io::EnergyLedger> energy_ledger() const override;  // none in statics
+  std::optional<psy::io::EnergyLedger> energy_ledger(bool lower_bound) const override;  // none in statics
   void set_step_limits(std::vector<psy::StepLimit> limits) { limits_ = std::move(limits); }
 
-  SystemEnergy energy() const;
+  // grain_contact false: grain_contact left at 0 (the costly sum over psy's pairs).
+  SystemEnergy energy(bool grain_contact = true) const;
   const CouplingStats& stats() const { return stats_; }
   const psy::World* world() const { return world_.get(); }
   int group_count() const { return static_cast<int>(groups_.size()); }

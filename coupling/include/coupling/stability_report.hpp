@@ -8,10 +8,13 @@
 //              2 (sqrt(1 + zeta^2) - zeta), omega = sqrt(eps_n / m*), zeta = c_n / (2 sqrt(eps_n
 //              m*)), i.e. dt < 2 sqrt(m* / eps_n) undamped (host step);
 //              the pass-through speed: the peak penetration of a linear spring, 1/2 m* v^2 =
-//              1/2 eps_n delta^2, reaches the rod radius at v = R_rod sqrt(eps_n / m*): faster
-//              grains push their surface past the rod's axis (the contact no longer resolves
-//              the rod), and the centre itself reaches the axis of a head-on hit on a node at
-//              (R_rod + r) sqrt(eps_n / m*); compared with the v_rel of Eq. (37);
+//              1/2 eps_n delta^2, reaches R_rod + r, i.e. the grain's centre reaches the axis
+//              of a head-on hit on a node, at v = (R_rod + r) sqrt(eps_n / m*) (a stability
+//              limit: faster grains pass through, what contact_watch.hpp counts), and the rod
+//              radius, i.e. the grain's surface reaches the axis, at R_rod sqrt(eps_n / m*) (a
+//              resolution scale: the contact no longer resolves the rod's thickness); both
+//              compared with the v_rel of Eq. (37). Between nodes the barrier is lower where
+//              node spheres overlap less (spacing_check.hpp);
 //   rods:      the axial transit time l sqrt(rho / E) over the shortest node spacing (FEM step):
 //              implicit Newmark is unconditionally stable for linear dynamics, so this is a
 //              resolution scale; without numerical damping (trapezoidal rule) unresolved high

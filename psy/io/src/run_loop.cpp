@@ -31,7 +31,7 @@ void record_cost(const Simulation& sim, ResultFile& file) {
 
 void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet) {
   const std::vector<StepLimit> limits = sim.step_limits();
-  const std::optional<EnergyLedger> ledger = sim.energy_ledger();
+  const std::optional<EnergyLedger> ledger = sim.energy_ledger(false);
   EnergyGuard guard(ledger ? run.energy_guard : 0.0, limits);
   if (ledger) guard.start(*ledger);
   if (!limits.empty()) file.set_attribute("step_limits", step_limits_json(limits));
@@ -44,7 +44,8 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
     while (sim.time() < run.end - 0.5 * sim.dt()) {
       sim.advance();
       if (guard.active())
-        if (auto blow_up = guard.check(*sim.energy_ledger(), sim.steps(), sim.time())) {
+        if (auto blow_up = guard.check(*sim.energy_ledger(!guard.exact_due(sim.steps())),
+                                       sim.steps(), sim.time())) {
           write_frame(sim, file);  // the state that tripped the guard
           throw RunFailure(*blow_up);
         }
@@ -61,6 +62,11 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
     throw;
   }
   record_cost(sim, file);
+  if (guard.active()) {
+    char growth[32];
+    std::snprintf(growth, sizeof growth, "%.4g", guard.largest_growth());
+    file.set_attribute("energy_growth", growth);  // the largest (E - E0) / S checked
+  }
   file.finish(progress.elapsed(), sim.steps(), status);
   progress.finish(sim.steps(), file.path(), status);
 }

@@ -11,6 +11,12 @@
 // energy out of nothing, so it grows without bound while S does not; a loss (dissipation not in
 // the ledger, e.g. psy's drag) never trips it. While S = 0 (nothing moves, nothing loads) there
 // is nothing to compare with and the guard waits.
+//
+// Cost: every step the guard checks a lower bound of the total that leaves out the energies
+// costly to sum and never negative (psy's Hertz contact energy, a loop over all pairs and walls:
+// +55 % of a step of the 2,800-grain settling column); every kExactEvery steps the whole total.
+// A blow-up throws grains apart, so its kinetic energy alone passes the bound within a step or
+// two of it.
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,20 +33,29 @@ struct EnergyLedger {
 };
 
 // Default of /solver/energy_guard: the largest growth (E - E0) / S accepted.
-inline constexpr double kDefaultEnergyGuard = 0.2;
+// Half the scale: far above the integrators' error at the shipped steps (largest growth over
+// 0.3 s of the paper's sieves 0.025, 6.2's first 4 ms 0.004, 6.1 below 1e-5) and above the
+// oscillation of the energy measured along a stable velocity-Verlet trajectory in a sustained
+// linear contact, 1/(1 - (omega dt)^2/4) - 1, up to omega dt = 1.15; a blow-up passes it within
+// a few steps.
+inline constexpr double kDefaultEnergyGuard = 0.5;
 
 class EnergyGuard {
  public:
+  static constexpr long kExactEvery = 50;  // steps between checks of the whole total
+
   // threshold <= 0: off. `limits`: the run's step limits, named as the likely cause.
   EnergyGuard(double threshold, std::vector<StepLimit> limits);
 
   bool active() const { return threshold_ > 0.0; }
+  // Whether the check after step `step` needs the whole total (else a lower bound will do).
+  static bool exact_due(long step) { return step % kExactEvery == 0; }
   // The line printed before the first step (what the guard does, or that it is off).
   std::string describe() const;
   // Records the state at t = 0.
   void start(const EnergyLedger& e);
-  // The stop message when the growth exceeds the threshold (step, time: of the state `e`),
-  // else nothing.
+  // The stop message when the growth exceeds the threshold (step, time: of the state `e`, whose
+  // total may be a lower bound), else nothing.
   std::optional<std::string> check(const EnergyLedger& e, long step, double time);
   double largest_growth() const { return largest_growth_; }  // so far [-]
 

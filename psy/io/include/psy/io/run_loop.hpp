@@ -40,7 +40,12 @@ class Simulation {
   // What limits dt (printed before the first step, named by the energy guard); empty: nothing.
   virtual std::vector<StepLimit> step_limits() const { return {}; }
   // The energy ledger now (energy_guard.hpp); nothing: the run has none (static analyses).
-  virtual std::optional<EnergyLedger> energy_ledger() const { return std::nullopt; }
+  // lower_bound: energies that are never negative and costly to sum (psy's contact energy) may
+  // be left out, so that total is a lower bound, cheap enough for every step.
+  virtual std::optional<EnergyLedger> energy_ledger(bool lower_bound) const {
+    (void)lower_bound;
+    return std::nullopt;
+  }
 };
 
 struct CaseInput {
