@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "coupling/coupled_simulation.hpp"
+#include "psy/integrator.hpp"
 #include "psy/io/particle_output.hpp"
 
 namespace coupling {
@@ -73,7 +74,9 @@ std::array<Series, 16> stats_series(const CouplingStats& s) {
 std::optional<psy::io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_bound) const {
   if (static_) return std::nullopt;
   const SystemEnergy e = energy(!lower_bound);
-  return psy::io::EnergyLedger{e.total(), e.kinetic() + e.rod_strain + e.contact(), e.external_work()};
+  const double shadow = world_ ? psy::verlet_shadow_term(world_->particles(), world_->dt()) : 0.0;
+  return psy::io::EnergyLedger{e.total() - shadow, e.kinetic() + e.rod_strain + e.contact(),
+                               e.external_work()};
 }
 
 void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {

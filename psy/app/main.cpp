@@ -3,6 +3,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "psy/integrator.hpp"
 #include "psy/io/particle_output.hpp"
 #include "psy/io/run_loop.hpp"
 #include "psy/state_check.hpp"
@@ -47,7 +48,8 @@ class GranularSimulation final : public Simulation {
     EnergyLedger e;
     e.stored = world_.kinetic_energy() + (lower_bound ? 0.0 : world_.contact_energy());
     e.external_work = external_work();
-    e.total = e.stored + world_.dissipated_energy() - e.external_work;
+    e.total = e.stored + world_.dissipated_energy() - e.external_work -
+              verlet_shadow_term(world_.particles(), world_.dt());
     return e;
   }
 

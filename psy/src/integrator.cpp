@@ -7,6 +7,13 @@
 
 namespace psy {
 
+double verlet_shadow_term(const ParticleStore& p, double dt) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s += p.force[i].squaredNorm() * p.inv_mass[i] + p.moment[i].squaredNorm() * p.inv_inertia[i];
+  return 0.125 * dt * dt * s;
+}
+
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
   detail::parallel_for(begin, end, [&](std::size_t i) {

@@ -23,6 +23,12 @@ void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 // length is restored to first order, q (3 - |q|^2) / 2, which keeps |q| = 1 to round-off.
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 
+// dt^2/8 sum (|f|^2/m + |m|^2/j) [J]: H - this is the energy velocity-Verlet conserves along its
+// trajectory, to O(dt^4) (exactly for a linear spring: 1/2 v^2 + 1/2 omega^2 x^2 (1 - (omega
+// dt)^2/4)); H itself oscillates by up to 1/(1 - (omega dt)^2/4) - 1 in a sustained contact
+// although the scheme is stable. The energy guard (psy/io/energy_guard.hpp) checks H - this.
+double verlet_shadow_term(const ParticleStore& p, double dt);
+
 // Unit quaternion of a rotation vector (exponential map). Below theta = 0.1 rad (a grain
 // spinning at up to 2000 rad/s at dt = 5e-5 s) the Taylor series of cos(theta/2) and
 // sin(theta/2)/theta up to theta^8 replace sin/cos: the first term left out is below

@@ -33,7 +33,6 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   const std::vector<StepLimit> limits = sim.step_limits();
   const std::optional<EnergyLedger> ledger = sim.energy_ledger(false);
   EnergyGuard guard(ledger ? run.energy_guard : 0.0, limits);
-  if (ledger) guard.start(*ledger);
   if (!limits.empty()) file.set_attribute("step_limits", step_limits_json(limits));
   if (!quiet && (!limits.empty() || ledger)) print_step_report(std::cerr, limits, guard);
   Progress progress(run.end, quiet);
@@ -43,6 +42,7 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   try {
     while (sim.time() < run.end - 0.5 * sim.dt()) {
       sim.advance();
+      if (guard.active() && sim.steps() == 1) guard.start(*sim.energy_ledger(false));
       if (guard.active())
         if (auto blow_up = guard.check(*sim.energy_ledger(!guard.exact_due(sim.steps())),
                                        sim.steps(), sim.time())) {

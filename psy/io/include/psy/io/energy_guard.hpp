@@ -3,9 +3,14 @@
 // explains is stopped (exit status 1), with the step, the time, the growth and the likely cause.
 //
 // Ledger: total = kinetic + strain + contact + dissipated - external_work stays at its initial
-// value E0 up to the integrators' error (README, "Energy bookkeeping"). Growth is measured
+// value E0 up to the integrators' error (README, "Energy bookkeeping"). The guard takes the
+// grains' part as the energy velocity-Verlet conserves (psy::verlet_shadow_term), so that a
+// stable but coarse step, whose measured energy swings by 1/(1 - (omega dt)^2/4) in a sustained
+// contact, is not taken for a blow-up. Growth is measured
 // against the energy scale
 //   S(t) = stored(0) + max over s <= t of |external_work(s)|,   stored = kinetic + strain + contact,
+// where "0" is the state after the first step (a coupled run's grain-rod contact energy exists
+// only once the rods have been solved with the grains),
 // the energy the case held at the start plus the most its loads, gravity and moving walls have
 // put in or taken out: (E(t) - E0) / S(t) > threshold stops the run. An unstable step creates
 // energy out of nothing, so it grows without bound while S does not; a loss (dissipation not in
@@ -28,6 +33,7 @@ namespace psy::io {
 // The ledger as the guard needs it [J].
 struct EnergyLedger {
   double total = 0.0;          // kinetic + strain + contact + dissipated - external_work
+                               // - psy::verlet_shadow_term (the grains' modified energy)
   double stored = 0.0;         // kinetic + strain + contact
   double external_work = 0.0;  // loads, gravity, prescribed motions, moving walls
 };
@@ -52,7 +58,7 @@ class EnergyGuard {
   static bool exact_due(long step) { return step % kExactEvery == 0; }
   // The line printed before the first step (what the guard does, or that it is off).
   std::string describe() const;
-  // Records the state at t = 0.
+  // Records the reference state (after the first step).
   void start(const EnergyLedger& e);
   // The stop message when the growth exceeds the threshold (step, time: of the state `e`, whose
   // total may be a lower bound), else nothing.
