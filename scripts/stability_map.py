@@ -37,6 +37,12 @@ def axis(spec):
     return ptr, runlib.parse_range(rng)
 
 
+def remove_result(path):
+    for p in (path, os.path.splitext(path)[0] + ".xmf"):
+        if os.path.exists(p):
+            os.remove(p)
+
+
 def limit_value(result, key):
     lim = result.limit(key)
     if lim is None:
@@ -55,7 +61,7 @@ def run_grid(case, xs, ys, x_ptr, y_ptr, out_dir, program="giraffe", sets=(), x_
     def probe(over, key):
         r = runlib.run_case(case, {**base, **over}, os.path.join(out_dir, "probe.h5"), program)
         value = limit_value(r, key)
-        os.remove(r.path)
+        remove_result(r.path)
         return value
 
     # Units: --x-per from one probe at the case's own values; --y-per per column (the limit may
@@ -73,10 +79,7 @@ def run_grid(case, xs, ys, x_ptr, y_ptr, out_dir, program="giraffe", sets=(), x_
                "cause": cause, "status": r.status, "energy_growth": r.attrs.get("energy_growth", ""),
                "pass_through": r.stat("pass_through"), "deep_first_contact": r.stat("deep_first_contact"),
                "cpu_seconds": round(r.cpu_seconds, 3), "limits": r.limits}
-        os.remove(path)
-        xmf = os.path.splitext(path)[0] + ".xmf"
-        if os.path.exists(xmf):
-            os.remove(xmf)
+        remove_result(path)
         return row
 
     grid = [(i, j) for i in range(len(xs)) for j in range(len(ys))]
