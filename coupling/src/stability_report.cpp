@@ -115,7 +115,14 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
                    .unit = "s",
                    .value = sim.dt() / def.stepping.fem_substeps,
                    .stability = false,
-                   .consequence = {}});
+                   .consequence = nm.rho_inf ? std::string()
+                                             : std::string("without numerical damping the "
+                                                           "unresolved modes of a nonlinear rod "
+                                                           "can gain energy (Simo, Tarnow & "
+                                                           "Doblare 1995): set "
+                                                           "/solver/newmark/rho_inf "
+                                                           "(generalized-alpha) or decrease "
+                                                           "time.dt")});
   }
   return out;
 }

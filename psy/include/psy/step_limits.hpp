@@ -28,7 +28,8 @@ struct StepLimit {
   double value = 0.0;   // dt [s] or v_rel [m/s]
   bool stability = false;  // true: above it the run is unstable or unphysical (a warning);
                            // false: a resolution scale (how finely dt resolves it)
-  std::string consequence;  // what happens above a stability limit
+  std::string consequence;  // what happens above the limit (a resolution scale may have one
+                            // too: the energy guard names it when no stability limit is over)
   double ratio() const { return value / limit; }
   bool exceeded() const { return stability && value > limit; }
 };

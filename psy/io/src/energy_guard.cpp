@@ -61,6 +61,14 @@ std::string EnergyGuard::likely_cause() const {
     if (!closest || l.ratio() > closest->ratio()) closest = &l;
   }
   if (o.tellp() > 0) return o.str();
+  // Resolution scales that know what an unresolved step can do (e.g. the rods' axial transit
+  // under the trapezoidal rule).
+  for (const StepLimit& l : limits_)
+    if (!l.stability && l.ratio() > 1.0 && !l.consequence.empty()) {
+      if (o.tellp() > 0) o << "; ";
+      o << "dt is " << l.ratio() << " x the " << l.name << ": " << l.consequence;
+    }
+  if (o.tellp() > 0) return o.str();
   if (closest)
     return "no stability limit of the case is exceeded (closest: " + closest->name + ", ratio " +
            std::to_string(closest->ratio()) + "); decrease time.dt";
