@@ -49,6 +49,13 @@ class RunResult:
     def stat(self, name, default=0.0):
         return self.stats.get(name, default)
 
+    def energy_error(self):
+        """max |E - E0| / E0 over the frames of /energy/total (E0 its first value), or None."""
+        e = self.energy_total
+        if e is None or len(e) < 2 or not e[0] > 0:
+            return None
+        return float(np.max(np.abs(e - e[0])) / e[0])
+
 
 def set_args(overrides):
     """--set arguments for a dict {pointer: value} or a list of "PTR=VALUE" strings."""

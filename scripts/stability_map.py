@@ -15,7 +15,7 @@ KEY that each run prints before its first step (the column's value, in the axis'
 Outcomes (scripts/runlib.py): ok; energy blow-up (the energy guard stopped the run); stopped
 (divergence or Newton failure, with its cause); pass-through (a grain's centre crossed a rod's
 axis while in contact); missed contact (a grain-rod pair first seen deeper than the smaller
-radius). Writes DIR/map.csv (one row per run), DIR/boundary.csv (per x: the largest ok y below
+radius). Writes DIR/map.csv (one row per run, with max |E - E0| / E0 of /energy/total), DIR/boundary.csv (per x: the largest ok y below
 the first failing one, their midpoint, and each theory value) and DIR/map.png.
 """
 import argparse
@@ -78,7 +78,8 @@ def run_grid(case, xs, ys, x_ptr, y_ptr, out_dir, program="giraffe", sets=(), x_
         row = {"x": x, "y": y, "y_unit": y_units[i], "x_set": over[x_ptr], "y_set": over[y_ptr], "outcome": cls,
                "cause": cause, "status": r.status, "energy_growth": r.attrs.get("energy_growth", ""),
                "pass_through": r.stat("pass_through"), "deep_first_contact": r.stat("deep_first_contact"),
-               "cpu_seconds": round(r.cpu_seconds, 3), "limits": r.limits}
+               "energy_error": r.energy_error(), "cpu_seconds": round(r.cpu_seconds, 3),
+               "limits": r.limits}
         remove_result(path)
         return row
 
