@@ -389,6 +389,9 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     f_new_[g.pairs[k].grain] += r.force;
     m_new_[g.pairs[k].grain] += r.grain_moment;
   }
+  if (with_grains && !g.pairs.empty())
+    note_contacts(inspect_contacts(g.pairs, responses, x_start_, x_end_, world_->particles().radius,
+                                   g.scratch, g.radius, model), t1);
   g.last_travel = 0.0;
   for (std::size_t n = 0; n < nodes; ++n)
     g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());
@@ -430,11 +433,11 @@ std::string CoupledSimulation::cost_summary() const {
   return o.str();
 }
 
-SystemEnergy CoupledSimulation::energy() const {
+SystemEnergy CoupledSimulation::energy(bool grain_contact) const {
   SystemEnergy e;
   if (world_) {
     e.grain_kinetic = world_->kinetic_energy();
-    e.grain_contact = world_->contact_energy();
+    e.grain_contact = grain_contact ? world_->contact_energy() : 0.0;
     e.grain_gravity_work = initial_grain_potential_ - world_->potential_energy();
     e.grain_rod_work_on_grains = work_on_grains_;
     e.grain_drag_dissipated = drag_dissipated_;

@@ -10,6 +10,7 @@
 #include "coupling/auto_parameters.hpp"
 #include "coupling/coupled_simulation.hpp"
 #include "coupling/spacing_check.hpp"
+#include "coupling/stability_report.hpp"
 
 namespace coupling {
 
@@ -89,7 +90,9 @@ std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
                    ? "solver.newton.reuse_factorization \"auto\": modified Newton (dynamics: the factorisation is kept "
                      "while the residual contracts 5x per iteration; a solve that fails with it is redone with full Newton)"
                    : "solver.newton.reuse_factorization \"auto\": full Newton (statics: load increments change the tangent)");
-  return std::make_unique<CoupledSimulation>(def, std::move(world), law, dt, quiet);
+  auto sim = std::make_unique<CoupledSimulation>(def, std::move(world), law, dt, quiet);
+  sim->set_step_limits(coupled_step_limits(def, *sim, law, have_derived ? &derived : nullptr));
+  return sim;
 }
 
 }  // namespace

@@ -53,7 +53,9 @@ stiff = [r for r in rows if r["family"] == "stiff"]
 stopped = [r for r in stiff if r["outcome"] == "stopped"]
 expect(len(stopped) >= 1, "a stiff run stops: %s" % [r["outcome"] for r in stiff])
 for r in stopped:
-    expect(r["exit_status"] == "1" and "diverged" in r["stop_message"], "stop message: %s" % r)
+    # the energy guard (or, without it, psy's runaway check) stops the run with its reason
+    expect(r["exit_status"] == "1" and ("energy blow-up" in r["stop_message"] or "diverged" in r["stop_message"]),
+           "stop message: %s" % r)
 expect(all(r["outcome"] in ("stopped", "blow-up") for r in stiff), "stiff runs are marked")
 for name in ("work_precision.png", "convergence.png"):
     expect(os.path.getsize(os.path.join(OUT, name)) > 1000, name)

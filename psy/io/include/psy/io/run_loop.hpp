@@ -3,12 +3,16 @@
 // output cadence and progress line, and the mapping of failures to exit statuses.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "psy/io/energy_guard.hpp"
 #include "psy/io/json_input.hpp"
 #include "psy/io/result_file.hpp"
 #include "psy/io/scene_reader.hpp"
+#include "psy/step_limits.hpp"
 
 namespace psy::io {
 
@@ -46,6 +50,15 @@ class Simulation {
   // The threads that pay for this run's work per step, of `available` (used when neither
   // --threads nor OMP_NUM_THREADS is given; results are bit-identical for any count).
   virtual ThreadChoice threads_that_pay(int available) const = 0;
+  // What limits dt (printed before the first step, named by the energy guard); empty: nothing.
+  virtual std::vector<StepLimit> step_limits() const { return {}; }
+  // The energy ledger now (energy_guard.hpp); nothing: the run has none (static analyses).
+  // lower_bound: energies that are never negative and costly to sum (psy's contact energy) may
+  // be left out, so that total is a lower bound, cheap enough for every step.
+  virtual std::optional<EnergyLedger> energy_ledger(bool lower_bound) const {
+    (void)lower_bound;
+    return std::nullopt;
+  }
 };
 
 struct CaseInput {
