@@ -4,6 +4,14 @@ file(GLOB PSY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(psy STATIC ${PSY_SOURCES})
 target_include_directories(psy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(psy PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# Safe here: psy never reads errno nor enables floating-point traps. They let the compiler
+# inline sqrt and turn selects of computed values into vector blends. No FMA contraction: the
+# contact kernel's clones for wider instruction sets (contact_batch.hpp) and the generic code
+# then give the same bits.
+target_compile_options(psy PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
+# Eigen's own SSE code for 3-vectors hides the contact loop from the auto-vectoriser; there
+# every Vec3 is plain scalars that the loop vectorises across contacts.
+set_source_files_properties(src/contact_batch.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)
 
 # Generic I/O shared by both executables: JSON reading with JSON-pointer errors, result files.
 # It lives here because psy's executable must stand alone and coupling builds on psy.

@@ -30,11 +30,7 @@ double near_field_force(double distance, const NearFieldDef& def) {
 
 Vec3 sliding_friction(const ContactKinematics& k, double normal_force, double friction,
                       double dt) {
-  const double speed = k.sliding_velocity.norm();
-  if (speed == 0.0 || friction == 0.0) return Vec3::Zero();
-  const double magnitude =
-      std::min(friction * std::abs(normal_force), 0.5 * k.tangential_mass * speed / dt);
-  return (magnitude / speed) * k.sliding_velocity;
+  return sliding_friction(k.sliding_velocity, normal_force, friction, k.tangential_mass, dt);
 }
 
 TangentialResult stick_slip_friction(const ContactKinematics& k, double normal_force,

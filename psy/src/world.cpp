@@ -9,6 +9,7 @@
 #include "psy/contact_laws.hpp"
 #include "psy/generate.hpp"
 #include "psy/integrator.hpp"
+#include "contact_batch.hpp"
 #include "parallel.hpp"
 
 namespace psy {
@@ -66,8 +67,7 @@ World::World(const SceneDef& def) : def_(def) {
   build_material_tables();
   external_force_.assign(n, Vec3::Zero());
   external_moment_.assign(n, Vec3::Zero());
-  wall_history_.assign(n * walls_.size(), Vec3::Zero());
-  wall_touching_.assign(n * walls_.size(), 0);
+  batches_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   wall_velocity_.resize(walls_.size());
   wall_point_.resize(walls_.size());
   dissipative_force_.assign(n, Vec3::Zero());
@@ -82,6 +82,10 @@ World::World(const SceneDef& def) : def_(def) {
   for (std::size_t i = 0; i < n; ++i)
     particles_.force[i] += drag_force(def_.drag, particles_.velocity[i], def_.fluid_velocity);
 }
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
 
 void World::build_material_tables() {
   const std::size_t nm = def_.materials.size();
@@ -123,50 +127,37 @@ void World::build_material_tables() {
 
 // A particle moves less than skin/2 until the next rebuild, so a fixed plane farther than
 // r + skin now cannot touch it before then (and any contact it had was dropped already).
-// Moving planes are candidates of every particle.
+// Moving planes are candidates of every particle. The stick-slip history of a candidate that
+// stays one is carried over (both rows list the planes in ascending order).
 void World::build_wall_candidates() {
   const ParticleStore& p = particles_;
   const std::size_t n = p.size();
-  const bool centers = def_.grain_wall.sliding_velocity == SlidingVelocity::centers;
+  std::swap(old_wall_row_, wall_candidate_row_);
+  std::swap(old_wall_candidates_, wall_candidates_);
+  std::swap(old_wall_history_, wall_history_);
+  std::swap(old_wall_touching_, wall_touching_);
+  const bool carry = old_wall_row_.size() == n + 1;
   wall_candidate_row_.assign(n + 1, 0);
   wall_candidates_.clear();
-  wall_coefficients_.clear();
+  wall_history_.clear();
+  wall_touching_.clear();
   wall_particles_.clear();
   for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t old = carry ? old_wall_row_[i] : 0;
+    const std::uint32_t old_end = carry ? old_wall_row_[i + 1] : 0;
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (walls_[w].motion.type != MotionDef::Type::none ||
           plane_distance(walls_[w], p.position[i], position_time_) < p.radius[i] + skin_) {
+        while (old < old_end && old_wall_candidates_[old] < w) ++old;
+        const bool kept = old < old_end && old_wall_candidates_[old] == w;
         wall_candidates_.push_back(static_cast<std::uint16_t>(w));
-        // m_t: the grain's mass, or with the contact point's rotation 1/(1/m + r^2/j).
-        const double r = p.radius[i];
-        const double mt = centers ? p.mass[i] : 1.0 / (p.inv_mass[i] + r * r * p.inv_inertia[i]);
-        wall_coefficients_.push_back(pair_coefficients(grain_wall(i, w), mt));
+        wall_history_.push_back(kept ? old_wall_history_[old] : Vec3::Zero());
+        wall_touching_.push_back(kept ? old_wall_touching_[old] : 0);
       }
     wall_candidate_row_[i + 1] = static_cast<std::uint32_t>(wall_candidates_.size());
     if (wall_candidate_row_[i + 1] > wall_candidate_row_[i])
       wall_particles_.push_back(static_cast<std::uint32_t>(i));
   }
-}
-
-// Eq. (8), (10), (11) and the tangential factors of every listed pair, which stay fixed
-// until the next rebuild (radii, masses and materials do not change).
-void World::build_pair_coefficients() {
-  const ParticleStore& p = particles_;
-  const std::size_t np = neighbors_.size();
-  const bool contact_point =
-      def_.grain_grain.sliding_velocity == SlidingVelocity::contact_point;
-  pair_coefficients_.resize(np);
-  detail::parallel_for(0, np, [&](std::size_t k) {
-    const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
-    // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
-    double inv_mt = p.inv_mass[i] + p.inv_mass[j];
-    if (contact_point)
-      inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
-                p.radius[j] * p.radius[j] * p.inv_inertia[j];
-    pair_coefficients_[k] = pair_coefficients(
-        grain_pair(p.radius[i], p.mass[i], p.material[i], p.radius[j], p.mass[j], p.material[j]),
-        1.0 / inv_mt);
-  });
 }
 
 void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec3> moments) {
@@ -211,15 +202,11 @@ void World::run_stage(Stage s) {
     case Stage::neighbours:
       if (neighbors_.needs_rebuild(particles_.position)) {
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
-        pair_force_.resize(neighbors_.size());
-        pair_torque_.resize(neighbors_.size());
-        pair_dissipative_.resize(neighbors_.size());
         // A carried-over history marks a pair that touched last step: it must be cleared
         // if the pair has separated since.
         pair_active_.resize(neighbors_.size());
         for (std::size_t k = 0; k < neighbors_.size(); ++k)
           pair_active_[k] = !neighbors_.history()[k].isZero(0.0);
-        build_pair_coefficients();
         build_wall_candidates();
       }
       break;
@@ -242,45 +229,6 @@ void World::run_stage(Stage s) {
   stage_seconds_[static_cast<int>(s)] += omp_get_wtime() - t0;
 }
 
-void World::pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque,
-                      Vec3& dissipative) {
-  const ContactLawDef& law = def_.grain_grain;
-  const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
-  force = Vec3::Zero();
-  torque = Vec3::Zero();
-  dissipative = Vec3::Zero();
-  const double dist = std::sqrt(g.dist2);
-  if (g.contact) {
-    const ParticleStore& p = particles_;
-    const double ri = p.radius[i], rj = p.radius[j];
-    const Vec3 &vi = p.velocity[i], &vj = p.velocity[j];
-    const Vec3 &wi = p.angular_velocity[i], &wj = p.angular_velocity[j];
-    const Vec3 n = g.d * (1.0 / dist);  // n_ij, Eq. (6)
-    const double overlap = ri + rj - dist;
-    const OverlapRoots roots = overlap_roots(overlap);
-    const PairCoefficients& c = pair_coefficients_[k];
-    const double fn =
-        hertz_normal_force(c, overlap, roots, -(vj - vi).dot(n));  // Eq. (7), (10)
-    const Vec3 vs = sliding_velocity(law.sliding_velocity, n, vi, wi, ri, vj, wj, rj);
-    Vec3 ft;
-    if (law.tangential == TangentialLaw::stick_slip) {
-      Vec3& h = neighbors_.history()[k];
-      const TangentialResult r = stick_slip_friction(n, vs, fn, c, roots, h, dt_);
-      ft = r.force;
-      h = r.history;
-    } else {
-      ContactKinematics kin;
-      kin.sliding_velocity = vs;
-      kin.tangential_mass = c.tangential_mass;
-      ft = sliding_friction(kin, fn, c.friction, dt_);  // Eq. (13)-(14)
-    }
-    force = ft - fn * n;
-    dissipative = ft - (fn - c.kn * overlap * roots.half) * n;
-    torque = n.cross(ft);  // Eq. (16) without the lever arm r_i
-  }
-  if (g.near) force += near_field_force(dist, law.near_field) / dist * g.d;  // Eq. (5)
-}
-
 void World::compute_body_loads() {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
@@ -291,58 +239,149 @@ void World::compute_body_loads() {
   });
 }
 
-// Both paths add, to each particle, its pairs in ascending pair order (pairs where it is the
-// second particle come first: they belong to rows of lower indices), so they agree to the bit.
+// Pairs are listed in batches (contact_batch.hpp): a pass over the pair list finds the
+// interacting pairs and keeps their separation, the laws run over the batch, and the loads go
+// to both particles in ascending pair order. Both paths add, to each particle, its pairs in
+// that order (pairs where it is the second particle come first: they belong to rows of lower
+// indices), so one thread and several agree to the bit.
+// Raw pointers: the byte stores to pair_active_ may alias any member, which would make the
+// compiler reload every vector's data pointer on every pair.
+std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b) {
+  const double near2 = near_field_cutoff_ * near_field_cutoff_;
+  unsigned char* active = pair_active_.data();
+  Vec3* history = neighbors_.history().data();
+  const std::uint32_t* first = neighbors_.firsts().data();
+  const std::uint32_t* second = neighbors_.seconds().data();
+  const Vec3* x = particles_.position.data();
+  const double* r = particles_.radius.data();
+  int c = 0;
+  // Every pair is written to the next free slot, which is kept only when the pair interacts
+  // (about half do: a branch would be mispredicted about every other pair).
+  for (; k < end && c < detail::contact_batch_size; ++k) {
+    const std::uint32_t i = first[k], j = second[k];
+    const Vec3 d = x[j] - x[i];
+    const double dist2 = d.squaredNorm(), touch = r[i] + r[j];
+    const bool apart = !(dist2 > 0.0);
+    const bool contact = (dist2 < touch * touch) & !apart;
+    const bool interacts = contact | ((dist2 < near2) & !apart);
+    // A pair that separated since the last step drops its stick-slip history.
+    if (!contact & (active[k] != 0)) history[k] = Vec3::Zero();
+    active[k] = interacts;
+    b.pair[c] = static_cast<std::uint32_t>(k), b.i[c] = i, b.j[c] = j;
+    b.dx[c] = d.x(), b.dy[c] = d.y(), b.dz[c] = d.z();
+    b.gap[c] = dist2, b.touch[c] = touch, b.touching[c] = contact;
+    c += interacts;
+  }
+  b.count = c;
+  return k;
+}
+
+void World::evaluate_pair_batch(detail::ContactBatch& b) {
+  const ParticleStore& p = particles_;
+  const ContactLawDef& law = def_.grain_grain;
+  const bool sliding = law.tangential == TangentialLaw::sliding;
+  const bool contact_point = law.sliding_velocity == SlidingVelocity::contact_point;
+  const Vec3* history = neighbors_.history().data();
+  const std::size_t nm = def_.materials.size();
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t i = b.i[q], j = b.j[q];
+    const Vec3 dv = p.velocity[j] - p.velocity[i];
+    const Vec3 spin = p.radius[j] * p.angular_velocity[j] + p.radius[i] * p.angular_velocity[i];
+    b.vx[q] = dv.x(), b.vy[q] = dv.y(), b.vz[q] = dv.z();
+    b.sx[q] = spin.x(), b.sy[q] = spin.y(), b.sz[q] = spin.z();
+    b.mass_i[q] = p.mass[i], b.mass_j[q] = p.mass[j];
+    b.radius_i[q] = p.radius[i], b.radius_j[q] = p.radius[j];
+    const PairMaterial& m = grain_materials_[p.material[i] * nm + p.material[j]];
+    b.modulus[q] = m.modulus, b.shear_modulus[q] = m.shear_modulus;
+    b.damping_ratio[q] = m.damping_ratio, b.friction[q] = m.friction;
+    const Vec3& h = history[b.pair[q]];
+    b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
+    if (sliding) {
+      // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
+      double inv_mt = p.inv_mass[i] + p.inv_mass[j];
+      if (contact_point)
+        inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
+                  p.radius[j] * p.radius[j] * p.inv_inertia[j];
+      b.inv_mt[q] = inv_mt;
+    }
+  }
+  detail::evaluate_contacts(b, detail::ContactKind::grain_pair, law, dt_);
+  if (!(near_field_cutoff_ > 0.0)) return;
+  const double near2 = near_field_cutoff_ * near_field_cutoff_;
+  for (int q = 0; q < b.count; ++q) {
+    if (!(b.gap[q] < near2)) continue;
+    const double dist = std::sqrt(b.gap[q]);
+    const double f = near_field_force(dist, law.near_field) / dist;  // Eq. (5)
+    b.fx[q] += f * b.dx[q], b.fy[q] += f * b.dy[q], b.fz[q] += f * b.dz[q];
+  }
+}
+
+void World::apply_pair_batch(const detail::ContactBatch& b) {
+  ParticleStore& p = particles_;
+  Vec3* f = p.force.data();
+  Vec3* m = p.moment.data();
+  Vec3* fd = dissipative_force_.data();
+  Vec3* history = neighbors_.history().data();
+  const double* r = p.radius.data();
+  const bool stick_slip = def_.grain_grain.tangential == TangentialLaw::stick_slip;
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t i = b.i[q], j = b.j[q];
+    const Vec3 force(b.fx[q], b.fy[q], b.fz[q]), torque(b.tx[q], b.ty[q], b.tz[q]);
+    const Vec3 nonelastic(b.ex[q], b.ey[q], b.ez[q]);
+    f[i] += force;
+    m[i] += r[i] * torque;
+    fd[i] += nonelastic;
+    f[j] -= force;
+    m[j] += r[j] * torque;
+    fd[j] -= nonelastic;
+    if (stick_slip) history[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+  }
+}
+
+void World::store_pair_batch(const detail::ContactBatch& b) {
+  Vec3* history = neighbors_.history().data();
+  const bool stick_slip = def_.grain_grain.tangential == TangentialLaw::stick_slip;
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t k = b.pair[q];
+    pair_force_[k] = Vec3(b.fx[q], b.fy[q], b.fz[q]);
+    pair_torque_[k] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    pair_dissipative_[k] = Vec3(b.ex[q], b.ey[q], b.ez[q]);
+    if (stick_slip) history[k] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+  }
+}
+
 void World::compute_pair_forces() {
   ParticleStore& p = particles_;
   const std::size_t np = neighbors_.size(), n = p.size();
-  const double near2 = near_field_cutoff_ * near_field_cutoff_;
-  if (omp_get_max_threads() == 1 || np <= detail::min_parallel_items) {
-    // One thread: first list the interacting pairs (no branch on the test, which is about
-    // as often true as false), then apply each to both particles at once, no per-pair storage.
-    // Raw pointers: the byte stores to pair_active_ may alias any member, which would make
-    // the compiler reload every vector's data pointer on every pair.
-    interacting_.resize(np);
-    std::uint32_t* list = interacting_.data();
-    unsigned char* active = pair_active_.data();
-    Vec3* history = neighbors_.history().data();
-    const std::uint32_t* first = neighbors_.firsts().data();
-    const std::uint32_t* second = neighbors_.seconds().data();
-    const Vec3* x = p.position.data();
-    const double* r = p.radius.data();
-    Vec3* f = p.force.data();
-    Vec3* m = p.moment.data();
-    Vec3* fd = dissipative_force_.data();
-    std::size_t count = 0;
-    for (std::size_t k = 0; k < np; ++k) {
-      const PairGap g = PairGap::of(x, r, first[k], second[k], near2);
-      g.note(active[k], history[k]);
-      list[count] = static_cast<std::uint32_t>(k);
-      count += g.interacts() ? 1 : 0;
-    }
-    Vec3 force, torque, dissipative;
-    for (std::size_t q = 0; q < count; ++q) {
-      const std::uint32_t k = list[q];
-      const std::uint32_t i = first[k], j = second[k];
-      pair_load(k, PairGap::of(x, r, i, j, near2), force, torque, dissipative);
-      f[i] += force;
-      m[i] += r[i] * torque;
-      fd[i] += dissipative;
-      f[j] -= force;
-      m[j] += r[j] * torque;
-      fd[j] -= dissipative;
+  const int threads = omp_get_max_threads();
+  if (batches_.size() < static_cast<std::size_t>(threads)) batches_.resize(threads);
+  if (threads == 1 || np <= detail::min_parallel_items) {
+    detail::ContactBatch& b = batches_[0];
+    for (std::size_t k = 0; k < np;) {
+      k = fill_pair_batch(k, np, b);
+      evaluate_pair_batch(b);
+      apply_pair_batch(b);
     }
     return;
   }
   // Threads: every pair stores its result, then every particle gathers its own.
+  pair_force_.resize(np);
+  pair_torque_.resize(np);
+  pair_dissipative_.resize(np);
+  neighbors_.index_incoming();
+  const std::size_t chunk = 4096;
+  const std::size_t chunks = (np + chunk - 1) / chunk;
 #pragma omp parallel
   {
+    detail::ContactBatch& b = batches_[omp_get_thread_num()];
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < np; ++k) {
-      const PairGap g = PairGap::of(p.position.data(), p.radius.data(), neighbors_.first(k),
-                                    neighbors_.second(k), near2);
-      g.note(pair_active_[k], neighbors_.history()[k]);
-      if (g.interacts()) pair_load(k, g, pair_force_[k], pair_torque_[k], pair_dissipative_[k]);
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t end = std::min(np, (c + 1) * chunk);
+      for (std::size_t k = c * chunk; k < end;) {
+        k = fill_pair_batch(k, end, b);
+        evaluate_pair_batch(b);
+        store_pair_batch(b);
+      }
     }
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -367,67 +406,102 @@ void World::compute_pair_forces() {
   }
 }
 
-void World::compute_wall_loads() {
+// The touching candidates of wall particles q.. (from candidate c of the first) into b.
+void World::fill_wall_batch(std::size_t& q, std::uint32_t& c, std::size_t end,
+                            detail::ContactBatch& b) {
+  const ParticleStore& p = particles_;
+  int s = 0;
+  for (; q < end; ++q) {
+    const std::uint32_t i = wall_particles_[q];
+    if (c == wall_candidate_row_[i]) wall_dissipative_power_[i] = wall_power_[i] = 0.0;
+    const double ri = p.radius[i];
+    for (; c < wall_candidate_row_[i + 1]; ++c) {
+      if (s == detail::contact_batch_size) {
+        b.count = s;
+        return;
+      }
+      const std::uint16_t w = wall_candidates_[c];
+      const double gap = (p.position[i] - wall_point_[w]).dot(walls_[w].normal);
+      const bool touching = gap < ri;
+      if (!touching & (wall_touching_[c] != 0)) wall_history_[c] = Vec3::Zero();  // separated
+      wall_touching_[c] = touching;
+      const Vec3 normal = -walls_[w].normal;  // from the particle towards the wall
+      b.pair[s] = c, b.i[s] = i, b.j[s] = w;
+      b.dx[s] = normal.x(), b.dy[s] = normal.y(), b.dz[s] = normal.z();
+      b.gap[s] = ri - gap;
+      s += touching;
+    }
+    if (q + 1 < end) c = wall_candidate_row_[wall_particles_[q + 1]];
+  }
+  b.count = s;
+}
+
+void World::apply_wall_batch(const detail::ContactBatch& b) {
   ParticleStore& p = particles_;
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t i = b.i[q];
+    const Vec3& vw = wall_velocity_[b.j[q]];
+    const Vec3 load(b.fx[q], b.fy[q], b.fz[q]), nonelastic(b.ex[q], b.ey[q], b.ez[q]);
+    p.force[i] += load;
+    p.moment[i] += p.radius[i] * Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    dissipative_force_[i] += nonelastic;
+    wall_dissipative_power_[i] += nonelastic.dot(vw);  // powers at the walls' velocities [W]
+    wall_power_[i] += load.dot(vw);
+    wall_history_[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+  }
+}
+
+void World::compute_wall_loads() {
+  const ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_wall;
-  const bool stick_slip = law.tangential == TangentialLaw::stick_slip;
-  const std::size_t nw = walls_.size();
+  const bool sliding = law.tangential == TangentialLaw::sliding;
+  const bool contact_point = law.sliding_velocity == SlidingVelocity::contact_point;
+  const std::size_t nw = walls_.size(), nm = def_.materials.size();
   // Wall placement at the time the positions refer to.
   for (std::size_t w = 0; w < nw; ++w) {
     wall_velocity_[w] = wall_velocity(walls_[w].motion, position_time_);
     wall_point_[w] = walls_[w].point + wall_offset(walls_[w].motion, position_time_);
   }
   const std::size_t nc = wall_particles_.size();
-  detail::parallel_for(0, nc, [&](std::size_t q) {
-    const std::size_t i = wall_particles_[q];
-    Vec3 f = p.force[i], m = p.moment[i], fd = dissipative_force_[i];
-    double wall_dissipative = 0.0, wall = 0.0;  // powers at the walls' velocities [W]
-    const double ri = p.radius[i];
-    for (std::uint32_t c = wall_candidate_row_[i]; c < wall_candidate_row_[i + 1]; ++c) {
-      const std::size_t w = wall_candidates_[c];
-      const double gap = (p.position[i] - wall_point_[w]).dot(walls_[w].normal);
-      unsigned char& touching = wall_touching_[i * nw + w];
-      if (gap >= ri) {
-        if (touching) wall_history_[i * nw + w] = Vec3::Zero();  // dropped on separation
-        touching = 0;
-        continue;
+  const int threads = nc > detail::min_parallel_items ? omp_get_max_threads() : 1;
+  if (batches_.size() < static_cast<std::size_t>(threads)) batches_.resize(threads);
+  // Each thread takes a contiguous range of wall particles; every particle's contacts are
+  // summed in candidate order whatever the range, so the result does not depend on threads.
+  auto range = [&](int t, int nt) {
+    detail::ContactBatch& b = batches_[t];
+    std::size_t q = nc * t / nt;
+    const std::size_t end = nc * (t + 1) / nt;
+    std::uint32_t c = q < end ? wall_candidate_row_[wall_particles_[q]] : 0;
+    while (q < end) {
+      fill_wall_batch(q, c, end, b);
+      for (int s = 0; s < b.count; ++s) {
+        const std::uint32_t i = b.i[s], w = b.j[s];
+        const Vec3 dv = wall_velocity_[w] - p.velocity[i];
+        const Vec3 spin = p.radius[i] * p.angular_velocity[i];
+        b.vx[s] = dv.x(), b.vy[s] = dv.y(), b.vz[s] = dv.z();
+        b.sx[s] = spin.x(), b.sy[s] = spin.y(), b.sz[s] = spin.z();
+        b.mass_i[s] = p.mass[i], b.radius_i[s] = p.radius[i];
+        const PairMaterial& m = wall_materials_[w * nm + p.material[i]];
+        b.modulus[s] = m.modulus, b.shear_modulus[s] = m.shear_modulus;
+        b.damping_ratio[s] = m.damping_ratio, b.friction[s] = m.friction;
+        const Vec3& h = wall_history_[b.pair[s]];
+        b.hx[s] = h.x(), b.hy[s] = h.y(), b.hz[s] = h.z();
+        // m_t: the grain's mass, or with the contact point's rotation 1/(1/m + r^2/j).
+        if (sliding)
+          b.inv_mt[s] = p.inv_mass[i] + (contact_point ? p.radius[i] * p.radius[i] *
+                                                             p.inv_inertia[i]
+                                                       : 0.0);
       }
-      touching = 1;
-      const PairCoefficients& k = wall_coefficients_[c];
-      const Vec3 normal = -walls_[w].normal;  // from the particle towards the wall
-      const double overlap = ri - gap;
-      const OverlapRoots roots = overlap_roots(overlap);
-      const double fn = hertz_normal_force(k, overlap, roots,
-                                           -(wall_velocity_[w] - p.velocity[i]).dot(normal));
-      const Vec3 vs = sliding_velocity(law.sliding_velocity, normal, p.velocity[i],
-                                       p.angular_velocity[i], ri, wall_velocity_[w],
-                                       Vec3::Zero(), 0.0);
-      Vec3 ft;
-      if (stick_slip) {
-        Vec3& h = wall_history_[i * nw + w];
-        const TangentialResult r = stick_slip_friction(normal, vs, fn, k, roots, h, dt_);
-        ft = r.force;
-        h = r.history;
-      } else {
-        ContactKinematics kin;
-        kin.sliding_velocity = vs;
-        kin.tangential_mass = k.tangential_mass;
-        ft = sliding_friction(kin, fn, k.friction, dt_);
-      }
-      const Vec3 load = ft - fn * normal;
-      const Vec3 nonelastic = ft - (fn - k.kn * overlap * roots.half) * normal;
-      f += load;
-      m += ri * normal.cross(ft);
-      fd += nonelastic;
-      wall_dissipative += nonelastic.dot(wall_velocity_[w]);
-      wall += load.dot(wall_velocity_[w]);
+      detail::evaluate_contacts(b, detail::ContactKind::plane, law, dt_);
+      apply_wall_batch(b);
     }
-    p.force[i] = f;
-    p.moment[i] = m;
-    dissipative_force_[i] = fd;
-    wall_dissipative_power_[i] = wall_dissipative;
-    wall_power_[i] = wall;
-  });
+  };
+  if (threads == 1) {  // no region (see parallel.hpp)
+    range(0, 1);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  range(omp_get_thread_num(), omp_get_num_threads());
 }
 
 // The power of the non-elastic loads on the grains, relative to the walls they touch:

@@ -4,6 +4,7 @@
 //   continuous-sliding friction, Eq. (13)-(16); and a stick-slip (spring-dashpot with
 //   Coulomb cap) tangential law. Convention: i is the particle, j its partner (grain or wall),
 //   n points from i to j, and every returned force is the force ON i (j gets the opposite).
+#include <algorithm>
 #include <cmath>
 
 #include "psy/pair_properties.hpp"
@@ -11,6 +12,11 @@
 #include "psy/vec.hpp"
 
 namespace psy {
+
+// c ? a : b per component (a select, not a branch, in vectorised loops).
+inline Vec3 select(bool c, const Vec3& a, const Vec3& b) {
+  return Vec3(c ? a.x() : b.x(), c ? a.y() : b.y(), c ? a.z() : b.z());
+}
 
 struct ContactKinematics {
   Vec3 normal = Vec3::UnitZ();  // n_ij of Eq. (6), unit [-]
@@ -24,16 +30,23 @@ struct ContactKinematics {
 //   centers:       Eq. (14)-(15) literally, v_j,tau - v_i,tau (centre velocities only);
 //   contact_point: velocity of the material points at the contact, v + omega x (lever arm),
 //                  with lever arms r_i n (on i) and -r_j n (on j); r_j = 0 for a wall.
+inline Vec3 sliding_velocity(SlidingVelocity kind, const Vec3& n, const Vec3& relative_velocity,
+                             const Vec3& lever_spin) {
+  const Vec3 v =
+      kind == SlidingVelocity::contact_point ? Vec3(relative_velocity - lever_spin.cross(n))
+                                             : relative_velocity;
+  return v - v.dot(n) * n;
+}
+// The same from the two bodies' states: relative_velocity = v_j - v_i, lever_spin =
+// r_i omega_i + r_j omega_j.
 inline Vec3 sliding_velocity(SlidingVelocity kind, const Vec3& n, const Vec3& vi,
                              const Vec3& wi, double ri, const Vec3& vj, const Vec3& wj,
                              double rj) {
-  Vec3 v = vj - vi;
-  if (kind == SlidingVelocity::contact_point) v -= (rj * wj + ri * wi).cross(n);
-  return v - v.dot(n) * n;
+  return sliding_velocity(kind, n, vj - vi, rj * wj + ri * wi);
 }
 
-// The overlap-independent factors of the laws below, computed once per pair (at a neighbour
-// list rebuild) instead of once per contact and step. With s = delta^(1/2), q = delta^(1/4):
+// The overlap-independent factors of the laws below (the contact kernels form them per
+// contact from the radii, masses and the table of material pairs). With s = delta^(1/2), q = delta^(1/4):
 //   Eq. (7)  elastic part   4/3 sqrt(r*) E* delta^(3/2)          = kn delta s
 //   Eq. (10) d*             2 xi sqrt(2 sqrt(r*) E* m*) delta^1/4 = dn q
 //   Mindlin  k_t            8 G* sqrt(r* delta)                   = kt s
@@ -112,27 +125,35 @@ TangentialResult stick_slip_friction(const ContactKinematics& k, double normal_f
                                      const PairProperties& p, const Vec3& history, double dt);
 
 // The same law in the per-pair factors (overlap > 0): n the unit normal, vs the sliding
-// velocity. The cap test compares squares, so a contact that sticks takes no square root.
+// velocity. Branch-free (every quantity is computed and the cases are selected), so that the
+// batched contact kernel (psy/src/contact_batch.cpp) vectorises over contacts.
 inline TangentialResult stick_slip_friction(const Vec3& n, const Vec3& vs, double normal_force,
                                             const PairCoefficients& c, const OverlapRoots& roots,
                                             const Vec3& history, double dt) {
-  Vec3 h = history;
+  // Rotated into the tangent plane, magnitude kept; a zero (new) history stays zero.
   const double old2 = history.squaredNorm();
-  if (old2 > 0.0) {  // a new contact starts from zero: nothing to rotate
-    h -= history.dot(n) * n;
-    const double new2 = h.squaredNorm();
-    if (new2 > 0.0) h *= std::sqrt(old2 / new2);
-  }
-  h += dt * vs;
+  const Vec3 projected = history - history.dot(n) * n;
+  const double new2 = projected.squaredNorm();
+  const double keep = std::sqrt(old2 / new2);
+  Vec3 h = projected * (new2 > 0.0 ? keep : 1.0) + dt * vs;
   const double kt = c.kt * roots.half;
-  Vec3 f = kt * h + (c.gt * roots.quarter) * vs;
+  const Vec3 f = kt * h + (c.gt * roots.quarter) * vs;
   const double cap = c.friction * std::abs(normal_force);
   const double f2 = f.squaredNorm();
-  if (f2 > cap * cap) {
-    f *= cap / std::sqrt(f2);
-    h = f / kt;
-  }
-  return {f, h};
+  const bool slips = f2 > cap * cap;
+  const Vec3 capped = (cap / std::sqrt(f2)) * f;
+  const Vec3 spring = capped / kt;  // h such that the spring alone carries the capped force
+  return {select(slips, capped, f), select(slips, spring, h)};
+}
+
+// Eq. (13)-(14) in plain arguments (see sliding_friction above), branch-free: a zero sliding
+// velocity or friction gives a zero force.
+inline Vec3 sliding_friction(const Vec3& vs, double normal_force, double friction,
+                             double tangential_mass, double dt) {
+  const double speed = vs.norm();
+  const double magnitude =
+      std::min(friction * std::abs(normal_force), 0.5 * tangential_mass * speed / dt);
+  return (speed > 0.0 ? magnitude / speed : 0.0) * vs;
 }
 
 // Coefficient of restitution <-> damping ratio of the law above (errata on Eq. 10).

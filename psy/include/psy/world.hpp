@@ -30,6 +30,10 @@
 
 namespace psy {
 
+namespace detail {
+struct ContactBatch;  // psy/src/contact_batch.hpp
+}
+
 enum class Stage {
   opening_kick, drift, neighbours, body_loads, pair_forces, wall_loads, closing_kick
 };
@@ -43,6 +47,9 @@ class World {
   // Generates the particles of def.generate (appended after def.particles), picks dt
   // (def.dt, or Eq. 37 when def.dt <= 0) and computes the loads at t = 0.
   explicit World(const SceneDef& def);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
 
   void step();  // advance by dt()
 
@@ -93,44 +100,21 @@ class World {
   };
   void build_material_tables();
   void build_wall_candidates();
-  void build_pair_coefficients();
   void run_stage(Stage s);
-  // Separation of pair k from its first particle to its second, now.
-  struct PairGap {
-    Vec3 d;
-    double dist2 = 0.0;
-    bool contact = false;  // overlapping
-    bool near = false;     // within the near-field cut-off
-    bool interacts() const { return contact | near; }
-    // Gap of the pair (i, j) from positions x and radii r; near2 = (near-field cut-off)^2.
-    static PairGap of(const Vec3* x, const double* r, std::uint32_t i, std::uint32_t j,
-                      double near2) {
-      PairGap g;
-      g.d = x[j] - x[i];
-      g.dist2 = g.d.squaredNorm();
-      const double touch = r[i] + r[j];
-      // Bitwise, not short-circuit: about half the listed pairs touch, so a branch here
-      // would be mispredicted about every other pair.
-      const bool apart = !(g.dist2 > 0.0);
-      g.contact = (g.dist2 < touch * touch) & !apart;
-      g.near = (g.dist2 < near2) & !apart;
-      return g;
-    }
-    // Records in `active` whether the pair interacts now and clears its stick-slip history
-    // when it has separated since the last step.
-    void note(unsigned char& active, Vec3& history) const {
-      if (!contact & (active != 0)) history = Vec3::Zero();
-      active = interacts();
-    }
-  };
-  // Load of interacting pair k on its first particle (force, and n x f_t for the moments);
-  // advances the pair's stick-slip history.
-  // `dissipative` (out): the non-elastic part of `force` (all but the Hertz spring and the
-  // near field).
-  void pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque, Vec3& dissipative);
   void compute_body_loads();
   void compute_pair_forces();
   void compute_wall_loads();
+  // Pair stage in batches (see contact_batch.hpp): fill_pair_batch lists the interacting pairs
+  // of [k, end) into b, at most a batch, and returns where it stopped; the pairs' loads then
+  // go to the particles (apply) or, with threads, into pair_force_ etc. (store).
+  std::size_t fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b);
+  void evaluate_pair_batch(detail::ContactBatch& b);
+  void apply_pair_batch(const detail::ContactBatch& b);
+  void store_pair_batch(const detail::ContactBatch& b);
+  // Wall stage likewise over the candidates of wall particles [q, end), from candidate c on.
+  void fill_wall_batch(std::size_t& q, std::uint32_t& c, std::size_t end,
+                       detail::ContactBatch& b);
+  void apply_wall_batch(const detail::ContactBatch& b);
   // Powers of the current contact loads at the current velocities [W]: of their non-elastic
   // parts relative to the walls (negative while dissipating), and of the walls on the grains.
   struct LoadPower {
@@ -145,7 +129,8 @@ class World {
   std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
   NeighborList neighbors_;
-  std::vector<PairCoefficients> pair_coefficients_;  // per listed pair, set at each rebuild
+  std::vector<detail::ContactBatch> batches_;  // one per thread
+  // With threads: per listed pair (sized on first use)
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
   std::vector<Vec3> pair_dissipative_;  // non-elastic part of pair_force_ [N]
@@ -154,14 +139,17 @@ class World {
   // it touches sum f_nonelastic . v_wall and sum f_wall . v_wall [W] (set for wall_particles_).
   std::vector<Vec3> dissipative_force_;
   std::vector<double> wall_dissipative_power_, wall_power_;
-  std::vector<std::uint32_t> interacting_;  // one thread: the pairs with pair_active_ set
   std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
-  std::vector<Vec3> wall_history_;  // stick-slip h per (particle, plane), row-major [m]
   std::vector<std::uint32_t> wall_candidate_row_;  // CSR per particle into wall_candidates_
   std::vector<std::uint16_t> wall_candidates_;     // planes it may touch before the next rebuild
-  std::vector<PairCoefficients> wall_coefficients_;  // per candidate (particle, plane)
   std::vector<std::uint32_t> wall_particles_;      // particles with at least one candidate
-  std::vector<unsigned char> wall_touching_;  // 1 while (particle, plane) touch: spares reading h
+  // Per candidate: stick-slip h [m] (carried over rebuilds), and 1 while touching.
+  std::vector<Vec3> wall_history_;
+  std::vector<unsigned char> wall_touching_;
+  std::vector<std::uint32_t> old_wall_row_;  // rebuild scratch: the previous candidates
+  std::vector<std::uint16_t> old_wall_candidates_;
+  std::vector<Vec3> old_wall_history_;
+  std::vector<unsigned char> old_wall_touching_;
   std::vector<PairMaterial> grain_materials_;  // [a * M + b]
   std::vector<PairMaterial> wall_materials_;   // [w * M + a]
   std::array<double, step_stages.size()> stage_seconds_{};
