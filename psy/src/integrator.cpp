@@ -1,6 +1,7 @@
 #include "psy/integrator.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "parallel.hpp"
@@ -16,8 +17,37 @@ void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) 
 }
 
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
+  drift_positions(p, dt, {}, begin, end);
+  rotate(p, dt, begin, end);
+}
+
+double drift_positions(ParticleStore& p, double dt, std::span<const Vec3> reference,
+                       std::size_t begin, std::size_t end) {
+  Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  if (reference.empty()) {
+    detail::parallel_for(begin, end, [&](std::size_t i) { x[i] += dt * v[i]; });
+    return 0.0;
+  }
+  const Vec3* x0 = reference.data();
+  double moved2 = 0.0;
+  if (end - begin > detail::min_parallel_items && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+    for (std::size_t i = begin; i < end; ++i) {
+      x[i] += dt * v[i];
+      moved2 = std::max(moved2, (x[i] - x0[i]).squaredNorm());
+    }
+  } else {
+    for (std::size_t i = begin; i < end; ++i) {
+      x[i] += dt * v[i];
+      moved2 = std::max(moved2, (x[i] - x0[i]).squaredNorm());
+    }
+  }
+  return moved2;
+}
+
+void rotate(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
   detail::parallel_for(begin, end, [&](std::size_t i) {
-    p.position[i] += dt * p.velocity[i];
     const Vec3 increment = dt * p.angular_velocity[i];
     if (increment.x() == 0.0 && increment.y() == 0.0 && increment.z() == 0.0) return;
     Quat q = quaternion_of(increment) * p.orientation[i];

@@ -97,18 +97,10 @@ void NeighborList::index_incoming() {
 
 bool NeighborList::needs_rebuild(std::span<const Vec3> x) const {
   if (x_at_build_.size() != x.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;  // (skin/2)^2
-  const std::size_t n = x.size();
-  if (n <= detail::min_parallel_items || omp_get_max_threads() == 1) {  // no region (see parallel.hpp)
-    for (std::size_t i = 0; i < n; ++i)
-      if ((x[i] - x_at_build_[i]).squaredNorm() > limit) return true;
-    return false;
-  }
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved)
-  for (std::size_t i = 0; i < n; ++i)
-    if ((x[i] - x_at_build_[i]).squaredNorm() > limit) moved = 1;
-  return moved != 0;
+  double moved2 = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    moved2 = std::max(moved2, (x[i] - x_at_build_[i]).squaredNorm());
+  return needs_rebuild(moved2, x.size());
 }
 
 }  // namespace psy

@@ -197,16 +197,17 @@ void World::run_stage(Stage s) {
       wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
     case Stage::drift:
-      drift(particles_, dt_, 0, n);
+      max_displacement2_ = drift_positions(particles_, dt_, neighbors_.build_positions(), 0, n);
+      if (def_.track_orientation) rotate(particles_, dt_, 0, n);
       break;
     case Stage::neighbours:
-      if (neighbors_.needs_rebuild(particles_.position)) {
+      if (neighbors_.needs_rebuild(max_displacement2_, n)) {
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
         // A carried-over history marks a pair that touched last step: it must be cleared
         // if the pair has separated since.
         pair_active_.resize(neighbors_.size());
         for (std::size_t k = 0; k < neighbors_.size(); ++k)
-          pair_active_[k] = !neighbors_.history()[k].isZero(0.0);
+          pair_active_[k] = neighbors_.history()[k].isZero(0.0) ? 0 : pair_touching | pair_interacting;
         build_wall_candidates();
       }
       break;
@@ -248,7 +249,7 @@ void World::compute_body_loads() {
 // compiler reload every vector's data pointer on every pair.
 std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b) {
   const double near2 = near_field_cutoff_ * near_field_cutoff_;
-  unsigned char* active = pair_active_.data();
+  unsigned char* state = pair_active_.data();
   Vec3* history = neighbors_.history().data();
   const std::uint32_t* first = neighbors_.firsts().data();
   const std::uint32_t* second = neighbors_.seconds().data();
@@ -256,21 +257,23 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::Conta
   const double* r = particles_.radius.data();
   int c = 0;
   // Every pair is written to the next free slot, which is kept only when the pair interacts
-  // (about half do: a branch would be mispredicted about every other pair).
+  // (about half do: a branch would be mispredicted about every other pair). The state changes
+  // seldom, so it is tested, not stored, for every pair.
   for (; k < end && c < detail::contact_batch_size; ++k) {
     const std::uint32_t i = first[k], j = second[k];
-    const Vec3 d = x[j] - x[i];
-    const double dist2 = d.squaredNorm(), touch = r[i] + r[j];
+    const double dist2 = (x[j] - x[i]).squaredNorm(), touch = r[i] + r[j];
     const bool apart = !(dist2 > 0.0);
     const bool contact = (dist2 < touch * touch) & !apart;
-    const bool interacts = contact | ((dist2 < near2) & !apart);
-    // A pair that separated since the last step drops its stick-slip history.
-    if (!contact & (active[k] != 0)) history[k] = Vec3::Zero();
-    active[k] = interacts;
-    b.pair[c] = static_cast<std::uint32_t>(k), b.i[c] = i, b.j[c] = j;
-    b.dx[c] = d.x(), b.dy[c] = d.y(), b.dz[c] = d.z();
-    b.gap[c] = dist2, b.touch[c] = touch, b.touching[c] = contact;
-    c += interacts;
+    const bool near = (dist2 < near2) & !apart;
+    const unsigned char now = static_cast<unsigned char>((contact ? pair_touching : 0) |
+                                                         ((contact | near) ? pair_interacting : 0));
+    if (now != state[k]) [[unlikely]] {
+      // A pair that separated since the last step drops its stick-slip history.
+      if (!contact & ((state[k] & pair_touching) != 0)) history[k] = Vec3::Zero();
+      state[k] = now;
+    }
+    b.pair[c] = static_cast<std::uint32_t>(k);
+    c += contact | near;
   }
   b.count = c;
   return k;
@@ -282,9 +285,17 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
   const bool sliding = law.tangential == TangentialLaw::sliding;
   const bool contact_point = law.sliding_velocity == SlidingVelocity::contact_point;
   const Vec3* history = neighbors_.history().data();
+  const std::uint32_t* first = neighbors_.firsts().data();
+  const std::uint32_t* second = neighbors_.seconds().data();
+  const unsigned char* state = pair_active_.data();
   const std::size_t nm = def_.materials.size();
   for (int q = 0; q < b.count; ++q) {
-    const std::uint32_t i = b.i[q], j = b.j[q];
+    const std::uint32_t k = b.pair[q], i = first[k], j = second[k];
+    b.i[q] = i, b.j[q] = j;
+    const Vec3 d = p.position[j] - p.position[i];
+    b.dx[q] = d.x(), b.dy[q] = d.y(), b.dz[q] = d.z();
+    b.gap[q] = d.squaredNorm(), b.touch[q] = p.radius[i] + p.radius[j];
+    b.touching[q] = (state[k] & pair_touching) != 0;
     const Vec3 dv = p.velocity[j] - p.velocity[i];
     const Vec3 spin = p.radius[j] * p.angular_velocity[j] + p.radius[i] * p.angular_velocity[i];
     b.vx[q] = dv.x(), b.vy[q] = dv.y(), b.vz[q] = dv.z();
@@ -294,7 +305,7 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
     const PairMaterial& m = grain_materials_[p.material[i] * nm + p.material[j]];
     b.modulus[q] = m.modulus, b.shear_modulus[q] = m.shear_modulus;
     b.damping_ratio[q] = m.damping_ratio, b.friction[q] = m.friction;
-    const Vec3& h = history[b.pair[q]];
+    const Vec3& h = history[k];
     b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
     if (sliding) {
       // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).

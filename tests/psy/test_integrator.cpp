@@ -94,8 +94,15 @@ TEST_CASE("rotation vector update composes the increments", "[psy][integrator]")
   def.particles = {psy_test::particle(Vec3::Zero(), Vec3::Zero(), 0.01)};
   def.particles[0].angular_velocity = Vec3(0, 0, 2.0);
   def.dt = 1e-3;
+  def.track_orientation = true;
   World w(def);
   for (int s = 0; s < 1000; ++s) w.step();
   CHECK(w.particles().rotation(0).z() == Approx(2.0).epsilon(1e-12));
   CHECK(w.particles().orientation[0].norm() == Approx(1.0).epsilon(1e-15));
+  // Not asked for: not integrated, the trajectory the same.
+  def.track_orientation = false;
+  World plain(def);
+  for (int s = 0; s < 1000; ++s) plain.step();
+  CHECK(plain.particles().orientation[0].coeffs() == Quat::Identity().coeffs());
+  CHECK(plain.particles().angular_velocity[0] == w.particles().angular_velocity[0]);
 }

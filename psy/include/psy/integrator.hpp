@@ -9,6 +9,7 @@
 // tests/psy/test_cases.cpp).
 #include <cmath>
 #include <cstddef>
+#include <span>
 
 #include "psy/particle_store.hpp"
 
@@ -17,11 +18,20 @@ namespace psy {
 // v_{n+1/2} = v_n + dt/2 f_n/m ; omega likewise with the moment.
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 
-// x_{n+1} = x_n + dt v_{n+1/2}; the orientation composes the incremental rotation vector
-// alpha^Delta = dt omega_{n+1/2} (Sect. 2): q_{n+1} = q(alpha^Delta) q_n, exact for a constant
-// spin over the step, so the rotation update is second order like the translation. The unit
-// length is restored to first order, q (3 - |q|^2) / 2, which keeps |q| = 1 to round-off.
+// x_{n+1} = x_n + dt v_{n+1/2}, then rotate() below.
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
+
+// The translation part of drift. With `reference` (one position per particle) it also returns
+// max |x_{n+1} - reference|^2 over the range, the neighbour list's rebuild test, in the same
+// pass; 0 without.
+double drift_positions(ParticleStore& p, double dt, std::span<const Vec3> reference,
+                       std::size_t begin, std::size_t end);
+
+// The orientation composes the incremental rotation vector alpha^Delta = dt omega_{n+1/2}
+// (Sect. 2): q_{n+1} = q(alpha^Delta) q_n, exact for a constant spin over the step, so the
+// rotation update is second order like the translation. The unit length is restored to first
+// order, q (3 - |q|^2) / 2, which keeps |q| = 1 to round-off.
+void rotate(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 
 // Unit quaternion of a rotation vector (exponential map). Below theta = 0.1 rad (a grain
 // spinning at up to 2000 rad/s at dt = 5e-5 s) the Taylor series of cos(theta/2) and

@@ -27,6 +27,12 @@ class NeighborList {
 
   // True when some particle moved more than skin/2 since the last build (or never built).
   bool needs_rebuild(std::span<const Vec3> x) const;
+  // The same test from max_i |x_i - x_i(build)|^2 (see drift_positions), for n particles.
+  bool needs_rebuild(double max_displacement2, std::size_t n) const {
+    return x_at_build_.size() != n || max_displacement2 > 0.25 * skin_ * skin_;
+  }
+  // Positions at the last build (empty before the first).
+  std::span<const Vec3> build_positions() const { return x_at_build_; }
 
   std::size_t size() const { return j_.size(); }
   long builds() const { return builds_; }

@@ -17,7 +17,9 @@ struct ParticleStore {
   std::vector<Vec3> position;          // x [m]
   std::vector<Vec3> velocity;          // v [m/s]
   std::vector<Vec3> angular_velocity;  // omega [rad/s]
-  std::vector<Quat> orientation;       // total rotation since t = 0 as a unit quaternion
+  // Total rotation since t = 0 as a unit quaternion; World integrates it only when
+  // SceneDef::track_orientation is set (else it stays the identity: nothing in psy reads it).
+  std::vector<Quat> orientation;
   // loads accumulated during a step
   std::vector<Vec3> force;             // f_tot of Eq. (2) [N]
   std::vector<Vec3> moment;            // m_tot of Eq. (3) [N m]

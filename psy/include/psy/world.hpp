@@ -2,7 +2,8 @@
 // The DEM system of Sect. 2 advanced in time by velocity-Verlet (see integrator.hpp).
 // A step is the fixed sequence of named stages in `step_stages`:
 //   opening_kick   v += dt/2 f/m, omega += dt/2 m/j (loads of the previous step)
-//   drift          x += dt v, orientation composed with the increment dt omega
+//   drift          x += dt v (and the largest displacement since the Verlet list's build);
+//                  orientation composed with the increment dt omega if tracked
 //   neighbours     rebuild the Verlet list if a particle moved more than skin/2
 //   body_loads     f = m g + f_str, m = m_str (Eq. 2-3)
 //   pair_forces    per pair: near field (Eq. 5), Hertz normal (Eq. 7-11), friction (13-16 or
@@ -134,7 +135,10 @@ class World {
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
   std::vector<Vec3> pair_dissipative_;  // non-elastic part of pair_force_ [N]
-  std::vector<unsigned char> pair_active_;  // 1: the pair exerted a load this step
+  // Per listed pair, this step: pair_interacting (it exerted a load: touching or within the
+  // near field) | pair_touching.
+  static constexpr unsigned char pair_interacting = 1, pair_touching = 2;
+  std::vector<unsigned char> pair_active_;
   // Per particle, from this step's contacts: the non-elastic force [N], and with the planes
   // it touches sum f_nonelastic . v_wall and sum f_wall . v_wall [W] (set for wall_particles_).
   std::vector<Vec3> dissipative_force_;
@@ -159,6 +163,7 @@ class World {
   LoadPower last_power_;    // load_power() after the last closing kick (or at t = 0)
   double dissipated_ = 0.0;  // [J]
   double wall_work_ = 0.0;   // [J]
+  double max_displacement2_ = 0.0;  // since the neighbour list's build, from the drift [m^2]
   double position_time_ = 0.0;  // time the positions refer to while the stages run [s]
   double dt_ = 0.0;
   double time_ = 0.0;
