@@ -58,9 +58,9 @@ int main(int argc, char** argv) {
   double zc = 0.0;
   for (const psy::Vec3& x : world.particles().position) zc += x.z() / n;
   std::printf("psy N=%zu steps=%ld threads=%d wall=%.3f s rate=%.4g particle-steps/s "
-              "pair_contacts=%zu wall_contacts=%zu zcm=%.5f rebuilds=%ld\n",
+              "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f rebuilds=%ld\n",
               world.particles().size(), nsteps, omp_get_max_threads(), wall,
-              n * static_cast<double>(nsteps) / wall, world.pair_contacts(),
+              n * static_cast<double>(nsteps) / wall, world.neighbors().size(), world.pair_contacts(),
               world.wall_contacts(), zc, world.neighbors().builds());
   std::printf("psy stages:");
   for (psy::Stage s : psy::step_stages)

@@ -207,7 +207,9 @@ void World::run_stage(Stage s) {
         // if the pair has separated since.
         pair_active_.resize(neighbors_.size());
         for (std::size_t k = 0; k < neighbors_.size(); ++k)
-          pair_active_[k] = neighbors_.history()[k].isZero(0.0) ? 0 : pair_touching | pair_interacting;
+          pair_active_[k] = neighbors_.history()[k].isZero(0.0)
+                              ? 0
+                              : detail::pair_touching | detail::pair_interacting;
         build_wall_candidates();
       }
       break;
@@ -248,32 +250,32 @@ void World::compute_body_loads() {
 // Raw pointers: the byte stores to pair_active_ may alias any member, which would make the
 // compiler reload every vector's data pointer on every pair.
 std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b) {
+  constexpr int group = 32;  // pairs tested at once
   const double near2 = near_field_cutoff_ * near_field_cutoff_;
   unsigned char* state = pair_active_.data();
   Vec3* history = neighbors_.history().data();
   const std::uint32_t* first = neighbors_.firsts().data();
   const std::uint32_t* second = neighbors_.seconds().data();
-  const Vec3* x = particles_.position.data();
+  const double* x = particles_.position.data()->data();
   const double* r = particles_.radius.data();
+  unsigned char now[group];
   int c = 0;
-  // Every pair is written to the next free slot, which is kept only when the pair interacts
-  // (about half do: a branch would be mispredicted about every other pair). The state changes
-  // seldom, so it is tested, not stored, for every pair.
-  for (; k < end && c < detail::contact_batch_size; ++k) {
-    const std::uint32_t i = first[k], j = second[k];
-    const double dist2 = (x[j] - x[i]).squaredNorm(), touch = r[i] + r[j];
-    const bool apart = !(dist2 > 0.0);
-    const bool contact = (dist2 < touch * touch) & !apart;
-    const bool near = (dist2 < near2) & !apart;
-    const unsigned char now = static_cast<unsigned char>((contact ? pair_touching : 0) |
-                                                         ((contact | near) ? pair_interacting : 0));
-    if (now != state[k]) [[unlikely]] {
-      // A pair that separated since the last step drops its stick-slip history.
-      if (!contact & ((state[k] & pair_touching) != 0)) history[k] = Vec3::Zero();
-      state[k] = now;
+  while (k < end && c <= detail::contact_batch_size - group) {
+    const int g = static_cast<int>(std::min<std::size_t>(group, end - k));
+    detail::pair_states(first + k, second + k, x, r, near2, g, now);
+    // Every pair is written to the next free slot, which is kept only when the pair interacts
+    // (about half do: a branch would be mispredicted about every other pair). The state
+    // changes seldom, so it is compared, not stored, for every pair.
+    for (int t = 0; t < g; ++t, ++k) {
+      if (now[t] != state[k]) [[unlikely]] {
+        // A pair that separated since the last step drops its stick-slip history.
+        if ((state[k] & detail::pair_touching) && !(now[t] & detail::pair_touching))
+          history[k] = Vec3::Zero();
+        state[k] = now[t];
+      }
+      b.pair[c] = static_cast<std::uint32_t>(k);
+      c += now[t] & detail::pair_interacting;
     }
-    b.pair[c] = static_cast<std::uint32_t>(k);
-    c += contact | near;
   }
   b.count = c;
   return k;
@@ -295,7 +297,7 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
     const Vec3 d = p.position[j] - p.position[i];
     b.dx[q] = d.x(), b.dy[q] = d.y(), b.dz[q] = d.z();
     b.gap[q] = d.squaredNorm(), b.touch[q] = p.radius[i] + p.radius[j];
-    b.touching[q] = (state[k] & pair_touching) != 0;
+    b.touching[q] = (state[k] & detail::pair_touching) != 0;
     const Vec3 dv = p.velocity[j] - p.velocity[i];
     const Vec3 spin = p.radius[j] * p.angular_velocity[j] + p.radius[i] * p.angular_velocity[i];
     b.vx[q] = dv.x(), b.vy[q] = dv.y(), b.vz[q] = dv.z();

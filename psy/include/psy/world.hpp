@@ -135,9 +135,8 @@ class World {
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
   std::vector<Vec3> pair_dissipative_;  // non-elastic part of pair_force_ [N]
-  // Per listed pair, this step: pair_interacting (it exerted a load: touching or within the
-  // near field) | pair_touching.
-  static constexpr unsigned char pair_interacting = 1, pair_touching = 2;
+  // Per listed pair, this step: detail::pair_interacting (it exerted a load: touching or
+  // within the near field) | detail::pair_touching.
   std::vector<unsigned char> pair_active_;
   // Per particle, from this step's contacts: the non-elastic force [N], and with the planes
   // it touches sum f_nonelastic . v_wall and sum f_wall . v_wall [W] (set for wall_particles_).
