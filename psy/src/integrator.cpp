@@ -10,9 +10,17 @@ namespace psy {
 
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
   const double h = 0.5 * dt;
-  detail::parallel_for(begin, end, [&](std::size_t i) {
-    p.velocity[i] += h * p.inv_mass[i] * p.force[i];
-    p.angular_velocity[i] += h * p.inv_inertia[i] * p.moment[i];
+  detail::parallel_ranges(begin, end, [&](std::size_t b, std::size_t e) {
+    Vec3* v = p.velocity.data();
+    Vec3* w = p.angular_velocity.data();
+    const Vec3* f = p.force.data();
+    const Vec3* m = p.moment.data();
+    const double* inv_mass = p.inv_mass.data();
+    const double* inv_inertia = p.inv_inertia.data();
+    for (std::size_t i = b; i < e; ++i) {
+      v[i] += h * inv_mass[i] * f[i];
+      w[i] += h * inv_inertia[i] * m[i];
+    }
   });
 }
 
@@ -23,27 +31,22 @@ void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
 
 double drift_positions(ParticleStore& p, double dt, std::span<const Vec3> reference,
                        std::size_t begin, std::size_t end) {
-  Vec3* x = p.position.data();
-  const Vec3* v = p.velocity.data();
-  if (reference.empty()) {
-    detail::parallel_for(begin, end, [&](std::size_t i) { x[i] += dt * v[i]; });
-    return 0.0;
-  }
-  const Vec3* x0 = reference.data();
-  double moved2 = 0.0;
-  if (end - begin > detail::min_parallel_items && omp_get_max_threads() > 1) {
-#pragma omp parallel for schedule(static) reduction(max : moved2)
-    for (std::size_t i = begin; i < end; ++i) {
-      x[i] += dt * v[i];
-      moved2 = std::max(moved2, (x[i] - x0[i]).squaredNorm());
+  const bool check = !reference.empty();
+  return detail::parallel_ranges_max(begin, end, [&](std::size_t b, std::size_t e) {
+    Vec3* x = p.position.data();
+    const Vec3* v = p.velocity.data();
+    double moved2 = 0.0;
+    if (check) {
+      const Vec3* x0 = reference.data();
+      for (std::size_t i = b; i < e; ++i) {
+        x[i] += dt * v[i];
+        moved2 = std::max(moved2, (x[i] - x0[i]).squaredNorm());
+      }
+    } else {
+      for (std::size_t i = b; i < e; ++i) x[i] += dt * v[i];
     }
-  } else {
-    for (std::size_t i = begin; i < end; ++i) {
-      x[i] += dt * v[i];
-      moved2 = std::max(moved2, (x[i] - x0[i]).squaredNorm());
-    }
-  }
-  return moved2;
+    return moved2;
+  });
 }
 
 void rotate(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
@@ -63,13 +66,20 @@ void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3
     kick_half(p, dt, begin, end);
     return;
   }
-  detail::parallel_for(begin, end, [&](std::size_t i) {
-    // v1 = v + h/m (f - c (v1 - vF))  =>  v1 (1 + h c/m) = v + h/m (f + c vF)
-    const double hc = h * c_fluid * p.inv_mass[i];
-    p.velocity[i] = (p.velocity[i] + h * p.inv_mass[i] * (p.force[i] + c_fluid * v_fluid)) /
-                    (1.0 + hc);
-    p.force[i] -= c_fluid * (p.velocity[i] - v_fluid);
-    p.angular_velocity[i] += h * p.inv_inertia[i] * p.moment[i];
+  detail::parallel_ranges(begin, end, [&](std::size_t b, std::size_t e) {
+    Vec3* v = p.velocity.data();
+    Vec3* w = p.angular_velocity.data();
+    Vec3* f = p.force.data();
+    const Vec3* m = p.moment.data();
+    const double* inv_mass = p.inv_mass.data();
+    const double* inv_inertia = p.inv_inertia.data();
+    for (std::size_t i = b; i < e; ++i) {
+      // v1 = v + h/m (f - c (v1 - vF))  =>  v1 (1 + h c/m) = v + h/m (f + c vF)
+      const double hc = h * c_fluid * inv_mass[i];
+      v[i] = (v[i] + h * inv_mass[i] * (f[i] + c_fluid * v_fluid)) / (1.0 + hc);
+      f[i] -= c_fluid * (v[i] - v_fluid);
+      w[i] += h * inv_inertia[i] * m[i];
+    }
   });
 }
 

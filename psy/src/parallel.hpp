@@ -23,4 +23,35 @@ void parallel_for(std::size_t begin, std::size_t end, Body&& body) {
   }
 }
 
+// range(b, e) over consecutive parts of [begin, end), one per thread (as parallel_for). A range
+// body that copies the arrays' data pointers into locals first keeps them in registers: in a
+// per-item lambda the compiler reloads them after every store through Eigen's SSE types.
+template <class Range>
+void parallel_ranges(std::size_t begin, std::size_t end, Range&& range) {
+  if (end - begin > min_parallel_items && omp_get_max_threads() > 1) {
+#pragma omp parallel
+    {
+      const std::size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+      range(begin + (end - begin) * t / nt, begin + (end - begin) * (t + 1) / nt);
+    }
+  } else {
+    range(begin, end);
+  }
+}
+
+// The same for a range body returning a value: the largest over the ranges (exact in any order).
+template <class Range>
+double parallel_ranges_max(std::size_t begin, std::size_t end, Range&& range) {
+  if (end - begin > min_parallel_items && omp_get_max_threads() > 1) {
+    double result = 0.0;
+#pragma omp parallel reduction(max : result)
+    {
+      const std::size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+      result = range(begin + (end - begin) * t / nt, begin + (end - begin) * (t + 1) / nt);
+    }
+    return result;
+  }
+  return range(begin, end);
+}
+
 }  // namespace psy::detail

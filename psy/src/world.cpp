@@ -234,11 +234,19 @@ void World::run_stage(Stage s) {
 
 void World::compute_body_loads() {
   ParticleStore& p = particles_;
-  const std::size_t n = p.size();
-  detail::parallel_for(0, n, [&](std::size_t i) {
-    p.force[i] = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
-    p.moment[i] = external_moment_[i];
-    dissipative_force_[i] = Vec3::Zero();
+  const Vec3 g = def_.gravity;
+  detail::parallel_ranges(0, p.size(), [&](std::size_t b, std::size_t e) {
+    Vec3* f = p.force.data();
+    Vec3* m = p.moment.data();
+    Vec3* fd = dissipative_force_.data();
+    const double* mass = p.mass.data();
+    const Vec3* fe = external_force_.data();
+    const Vec3* me = external_moment_.data();
+    for (std::size_t i = b; i < e; ++i) {
+      f[i] = gravity_force(mass[i], g) + fe[i];
+      m[i] = me[i];
+      fd[i] = Vec3::Zero();
+    }
   });
 }
 
@@ -521,10 +529,14 @@ void World::compute_wall_loads() {
 // sum f_d . v + m . omega (every contact moment comes from friction) - f_d,wall . v_wall.
 World::LoadPower World::load_power() const {
   const ParticleStore& p = particles_;
+  const Vec3* fd = dissipative_force_.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* m = p.moment.data();
+  const Vec3* me = external_moment_.data();
+  const Vec3* w = p.angular_velocity.data();
   LoadPower power;
   for (std::size_t i = 0; i < p.size(); ++i)
-    power.nonelastic += dissipative_force_[i].dot(p.velocity[i]) +
-                         (p.moment[i] - external_moment_[i]).dot(p.angular_velocity[i]);
+    power.nonelastic += fd[i].dot(v[i]) + (m[i] - me[i]).dot(w[i]);
   for (std::uint32_t i : wall_particles_) {
     power.nonelastic -= wall_dissipative_power_[i];
     power.wall += wall_power_[i];
