@@ -65,9 +65,23 @@ World::World(const SceneDef& def) : def_(def) {
   walls_ = expand_walls(def_.walls);
   if (walls_.size() > 65535) throw std::invalid_argument("psy::World: more than 65535 wall planes");
   build_material_tables();
+  // Grains of one radius, mass and material (and planes of one material): every contact has
+  // the same constants, written once into the batches instead of per contact.
+  uniform_pairs_ = n > 0;
+  for (std::size_t i = 0; i < n; ++i)
+    uniform_pairs_ = uniform_pairs_ && particles_.radius[i] == particles_.radius[0] &&
+                     particles_.mass[i] == particles_.mass[0] &&
+                     particles_.inv_inertia[i] == particles_.inv_inertia[0] &&
+                     particles_.material[i] == particles_.material[0];
+  uniform_walls_ = uniform_pairs_;
+  for (std::size_t w = 0; w < walls_.size() && uniform_walls_; ++w) {
+    const PairMaterial& a = wall_materials_[w * def_.materials.size() + particles_.material[0]];
+    const PairMaterial& b = wall_materials_[particles_.material[0]];
+    uniform_walls_ = a.modulus == b.modulus && a.shear_modulus == b.shear_modulus &&
+                     a.damping_ratio == b.damping_ratio && a.friction == b.friction;
+  }
   external_force_.assign(n, Vec3::Zero());
   external_moment_.assign(n, Vec3::Zero());
-  batches_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   wall_velocity_.resize(walls_.size());
   wall_point_.resize(walls_.size());
   dissipative_force_.assign(n, Vec3::Zero());
@@ -289,43 +303,80 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::Conta
   return k;
 }
 
-void World::evaluate_pair_batch(detail::ContactBatch& b) {
+// The per-contact constants of pair (i, j) into slot q: radii, masses, material pair, m_t.
+void World::pair_constants(detail::ContactBatch& b, int q, std::uint32_t i,
+                           std::uint32_t j) const {
   const ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_grain;
-  const bool sliding = law.tangential == TangentialLaw::sliding;
-  const bool contact_point = law.sliding_velocity == SlidingVelocity::contact_point;
+  b.touch[q] = p.radius[i] + p.radius[j];
+  b.mass_i[q] = p.mass[i], b.mass_j[q] = p.mass[j];
+  b.radius_i[q] = p.radius[i], b.radius_j[q] = p.radius[j];
+  const PairMaterial& m = grain_materials_[p.material[i] * def_.materials.size() + p.material[j]];
+  b.modulus[q] = m.modulus, b.shear_modulus[q] = m.shear_modulus;
+  b.damping_ratio[q] = m.damping_ratio, b.friction[q] = m.friction;
+  b.touching[q] = 1.0;
+  // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
+  double inv_mt = p.inv_mass[i] + p.inv_mass[j];
+  if (law.sliding_velocity == SlidingVelocity::contact_point)
+    inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
+              p.radius[j] * p.radius[j] * p.inv_inertia[j];
+  b.inv_mt[q] = inv_mt;
+}
+
+// The same for particle i and plane w.
+void World::wall_constants(detail::ContactBatch& b, int q, std::uint32_t i,
+                           std::uint32_t w) const {
+  const ParticleStore& p = particles_;
+  b.mass_i[q] = p.mass[i], b.radius_i[q] = p.radius[i];
+  const PairMaterial& m = wall_materials_[w * def_.materials.size() + p.material[i]];
+  b.modulus[q] = m.modulus, b.shear_modulus[q] = m.shear_modulus;
+  b.damping_ratio[q] = m.damping_ratio, b.friction[q] = m.friction;
+  // m_t: the grain's mass, or with the contact point's rotation 1/(1/m + r^2/j).
+  const bool contact_point = def_.grain_wall.sliding_velocity == SlidingVelocity::contact_point;
+  b.inv_mt[q] = p.inv_mass[i] + (contact_point ? p.radius[i] * p.radius[i] * p.inv_inertia[i]
+                                               : 0.0);
+}
+
+void World::prepare_batches() {
+  const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (batches_.size() >= threads) return;
+  batches_.resize(threads);
+  wall_batches_.resize(threads);
+  for (std::size_t t = 0; t < threads; ++t)
+    for (int q = 0; q < detail::contact_batch_size && particles_.size() > 0; ++q) {
+      if (uniform_pairs_) pair_constants(batches_[t], q, 0, 0);
+      if (uniform_walls_ && !walls_.empty()) wall_constants(wall_batches_[t], q, 0, 0);
+    }
+}
+
+void World::evaluate_pair_batch(detail::ContactBatch& b) {
+  const ContactLawDef& law = def_.grain_grain;
   const Vec3* history = neighbors_.history().data();
   const std::uint32_t* first = neighbors_.firsts().data();
   const std::uint32_t* second = neighbors_.seconds().data();
   const unsigned char* state = pair_active_.data();
-  const std::size_t nm = def_.materials.size();
+  const Vec3* x = particles_.position.data();
+  const Vec3* v = particles_.velocity.data();
+  const Vec3* w = particles_.angular_velocity.data();
+  const double* r = particles_.radius.data();
+  const bool near_field = near_field_cutoff_ > 0.0;
   for (int q = 0; q < b.count; ++q) {
     const std::uint32_t k = b.pair[q], i = first[k], j = second[k];
     b.i[q] = i, b.j[q] = j;
-    const Vec3 d = p.position[j] - p.position[i];
+    const Vec3 d = x[j] - x[i];
     b.dx[q] = d.x(), b.dy[q] = d.y(), b.dz[q] = d.z();
-    b.gap[q] = d.squaredNorm(), b.touch[q] = p.radius[i] + p.radius[j];
-    b.touching[q] = (state[k] & detail::pair_touching) != 0;
-    const Vec3 dv = p.velocity[j] - p.velocity[i];
-    const Vec3 spin = p.radius[j] * p.angular_velocity[j] + p.radius[i] * p.angular_velocity[i];
+    b.gap[q] = d.squaredNorm();
+    const Vec3 dv = v[j] - v[i];
+    const Vec3 spin = r[j] * w[j] + r[i] * w[i];
     b.vx[q] = dv.x(), b.vy[q] = dv.y(), b.vz[q] = dv.z();
     b.sx[q] = spin.x(), b.sy[q] = spin.y(), b.sz[q] = spin.z();
-    b.mass_i[q] = p.mass[i], b.mass_j[q] = p.mass[j];
-    b.radius_i[q] = p.radius[i], b.radius_j[q] = p.radius[j];
-    const PairMaterial& m = grain_materials_[p.material[i] * nm + p.material[j]];
-    b.modulus[q] = m.modulus, b.shear_modulus[q] = m.shear_modulus;
-    b.damping_ratio[q] = m.damping_ratio, b.friction[q] = m.friction;
     const Vec3& h = history[k];
     b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
-    if (sliding) {
-      // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
-      double inv_mt = p.inv_mass[i] + p.inv_mass[j];
-      if (contact_point)
-        inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
-                  p.radius[j] * p.radius[j] * p.inv_inertia[j];
-      b.inv_mt[q] = inv_mt;
-    }
   }
+  if (!uniform_pairs_)
+    for (int q = 0; q < b.count; ++q) pair_constants(b, q, b.i[q], b.j[q]);
+  if (near_field)  // only then may a listed pair interact without touching
+    for (int q = 0; q < b.count; ++q) b.touching[q] = (state[b.pair[q]] & detail::pair_touching) != 0;
   detail::evaluate_contacts(b, detail::ContactKind::grain_pair, law, dt_);
   if (!(near_field_cutoff_ > 0.0)) return;
   const double near2 = near_field_cutoff_ * near_field_cutoff_;
@@ -375,7 +426,7 @@ void World::compute_pair_forces() {
   ParticleStore& p = particles_;
   const std::size_t np = neighbors_.size(), n = p.size();
   const int threads = omp_get_max_threads();
-  if (batches_.size() < static_cast<std::size_t>(threads)) batches_.resize(threads);
+  prepare_batches();
   if (threads == 1 || np <= detail::min_parallel_items) {
     detail::ContactBatch& b = batches_[0];
     for (std::size_t k = 0; k < np;) {
@@ -475,9 +526,7 @@ void World::apply_wall_batch(const detail::ContactBatch& b) {
 void World::compute_wall_loads() {
   const ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_wall;
-  const bool sliding = law.tangential == TangentialLaw::sliding;
-  const bool contact_point = law.sliding_velocity == SlidingVelocity::contact_point;
-  const std::size_t nw = walls_.size(), nm = def_.materials.size();
+  const std::size_t nw = walls_.size();
   // Wall placement at the time the positions refer to.
   for (std::size_t w = 0; w < nw; ++w) {
     wall_velocity_[w] = wall_velocity(walls_[w].motion, position_time_);
@@ -485,11 +534,11 @@ void World::compute_wall_loads() {
   }
   const std::size_t nc = wall_particles_.size();
   const int threads = nc > detail::min_parallel_items ? omp_get_max_threads() : 1;
-  if (batches_.size() < static_cast<std::size_t>(threads)) batches_.resize(threads);
+  prepare_batches();
   // Each thread takes a contiguous range of wall particles; every particle's contacts are
   // summed in candidate order whatever the range, so the result does not depend on threads.
   auto range = [&](int t, int nt) {
-    detail::ContactBatch& b = batches_[t];
+    detail::ContactBatch& b = wall_batches_[t];
     std::size_t q = nc * t / nt;
     const std::size_t end = nc * (t + 1) / nt;
     std::uint32_t c = q < end ? wall_candidate_row_[wall_particles_[q]] : 0;
@@ -501,17 +550,9 @@ void World::compute_wall_loads() {
         const Vec3 spin = p.radius[i] * p.angular_velocity[i];
         b.vx[s] = dv.x(), b.vy[s] = dv.y(), b.vz[s] = dv.z();
         b.sx[s] = spin.x(), b.sy[s] = spin.y(), b.sz[s] = spin.z();
-        b.mass_i[s] = p.mass[i], b.radius_i[s] = p.radius[i];
-        const PairMaterial& m = wall_materials_[w * nm + p.material[i]];
-        b.modulus[s] = m.modulus, b.shear_modulus[s] = m.shear_modulus;
-        b.damping_ratio[s] = m.damping_ratio, b.friction[s] = m.friction;
         const Vec3& h = wall_history_[b.pair[s]];
         b.hx[s] = h.x(), b.hy[s] = h.y(), b.hz[s] = h.z();
-        // m_t: the grain's mass, or with the contact point's rotation 1/(1/m + r^2/j).
-        if (sliding)
-          b.inv_mt[s] = p.inv_mass[i] + (contact_point ? p.radius[i] * p.radius[i] *
-                                                             p.inv_inertia[i]
-                                                       : 0.0);
+        if (!uniform_walls_) wall_constants(b, s, i, w);
       }
       detail::evaluate_contacts(b, detail::ContactKind::plane, law, dt_);
       apply_wall_batch(b);

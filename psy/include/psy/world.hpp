@@ -110,6 +110,9 @@ class World {
   // go to the particles (apply) or, with threads, into pair_force_ etc. (store).
   std::size_t fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b);
   void evaluate_pair_batch(detail::ContactBatch& b);
+  void pair_constants(detail::ContactBatch& b, int q, std::uint32_t i, std::uint32_t j) const;
+  void wall_constants(detail::ContactBatch& b, int q, std::uint32_t i, std::uint32_t w) const;
+  void prepare_batches();  // one pair and one wall batch per thread
   void apply_pair_batch(const detail::ContactBatch& b);
   void store_pair_batch(const detail::ContactBatch& b);
   // Wall stage likewise over the candidates of wall particles [q, end), from candidate c on.
@@ -130,7 +133,8 @@ class World {
   std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
   NeighborList neighbors_;
-  std::vector<detail::ContactBatch> batches_;  // one per thread
+  std::vector<detail::ContactBatch> batches_, wall_batches_;  // one per thread
+  bool uniform_pairs_ = false, uniform_walls_ = false;  // constants written once (see ctor)
   // With threads: per listed pair (sized on first use)
   std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
   std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
