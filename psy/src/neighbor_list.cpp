@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 
 #include "parallel.hpp"
 
@@ -23,55 +24,68 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
   const bool had_rows = old_row_.size() == n + 1;
 
   row_.assign(n + 1, 0);
+  const std::array<int, 3> grid_dims = grid_.dims();
   const int threads = n > detail::min_parallel_items ? omp_get_max_threads() : 1;
-  thread_i_.resize(threads);
   thread_j_.resize(threads);
-  for (int t = 0; t < threads; ++t) {  // a thread the runtime does not start leaves them empty
-    thread_i_[t].clear();
-    thread_j_[t].clear();
-  }
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
-    std::vector<std::uint32_t>& ti = thread_i_[t];
+    // This thread's rows go to tj[0, len); tj keeps its length across builds as capacity.
     std::vector<std::uint32_t>& tj = thread_j_[t];
+    std::size_t len = 0;
+    const int nx = grid_dims[0], ny = grid_dims[1], nz = grid_dims[2];
     for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t row_start = tj.size();
+      const std::size_t row_start = len;
       const Vec3 xi = x[i];
       const double ri = radius[i];
-      grid_.for_each_candidate(xi, [&](std::uint32_t j) {
-        if (j <= i) return;
-        const double cut = std::max(ri + radius[j], near_field_cutoff) + skin;
-        if ((x[j] - xi).squaredNorm() < cut * cut) tj.push_back(j);
-      });
-      std::sort(tj.begin() + row_start, tj.end());
-      ti.resize(tj.size(), static_cast<std::uint32_t>(i));
-      row_[i + 1] = static_cast<std::uint32_t>(tj.size() - row_start);
+      const std::array<int, 3> c = grid_.cell_of(xi);
+      for (int cz = std::max(c[2] - 1, 0); cz <= std::min(c[2] + 1, nz - 1); ++cz)
+        for (int cy = std::max(c[1] - 1, 0); cy <= std::min(c[1] + 1, ny - 1); ++cy) {
+          // The (up to) three cells of a row along x are contiguous in the grid's point list.
+          const std::uint32_t* cand = grid_.cell_points(std::max(c[0] - 1, 0), cy, cz).data();
+          const std::span<const std::uint32_t> last =
+              grid_.cell_points(std::min(c[0] + 1, nx - 1), cy, cz);
+          const std::size_t count = static_cast<std::size_t>(last.data() + last.size() - cand);
+          if (len + count > tj.size()) tj.resize(2 * (len + count));
+          // Branch-free: every candidate is written, kept when j > i and within reach
+          // (about a quarter are: a branch would be mispredicted often).
+          std::uint32_t* out = tj.data();
+          for (std::size_t q = 0; q < count; ++q) {
+            const std::uint32_t j = cand[q];
+            const double cut = std::max(ri + radius[j], near_field_cutoff) + skin;
+            out[len] = j;
+            len += (j > i) & ((x[j] - xi).squaredNorm() < cut * cut);
+          }
+        }
+      // Ascending within the row (rows are short: insertion sort).
+      std::uint32_t* row = tj.data() + row_start;
+      for (std::size_t a = 1; a < len - row_start; ++a)
+        for (std::size_t b = a; b > 0 && row[b - 1] > row[b]; --b) std::swap(row[b - 1], row[b]);
+      row_[i + 1] = static_cast<std::uint32_t>(len - row_start);
     }
-  }
-  for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
-  const std::size_t npairs = row_[n];
-  i_.resize(npairs);
-  j_.resize(npairs);
-  history_.resize(npairs);
-  // Concatenate the per-thread rows; each thread's rows are contiguous and ascending in i.
-  std::size_t offset = 0;
-  for (int t = 0; t < threads; ++t) {
-    std::copy(thread_i_[t].begin(), thread_i_[t].end(), i_.begin() + offset);
-    std::copy(thread_j_[t].begin(), thread_j_[t].end(), j_.begin() + offset);
-    offset += thread_j_[t].size();
-  }
-
-  // History of pairs that survive the rebuild, found by binary search in the old row.
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t p = 0; p < npairs; ++p) {
-    history_[p] = Vec3::Zero();
-    if (!had_rows) continue;
-    const std::uint32_t i = i_[p];
-    const auto b = old_j_.begin() + old_row_[i], e = old_j_.begin() + old_row_[i + 1];
-    const auto it = std::lower_bound(b, e, j_[p]);
-    if (it != e && *it == j_[p]) history_[p] = old_history_[it - old_j_.begin()];
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
+      i_.resize(row_[n]);
+      j_.resize(row_[n]);
+      history_.resize(row_[n]);
+    }
+    // Each thread's rows into place, with the history of every pair that was listed before
+    // (old and new rows are both ascending: one merge per row).
+    const std::uint32_t first_pair = begin < end ? row_[begin] : 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      std::uint32_t o = had_rows ? old_row_[i] : 0;
+      const std::uint32_t o_end = had_rows ? old_row_[i + 1] : 0;
+      for (std::uint32_t p = row_[i]; p < row_[i + 1]; ++p) {
+        const std::uint32_t j = tj[p - first_pair];
+        i_[p] = static_cast<std::uint32_t>(i);
+        j_[p] = j;
+        while (o < o_end && old_j_[o] < j) ++o;
+        history_[p] = o < o_end && old_j_[o] == j ? old_history_[o] : Vec3::Zero();
+      }
+    }
   }
 
   incoming_indexed_ = false;

@@ -67,7 +67,7 @@ class NeighborList {
   double skin_ = 0.0;
   long builds_ = 0;
   // scratch reused across builds (no allocation once warm)
-  std::vector<std::vector<std::uint32_t>> thread_i_, thread_j_;
+  std::vector<std::vector<std::uint32_t>> thread_j_;
   std::vector<std::uint32_t> old_j_, old_row_, cursor_;
   std::vector<Vec3> old_history_;
 };
