@@ -87,22 +87,37 @@ PSY_CONTACT_VARIANT(plane_slide_centers, ContactKind::plane, TangentialLaw::slid
 
 }  // namespace
 
-__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void pair_states(
-    const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
-    const double* __restrict x, const double* __restrict r, double near2, int count,
-    unsigned char* __restrict state) {
+namespace {
+
+template <bool OneRadius>
+[[gnu::always_inline]] inline void states(const std::uint32_t* __restrict first,
+                                          const std::uint32_t* __restrict second,
+                                          const double* __restrict x,
+                                          const double* __restrict r, double one_touch,
+                                          double near2, int count,
+                                          unsigned char* __restrict state) {
   for (int k = 0; k < count; ++k) {
     // 32-bit offsets (the vectoriser gathers with them): fine below 1.4e9 particles.
     const std::uint32_t i = 3 * first[k], j = 3 * second[k];
     const double dx = x[j] - x[i], dy = x[j + 1] - x[i + 1], dz = x[j + 2] - x[i + 2];
     const double dist2 = dx * dx + dy * dy + dz * dz;
-    const double touch = r[first[k]] + r[second[k]];
+    const double touch = OneRadius ? one_touch : r[first[k]] + r[second[k]];
     const bool apart = !(dist2 > 0.0);
     const bool contact = (dist2 < touch * touch) & !apart;
     const bool near = (dist2 < near2) & !apart;
     state[k] = static_cast<unsigned char>((contact ? pair_touching : 0) |
                                           ((contact | near) ? pair_interacting : 0));
   }
+}
+
+}  // namespace
+
+__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void pair_states(
+    const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
+    const double* __restrict x, const double* __restrict r, double touch, double near2,
+    int count, unsigned char* __restrict state) {
+  if (touch > 0.0) return states<true>(first, second, x, r, touch, near2, count, state);
+  states<false>(first, second, x, r, touch, near2, count, state);
 }
 
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt) {

@@ -46,10 +46,11 @@ enum class ContactKind { grain_pair, plane };
 
 // Contact state of listed pairs k in [0, count) from positions x and radii r: touching
 // (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2).
+// touch > 0: every r_i + r_j equals it (one radius), r is not read.
 inline constexpr unsigned char pair_interacting = 1, pair_touching = 2;
 void pair_states(const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
-                 const double* __restrict x, const double* __restrict r, double near2, int count,
-                 unsigned char* __restrict state);
+                 const double* __restrict x, const double* __restrict r, double touch,
+                 double near2, int count, unsigned char* __restrict state);
 
 // Runs the law over contacts [0, b.count) of b (see ContactBatch).
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt);

@@ -17,10 +17,8 @@ void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) 
     const Vec3* m = p.moment.data();
     const double* inv_mass = p.inv_mass.data();
     const double* inv_inertia = p.inv_inertia.data();
-    for (std::size_t i = b; i < e; ++i) {
-      v[i] += h * inv_mass[i] * f[i];
-      w[i] += h * inv_inertia[i] * m[i];
-    }
+    for (std::size_t i = b; i < e; ++i)
+      kick_particle(v[i], w[i], f[i], m[i], h, inv_mass[i], inv_inertia[i]);
   });
 }
 

@@ -92,7 +92,7 @@ World::World(const SceneDef& def) : def_(def) {
   run_stage(Stage::body_loads);
   run_stage(Stage::pair_forces);
   run_stage(Stage::wall_loads);
-  last_power_ = load_power();
+  last_power_ = load_power(0.0);
   for (std::size_t i = 0; i < n; ++i)
     particles_.force[i] += drag_force(def_.drag, particles_.velocity[i], def_.fluid_velocity);
 }
@@ -179,6 +179,7 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
     throw std::invalid_argument("psy::World::set_external_loads: one load per particle expected");
   external_force_.assign(forces.begin(), forces.end());
   external_moment_.assign(moments.begin(), moments.end());
+  external_loads_ = true;
 }
 
 PairProperties World::grain_pair(double ri, double mi, int ai, double rj, double mj,
@@ -237,8 +238,12 @@ void World::run_stage(Stage s) {
       compute_wall_loads();
       break;
     case Stage::closing_kick:
-      kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
-      last_power_ = load_power();
+      if (def_.drag == 0.0 && (n <= detail::min_parallel_items || omp_get_max_threads() == 1)) {
+        last_power_ = load_power(0.5 * dt_);
+      } else {
+        kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
+        last_power_ = load_power(0.0);
+      }
       dissipated_ -= 0.5 * dt_ * last_power_.nonelastic;
       wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
@@ -256,10 +261,18 @@ void World::compute_body_loads() {
     const double* mass = p.mass.data();
     const Vec3* fe = external_force_.data();
     const Vec3* me = external_moment_.data();
-    for (std::size_t i = b; i < e; ++i) {
-      f[i] = gravity_force(mass[i], g) + fe[i];
-      m[i] = me[i];
-      fd[i] = Vec3::Zero();
+    if (external_loads_) {
+      for (std::size_t i = b; i < e; ++i) {
+        f[i] = gravity_force(mass[i], g) + fe[i];
+        m[i] = me[i];
+        fd[i] = Vec3::Zero();
+      }
+    } else {  // the same without reading the zeros
+      for (std::size_t i = b; i < e; ++i) {
+        f[i] = gravity_force(mass[i], g);
+        m[i] = Vec3::Zero();
+        fd[i] = Vec3::Zero();
+      }
     }
   });
 }
@@ -280,11 +293,12 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::Conta
   const std::uint32_t* second = neighbors_.seconds().data();
   const double* x = particles_.position.data()->data();
   const double* r = particles_.radius.data();
+  const double touch = uniform_pairs_ ? 2.0 * particles_.radius[0] : 0.0;
   unsigned char now[group];
   int c = 0;
   while (k < end && c <= detail::contact_batch_size - group) {
     const int g = static_cast<int>(std::min<std::size_t>(group, end - k));
-    detail::pair_states(first + k, second + k, x, r, near2, g, now);
+    detail::pair_states(first + k, second + k, x, r, touch, near2, g, now);
     // Every pair is written to the next free slot, which is kept only when the pair interacts
     // (about half do: a branch would be mispredicted about every other pair). The state
     // changes seldom, so it is compared, not stored, for every pair.
@@ -568,16 +582,25 @@ void World::compute_wall_loads() {
 
 // The power of the non-elastic loads on the grains, relative to the walls they touch:
 // sum f_d . v + m . omega (every contact moment comes from friction) - f_d,wall . v_wall.
-World::LoadPower World::load_power() const {
-  const ParticleStore& p = particles_;
+// half_dt > 0: the closing kick in the same pass (one thread, no drag), which sees the same
+// velocities and sums the same terms in the same order as the kick and load_power(0) apart.
+World::LoadPower World::load_power(double half_dt) {
+  ParticleStore& p = particles_;
   const Vec3* fd = dissipative_force_.data();
-  const Vec3* v = p.velocity.data();
+  Vec3* v = p.velocity.data();
   const Vec3* m = p.moment.data();
   const Vec3* me = external_moment_.data();
-  const Vec3* w = p.angular_velocity.data();
+  Vec3* w = p.angular_velocity.data();
+  const Vec3* f = p.force.data();
+  const double* inv_mass = p.inv_mass.data();
+  const double* inv_inertia = p.inv_inertia.data();
+  const bool kick = half_dt > 0.0;
   LoadPower power;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    power.nonelastic += fd[i].dot(v[i]) + (m[i] - me[i]).dot(w[i]);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kick) kick_particle(v[i], w[i], f[i], m[i], half_dt, inv_mass[i], inv_inertia[i]);
+    // m - 0 is m to the bit: without external moments they are not read.
+    power.nonelastic += fd[i].dot(v[i]) + (external_loads_ ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
+  }
   for (std::uint32_t i : wall_particles_) {
     power.nonelastic -= wall_dissipative_power_[i];
     power.wall += wall_power_[i];

@@ -16,6 +16,11 @@
 namespace psy {
 
 // v_{n+1/2} = v_n + dt/2 f_n/m ; omega likewise with the moment.
+inline void kick_particle(Vec3& v, Vec3& w, const Vec3& f, const Vec3& m, double half_dt,
+                          double inv_mass, double inv_inertia) {
+  v += half_dt * inv_mass * f;
+  w += half_dt * inv_inertia * m;
+}
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 
 // x_{n+1} = x_n + dt v_{n+1/2}, then rotate() below.

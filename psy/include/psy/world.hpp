@@ -124,7 +124,8 @@ class World {
   struct LoadPower {
     double nonelastic = 0.0, wall = 0.0;
   };
-  LoadPower load_power() const;
+  // half_dt > 0: the closing kick (v += half_dt f/m, omega likewise) fused into the same pass.
+  LoadPower load_power(double half_dt);
   PairProperties grain_pair(double ri, double mi, int ai, double rj, double mj, int aj) const;
   PairProperties grain_wall(std::size_t i, std::size_t w) const;
 
@@ -132,6 +133,7 @@ class World {
   ParticleStore particles_;
   std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
+  bool external_loads_ = false;  // set_external_loads was called
   NeighborList neighbors_;
   std::vector<detail::ContactBatch> batches_, wall_batches_;  // one per thread
   bool uniform_pairs_ = false, uniform_walls_ = false;  // constants written once (see ctor)
