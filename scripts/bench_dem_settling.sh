@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # DEM settling benchmark (/work/shared/bench/dem-settling): psy and LIGGGHTS on the same
 # initial states, in the same invocation, serial. Prints particle-steps/s of both, their ratio
-# and the peak memory of each process (/usr/bin/time -v). Not a CI gate.
+# and the peak memory of each process (/usr/bin/time -v), in MB and in bytes per grain.
+# Each size runs REPEAT times, psy and LIGGGHTS alternated; the table gives the medians.
+# Not a CI gate.
 #
-# Usage: scripts/bench_dem_settling.sh [SIZES...]    SIZES from 1k 10k 50k (default: all)
-# Env:   BENCH_DIR (default /work/shared/bench/dem-settling), NSTEPS (default 5000),
-#        BUILD_DIR (default build-psy), LIGGGHTS (default liggghts).
+# Usage: scripts/bench_dem_settling.sh [SIZES...]    SIZES from 1k 10k 50k 200k 1M
+#        (default: 1k 10k 50k 200k 1M)
+# Env:   BENCH_DIR (default /work/shared/bench/dem-settling), NSTEPS (default per size: 5000
+#        up to 50k, 2000 at 200k, 1000 at 1M: the large beds are then still falling onto
+#        the floor, so they have fewer contacts per grain; the line under each row says how
+#        many), REPEAT (default 3), BUILD_DIR (default build-psy), LIGGGHTS (default liggghts).
+# 200k = 100x100x20 grains in a 1.2 m box, 1M = 224x224x20 in 2.688 m (the 50k bed's depth).
 # psy runs through scripts/bench_dem_driver.cpp, which builds the scene of to_case.py as a
 # SceneDef directly (no case-file parsing or result writing). Rates are N x steps over the
 # whole process of each code (setup included, as in the README's peer table), once over wall
@@ -14,11 +20,11 @@
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BENCH_DIR=${BENCH_DIR:-/work/shared/bench/dem-settling}
-NSTEPS=${NSTEPS:-5000}
+REPEAT=${REPEAT:-3}
 BUILD_DIR=${BUILD_DIR:-$ROOT/build-psy}
 LIGGGHTS=${LIGGGHTS:-liggghts}
 SIZES=("$@")
-[ ${#SIZES[@]} -eq 0 ] && SIZES=(1k 10k 50k)
+[ ${#SIZES[@]} -eq 0 ] && SIZES=(1k 10k 50k 200k 1M)
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 
@@ -34,33 +40,49 @@ g++ -std=c++20 -O3 -DNDEBUG -fopenmp -I"$ROOT/psy/include" $EIGEN \
 field() { awk -F': ' -v k="$2" '$1 ~ k {print $2}' "$1"; }
 cpu_s() { awk -v u="$(field "$1" "User time")" -v s="$(field "$1" "System time")" 'BEGIN {print u + s}'; }
 wall_s() { field "$1" "Elapsed" | awk -F: '{t = 0; for (i = 1; i <= NF; i++) t = 60 * t + $i; print t}'; }
-peak_mb() { awk -v k="$(field "$1" "Maximum resident")" 'BEGIN {printf "%.0f", k / 1024}'; }
-rate() { awk -v n="$1" -v s="$NSTEPS" -v t="$2" 'BEGIN {printf "%.3g", n * s / t}'; }
+peak_kb() { field "$1" "Maximum resident"; }
+median() { printf '%s\n' "$@" | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
+rate() { awk -v n="$1" -v s="$steps" -v t="$2" 'BEGIN {printf "%.3g", n * s / t / 1e6}'; }
+per_grain() { awk -v k="$1" -v n="$2" 'BEGIN {printf "%.0f", k * 1024 / n}'; }
 
-printf "%-6s | %-21s %5s | %-21s %5s | %-11s\n" "" "psy [p-steps/s]" "" "LIGGGHTS [p-steps/s]" "" "psy/LIGGGHTS"
-printf "%-6s | %10s %10s %5s | %10s %10s %5s | %5s %5s\n" N wall cpu MB wall cpu MB wall cpu
+echo "particle-steps/s in millions (median of $REPEAT, psy and LIGGGHTS alternated); peak RSS"
+printf "%-8s %5s | %-17s %5s %5s | %-17s %5s %5s | %-11s\n" "" "" "psy [M p-steps/s]" "" "" \
+  "LIGGGHTS" "" "" "psy/LIGGGHTS"
+printf "%-8s %5s | %8s %8s %5s %5s | %8s %8s %5s %5s | %5s %5s\n" N steps wall cpu MB B/gr \
+  wall cpu MB B/gr wall cpu
 for size in "${SIZES[@]}"; do
   case $size in
-    1k)  dims=(10 10 10); L=0.12 ;;
-    10k) dims=(25 25 16); L=0.30 ;;
-    50k) dims=(50 50 20); L=0.60 ;;
+    1k)   dims=(10 10 10);   L=0.12;  default_steps=5000 ;;
+    10k)  dims=(25 25 16);   L=0.30;  default_steps=5000 ;;
+    50k)  dims=(50 50 20);   L=0.60;  default_steps=5000 ;;
+    200k) dims=(100 100 20); L=1.2;   default_steps=2000 ;;
+    1M)   dims=(224 224 20); L=2.688; default_steps=1000 ;;
     *) echo "unknown size $size" >&2; exit 2 ;;
   esac
+  steps=${NSTEPS:-$default_steps}
   lat=$WORK/lat$size
   /usr/bin/python3 "$BENCH_DIR/gen_lattice.py" "${dims[@]}" "$lat" >/dev/null
   n=$((dims[0] * dims[1] * dims[2]))
-
-  OMP_NUM_THREADS=1 /usr/bin/time -v "$WORK/driver" "$lat.txt" $L $L "$NSTEPS" \
-    >"$WORK/psy$size.out" 2>"$WORK/psy$size.time"
-  (cd "$BENCH_DIR" && /usr/bin/time -v "$LIGGGHTS" -in liggghts/bench.in -var data "$lat.data" \
-      -var lx $L -var ly $L -var nsteps "$NSTEPS" -var ntail 0 -var thermo "$NSTEPS" \
-      -var post liggghts/post_none.in -var final "$WORK/final" -log none -screen none \
-      -nocite) 2>"$WORK/lig$size.time"
-
-  pw=$(rate $n "$(wall_s "$WORK/psy$size.time")"); pc=$(rate $n "$(cpu_s "$WORK/psy$size.time")")
-  lw=$(rate $n "$(wall_s "$WORK/lig$size.time")"); lc=$(rate $n "$(cpu_s "$WORK/lig$size.time")")
-  printf "%-6s | %10s %10s %5s | %10s %10s %5s | %5.2f %5.2f\n" "$n" "$pw" "$pc" \
-    "$(peak_mb "$WORK/psy$size.time")" "$lw" "$lc" "$(peak_mb "$WORK/lig$size.time")" \
-    "$(awk -v a="$pw" -v b="$lw" 'BEGIN {print a / b}')" "$(awk -v a="$pc" -v b="$lc" 'BEGIN {print a / b}')"
+  pw=(); pc=(); pm=(); lw=(); lc=(); lm=()
+  for r in $(seq "$REPEAT"); do
+    OMP_NUM_THREADS=1 /usr/bin/time -v "$WORK/driver" "$lat.txt" $L $L "$steps" \
+      >"$WORK/psy$size.out" 2>"$WORK/psy$size.time"
+    (cd "$BENCH_DIR" && /usr/bin/time -v "$LIGGGHTS" -in liggghts/bench.in -var data "$lat.data" \
+        -var lx $L -var ly $L -var nsteps "$steps" -var ntail 0 -var thermo "$steps" \
+        -var post liggghts/post_none.in -var final "$WORK/final" -log none -screen none \
+        -nocite) 2>"$WORK/lig$size.time"
+    pw+=("$(wall_s "$WORK/psy$size.time")"); pc+=("$(cpu_s "$WORK/psy$size.time")")
+    pm+=("$(peak_kb "$WORK/psy$size.time")")
+    lw+=("$(wall_s "$WORK/lig$size.time")"); lc+=("$(cpu_s "$WORK/lig$size.time")")
+    lm+=("$(peak_kb "$WORK/lig$size.time")")
+  done
+  pwm=$(median "${pw[@]}"); pcm=$(median "${pc[@]}"); pmm=$(median "${pm[@]}")
+  lwm=$(median "${lw[@]}"); lcm=$(median "${lc[@]}"); lmm=$(median "${lm[@]}")
+  printf "%-8s %5s | %8s %8s %5.0f %5s | %8s %8s %5.0f %5s | %5.2f %5.2f\n" "$n" "$steps" \
+    "$(rate $n "$pwm")" "$(rate $n "$pcm")" "$(awk -v k="$pmm" 'BEGIN {print k / 1024}')" \
+    "$(per_grain "$pmm" $n)" "$(rate $n "$lwm")" "$(rate $n "$lcm")" \
+    "$(awk -v k="$lmm" 'BEGIN {print k / 1024}')" "$(per_grain "$lmm" $n)" \
+    "$(awk -v a="$lwm" -v b="$pwm" 'BEGIN {print a / b}')" \
+    "$(awk -v a="$lcm" -v b="$pcm" 'BEGIN {print a / b}')"
   sed 's/^/    /' "$WORK/psy$size.out"
 done
