@@ -2,6 +2,8 @@
 // sphere sliding into rolling on a plane, for both sliding-velocity choices and stick-slip.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "psy/world.hpp"
 #include "scene_helpers.hpp"
@@ -111,4 +113,37 @@ TEST_CASE("sliding on a plane with the centres' sliding velocity (Eq. 15)", "[ps
   while (w.time() < 1.5 * t_stop) w.step();
   CHECK(std::abs(p.velocity[0].x()) < 1e-6);
   CHECK(p.angular_velocity[0].y() * kR == Approx(2.5 * v0).epsilon(5e-3));
+}
+
+// The stick-slip spring of a grain-wall contact lives with the grain's wall candidates, which
+// are rebuilt with the Verlet list: its history must survive the rebuilds. A bead pressed on a
+// rough floor (its weight applied as an external load) and pushed sideways with 0.3 m g
+// (mu = 0.5; centre sliding velocity, so the friction moment only spins it) sticks. A far grain
+// flying by forces a rebuild every ten steps; the bead must move exactly as without it (one
+// build). Were the history dropped at a rebuild, the spring would restart from zero there.
+TEST_CASE("grain-wall stick-slip history survives neighbour-list rebuilds", "[psy][friction]") {
+  const double r = 0.005;
+  auto run = [&](bool flyer) {
+    SceneDef def = sphere_on_floor(Vec3(0, 0, r - 1e-6), Vec3::Zero(), 0.5, 0.2,
+                                   SlidingVelocity::centers, TangentialLaw::stick_slip);
+    def.particles[0].radius = r;
+    def.particles.push_back(particle(Vec3(1.0, 0, 0.5), Vec3(0, flyer ? 5.0 : 0.0, 0), r));
+    def.neighbor_skin = 0.001;
+    def.dt = 1e-5;
+    World w(def);
+    const double m = w.particles().mass[0];
+    w.set_external_loads(std::vector<Vec3>{Vec3(0.3 * m * 9.81, 0, -m * 9.81), Vec3::Zero()},
+                         std::vector<Vec3>(2, Vec3::Zero()));
+    for (int s = 0; s < 5000; ++s) w.step();
+    CHECK(w.wall_contacts() == 1);
+    return std::pair(w.particles().position[0], w.neighbors().builds());
+  };
+  const auto [still, builds_still] = run(false);
+  const auto [moved, builds_moved] = run(true);
+  INFO("rebuilds " << builds_moved << " and " << builds_still << ", bead at " << moved.x()
+                   << " and " << still.x() << " m");
+  CHECK(builds_still == 1);
+  CHECK(builds_moved > 400);
+  CHECK(std::abs(still.x()) < 1e-6);  // sticks: a few elastic displacements F / k_t ~ 0.3 um
+  CHECK(moved == still);
 }
