@@ -1,7 +1,8 @@
 // Driver for scripts/bench_dem_settling.sh: the scene of /work/shared/bench/dem-settling
 // (same as its to_case.py) built directly as a psy::SceneDef from a gen_lattice.py "id x y z"
 // file, run for NSTEPS steps. Prints one line: N, steps, wall seconds of the stepping loop,
-// particle-steps/s, contacts at the end, and the time per stage.
+// particle-steps/s, listed pairs and contacts at the end, the centre of mass height, the kinetic
+// energy, and the time per stage.
 // Usage: bench_dem_driver LATTICE.txt LX LY NSTEPS
 #include <omp.h>
 
@@ -58,10 +59,10 @@ int main(int argc, char** argv) {
   double zc = 0.0;
   for (const psy::Vec3& x : world.particles().position) zc += x.z() / n;
   std::printf("psy N=%zu steps=%ld threads=%d wall=%.3f s rate=%.4g particle-steps/s "
-              "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f rebuilds=%ld\n",
+              "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f kinetic=%.3g J rebuilds=%ld\n",
               world.particles().size(), nsteps, omp_get_max_threads(), wall,
               n * static_cast<double>(nsteps) / wall, world.neighbors().size(), world.pair_contacts(),
-              world.wall_contacts(), zc, world.neighbors().builds());
+              world.wall_contacts(), zc, world.kinetic_energy(), world.neighbors().builds());
   std::printf("psy stages:");
   for (psy::Stage s : psy::step_stages)
     std::printf(" %s=%.3f", psy::stage_name(s), world.stage_seconds(s));
