@@ -10,6 +10,7 @@
 #include "psy/generate.hpp"
 #include "psy/integrator.hpp"
 #include "psy/pair_law.hpp"
+#include "contact_batch.hpp"
 #include "parallel.hpp"
 
 namespace psy {
@@ -52,10 +53,23 @@ World::World(const SceneDef& def) : def_(def) {
   walls_ = expand_walls(def_.walls);
   if (walls_.size() > 65535) throw std::invalid_argument("psy::World: more than 65535 wall planes");
   build_material_tables();
+  // Grains of one radius, mass and material (and planes of one material): every contact has
+  // the same constants, written once into the batches instead of per contact.
+  uniform_pairs_ = n > 0;
+  for (std::size_t i = 0; i < n; ++i)
+    uniform_pairs_ = uniform_pairs_ && particles_.radius[i] == particles_.radius[0] &&
+                     particles_.mass[i] == particles_.mass[0] &&
+                     particles_.inv_inertia[i] == particles_.inv_inertia[0] &&
+                     particles_.material[i] == particles_.material[0];
+  uniform_walls_ = uniform_pairs_;
+  for (std::size_t w = 0; w < walls_.size() && uniform_walls_; ++w) {
+    const PairMaterial& a = wall_materials_[w * def_.materials.size() + particles_.material[0]];
+    const PairMaterial& b = wall_materials_[particles_.material[0]];
+    uniform_walls_ = a.modulus == b.modulus && a.shear_modulus == b.shear_modulus &&
+                     a.damping_ratio == b.damping_ratio && a.friction == b.friction;
+  }
   external_force_.assign(n, Vec3::Zero());
   external_moment_.assign(n, Vec3::Zero());
-  wall_history_.assign(n * walls_.size(), Vec3::Zero());
-  wall_touching_.assign(n * walls_.size(), 0);
   wall_velocity_.resize(walls_.size());
   wall_point_.resize(walls_.size());
   dissipative_force_.assign(n, Vec3::Zero());
@@ -66,10 +80,14 @@ World::World(const SceneDef& def) : def_(def) {
   run_stage(Stage::body_loads);
   run_stage(Stage::pair_forces);
   run_stage(Stage::wall_loads);
-  last_power_ = load_power();
+  last_power_ = load_power(0.0);
   for (std::size_t i = 0; i < n; ++i)
     particles_.force[i] += drag_force(def_.drag, particles_.velocity[i], def_.fluid_velocity);
 }
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
 
 void World::build_material_tables() {
   const std::size_t nm = def_.materials.size();
@@ -111,24 +129,32 @@ void World::build_material_tables() {
 
 // A particle moves less than skin/2 until the next rebuild, so a fixed plane farther than
 // r + skin now cannot touch it before then (and any contact it had was dropped already).
-// Moving planes are candidates of every particle.
+// Moving planes are candidates of every particle. The stick-slip history of a candidate that
+// stays one is carried over (both rows list the planes in ascending order).
 void World::build_wall_candidates() {
   const ParticleStore& p = particles_;
   const std::size_t n = p.size();
-  const bool centers = def_.grain_wall.sliding_velocity == SlidingVelocity::centers;
+  std::swap(old_wall_row_, wall_candidate_row_);
+  std::swap(old_wall_candidates_, wall_candidates_);
+  std::swap(old_wall_history_, wall_history_);
+  std::swap(old_wall_touching_, wall_touching_);
+  const bool carry = old_wall_row_.size() == n + 1;
   wall_candidate_row_.assign(n + 1, 0);
   wall_candidates_.clear();
-  wall_coefficients_.clear();
+  wall_history_.clear();
+  wall_touching_.clear();
   wall_particles_.clear();
   for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t old = carry ? old_wall_row_[i] : 0;
+    const std::uint32_t old_end = carry ? old_wall_row_[i + 1] : 0;
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (walls_[w].motion.type != MotionDef::Type::none ||
           plane_distance(walls_[w], p.position[i], position_time_) < p.radius[i] + skin_) {
+        while (old < old_end && old_wall_candidates_[old] < w) ++old;
+        const bool kept = old < old_end && old_wall_candidates_[old] == w;
         wall_candidates_.push_back(static_cast<std::uint16_t>(w));
-        // m_t: the grain's mass, or with the contact point's rotation 1/(1/m + r^2/j).
-        const double r = p.radius[i];
-        const double mt = centers ? p.mass[i] : 1.0 / (p.inv_mass[i] + r * r * p.inv_inertia[i]);
-        wall_coefficients_.push_back(pair_coefficients(grain_wall(i, w), mt));
+        wall_history_.push_back(kept ? old_wall_history_[old] : Vec3::Zero());
+        wall_touching_.push_back(kept ? old_wall_touching_[old] : 0);
       }
     wall_candidate_row_[i + 1] = static_cast<std::uint32_t>(wall_candidates_.size());
     if (wall_candidate_row_[i + 1] > wall_candidate_row_[i])
@@ -136,32 +162,12 @@ void World::build_wall_candidates() {
   }
 }
 
-// Eq. (8), (10), (11) and the tangential factors of every listed pair, which stay fixed
-// until the next rebuild (radii, masses and materials do not change).
-void World::build_pair_coefficients() {
-  const ParticleStore& p = particles_;
-  const std::size_t np = neighbors_.size();
-  const bool contact_point =
-      def_.grain_grain.sliding_velocity == SlidingVelocity::contact_point;
-  pair_coefficients_.resize(np);
-  detail::parallel_for(0, np, [&](std::size_t k) {
-    const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
-    // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
-    double inv_mt = p.inv_mass[i] + p.inv_mass[j];
-    if (contact_point)
-      inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
-                p.radius[j] * p.radius[j] * p.inv_inertia[j];
-    pair_coefficients_[k] = pair_coefficients(
-        grain_pair(p.radius[i], p.mass[i], p.material[i], p.radius[j], p.mass[j], p.material[j]),
-        1.0 / inv_mt);
-  });
-}
-
 void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec3> moments) {
   if (forces.size() != particles_.size() || moments.size() != particles_.size())
     throw std::invalid_argument("psy::World::set_external_loads: one load per particle expected");
   external_force_.assign(forces.begin(), forces.end());
   external_moment_.assign(moments.begin(), moments.end());
+  external_loads_ = true;
 }
 
 PairProperties World::grain_pair(double ri, double mi, int ai, double rj, double mj,
@@ -194,20 +200,19 @@ void World::run_stage(Stage s) {
       wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
     case Stage::drift:
-      drift(particles_, dt_, 0, n);
+      max_displacement2_ = drift_positions(particles_, dt_, neighbors_.build_positions(), 0, n);
+      if (def_.track_orientation) rotate(particles_, dt_, 0, n);
       break;
     case Stage::neighbours:
-      if (neighbors_.needs_rebuild(particles_.position)) {
+      if (neighbors_.needs_rebuild(max_displacement2_, n)) {
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
-        pair_force_.resize(neighbors_.size());
-        pair_torque_.resize(neighbors_.size());
-        pair_dissipative_.resize(neighbors_.size());
         // A carried-over history marks a pair that touched last step: it must be cleared
         // if the pair has separated since.
         pair_active_.resize(neighbors_.size());
         for (std::size_t k = 0; k < neighbors_.size(); ++k)
-          pair_active_[k] = !neighbors_.history()[k].isZero(0.0);
-        build_pair_coefficients();
+          pair_active_[k] = neighbors_.history()[k].isZero(0.0)
+                              ? 0
+                              : detail::pair_touching | detail::pair_interacting;
         build_wall_candidates();
       }
       break;
@@ -221,8 +226,12 @@ void World::run_stage(Stage s) {
       compute_wall_loads();
       break;
     case Stage::closing_kick:
-      kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
-      last_power_ = load_power();
+      if (def_.drag == 0.0 && (n <= detail::min_parallel_items || omp_get_max_threads() == 1)) {
+        last_power_ = load_power(0.5 * dt_);
+      } else {
+        kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
+        last_power_ = load_power(0.0);
+      }
       dissipated_ -= 0.5 * dt_ * last_power_.nonelastic;
       wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
@@ -230,107 +239,223 @@ void World::run_stage(Stage s) {
   stage_seconds_[static_cast<int>(s)] += omp_get_wtime() - t0;
 }
 
-void World::pair_load(std::size_t k, const PairGap& g, Vec3& force, Vec3& torque,
-                      Vec3& dissipative) {
-  const ContactLawDef& law = def_.grain_grain;
-  const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
-  force = Vec3::Zero();
-  torque = Vec3::Zero();
-  dissipative = Vec3::Zero();
-  const double dist = std::sqrt(g.dist2);
-  if (g.contact) {
-    const ParticleStore& p = particles_;
-    const double ri = p.radius[i], rj = p.radius[j];
-    const Vec3 &vi = p.velocity[i], &vj = p.velocity[j];
-    const Vec3 &wi = p.angular_velocity[i], &wj = p.angular_velocity[j];
-    const Vec3 n = g.d * (1.0 / dist);  // n_ij, Eq. (6)
-    const double overlap = ri + rj - dist;
-    const OverlapRoots roots = overlap_roots(overlap);
-    const PairCoefficients& c = pair_coefficients_[k];
-    const double fn =
-        hertz_normal_force(c, overlap, roots, -(vj - vi).dot(n));  // Eq. (7), (10)
-    const Vec3 vs = sliding_velocity(law.sliding_velocity, n, vi, wi, ri, vj, wj, rj);
-    Vec3 ft;
-    if (law.tangential == TangentialLaw::stick_slip) {
-      Vec3& h = neighbors_.history()[k];
-      const TangentialResult r = stick_slip_friction(n, vs, fn, c, roots, h, dt_);
-      ft = r.force;
-      h = r.history;
-    } else {
-      ContactKinematics kin;
-      kin.sliding_velocity = vs;
-      kin.tangential_mass = c.tangential_mass;
-      ft = sliding_friction(kin, fn, c.friction, dt_);  // Eq. (13)-(14)
-    }
-    force = ft - fn * n;
-    dissipative = ft - (fn - c.kn * overlap * roots.half) * n;
-    torque = n.cross(ft);  // Eq. (16) without the lever arm r_i
-  }
-  if (g.near) force += near_field_force(dist, law.near_field) / dist * g.d;  // Eq. (5)
-}
-
 void World::compute_body_loads() {
   ParticleStore& p = particles_;
-  const std::size_t n = p.size();
-  detail::parallel_for(0, n, [&](std::size_t i) {
-    p.force[i] = gravity_force(p.mass[i], def_.gravity) + external_force_[i];
-    p.moment[i] = external_moment_[i];
-    dissipative_force_[i] = Vec3::Zero();
-  });
-}
-
-// Both paths add, to each particle, its pairs in ascending pair order (pairs where it is the
-// second particle come first: they belong to rows of lower indices), so they agree to the bit.
-void World::compute_pair_forces() {
-  ParticleStore& p = particles_;
-  const std::size_t np = neighbors_.size(), n = p.size();
-  const double near2 = near_field_cutoff_ * near_field_cutoff_;
-  if (omp_get_max_threads() == 1 || np <= detail::min_parallel_items) {
-    // One thread: first list the interacting pairs (no branch on the test, which is about
-    // as often true as false), then apply each to both particles at once, no per-pair storage.
-    // Raw pointers: the byte stores to pair_active_ may alias any member, which would make
-    // the compiler reload every vector's data pointer on every pair.
-    interacting_.resize(np);
-    std::uint32_t* list = interacting_.data();
-    unsigned char* active = pair_active_.data();
-    Vec3* history = neighbors_.history().data();
-    const std::uint32_t* first = neighbors_.firsts().data();
-    const std::uint32_t* second = neighbors_.seconds().data();
-    const Vec3* x = p.position.data();
-    const double* r = p.radius.data();
+  const Vec3 g = def_.gravity;
+  detail::parallel_ranges(0, p.size(), [&](std::size_t b, std::size_t e) {
     Vec3* f = p.force.data();
     Vec3* m = p.moment.data();
     Vec3* fd = dissipative_force_.data();
-    std::size_t count = 0;
-    for (std::size_t k = 0; k < np; ++k) {
-      const PairGap g = PairGap::of(x, r, first[k], second[k], near2);
-      g.note(active[k], history[k]);
-      list[count] = static_cast<std::uint32_t>(k);
-      count += g.interacts() ? 1 : 0;
+    const double* mass = p.mass.data();
+    const Vec3* fe = external_force_.data();
+    const Vec3* me = external_moment_.data();
+    if (external_loads_) {
+      for (std::size_t i = b; i < e; ++i) {
+        f[i] = gravity_force(mass[i], g) + fe[i];
+        m[i] = me[i];
+        fd[i] = Vec3::Zero();
+      }
+    } else {  // the same without reading the zeros
+      for (std::size_t i = b; i < e; ++i) {
+        f[i] = gravity_force(mass[i], g);
+        m[i] = Vec3::Zero();
+        fd[i] = Vec3::Zero();
+      }
     }
-    Vec3 force, torque, dissipative;
-    for (std::size_t q = 0; q < count; ++q) {
-      const std::uint32_t k = list[q];
-      const std::uint32_t i = first[k], j = second[k];
-      pair_load(k, PairGap::of(x, r, i, j, near2), force, torque, dissipative);
-      f[i] += force;
-      m[i] += r[i] * torque;
-      fd[i] += dissipative;
-      f[j] -= force;
-      m[j] += r[j] * torque;
-      fd[j] -= dissipative;
+  });
+}
+
+// Pairs are listed in batches (contact_batch.hpp): a pass over the pair list finds the
+// interacting pairs and keeps their separation, the laws run over the batch, and the loads go
+// to both particles in ascending pair order. Both paths add, to each particle, its pairs in
+// that order (pairs where it is the second particle come first: they belong to rows of lower
+// indices), so one thread and several agree to the bit.
+// Raw pointers: the byte stores to pair_active_ may alias any member, which would make the
+// compiler reload every vector's data pointer on every pair.
+std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b) {
+  constexpr int group = 32;  // pairs tested at once
+  const double near2 = near_field_cutoff_ * near_field_cutoff_;
+  unsigned char* state = pair_active_.data();
+  Vec3* history = neighbors_.history().data();
+  const std::uint32_t* first = neighbors_.firsts().data();
+  const std::uint32_t* second = neighbors_.seconds().data();
+  const double* x = particles_.position.data()->data();
+  const double* r = particles_.radius.data();
+  const double touch = uniform_pairs_ ? 2.0 * particles_.radius[0] : 0.0;
+  unsigned char now[group];
+  int c = 0;
+  while (k < end && c <= detail::contact_batch_size - group) {
+    const int g = static_cast<int>(std::min<std::size_t>(group, end - k));
+    detail::pair_states(first + k, second + k, x, r, touch, near2, g, now);
+    // Every pair is written to the next free slot, which is kept only when the pair interacts
+    // (about half do: a branch would be mispredicted about every other pair). The state
+    // changes seldom, so it is compared, not stored, for every pair.
+    for (int t = 0; t < g; ++t, ++k) {
+      if (now[t] != state[k]) [[unlikely]] {
+        // A pair that separated since the last step drops its stick-slip history.
+        if ((state[k] & detail::pair_touching) && !(now[t] & detail::pair_touching))
+          history[k] = Vec3::Zero();
+        state[k] = now[t];
+      }
+      b.pair[c] = static_cast<std::uint32_t>(k);
+      c += now[t] & detail::pair_interacting;
+    }
+  }
+  b.count = c;
+  return k;
+}
+
+// The per-contact constants of pair (i, j) into slot q: radii, masses, material pair, m_t.
+void World::pair_constants(detail::ContactBatch& b, int q, std::uint32_t i,
+                           std::uint32_t j) const {
+  const ParticleStore& p = particles_;
+  const ContactLawDef& law = def_.grain_grain;
+  b.touch[q] = p.radius[i] + p.radius[j];
+  b.mass_i[q] = p.mass[i], b.mass_j[q] = p.mass[j];
+  b.radius_i[q] = p.radius[i], b.radius_j[q] = p.radius[j];
+  const PairMaterial& m = grain_materials_[p.material[i] * def_.materials.size() + p.material[j]];
+  b.modulus[q] = m.modulus, b.shear_modulus[q] = m.shear_modulus;
+  b.damping_ratio[q] = m.damping_ratio, b.friction[q] = m.friction;
+  b.touching[q] = 1.0;
+  // 1/m_t = 1/m_i + 1/m_j (+ r^2/j of each sphere when the contact point slides).
+  double inv_mt = p.inv_mass[i] + p.inv_mass[j];
+  if (law.sliding_velocity == SlidingVelocity::contact_point)
+    inv_mt += p.radius[i] * p.radius[i] * p.inv_inertia[i] +
+              p.radius[j] * p.radius[j] * p.inv_inertia[j];
+  b.inv_mt[q] = inv_mt;
+}
+
+// The same for particle i and plane w.
+void World::wall_constants(detail::ContactBatch& b, int q, std::uint32_t i,
+                           std::uint32_t w) const {
+  const ParticleStore& p = particles_;
+  b.mass_i[q] = p.mass[i], b.radius_i[q] = p.radius[i];
+  const PairMaterial& m = wall_materials_[w * def_.materials.size() + p.material[i]];
+  b.modulus[q] = m.modulus, b.shear_modulus[q] = m.shear_modulus;
+  b.damping_ratio[q] = m.damping_ratio, b.friction[q] = m.friction;
+  // m_t: the grain's mass, or with the contact point's rotation 1/(1/m + r^2/j).
+  const bool contact_point = def_.grain_wall.sliding_velocity == SlidingVelocity::contact_point;
+  b.inv_mt[q] = p.inv_mass[i] + (contact_point ? p.radius[i] * p.radius[i] * p.inv_inertia[i]
+                                               : 0.0);
+}
+
+void World::prepare_batches() {
+  const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (batches_.size() >= threads) return;
+  batches_.resize(threads);
+  wall_batches_.resize(threads);
+  for (std::size_t t = 0; t < threads; ++t)
+    for (int q = 0; q < detail::contact_batch_size && particles_.size() > 0; ++q) {
+      if (uniform_pairs_) pair_constants(batches_[t], q, 0, 0);
+      if (uniform_walls_ && !walls_.empty()) wall_constants(wall_batches_[t], q, 0, 0);
+    }
+}
+
+void World::evaluate_pair_batch(detail::ContactBatch& b) {
+  const ContactLawDef& law = def_.grain_grain;
+  const Vec3* history = neighbors_.history().data();
+  const std::uint32_t* first = neighbors_.firsts().data();
+  const std::uint32_t* second = neighbors_.seconds().data();
+  const unsigned char* state = pair_active_.data();
+  const Vec3* x = particles_.position.data();
+  const Vec3* v = particles_.velocity.data();
+  const Vec3* w = particles_.angular_velocity.data();
+  const double* r = particles_.radius.data();
+  const bool near_field = near_field_cutoff_ > 0.0;
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t k = b.pair[q], i = first[k], j = second[k];
+    b.i[q] = i, b.j[q] = j;
+    const Vec3 d = x[j] - x[i];
+    b.dx[q] = d.x(), b.dy[q] = d.y(), b.dz[q] = d.z();
+    b.gap[q] = d.squaredNorm();
+    const Vec3 dv = v[j] - v[i];
+    const Vec3 spin = r[j] * w[j] + r[i] * w[i];
+    b.vx[q] = dv.x(), b.vy[q] = dv.y(), b.vz[q] = dv.z();
+    b.sx[q] = spin.x(), b.sy[q] = spin.y(), b.sz[q] = spin.z();
+    const Vec3& h = history[k];
+    b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
+  }
+  if (!uniform_pairs_)
+    for (int q = 0; q < b.count; ++q) pair_constants(b, q, b.i[q], b.j[q]);
+  if (near_field)  // only then may a listed pair interact without touching
+    for (int q = 0; q < b.count; ++q) b.touching[q] = (state[b.pair[q]] & detail::pair_touching) != 0;
+  detail::evaluate_contacts(b, detail::ContactKind::grain_pair, law, dt_);
+  if (!(near_field_cutoff_ > 0.0)) return;
+  const double near2 = near_field_cutoff_ * near_field_cutoff_;
+  for (int q = 0; q < b.count; ++q) {
+    if (!(b.gap[q] < near2)) continue;
+    const double dist = std::sqrt(b.gap[q]);
+    const double f = near_field_force(dist, law.near_field) / dist;  // Eq. (5)
+    b.fx[q] += f * b.dx[q], b.fy[q] += f * b.dy[q], b.fz[q] += f * b.dz[q];
+  }
+}
+
+void World::apply_pair_batch(const detail::ContactBatch& b) {
+  ParticleStore& p = particles_;
+  Vec3* f = p.force.data();
+  Vec3* m = p.moment.data();
+  Vec3* fd = dissipative_force_.data();
+  Vec3* history = neighbors_.history().data();
+  const double* r = p.radius.data();
+  const bool stick_slip = def_.grain_grain.tangential == TangentialLaw::stick_slip;
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t i = b.i[q], j = b.j[q];
+    const Vec3 force(b.fx[q], b.fy[q], b.fz[q]), torque(b.tx[q], b.ty[q], b.tz[q]);
+    const Vec3 nonelastic(b.ex[q], b.ey[q], b.ez[q]);
+    f[i] += force;
+    m[i] += r[i] * torque;
+    fd[i] += nonelastic;
+    f[j] -= force;
+    m[j] += r[j] * torque;
+    fd[j] -= nonelastic;
+    if (stick_slip) history[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+  }
+}
+
+void World::store_pair_batch(const detail::ContactBatch& b) {
+  Vec3* history = neighbors_.history().data();
+  const bool stick_slip = def_.grain_grain.tangential == TangentialLaw::stick_slip;
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t k = b.pair[q];
+    pair_force_[k] = Vec3(b.fx[q], b.fy[q], b.fz[q]);
+    pair_torque_[k] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    pair_dissipative_[k] = Vec3(b.ex[q], b.ey[q], b.ez[q]);
+    if (stick_slip) history[k] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+  }
+}
+
+void World::compute_pair_forces() {
+  ParticleStore& p = particles_;
+  const std::size_t np = neighbors_.size(), n = p.size();
+  const int threads = omp_get_max_threads();
+  prepare_batches();
+  if (threads == 1 || np <= detail::min_parallel_items) {
+    detail::ContactBatch& b = batches_[0];
+    for (std::size_t k = 0; k < np;) {
+      k = fill_pair_batch(k, np, b);
+      evaluate_pair_batch(b);
+      apply_pair_batch(b);
     }
     return;
   }
   // Threads: every pair stores its result, then every particle gathers its own.
+  pair_force_.resize(np);
+  pair_torque_.resize(np);
+  pair_dissipative_.resize(np);
+  neighbors_.index_incoming();
+  const std::size_t chunk = 4096;
+  const std::size_t chunks = (np + chunk - 1) / chunk;
 #pragma omp parallel
   {
+    detail::ContactBatch& b = batches_[omp_get_thread_num()];
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < np; ++k) {
-      const PairGap g = PairGap::of(p.position.data(), p.radius.data(), neighbors_.first(k),
-                                    neighbors_.second(k), near2);
-      g.note(pair_active_[k], neighbors_.history()[k]);
-      if (g.interacts()) pair_load(k, g, pair_force_[k], pair_torque_[k], pair_dissipative_[k]);
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t end = std::min(np, (c + 1) * chunk);
+      for (std::size_t k = c * chunk; k < end;) {
+        k = fill_pair_batch(k, end, b);
+        evaluate_pair_batch(b);
+        store_pair_batch(b);
+      }
     }
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -355,10 +480,54 @@ void World::compute_pair_forces() {
   }
 }
 
-void World::compute_wall_loads() {
+// The touching candidates of wall particles q.. (from candidate c of the first) into b.
+void World::fill_wall_batch(std::size_t& q, std::uint32_t& c, std::size_t end,
+                            detail::ContactBatch& b) {
+  const ParticleStore& p = particles_;
+  int s = 0;
+  for (; q < end; ++q) {
+    const std::uint32_t i = wall_particles_[q];
+    if (c == wall_candidate_row_[i]) wall_dissipative_power_[i] = wall_power_[i] = 0.0;
+    const double ri = p.radius[i];
+    for (; c < wall_candidate_row_[i + 1]; ++c) {
+      if (s == detail::contact_batch_size) {
+        b.count = s;
+        return;
+      }
+      const std::uint16_t w = wall_candidates_[c];
+      const double gap = (p.position[i] - wall_point_[w]).dot(walls_[w].normal);
+      const bool touching = gap < ri;
+      if (!touching & (wall_touching_[c] != 0)) wall_history_[c] = Vec3::Zero();  // separated
+      wall_touching_[c] = touching;
+      const Vec3 normal = -walls_[w].normal;  // from the particle towards the wall
+      b.pair[s] = c, b.i[s] = i, b.j[s] = w;
+      b.dx[s] = normal.x(), b.dy[s] = normal.y(), b.dz[s] = normal.z();
+      b.gap[s] = ri - gap;
+      s += touching;
+    }
+    if (q + 1 < end) c = wall_candidate_row_[wall_particles_[q + 1]];
+  }
+  b.count = s;
+}
+
+void World::apply_wall_batch(const detail::ContactBatch& b) {
   ParticleStore& p = particles_;
+  for (int q = 0; q < b.count; ++q) {
+    const std::uint32_t i = b.i[q];
+    const Vec3& vw = wall_velocity_[b.j[q]];
+    const Vec3 load(b.fx[q], b.fy[q], b.fz[q]), nonelastic(b.ex[q], b.ey[q], b.ez[q]);
+    p.force[i] += load;
+    p.moment[i] += p.radius[i] * Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    dissipative_force_[i] += nonelastic;
+    wall_dissipative_power_[i] += nonelastic.dot(vw);  // powers at the walls' velocities [W]
+    wall_power_[i] += load.dot(vw);
+    wall_history_[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+  }
+}
+
+void World::compute_wall_loads() {
+  const ParticleStore& p = particles_;
   const ContactLawDef& law = def_.grain_wall;
-  const bool stick_slip = law.tangential == TangentialLaw::stick_slip;
   const std::size_t nw = walls_.size();
   // Wall placement at the time the positions refer to.
   for (std::size_t w = 0; w < nw; ++w) {
@@ -366,66 +535,60 @@ void World::compute_wall_loads() {
     wall_point_[w] = walls_[w].point + wall_offset(walls_[w].motion, position_time_);
   }
   const std::size_t nc = wall_particles_.size();
-  detail::parallel_for(0, nc, [&](std::size_t q) {
-    const std::size_t i = wall_particles_[q];
-    Vec3 f = p.force[i], m = p.moment[i], fd = dissipative_force_[i];
-    double wall_dissipative = 0.0, wall = 0.0;  // powers at the walls' velocities [W]
-    const double ri = p.radius[i];
-    for (std::uint32_t c = wall_candidate_row_[i]; c < wall_candidate_row_[i + 1]; ++c) {
-      const std::size_t w = wall_candidates_[c];
-      const double gap = (p.position[i] - wall_point_[w]).dot(walls_[w].normal);
-      unsigned char& touching = wall_touching_[i * nw + w];
-      if (gap >= ri) {
-        if (touching) wall_history_[i * nw + w] = Vec3::Zero();  // dropped on separation
-        touching = 0;
-        continue;
+  const int threads = nc > detail::min_parallel_items ? omp_get_max_threads() : 1;
+  prepare_batches();
+  // Each thread takes a contiguous range of wall particles; every particle's contacts are
+  // summed in candidate order whatever the range, so the result does not depend on threads.
+  auto range = [&](int t, int nt) {
+    detail::ContactBatch& b = wall_batches_[t];
+    std::size_t q = nc * t / nt;
+    const std::size_t end = nc * (t + 1) / nt;
+    std::uint32_t c = q < end ? wall_candidate_row_[wall_particles_[q]] : 0;
+    while (q < end) {
+      fill_wall_batch(q, c, end, b);
+      for (int s = 0; s < b.count; ++s) {
+        const std::uint32_t i = b.i[s], w = b.j[s];
+        const Vec3 dv = wall_velocity_[w] - p.velocity[i];
+        const Vec3 spin = p.radius[i] * p.angular_velocity[i];
+        b.vx[s] = dv.x(), b.vy[s] = dv.y(), b.vz[s] = dv.z();
+        b.sx[s] = spin.x(), b.sy[s] = spin.y(), b.sz[s] = spin.z();
+        const Vec3& h = wall_history_[b.pair[s]];
+        b.hx[s] = h.x(), b.hy[s] = h.y(), b.hz[s] = h.z();
+        if (!uniform_walls_) wall_constants(b, s, i, w);
       }
-      touching = 1;
-      const PairCoefficients& k = wall_coefficients_[c];
-      const Vec3 normal = -walls_[w].normal;  // from the particle towards the wall
-      const double overlap = ri - gap;
-      const OverlapRoots roots = overlap_roots(overlap);
-      const double fn = hertz_normal_force(k, overlap, roots,
-                                           -(wall_velocity_[w] - p.velocity[i]).dot(normal));
-      const Vec3 vs = sliding_velocity(law.sliding_velocity, normal, p.velocity[i],
-                                       p.angular_velocity[i], ri, wall_velocity_[w],
-                                       Vec3::Zero(), 0.0);
-      Vec3 ft;
-      if (stick_slip) {
-        Vec3& h = wall_history_[i * nw + w];
-        const TangentialResult r = stick_slip_friction(normal, vs, fn, k, roots, h, dt_);
-        ft = r.force;
-        h = r.history;
-      } else {
-        ContactKinematics kin;
-        kin.sliding_velocity = vs;
-        kin.tangential_mass = k.tangential_mass;
-        ft = sliding_friction(kin, fn, k.friction, dt_);
-      }
-      const Vec3 load = ft - fn * normal;
-      const Vec3 nonelastic = ft - (fn - k.kn * overlap * roots.half) * normal;
-      f += load;
-      m += ri * normal.cross(ft);
-      fd += nonelastic;
-      wall_dissipative += nonelastic.dot(wall_velocity_[w]);
-      wall += load.dot(wall_velocity_[w]);
+      detail::evaluate_contacts(b, detail::ContactKind::plane, law, dt_);
+      apply_wall_batch(b);
     }
-    p.force[i] = f;
-    p.moment[i] = m;
-    dissipative_force_[i] = fd;
-    wall_dissipative_power_[i] = wall_dissipative;
-    wall_power_[i] = wall;
-  });
+  };
+  if (threads == 1) {  // no region (see parallel.hpp)
+    range(0, 1);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  range(omp_get_thread_num(), omp_get_num_threads());
 }
 
 // The power of the non-elastic loads on the grains, relative to the walls they touch:
 // sum f_d . v + m . omega (every contact moment comes from friction) - f_d,wall . v_wall.
-World::LoadPower World::load_power() const {
-  const ParticleStore& p = particles_;
+// half_dt > 0: the closing kick in the same pass (one thread, no drag), which sees the same
+// velocities and sums the same terms in the same order as the kick and load_power(0) apart.
+World::LoadPower World::load_power(double half_dt) {
+  ParticleStore& p = particles_;
+  const Vec3* fd = dissipative_force_.data();
+  Vec3* v = p.velocity.data();
+  const Vec3* m = p.moment.data();
+  const Vec3* me = external_moment_.data();
+  Vec3* w = p.angular_velocity.data();
+  const Vec3* f = p.force.data();
+  const double* inv_mass = p.inv_mass.data();
+  const double* inv_inertia = p.inv_inertia.data();
+  const bool kick = half_dt > 0.0;
   LoadPower power;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    power.nonelastic += dissipative_force_[i].dot(p.velocity[i]) +
-                         (p.moment[i] - external_moment_[i]).dot(p.angular_velocity[i]);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (kick) kick_particle(v[i], w[i], f[i], m[i], half_dt, inv_mass[i], inv_inertia[i]);
+    // m - 0 is m to the bit: without external moments they are not read.
+    power.nonelastic += fd[i].dot(v[i]) + (external_loads_ ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
+  }
   for (std::uint32_t i : wall_particles_) {
     power.nonelastic -= wall_dissipative_power_[i];
     power.wall += wall_power_[i];
