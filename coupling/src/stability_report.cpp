@@ -9,17 +9,6 @@
 
 namespace coupling {
 
-namespace {
-
-template <class... A>
-std::string format(const char* fmt, A... args) {
-  char buf[768];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
-
-}  // namespace
-
 std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const CoupledSimulation& sim,
                                                 const GrainRodLaw& law, const GrainRodAuto* derived) {
   std::vector<psy::StepLimit> out;
@@ -47,14 +36,14 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
         const double m_eff = psy::effective_mass(mass, rod.element_mass);
         const double omega = std::sqrt(law.penalty / m_eff);
         const double zeta = law.damping / (2.0 * std::sqrt(law.penalty * m_eff));
-        const std::string which = format("grain %s r = %.4g m - rod \"%s\" (R = %.4g m), m* = %.4g kg",
+        const std::string which = psy::format_text("grain %s r = %.4g m - rod \"%s\" (R = %.4g m), m* = %.4g kg",
                                          gm.name.c_str(), r_min[m],
                                          def.rods.rods[static_cast<std::size_t>(r)].name.c_str(),
                                          rod.radius, m_eff);
         const double t = psy::verlet_stability_limit(zeta) / omega;
         if (t < spring) {
           spring = t;
-          spring_pair = format("%s, zeta = %.3g", which.c_str(), zeta);
+          spring_pair = psy::format_text("%s, zeta = %.3g", which.c_str(), zeta);
         }
         if (rod.radius * omega < pass) {
           pass = rod.radius * omega;
@@ -65,7 +54,7 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
     }
     out.push_back({.key = "grain_rod_spring",
                    .name = "grain-rod penalty spring",
-                   .formula = format("omega dt < 2 (sqrt(1 + zeta^2) - zeta), omega = sqrt(eps_n/m*), "
+                   .formula = psy::format_text("omega dt < 2 (sqrt(1 + zeta^2) - zeta), omega = sqrt(eps_n/m*), "
                                      "eps_n = %.4g N/m, %s; undamped 2 sqrt(m*/eps_n)",
                                      law.penalty, spring_pair.c_str()),
                    .limit = spring,
@@ -76,7 +65,7 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
                                   "grain-rod contacts gain energy"});
     out.push_back({.key = "pass_through",
                    .name = "grain-rod pass-through speed",
-                   .formula = format("1/2 m* v^2 = 1/2 eps_n (R_rod + r)^2: the grain's centre "
+                   .formula = psy::format_text("1/2 m* v^2 = 1/2 eps_n (R_rod + r)^2: the grain's centre "
                                      "reaches the axis of a head-on hit on a node, %s; v_rel = "
                                      "%.4g m/s (%s)",
                                      pass_pair.c_str(), derived->v_rel, derived->v_reason.c_str()),
@@ -88,7 +77,7 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
                                   "/stats/pass_through); raise /contact/grain_rod/penalty"});
     out.push_back({.key = "rod_radius_penetration",
                    .name = "grain-rod penetration of a rod radius",
-                   .formula = format("1/2 m* v^2 = 1/2 eps_n R_rod^2: the peak penetration reaches "
+                   .formula = psy::format_text("1/2 m* v^2 = 1/2 eps_n R_rod^2: the peak penetration reaches "
                                      "the rod radius (the grain's surface reaches the axis) for %s",
                                      pass_pair.c_str()),
                    .limit = pass,
@@ -104,13 +93,13 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
   if (std::isfinite(transit)) {
     const giraffe::NewmarkDef& nm = def.rods.solver.newmark;
     const std::string scheme =
-        nm.rho_inf ? format("generalized-alpha rho_inf = %.3g", *nm.rho_inf)
+        nm.rho_inf ? psy::format_text("generalized-alpha rho_inf = %.3g", *nm.rho_inf)
                    : std::string("trapezoidal Newmark (no numerical damping: unresolved high "
                                  "frequencies of a nonlinear rod may gain energy, Simo, Tarnow & "
                                  "Doblare 1995)");
     out.push_back({.key = "rod_axial_transit",
                    .name = "rod axial transit time",
-                   .formula = format("l sqrt(rho/E) over the shortest node spacing; %s", scheme.c_str()),
+                   .formula = psy::format_text("l sqrt(rho/E) over the shortest node spacing; %s", scheme.c_str()),
                    .limit = transit,
                    .unit = "s",
                    .value = sim.dt() / def.stepping.fem_substeps,

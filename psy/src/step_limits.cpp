@@ -1,6 +1,7 @@
 #include "psy/step_limits.hpp"
 
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <limits>
 
@@ -8,20 +9,18 @@
 
 namespace psy {
 
-namespace {
-
-template <class... A>
-std::string format(const char* fmt, A... args) {
+std::string format_text(const char* fmt, ...) {
   char buf[768];
-  std::snprintf(buf, sizeof buf, fmt, args...);
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
   return buf;
 }
 
-}  // namespace
-
 std::string describe(const StepLimit& l) {
   const char* against = l.unit == "s" ? "dt" : "v_rel";
-  return format("%s = %.4g %s: %s/limit = %.3g%s; %s", l.name.c_str(), l.limit, l.unit.c_str(),
+  return format_text("%s = %.4g %s: %s/limit = %.3g%s; %s", l.name.c_str(), l.limit, l.unit.c_str(),
                 against, l.ratio(),
                 l.stability ? (l.exceeded() ? ", OVER THE STABILITY LIMIT" : " (stability limit)")
                             : " (resolution)",
@@ -30,7 +29,7 @@ std::string describe(const StepLimit& l) {
 
 std::string warning(const StepLimit& l) {
   const char* against = l.unit == "s" ? "dt" : "v_rel";
-  return format("%s = %.4g %s is over the %s limit %.4g %s (ratio %.3g): %s", against, l.value,
+  return format_text("%s = %.4g %s is over the %s limit %.4g %s (ratio %.3g): %s", against, l.value,
                 l.unit.c_str(), l.name.c_str(), l.limit, l.unit.c_str(), l.ratio(),
                 l.consequence.c_str());
 }
@@ -59,7 +58,7 @@ std::vector<StepLimit> granular_step_limits(const SceneDef& def, double dt) {
 
   out.push_back({.key = "hertz_contact_time",
                  .name = "Hertz contact time",
-                 .formula = format("t_c of Eq. (37) for %s at v_rel = %.4g m/s",
+                 .formula = format_text("t_c of Eq. (37) for %s at v_rel = %.4g m/s",
                                    s.pair_text.c_str(), s.v_rel),
                  .limit = s.contact_time,
                  .unit = "s",
@@ -72,7 +71,7 @@ std::vector<StepLimit> granular_step_limits(const SceneDef& def, double dt) {
   out.push_back(
       {.key = "hertz_stiffness",
        .name = "Hertz stiffness",
-       .formula = format("omega dt < 2 (sqrt(1 + xi^2) - xi) = %.4g (xi = %.3g) at the peak "
+       .formula = format_text("omega dt < 2 (sqrt(1 + xi^2) - xi) = %.4g (xi = %.3g) at the peak "
                          "stiffness of that impact, omega = %.4g rad/s (peak overlap %.3g m): "
                          "dt_max = %.3g t_c",
                          bound, s.pair.damping_ratio, omega, hertz_peak_overlap(s.pair, s.v_rel),
@@ -91,7 +90,7 @@ std::vector<StepLimit> granular_step_limits(const SceneDef& def, double dt) {
     const double t = rayleigh_time(p.radius, m);
     if (t < t_r) {
       t_r = t;
-      which = format("pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of grain %s r = %.4g m",
+      which = format_text("pi r sqrt(rho/G) / (0.1631 nu + 0.8766) of grain %s r = %.4g m",
                      m.name.c_str(), p.radius);
     }
   }

@@ -34,6 +34,9 @@ struct StepLimit {
   bool exceeded() const { return stability && value > limit; }
 };
 
+// printf into a std::string (the formula and warning texts of limits, here and in coupling).
+std::string format_text(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+
 // One line: "<name>: <formula> = <limit> <unit>; dt/limit = <ratio>".
 std::string describe(const StepLimit& limit);
 // The warning for an exceeded stability limit (names the limit, its ratio and consequence).
