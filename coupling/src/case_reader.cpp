@@ -1,6 +1,11 @@
 #include "coupling/case_reader.hpp"
 
+#include <limits>
 #include <map>
+#include <sstream>
+
+#include "giraffe/reference_geometry.hpp"
+#include "psy/io/run_limits.hpp"
 
 namespace coupling {
 
@@ -139,7 +144,15 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     const psy::Vec3 from = node.at("from").vec3();
     const psy::Vec3 to = node.at("to").vec3();
     if (!((to - from).norm() > 0.0)) node.at("to").fail_expected("a point different from \"from\"");
-    const int elements = node.at("elements").positive_integer();
+    const JsonNode count = node.at("elements");
+    const int elements = count.positive_integer();
+    // Bounded before the nodes are allocated: the node count must fit an int, the model memory.
+    const long long nodes = static_cast<long long>(elements) * (quadratic ? 2 : 1) + 1;
+    if (nodes > std::numeric_limits<int>::max())
+      count.fail_expected("at most " + std::to_string((std::numeric_limits<int>::max() - 1) / (quadratic ? 2 : 1)) +
+                          " elements (the node count must fit a 32-bit integer)");
+    psy::io::check_memory({0, static_cast<std::size_t>(nodes), 0}, count.document().file(),
+                          count.pointer(), std::to_string(nodes) + " rod nodes");
     rod.nodes = giraffe::straight_nodes(from, to, elements, rod.element);
   }
   for (std::size_t k = 1; k < rod.nodes.size(); ++k)
@@ -154,8 +167,25 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     rod.material = psy::io::material_index(materials, node.at("material"));
     rod.diameter = node.at("diameter").positive();
   }
+  double length = 0.0;
+  for (std::size_t k = 1; k < rod.nodes.size(); ++k) length += (rod.nodes[k] - rod.nodes[k - 1]).norm();
+  const double thickness = rod.section ? 2.0 * rod.section->radius : rod.diameter;
+  if (!(thickness < length)) {
+    const JsonNode where = rod.section ? node.at("section").at("radius") : node.at("diameter");
+    std::ostringstream msg;
+    msg << "a rod " << thickness << " m thick on a length of " << length
+        << " m is not a rod: beam theory (Sect. 3) needs a rod longer than it is thick";
+    where.fail(msg.str());
+  }
   rod.shear_factor = node.positive_or("shear_factor", 1.0);
-  if (auto hint = node.find("triad_hint")) rod.triad_hint = hint->unit_vec3();
+  const std::optional<JsonNode> hint = node.find("triad_hint");
+  if (hint) rod.triad_hint = hint->unit_vec3();
+  try {
+    giraffe::nodal_triads(rod.nodes, rod.element, rod.triad_hint);
+  } catch (const std::invalid_argument&) {
+    if (hint) hint->fail_expected("a direction not parallel to the rod's axis at any node");
+    node.at("nodes").fail("a quadratic element folds back on itself (its mid-node's tangent vanishes)");
+  }
   const int node_count = static_cast<int>(rod.nodes.size());
   if (auto supports = node.find("supports"))
     for (const JsonNode& s : supports->items()) rod.supports.push_back(read_support(s, node_count));
@@ -218,6 +248,20 @@ giraffe::WeldDef read_joint(const JsonNode& node, const std::vector<giraffe::Rod
     member.node = read_node_ref(m, static_cast<int>(rods[member.rod].nodes.size()), false);
     w.members.push_back(member);
   }
+  const auto position = [&](const giraffe::WeldDef::Member& m) {
+    return rods[static_cast<std::size_t>(m.rod)].nodes[static_cast<std::size_t>(m.node)];
+  };
+  const auto members = node.at("weld").items();
+  for (std::size_t k = 1; k < w.members.size(); ++k)
+    if (!giraffe::weld_nodes_meet(position(w.members[0]), position(w.members[k]))) {
+      std::ostringstream msg;
+      const Eigen::IOFormat vec(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
+      msg << "node " << w.members[k].node << " of rod \"" << rods[static_cast<std::size_t>(w.members[k].rod)].name
+          << "\" at " << position(w.members[k]).transpose().format(vec) << " does not meet node "
+          << w.members[0].node << " of rod \"" << rods[static_cast<std::size_t>(w.members[0].rod)].name
+          << "\" at " << position(w.members[0]).transpose().format(vec) << ": welded nodes must coincide";
+      members[k].fail(msg.str());
+    }
   return w;
 }
 
@@ -315,9 +359,25 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
     if (c.stepping.dem_substeps > 1 && c.stepping.fem_substeps > 1)
       cp->fail("give dem_substeps or fem_substeps, not both above 1");
   }
+  if (!c.has_rods && !c.has_particles) root.fail("a case needs \"particles\", \"rods\" or both");
   if (c.run.dt_auto && c.has_rods && !c.has_particles)
     root.at("time").at("dt").fail_expected("a number: \"auto\" (Eq. 37) needs grains");
   return c;
+}
+
+}  // namespace coupling
+
+namespace coupling {
+
+psy::io::CaseSize case_size(const CaseDef& def) {
+  psy::io::CaseSize size;
+  size.grains = def.scene.particles.size();
+  for (const giraffe::RodDef& rod : def.rods.rods) {
+    size.rod_nodes += rod.nodes.size();
+    for (const giraffe::SupportDef& s : rod.supports)
+      size.supports += s.node == giraffe::kAllNodes ? rod.nodes.size() : 1;
+  }
+  return size;
 }
 
 }  // namespace coupling

@@ -10,6 +10,7 @@
 
 #include "coupling/grain_rod_contribution.hpp"
 #include "coupling/rod_groups.hpp"
+#include "psy/state_check.hpp"
 
 namespace coupling {
 
@@ -93,11 +94,7 @@ void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     Group g;
     g.rods = groups[gi];
-    try {
-      g.model = std::make_unique<giraffe::Model>(group_definition(rods, g.rods));
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(std::string("invalid rod definition: ") + e.what());
-    }
+    g.model = std::make_unique<giraffe::Model>(group_definition(rods, g.rods));
     for (std::size_t k = 0; k < g.rods.size(); ++k) {
       const auto r = static_cast<std::size_t>(g.rods[k]);
       rod_first[r] = {static_cast<int>(gi), g.model->rod_nodes(static_cast<int>(k)).first};
@@ -142,6 +139,12 @@ void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
 }
 
 void CoupledSimulation::check_grains() const {
+  // The same health check as psy's own run, then the (psy-independent) finiteness below.
+  if (auto problem = psy::find_runaway_particle(world_->particles(), world_->dt())) {
+    std::ostringstream msg;
+    msg << "diverged at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: " << *problem;
+    throw psy::io::RunFailure(msg.str());
+  }
   const psy::ParticleStore& p = world_->particles();
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!p.position[i].allFinite() || !p.velocity[i].allFinite()) {

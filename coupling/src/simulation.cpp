@@ -1,6 +1,7 @@
 #include "coupling/simulation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -28,10 +29,10 @@ std::string seconds(double s) {
 std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
   const bool rods = def.has_rods && !def.rods.rods.empty();
   const bool grains = def.has_particles;
-  if (!rods && !grains) throw std::runtime_error("the case has neither particles nor rods");
+  if (!rods && !grains) throw std::invalid_argument("/: the case has neither particles nor rods");
   const SteppingDef& st = def.stepping;
   if (st.dem_substeps < 1 || st.fem_substeps < 1 || (st.dem_substeps > 1 && st.fem_substeps > 1))
-    throw std::runtime_error("/coupling: dem_substeps and fem_substeps must be >= 1, at most one > 1");
+    throw std::invalid_argument("/coupling: dem_substeps and fem_substeps must be >= 1, at most one > 1");
   const GrainRodContactDef law_def = def.grain_rod.value_or(GrainRodContactDef{});
 
   double dt = def.run.dt;
@@ -58,7 +59,7 @@ std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
                       : st.fem_substeps > 1 ? " with " + std::to_string(st.fem_substeps) + " FEM substeps"
                                             : std::string(" (same step for DEM and FEM)")));
     }
-    if (!(dt > 0.0)) throw std::runtime_error("/time/dt must be positive");
+    if (!(dt > 0.0)) throw std::invalid_argument("/time/dt: the step must be positive");
     scene.dt = dt / st.dem_substeps;
     world = std::make_unique<psy::World>(scene);
     if (rods && !have_derived && !world->definition().particles.empty()) {
@@ -66,9 +67,9 @@ std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
       have_derived = true;
     }
   } else if (def.run.dt_auto) {
-    throw std::runtime_error("/time/dt \"auto\" (Eq. 37) needs grains; give a number for a rod-only case");
+    throw std::invalid_argument("/time/dt: \"auto\" (Eq. 37) needs grains; give a number for a rod-only case");
   }
-  if (!(dt > 0.0)) throw std::runtime_error("/time/dt must be positive");
+  if (!(dt > 0.0)) throw std::invalid_argument("/time/dt: the step must be positive");
 
   GrainRodLaw law;
   if (have_derived && world->particles().size() > 0) {
@@ -77,9 +78,11 @@ std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
     law.damping = derived.damping;
     law.friction = law_def.friction;
     law.slip_regularization = law_def.slip_velocity;
-    if (!(law.penalty > 0.0)) throw std::runtime_error("/contact/grain_rod/penalty must be positive");
+    if (!(law.penalty > 0.0 && std::isfinite(law.penalty)))
+      throw std::invalid_argument("/contact/grain_rod/penalty: expected a positive finite penalty, found " +
+                                  std::to_string(law.penalty) + (law_def.penalty_auto ? " (\"auto\", Sect. 6)" : ""));
     if (law.damping < 0.0 || law.friction < 0.0 || !(law.slip_regularization > 0.0))
-      throw std::runtime_error("/contact/grain_rod: damping and friction must be >= 0, slip_velocity > 0");
+      throw std::invalid_argument("/contact/grain_rod: damping and friction must be >= 0, slip_velocity > 0");
     double r_min = std::numeric_limits<double>::infinity();
     for (double r : world->particles().radius) r_min = std::min(r_min, r);
     for (const SpacingFinding& f : check_node_spacing(def.rods, r_min)) say(quiet, describe(f));
@@ -90,11 +93,7 @@ std::unique_ptr<psy::io::Simulation> build(const CaseDef& def, bool quiet) {
 }  // namespace
 
 std::unique_ptr<psy::io::Simulation> make_simulation(const CaseDef& def, bool quiet) {
-  try {
-    return build(def, quiet);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("invalid case: ") + e.what());
-  }
+  return build(def, quiet);
 }
 
 }  // namespace coupling

@@ -2,6 +2,7 @@
 #include "coupling/case_reader.hpp"
 #include "coupling/simulation.hpp"
 #include "psy/io/run_loop.hpp"
+#include "psy/io/scene_checks.hpp"
 
 int main(int argc, char** argv) {
   return psy::io::run_program(
@@ -11,7 +12,10 @@ int main(int argc, char** argv) {
         const coupling::CaseDef def = coupling::read_case(in.document.root(), in.run);
         in.document.reject_unread_keys();  // before any expensive set-up
         in.run = def.run;
-        if (in.check_only) return std::unique_ptr<psy::io::Simulation>();
+        in.size = coupling::case_size(def);
+        psy::io::check_memory(in.size, in.run.case_file, "", std::to_string(in.size.grains) + " grains and " +
+                                                            std::to_string(in.size.rod_nodes) + " rod nodes");
+        in.warnings = psy::io::scene_warnings(def.scene);
         return coupling::make_simulation(def, in.quiet);
       });
 }

@@ -111,8 +111,7 @@ Model::Impl::Impl(const ModelDef& d) : def(d) {
         first = g;
         continue;
       }
-      const double scale = 1.0 + x[static_cast<std::size_t>(first)].norm();
-      if ((x[static_cast<std::size_t>(g)] - x[static_cast<std::size_t>(first)]).norm() > 1e-9 * scale)
+      if (!weld_nodes_meet(x[static_cast<std::size_t>(first)], x[static_cast<std::size_t>(g)]))
         throw error(where, "welded nodes must coincide in the reference configuration");
       parent[static_cast<std::size_t>(find_root(parent, g))] = find_root(parent, first);
     }

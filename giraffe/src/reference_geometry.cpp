@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace giraffe {
@@ -14,6 +15,8 @@ using Eigen::Vector3d;
 std::vector<Vector3d> straight_nodes(const Vector3d& from, const Vector3d& to, int elements, ElementType type) {
   if (elements < 1) throw std::invalid_argument("straight_nodes: elements must be >= 1");
   const int per = type == ElementType::linear ? 1 : 2;
+  if (elements > (std::numeric_limits<int>::max() - 1) / per)
+    throw std::invalid_argument("straight_nodes: the node count must fit an int");
   const int count = elements * per + 1;
   std::vector<Vector3d> nodes(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i)

@@ -5,6 +5,7 @@
 
 #include "psy/io/particle_output.hpp"
 #include "psy/io/run_loop.hpp"
+#include "psy/io/scene_checks.hpp"
 #include "psy/state_check.hpp"
 #include "psy/world.hpp"
 
@@ -75,10 +76,15 @@ int main(int argc, char** argv) {
                        root.at("time");  // a granular run needs its duration
                        if (auto rods = root.find("rods"))
                          rods->fail("psy runs pure granular cases; run cases with rods with the giraffe host");
+                       if (!root.has("particles"))
+                         root.fail("a case needs \"particles\" (psy runs pure granular cases)");
                        const auto materials = read_materials(root);
                        SceneDef scene = read_scene(root, materials, in.run);
                        in.document.reject_unread_keys();
-                       if (in.check_only) return nullptr;
+                       in.size.grains = scene.particles.size();
+                       check_memory(in.size, in.run.case_file, "/particles",
+                                    std::to_string(in.size.grains) + " grains");
+                       in.warnings = scene_warnings(scene);
                        return std::make_unique<GranularSimulation>(scene, in.quiet);
                      });
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <numbers>
 #include <stdexcept>
 #include <unordered_map>
@@ -68,7 +69,7 @@ std::vector<ParticleDef> generate_particles(const GenerateDef& g) {
     const Vec3 lo = g.region_min + Vec3::Constant(r), span = g.region_max - g.region_min -
                                                            Vec3::Constant(2.0 * r);
     if ((span.array() < 0.0).any())
-      throw std::runtime_error("psy: generate region smaller than a particle");
+      throw std::invalid_argument("the region is smaller than a particle of radius " + std::to_string(r) + " m");
     bool placed = false;
     for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
       const Vec3 x = lo + Vec3(rng.uniform(), rng.uniform(), rng.uniform()).cwiseProduct(span);
@@ -92,8 +93,10 @@ std::vector<ParticleDef> generate_particles(const GenerateDef& g) {
       placed = true;
     }
     if (!placed)
-      throw std::runtime_error("psy: generate found no room for a particle (packing too dense "
-                               "for random sequential addition)");
+      throw std::invalid_argument("no room for particle " + std::to_string(out.size()) + " of " +
+                                  std::to_string(radii.size()) + " after 10^5 tries (random sequential "
+                                  "addition jams near a solid fraction of 0.38: enlarge the region or "
+                                  "lower the count)");
   }
   return out;
 }

@@ -122,6 +122,11 @@ TimeStepChoice choose_time_step(const SceneDef& def) {
     }
   }
   const double dt = tc_min / 20.0;
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument(
+        format("/time/dt: \"auto\" (Eq. 37) gives t_c = %g s for %s; %s: the material constants "
+               "or radii are beyond what a double resolves, give a number",
+               tc_min, pair.c_str(), v_reason.c_str()));
   return {dt, format("dt = %.6g s = t_c/20, Eq. (37): t_c = %.6g s for %s; %s", dt, tc_min,
                      pair.c_str(), v_reason.c_str())};
 }

@@ -4,9 +4,11 @@
 Run by CTest (label `cli`) as: test_cli.py BIN_DIR TEST_NAME
 Needs Debian's python3-h5py (so /usr/bin/python3).
 """
+import atexit
 import copy
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -19,6 +21,7 @@ import h5py
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BIN = os.path.abspath(sys.argv[1])
 WORK = tempfile.mkdtemp(prefix="cli_test_")
+atexit.register(shutil.rmtree, WORK, True)
 
 
 def run(program, *args, timeout=120):
@@ -37,6 +40,11 @@ def write_case(name, case):
     with open(path, "w") as f:
         f.write(case if isinstance(case, str) else json.dumps(case))
     return path
+
+
+def printable(text):
+    """As the executables print it: control characters as \\u00XX."""
+    return "".join("\\u%04x" % ord(c) if ord(c) < 0x20 or ord(c) == 0x7f else c for c in text)
 
 
 def no_crash(stderr):
@@ -98,9 +106,9 @@ def test_broken_cases():
         path = write_case("broken.json", case)
         programs = ["giraffe"] + (["psy"] if '"rods"' not in json.dumps(case) else [])
         for program in programs:
-            rc, _, err = run(program, "--check", path)
+            rc, _, err = run(program, "--check", "--quiet", path)
             no_crash(err)
-            where = entry["pointer"] or "/"
+            where = printable(entry["pointer"] or "/")
             expect(rc == 2, "%s on %r: exit %d, %s" % (program, entry["name"], rc, err))
             expect(("error: %s: %s: " % (path, where)) in err and entry["message"] in err,
                    "%s on %r: message %r" % (program, entry["name"], err))

@@ -4,6 +4,7 @@
 // (contact/grain_rod, coupling). Every key read is marked; the caller rejects the rest.
 #include "coupling/coupling_def.hpp"
 #include "psy/io/json_input.hpp"
+#include "psy/io/run_limits.hpp"
 
 namespace coupling {
 
@@ -14,5 +15,8 @@ CaseDef read_case(const psy::io::JsonNode& root, const psy::io::RunDef& run);
 // The rod part alone, for rod-only tools (materials as read from /materials).
 giraffe::ModelDef read_rod_model(const psy::io::JsonNode& root,
                                  const std::vector<psy::MaterialDef>& materials);
+
+// Grains, rod nodes and supported nodes of a case read by read_case (for the run's limits).
+psy::io::CaseSize case_size(const CaseDef& def);
 
 }  // namespace coupling

@@ -9,9 +9,10 @@ namespace coupling {
 
 // Builds the coupled simulation of `def` (Sect. 5). Unless `quiet`, prints to stderr what it
 // derived: the time step (Eq. 37 when time.dt is "auto"), the grain-rod epsilon_n and c_n when
-// "auto" (Sect. 6), and the node-spacing warnings of Sect. 4. Definition problems (also those
-// found by psy or giraffe) are thrown as std::runtime_error with a message naming them; a step
-// that fails later throws psy::io::RunFailure.
+// "auto" (Sect. 6), and the node-spacing warnings of Sect. 4. Definition problems that the case
+// reader cannot see (also those found by psy or giraffe) are thrown as std::invalid_argument,
+// the message opening with the JSON pointer where known; a step that fails later throws
+// psy::io::RunFailure.
 std::unique_ptr<psy::io::Simulation> make_simulation(const CaseDef& def, bool quiet);
 
 }  // namespace coupling

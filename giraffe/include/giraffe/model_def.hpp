@@ -108,6 +108,11 @@ std::vector<Eigen::Vector3d> straight_nodes(const Eigen::Vector3d& from, const E
 
 /// Rigid joint: all members share position and rotation (same equations). The member nodes
 /// must coincide in the reference configuration. JSON: joints[].weld = [{"rod", "node"}, ..].
+/// Whether two welded nodes coincide in the reference configuration: within 1e-9 (1 + |a|) [m].
+inline bool weld_nodes_meet(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (b - a).norm() <= 1e-9 * (1.0 + a.norm());
+}
+
 struct WeldDef {
   struct Member {
     int rod = 0;  ///< index into ModelDef::rods ("rod" name)

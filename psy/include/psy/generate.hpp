@@ -10,7 +10,7 @@ namespace psy {
 // `count` particles or until their volume reaches packing_fraction x region volume; they are
 // then placed largest first at uniformly random positions fully inside the region, each
 // rejected while it overlaps an earlier one. Deterministic for a given seed on every platform
-// (splitmix64 + Box-Muller, no std:: distributions). Throws std::runtime_error when a sphere
+// (splitmix64 + Box-Muller, no std:: distributions). Throws std::invalid_argument when a sphere
 // finds no room in 10^5 tries (RSA jams near a solid fraction of 0.38).
 std::vector<ParticleDef> generate_particles(const GenerateDef& g);
 

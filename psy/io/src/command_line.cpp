@@ -21,12 +21,14 @@ std::string usage_text(const std::string& program, const std::string& purpose) {
          "                       --set /time/dt=5e-7  --set /rods/0/elements=20 (repeatable;\n"
          "                       this is how step size, mesh and tolerances are swept)\n"
          "  --threads N          OpenMP threads (default: all cores)\n"
-         "  --check              read and validate the case (every key, every value), run nothing\n"
+         "  --check              read, validate and set up the case (every check of a run), run nothing\n"
+         "  --force              run past the limits on steps, frames and result-file size\n"
          "  --quiet              no progress line; errors and the final summary only\n"
          "  --version            print the code version and exit\n"
          "  -h, --help           print this help and exit\n"
          "\nExit status: 0 completed, 1 run stopped (diverged or did not converge; the results\n"
-         "written so far are kept), 2 bad command line or case file, 3 result file not writable.\n";
+         "written so far are kept), 2 bad command line or case file, 3 result file not writable\n"
+         "or being written by another run.\n";
 }
 
 CommandLine parse_command_line(int argc, const char* const* argv) {
@@ -43,6 +45,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       cl.version = true;
     } else if (a == "--check") {
       cl.check = true;
+    } else if (a == "--force") {
+      cl.force = true;
     } else if (a == "--quiet" || a == "-q") {
       cl.quiet = true;
     } else if (a == "-o" || a == "--output") {

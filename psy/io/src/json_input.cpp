@@ -1,15 +1,36 @@
 #include "psy/io/json_input.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 namespace psy::io {
 
+namespace {
+
+// Control characters (a NUL in a key would cut the printed line) shown as \u00XX.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 CaseError::CaseError(const std::string& file, const std::string& pointer,
                      const std::string& message)
-    : std::runtime_error(file + ": " + (pointer.empty() ? std::string("/") : pointer) + ": " +
-                         message),
+    : std::runtime_error(printable(file + ": " + (pointer.empty() ? std::string("/") : pointer) +
+                                   ": " + message)),
       file_(file),
       pointer_(pointer) {}
 
@@ -252,14 +273,70 @@ void collect_unread(const Json& v, const std::string& pointer, const std::set<st
   }
 }
 
+struct DuplicateKey {
+  std::string pointer, key;
+};
+
+// Follows the parser's events (nlohmann keeps the last of repeated keys silently) and throws
+// DuplicateKey, with the JSON pointer of the repeated key, on the second occurrence.
+class DuplicateKeyFinder {
+ public:
+  bool see(Json::parse_event_t event, const Json& parsed) {
+    using E = Json::parse_event_t;
+    switch (event) {
+      case E::object_start: enter(true); break;
+      case E::array_start: enter(false); break;
+      case E::object_end:
+      case E::array_end: frames_.pop_back(); break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) throw DuplicateKey{pointer(), f.key};
+        break;
+      }
+      case E::value: element(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object = false;
+    std::set<std::string> keys;
+    std::string key;   // object: the key being read
+    long index = -1;   // array: the element being read
+  };
+  void element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  void enter(bool object) {
+    element();
+    frames_.push_back({object, {}, {}, -1});
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const Frame& f : frames_)
+      p += "/" + (f.object ? pointer_token(f.key) : std::to_string(f.index));
+    return p;
+  }
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 Document Document::from_text(const std::string& text, const std::string& name) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw CaseError(name, "", "expected a JSON object, found an empty file");
   auto json = std::make_unique<Json>();
+  DuplicateKeyFinder duplicates;
   try {
-    *json = Json::parse(text);
+    *json = Json::parse(text, [&](int, Json::parse_event_t event, Json& parsed) {
+      return duplicates.see(event, parsed);
+    });
+  } catch (const DuplicateKey& d) {
+    throw CaseError(name, d.pointer,
+                    "duplicate key \"" + d.key + "\" (a key may appear once per object; the case would " +
+                        "silently keep the last value)");
   } catch (const Json::parse_error& e) {
     throw CaseError(name, "",
                     "expected valid JSON, found a syntax error at " + text_position(text, e.byte ? e.byte - 1 : 0) +

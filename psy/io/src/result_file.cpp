@@ -1,5 +1,8 @@
 #include "psy/io/result_file.hpp"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -51,7 +54,8 @@ void write_number_attribute(hid_t object, const std::string& name, hid_t type, T
 
 }  // namespace
 
-ResultFile::ResultFile(const std::string& path) : path_(path) {
+ResultFile::ResultFile(const std::string& path)
+    : path_(path), lock_(path), partial_(path + ".partial") {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   // Metadata reaches the disk only at our flushes, never by eviction in between, so the file
@@ -72,20 +76,25 @@ ResultFile::ResultFile(const std::string& path) : path_(path) {
   H5Pset_file_locking(fapl, false, true);
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_attr_phase_change(fcpl, 0, 0);
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  errno = 0;
+  file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  const int err = errno;
   H5Pclose(fcpl);
   H5Pclose(fapl);
-  if (file_ < 0) throw OutputError("cannot create the result file " + path);
+  if (file_ < 0)
+    throw OutputError("cannot create the result file " + partial_ +
+                      (err ? std::string(": ") + std::strerror(err) : std::string()));
   add_series("time", {});
 }
 
 ResultFile::~ResultFile() {
   try {
-    if (file_ >= 0) flush_frames();  // an unfinished run (exception) keeps its last frames too
+    if (file_ >= 0 && renamed_) flush_frames();  // an unfinished run keeps its last frames too
   } catch (const std::exception&) {
     // the file is being abandoned on an error already: keep what the last flush wrote
   }
   close_all();
+  if (!renamed_) std::remove(partial_.c_str());  // abandoned before its first frame
 }
 
 void ResultFile::close_all() {
@@ -160,6 +169,12 @@ void ResultFile::begin_frames() {
   write_number_attribute(file_, "wall_time", H5T_NATIVE_DOUBLE, 0.0);
   write_number_attribute(file_, "steps", H5T_NATIVE_LONG, 0L);
   write_string_attribute(file_, "status", "running");
+  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the layout");
+  std::error_code ec;
+  replaced_ = std::filesystem::exists(path_, ec);
+  std::filesystem::rename(partial_, path_, ec);
+  if (ec) throw OutputError("cannot rename " + partial_ + " to " + path_ + ": " + ec.message());
+  renamed_ = true;
   appending_ = true;
   write_xdmf_sidecar();
 }
@@ -217,11 +232,16 @@ void ResultFile::write_xdmf_sidecar() {
   xmf.replace_extension(".xmf");
   const std::filesystem::path tmp = xmf.string() + ".tmp";
   {
+    errno = 0;
     std::ofstream out(tmp);
     out << xdmf_text(layout_, h5.filename().string(), times_);
-    if (!out) throw OutputError("cannot write " + tmp.string());
+    out.flush();
+    if (!out)
+      throw OutputError("cannot write " + tmp.string() + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
   }
-  std::filesystem::rename(tmp, xmf);  // atomic: a reader never sees half a sidecar
+  std::error_code ec;
+  std::filesystem::rename(tmp, xmf, ec);  // atomic: a reader never sees half a sidecar
+  if (ec) throw OutputError("cannot rename " + tmp.string() + " to " + xmf.string() + ": " + ec.message());
 }
 
 void ResultFile::finish(double wall_time, long steps, const std::string& status) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include <omp.h>
 
@@ -75,10 +76,16 @@ int run_program(int argc, const char* const* argv, const std::string& program,
   try {
     Document doc = Document::from_file(cl.case_file);
     for (const std::string& o : cl.overrides) doc.apply_override(o);
-    CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet, cl.check};
+    CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet, {}, {}};
     if (!cl.output.empty()) input.run.output_file = cl.output;
     std::unique_ptr<Simulation> sim = factory(input);
     doc.reject_unread_keys();
+    const RunPlan plan = plan_run(input.run, sim->dt(), input.size, cl.force);
+    input.run.output_interval = plan.output_interval;
+    if (!cl.quiet) {
+      for (const std::string& w : input.warnings) std::cerr << program << ": warning: " << w << "\n";
+      for (const std::string& n : plan.notes) std::cerr << program << ": " << n << "\n";
+    }
     if (cl.check) {
       std::cout << cl.case_file << ": valid\n";
       return exit_ok;
@@ -91,6 +98,8 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     file.set_attribute("description", input.run.description);
     sim->describe_output(file);
     file.begin_frames();
+    if (file.replaced() && !cl.quiet)
+      std::cerr << program << ": replaced the existing result file " << file.path() << "\n";
     if (!cl.quiet) {
       std::filesystem::path xmf(input.run.output_file);
       xmf.replace_extension(".xmf");
@@ -115,6 +124,10 @@ int run_program(int argc, const char* const* argv, const std::string& program,
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << program << ": output error: " << e.what() << "\n";
     return exit_output_error;
+  } catch (const std::bad_alloc&) {
+    std::cerr << program << ": error: " << cl.case_file
+              << ": out of memory: the case needs more than this machine has (README, \"Limits\")\n";
+    return exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << program << ": internal error: " << e.what() << "\n";
     return exit_run_failed;

@@ -1,11 +1,17 @@
 #include "psy/io/scene_reader.hpp"
 
 #include <filesystem>
+#include <numbers>
+
+#include "psy/generate.hpp"
+#include "psy/io/run_limits.hpp"
+#include "psy/io/scene_checks.hpp"
 
 namespace psy::io {
 
 RunDef read_run(const JsonNode& root, const std::string& case_path) {
   RunDef run;
+  run.case_file = case_path;
   run.description = root.string_or("description", "");
   if (auto time = root.find("time")) {
     run.has_time = true;
@@ -17,14 +23,17 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
       } else {
         if (!dt->is_number()) dt->fail_expected("a positive number or \"auto\"");
         run.dt = dt->positive();
+        if (run.dt < kSmallestStep)
+          dt->fail_expected("a step of at least 1e-280 s (README, \"Limits\")");
       }
     } else {
       run.dt_auto = true;
     }
     run.output_interval = time->positive_or("output_interval", run.end / 100.0);
     run.impact_velocity = time->positive_or("impact_velocity", 0.0);
-    if (!run.dt_auto && run.dt > run.end)
-      time->at("dt").fail_expected("a step no longer than /time/end");
+    // A run of fewer than 10 steps resolves nothing in time (README, "Limits").
+    if (!run.dt_auto && run.dt > run.end / 10.0)
+      time->at("dt").fail_expected("a step of at most /time/end / 10 (a run of at least 10 steps)");
   }
 
   std::filesystem::path out = std::filesystem::path(case_path).stem().string() + ".h5";
@@ -50,9 +59,9 @@ std::vector<MaterialDef> read_materials(const JsonNode& root) {
     MaterialDef def;
     def.name = name;
     def.youngs_modulus = m.at("E").positive();
-    def.poisson_ratio = m.at("nu").in_range(-1.0, 0.5);
-    if (def.poisson_ratio <= -1.0 || def.poisson_ratio >= 0.5)
-      m.at("nu").fail_expected("a Poisson ratio in (-1, 0.5)");
+    def.poisson_ratio = m.at("nu").number();
+    if (!(def.poisson_ratio > -1.0 && def.poisson_ratio < 0.5))
+      m.at("nu").fail_expected("a Poisson ratio in (-1, 0.5) (the bounds of an isotropic elastic solid)");
     def.density = m.at("density").positive();
     out.push_back(def);
   }
@@ -199,11 +208,22 @@ GenerateDef read_generate(const JsonNode& node, int default_material,
   return g;
 }
 
+// Grains a generator will place: `count`, or the packing fraction of the region over the mean
+// sphere volume, E[r^3] = mean^3 + 3 mean std^2 (truncation ignored).
+std::size_t generated_count_estimate(const GenerateDef& g) {
+  if (g.count > 0) return static_cast<std::size_t>(g.count);
+  const double r = g.radius_mean, s = g.radius_std;
+  const double sphere = 4.0 / 3.0 * std::numbers::pi * (r * r * r + 3.0 * r * s * s);
+  const double n = g.packing_fraction * (g.region_max - g.region_min).prod() / sphere;
+  return n < 1e18 ? static_cast<std::size_t>(n) + 1 : static_cast<std::size_t>(1e18);
+}
+
 }  // namespace
 
 SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materials,
                     const RunDef& run) {
   SceneDef s;
+  std::size_t listed = 0;  // particles from /particles/list, before the generated ones
   s.materials = materials;
   s.dt = run.dt_auto ? 0.0 : run.dt;
   s.gravity = root.vec3_or("gravity", Vec3::Zero());
@@ -218,9 +238,22 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
     if (auto m = particles->find("material")) default_material = material_index(materials, *m);
     if (auto list = particles->find("list"))
       for (const JsonNode& p : list->items()) s.particles.push_back(read_particle(p, default_material, materials));
-    if (auto gen = particles->find("generate")) s.generate = read_generate(*gen, default_material, materials);
     if (!particles->has("list") && !particles->has("generate"))
       particles->fail("expected \"list\" and/or \"generate\"");
+    listed = s.particles.size();
+    if (auto gen = particles->find("generate")) {
+      // Generated here, at the edge, so that what follows (memory, overlaps, the solvers) sees
+      // every grain, and a generator without room is named by its pointer.
+      const GenerateDef g = read_generate(*gen, default_material, materials);
+      check_memory({generated_count_estimate(g), 0, 0}, gen->document().file(), gen->pointer(),
+                   "about " + std::to_string(generated_count_estimate(g)) + " generated grains");
+      try {
+        const std::vector<ParticleDef> extra = generate_particles(g);
+        s.particles.insert(s.particles.end(), extra.begin(), extra.end());
+      } catch (const std::exception& e) {
+        gen->fail(e.what());
+      }
+    }
   }
   if (auto contact = root.find("contact")) {
     if (!contact->is_object()) contact->fail_expected("an object");
@@ -229,6 +262,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
   }
   if (auto walls = root.find("walls"))
     for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));
+  refuse_initial_overlaps(s, listed, root.document().file());
   return s;
 }
 

@@ -19,7 +19,8 @@ struct CommandLine {
   std::vector<std::string> overrides;  // --set /json/pointer=value, in order
   int threads = 0;                     // --threads N; 0 -> OpenMP's default
   bool quiet = false;                  // --quiet: no progress, only errors and the summary
-  bool check = false;                  // --check: read and validate the case, run nothing
+  bool check = false;                  // --check: read, validate and build the case, run nothing
+  bool force = false;                  // --force: lift the step, frame and file-size limits
   bool help = false, version = false;
 };
 

@@ -5,6 +5,9 @@
 // time (metadata cache evictions are off, so nothing reaches the disk between flushes): a run
 // killed at any instant leaves a file that opens and holds every frame completed up to the last
 // flush, /time telling how many. `finish()` flushes and records wall time, step count and status.
+// The file is built under `<path>.partial` and renamed to `path` by begin_frames(), once its
+// layout and attributes are on disk: a run killed before that leaves any earlier file at `path`
+// untouched, and one killed after leaves a file that opens. A FileLock is held throughout.
 #include <chrono>
 #include <map>
 #include <string>
@@ -12,6 +15,7 @@
 
 #include <hdf5.h>
 
+#include "psy/io/file_lock.hpp"
 #include "psy/io/xdmf.hpp"
 
 namespace psy::io {
@@ -24,13 +28,17 @@ class OutputError : public std::runtime_error {
 
 class ResultFile {
  public:
-  explicit ResultFile(const std::string& path);  // creates or truncates
+  // Takes the lock of `path` and creates `<path>.partial`; OutputError (with the operating
+  // system's reason) when either fails.
+  explicit ResultFile(const std::string& path);
   ~ResultFile();
   ResultFile(const ResultFile&) = delete;
   ResultFile& operator=(const ResultFile&) = delete;
 
   const std::string& path() const { return path_; }
   long frames() const { return frames_; }
+  // After begin_frames(): whether a file at `path` was replaced.
+  bool replaced() const { return replaced_; }
 
   // Before begin_frames():
   void set_attribute(const std::string& name, const std::string& value);
@@ -40,6 +48,7 @@ class ResultFile {
   void add_series(const std::string& dataset, const std::vector<hsize_t>& frame_dims);
   // The sidecar's geometry (written beside the file as <stem>.xmf).
   void set_xdmf_layout(const XdmfLayout& layout) { layout_ = layout; }
+  // Writes the summary placeholders, flushes, and renames the file into place.
   void begin_frames();
 
   // During frames: fill every series, then end_frame(time) (appends /time at the next flush).
@@ -61,6 +70,9 @@ class ResultFile {
   void close_all();
 
   std::string path_;
+  FileLock lock_;        // held until the file is closed (declared first, released last)
+  std::string partial_;  // the name until begin_frames()
+  bool renamed_ = false, replaced_ = false;
   hid_t file_ = -1;
   std::map<std::string, Series> series_;
   std::vector<double> times_;          // flushed frames

@@ -5,9 +5,11 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "psy/io/json_input.hpp"
 #include "psy/io/result_file.hpp"
+#include "psy/io/run_limits.hpp"
 #include "psy/io/scene_reader.hpp"
 
 namespace psy::io {
@@ -39,12 +41,14 @@ struct CaseInput {
   Document& document;  // overrides applied; readers mark keys as they go
   RunDef run;
   bool quiet = false;
-  bool check_only = false;  // --check: the factory reads and validates, then returns nullptr
+  CaseSize size;                      // set by the factory: what the case holds
+  std::vector<std::string> warnings;  // set by the factory: printed before the run
 };
 
-// Builds the simulation from the case; may print what it derived (auto time step...).
-// It should call input.document.reject_unread_keys() once it has read the case and before any
-// expensive set-up. std::invalid_argument from the solvers' constructors counts as bad input.
+// Builds the simulation from the case (also for --check: every check a run makes is made);
+// may print what it derived (auto time step...). It should call
+// input.document.reject_unread_keys() and check_memory() once it has read the case and before
+// any expensive set-up. std::invalid_argument from the solvers' constructors counts as bad input.
 using SimulationFactory = std::function<std::unique_ptr<Simulation>(CaseInput&)>;
 
 // The whole program: returns the exit status (see command_line.hpp).

@@ -11,6 +11,7 @@ namespace psy::io {
 
 // Settings of a run, independent of the physics: `description`, `time`, `output`.
 struct RunDef {
+  std::string case_file;         // the case as named on the command line (for messages)
   std::string description;
   double end = 0.0;              // /time/end [s] (static analyses: pseudo-time 1)
   double dt = 0.0;               // /time/dt [s]; 0 when "auto"
