@@ -20,7 +20,8 @@ add_library_tests(giraffe giraffe)
 add_library_tests(coupling coupling)
 
 # End-to-end checks of the executables (Debian's python3-h5py, hence /usr/bin/python3).
-foreach(check usage broken_cases psy_refuses_rods sigkill xdmf divergence)
+foreach(check usage broken_cases psy_refuses_rods sigkill xdmf divergence lock early_kill
+              notes_and_warnings runaway output_errors)
   add_test(NAME cli_${check}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py ${CMAKE_BINARY_DIR}/bin ${check})
   set_tests_properties(cli_${check} PROPERTIES LABELS cli)

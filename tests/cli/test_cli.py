@@ -220,6 +220,96 @@ def test_divergence():
         expect(f.attrs["status"] in (b"stopped", "stopped"), "status stopped")
 
 
+def test_lock():
+    # A second run on a result file that a run is writing is refused (exit 3); a later run
+    # replaces the file and says so.
+    path = write_case("locked.json", falling_beads(n=243, end=10.0, dt=1e-5, interval=1e-3))
+    first = subprocess.Popen([os.path.join(BIN, "psy"), "--quiet", path], cwd=WORK,
+                             stderr=subprocess.DEVNULL)
+    try:
+        for _ in range(100):  # until the first run holds the lock
+            if os.path.exists(os.path.join(WORK, "locked.h5.lock")):
+                break
+            time.sleep(0.05)
+        rc, _, err = run("psy", "--quiet", path)
+        no_crash(err)
+        expect(rc == 3 and "is being written by another run" in err and "locked.h5.lock" in err,
+               "second run: exit %d, %s" % (rc, err))
+    finally:
+        first.kill()
+        first.wait()
+    with h5py.File(os.path.join(WORK, "locked.h5"), "r") as f:
+        expect(f["time"].shape[0] >= 1, "the first run's file is intact")
+    rc, _, err = run("psy", "--set", "/time/end=0.001", path)
+    expect(rc == 0 and "replaced the existing result file" in err, "replacing run: %s" % err)
+    expect(not os.path.exists(os.path.join(WORK, "locked.h5.lock")), "lock file removed at the end")
+
+
+def test_early_kill():
+    # Killed within its first milliseconds, a run leaves the earlier file at its path readable
+    # (or its own, once renamed into place), never a half-written one.
+    path = write_case("early.json", falling_beads(n=243, end=1.0, dt=1e-5, interval=1e-3))
+    out = os.path.join(WORK, "early.h5")
+    rc, _, err = run("psy", "--quiet", "--set", "/time/end=0.001", path)
+    expect(rc == 0, err)
+    # The kill lands from before the file is created to after its first frame.
+    for k in range(40):
+        proc = subprocess.Popen([os.path.join(BIN, "psy"), "--quiet", path], cwd=WORK,
+                                stderr=subprocess.DEVNULL)
+        time.sleep(0.002 * (k + 1))
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        with h5py.File(out, "r") as f:
+            expect("time" in f and "particles/position" in f and "case" in f.attrs, "kill after %d ms: file readable" % (2 * k + 2))
+    print("40 runs killed at 2..80 ms: the result file always opened")
+
+
+def test_notes_and_warnings():
+    case = falling_beads(end=0.01, dt=1e-5, interval=1e-9)
+    case["contact"]["grain_grain"]["friction"] = 1000
+    case["materials"]["glass"]["nu"] = -0.9999
+    path = write_case("warned.json", case)
+    rc, out, err = run("psy", "--check", path)
+    expect(rc == 0 and "valid" in out, err)
+    expect("warning: /contact/grain_grain/friction = 1000: a friction coefficient above 1" in err, err)
+    expect("warning: /materials/glass/nu = -0.9999: near -1" in err, err)
+    expect("time.output_interval 1e-09 s is below the step 1e-05 s: rounded up to the step" in err, err)
+    rc, _, err = run("psy", "--quiet", path)
+    expect(rc == 0, err)
+    with h5py.File(os.path.join(WORK, "warned.h5"), "r") as f:
+        expect(f["time"].shape[0] == 1001, "a frame every step: %d" % f["time"].shape[0])
+    case = falling_beads(end=10.0, dt=1e-5, interval=1e-5)
+    path = write_case("forced.json", case)
+    rc, _, err = run("psy", "--check", "--quiet", path)
+    expect(rc == 2 and "/time/output_interval: an interval of 1e-05 s makes 1e+06 frames" in err, err)
+    rc, _, err = run("psy", "--check", "--quiet", "--force", path)
+    expect(rc == 0, "--force lifts the frame limit: " + err)
+
+
+def test_runaway():
+    # Both executables stop a grain that runs away at its first step; none ends "completed".
+    case = falling_beads(end=0.01, dt=1e-5)
+    case["particles"]["list"][0]["velocity"] = [0, 0, 1e300]
+    path = write_case("runaway.json", case)
+    for program in ("psy", "giraffe"):
+        rc, _, err = run(program, "--quiet", path)
+        no_crash(err)
+        expect(rc == 1 and "run stopped: diverged at step 1" in err, "%s: exit %d, %s" % (program, rc, err))
+    case = falling_beads(end=8.0, dt=0.8)
+    case["particles"] = {"material": "glass", "list": [{"position": [0, 0, 0.011], "radius": 0.01},
+                                                       {"position": [0, 0, 0.0315], "radius": 0.01}]}
+    path = write_case("big_step.json", case)
+    for program in ("psy", "giraffe"):
+        rc, _, err = run(program, "--quiet", path)
+        expect(rc == 1 and "run stopped: diverged at step 1" in err, "%s: exit %d, %s" % (program, rc, err))
+
+
+def test_output_errors():
+    path = write_case("nowhere.json", falling_beads(end=0.01))
+    rc, _, err = run("psy", "--quiet", "-o", os.path.join(WORK, "missing", "x.h5"), path)
+    expect(rc == 3 and "No such file or directory" in err and err.count("\n") == 1, "exit %d, %s" % (rc, err))
+
+
 if __name__ == "__main__":
     globals()["test_" + sys.argv[2]]()
     print("ok:", sys.argv[2])
