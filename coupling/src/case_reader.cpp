@@ -1,10 +1,12 @@
 #include "coupling/case_reader.hpp"
 
+#include <cmath>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include "giraffe/reference_geometry.hpp"
+#include "giraffe/section.hpp"
 #include "psy/io/run_limits.hpp"
 
 namespace coupling {
@@ -178,6 +180,19 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     where.fail(msg.str());
   }
   rod.shear_factor = node.positive_or("shear_factor", 1.0);
+  {
+    std::vector<giraffe::MaterialDef> rod_materials;
+    for (const psy::MaterialDef& m : materials)
+      rod_materials.push_back({m.name, m.youngs_modulus, m.poisson_ratio, m.density});
+    const giraffe::SectionDef c = giraffe::section_constants(rod, rod_materials);
+    for (const double v : {c.EA, c.GA1, c.GA2, c.EI1, c.EI2, c.GJ, c.rhoA, c.rhoI1, c.rhoI2})
+      if (!(v > 0.0) || !std::isfinite(v)) {
+        std::ostringstream msg;
+        msg << "the section constants EA = " << c.EA << " N, EI = " << c.EI1 << " N m^2, rhoA = " << c.rhoA
+            << " kg/m leave the range of a double (E, density and diameter too small or too large together)";
+        (rod.section ? node.at("section") : node.at("diameter")).fail(msg.str());
+      }
+  }
   const std::optional<JsonNode> hint = node.find("triad_hint");
   if (hint) rod.triad_hint = hint->unit_vec3();
   try {

@@ -47,7 +47,9 @@ def seeds():
 
 
 def slots(node, path=()):
-    """Every (container, key) in the JSON tree, with its path."""
+    """Every (container, key) in the JSON tree down to depth 30, with its path."""
+    if len(path) > 30:
+        return
     if isinstance(node, dict):
         for k in list(node):
             yield node, k, path + (k,)
@@ -68,7 +70,7 @@ def mutate_tree(case, rng):
     if not all_slots:
         return "none"
     kind = rng.choice(["delete", "type", "extreme", "extreme", "extreme", "scale", "huge_array",
-                       "empty_array", "nesting", "node_index", "zero_length_rod", "coincident_grains",
+                       "empty_array", "node_index", "zero_length_rod", "coincident_grains",
                        "extreme"])
     if kind == "delete":
         c, k, _ = rng.choice([s for s in all_slots if isinstance(s[0], dict)] or all_slots)
@@ -94,12 +96,6 @@ def mutate_tree(case, rng):
         arrays = [s for s in all_slots if isinstance(s[0][s[1]], list)]
         c, k, _ = rng.choice(arrays or all_slots)
         c[k] = []
-    elif kind == "nesting":
-        c, k, _ = rng.choice(all_slots)
-        v = c[k]
-        for _ in range(rng.choice([50, 5000])):
-            v = [v]
-        c[k] = v
     elif kind == "node_index":
         refs = [s for s in all_slots if s[1] == "node"]
         if not refs:
@@ -129,7 +125,14 @@ def mutate_tree(case, rng):
 
 def mutate_text(text, rng):
     """Mutations below the JSON level."""
-    kind = rng.choice(["truncate", "duplicate_key", "non_finite", "nul_key"])
+    kind = rng.choice(["truncate", "duplicate_key", "non_finite", "nul_key", "nesting"])
+    if kind == "nesting":
+        nums = [m for m in re.finditer(r"(?<=: )-?[0-9][0-9.e+-]*", text)]
+        if not nums:
+            return kind, text
+        m = rng.choice(nums)
+        depth = rng.choice([50, 5000, 100000])
+        return kind, text[:m.start()] + "[" * depth + m.group(0) + "]" * depth + text[m.end():]
     if kind == "truncate":
         return kind, text[:rng.randrange(len(text))]
     if kind == "duplicate_key":
@@ -151,8 +154,8 @@ def mutate_text(text, rng):
     return kind, text[:i] + "\x00" + text[i:]
 
 
-def make_mutant(seed_list, rng):
-    name, case = rng.choice(seed_list)
+def make_mutant(seed_list, weights, rng):
+    name, case = rng.choices(seed_list, weights)[0]
     case = copy.deepcopy(case)
     if rng.random() < 0.25:
         kind, text = mutate_text(json.dumps(case, indent=1), rng)
@@ -272,9 +275,12 @@ def main():
                     failures.append("%s (%s): %s: %s" % (os.path.basename(path), program, outcome, err.strip()[:300]))
         rng = random.Random(args.seed)
         seed_list = seeds()
+        # The large cases (the four sieves, the grass field) cost 5-10 small ones per --check:
+        # drawn 5 times less often.
+        weights = [0.2 if len(json.dumps(c)) > 50000 else 1.0 for _, c in seed_list]
         mutants = []
         for i in range(args.mutants):
-            name, kind, text = make_mutant(seed_list, rng)
+            name, kind, text = make_mutant(seed_list, weights, rng)
             path = os.path.join(work, "m%05d.json" % i)
             with open(path, "w", errors="surrogateescape") as f:
                 f.write(text)
