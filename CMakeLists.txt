@@ -20,6 +20,16 @@ if(GRANULAR_RODS_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the libraries and their tests
+# (scripts/run-sanitized-tests.sh, CTest label `sanitize`); any finding fails the test.
+option(GRANULAR_RODS_SANITIZE "Build with -fsanitize=address,undefined (tests labelled sanitize)" OFF)
+if(GRANULAR_RODS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 reports false -Wmaybe-uninitialized in libstdc++'s <regex> (Catch2) under ASan.
+  add_compile_options(-Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)

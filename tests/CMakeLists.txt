@@ -11,7 +11,11 @@ function(add_library_tests name)
   target_link_libraries(test_${name} PRIVATE test_main ${ARGN})
   target_compile_definitions(test_${name} PRIVATE
     SOURCE_DIR="${CMAKE_SOURCE_DIR}" BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(test_${name} PROPERTIES LABELS ${name}
+  set(labels ${name})
+  if(GRANULAR_RODS_SANITIZE)
+    list(APPEND labels sanitize)
+  endif()
+  catch_discover_tests(test_${name} PROPERTIES LABELS "${labels}"
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
@@ -29,3 +33,8 @@ endforeach()
 add_test(NAME cases_schema_and_parser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cases.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cases_schema_and_parser PROPERTIES LABELS cli)
+# Seeded fuzzing: 2000 mutants of the shipped cases to --check, 40 short runs (tests/cli/fuzz_cases.py).
+add_test(NAME cli_fuzz_cases
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cases.py ${CMAKE_BINARY_DIR}/bin
+                 --mutants 2000 --runs 40 --seed 13)
+set_tests_properties(cli_fuzz_cases PROPERTIES LABELS cli TIMEOUT 1200)

@@ -1,5 +1,6 @@
 #include "coupling/case_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -387,6 +388,7 @@ namespace coupling {
 psy::io::CaseSize case_size(const CaseDef& def) {
   psy::io::CaseSize size;
   size.grains = def.scene.particles.size();
+  size.substeps = std::max(def.stepping.dem_substeps, def.stepping.fem_substeps);
   for (const giraffe::RodDef& rod : def.rods.rods) {
     size.rod_nodes += rod.nodes.size();
     for (const giraffe::SupportDef& s : rod.supports)

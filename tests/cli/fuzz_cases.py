@@ -35,14 +35,14 @@ EXTREMES = [0, -1, 1e300, -1e300, 5e-324, 1e-300, 1e-15, 2147483647, -2147483648
 
 
 def seeds():
-    """(name, case) of every shipped case and of the corpus bases."""
+    """(name, case as JSON text) of every shipped case and of the corpus bases."""
     out = []
     for path in sorted(glob.glob(os.path.join(ROOT, "cases", "**", "*.json"), recursive=True)):
         if os.path.basename(path) != "schema.json":
-            out.append((os.path.relpath(path, ROOT), json.load(open(path))))
+            out.append((os.path.relpath(path, ROOT), json.dumps(json.load(open(path)))))
     corpus = json.load(open(os.path.join(ROOT, "tests", "data", "broken_cases.json")))
     for name, base in corpus["bases"].items():
-        out.append(("broken_cases:" + name, base))
+        out.append(("broken_cases:" + name, json.dumps(base)))
     return out
 
 
@@ -91,7 +91,7 @@ def mutate_tree(case, rng):
         c[k] = c[k] * rng.choice([1e-6, 1e-3, -1, 1e3, 1e6, 1e12])
     elif kind == "huge_array":
         c, k, _ = rng.choice(all_slots)
-        c[k] = [copy.deepcopy(c[k])] * rng.choice([1000, 100000])
+        c[k] = [c[k] if len(json.dumps(c[k])) < 200 else 0.0] * 1000 if rng.random() < 0.5 else [0.0] * 100000
     elif kind == "empty_array":
         arrays = [s for s in all_slots if isinstance(s[0][s[1]], list)]
         c, k, _ = rng.choice(arrays or all_slots)
@@ -155,8 +155,8 @@ def mutate_text(text, rng):
 
 
 def make_mutant(seed_list, weights, rng):
-    name, case = rng.choices(seed_list, weights)[0]
-    case = copy.deepcopy(case)
+    name, seed_text = rng.choices(seed_list, weights)[0]
+    case = json.loads(seed_text)
     if rng.random() < 0.25:
         kind, text = mutate_text(json.dumps(case, indent=1), rng)
     else:
@@ -277,19 +277,19 @@ def main():
         seed_list = seeds()
         # The large cases (the four sieves, the grass field) cost 5-10 small ones per --check:
         # drawn 5 times less often.
-        weights = [0.2 if len(json.dumps(c)) > 50000 else 1.0 for _, c in seed_list]
+        weights = [0.2 if len(text) > 50000 else 1.0 for _, text in seed_list]
         mutants = []
         for i in range(args.mutants):
             name, kind, text = make_mutant(seed_list, weights, rng)
             path = os.path.join(work, "m%05d.json" % i)
             with open(path, "w", errors="surrogateescape") as f:
                 f.write(text)
-            mutants.append((path, name, kind, text))
+            mutants.append((path, name, kind, programs_for(text)))
         counts = collections.Counter()
         valid = []
         with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-            results = pool.map(lambda m: check_one(bin_dir, m[0], programs_for(m[3])), mutants)
-            for (path, name, kind, text), res in zip(mutants, results):
+            results = pool.map(lambda m: check_one(bin_dir, m[0], m[3]), mutants)
+            for (path, name, kind, _), res in zip(mutants, results):
                 for program, outcome, err in res:
                     counts["check " + outcome] += 1
                     if outcome in FAILURES:

@@ -209,8 +209,11 @@ Vec3 JsonNode::vec3() const {
 
 Vec3 JsonNode::unit_vec3() const {
   const Vec3 v = vec3();
-  if (!(v.norm() > 0.0)) fail_expected("a non-zero vector");
-  return v.normalized();
+  const double scale = v.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) fail_expected("a non-zero vector");
+  const double norm = v.norm();
+  // |v| of [0, 0, 1e300] overflows (of [0, 0, 1e-300] underflows): scaled first.
+  return norm > 0.0 && std::isfinite(norm) ? Vec3(v / norm) : (v / scale).normalized();
 }
 
 double JsonNode::number_or(const std::string& key, double fallback) const {

@@ -11,12 +11,17 @@ namespace psy::io {
 
 namespace {
 
+// The operating system's reason, when the failed HDF5 call set one (callers clear errno first).
+std::string os_reason() {
+  return errno ? std::string(": ") + std::strerror(errno) : std::string();
+}
+
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw OutputError("HDF5: " + what + " failed");
+  if (status < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
 }
 
 hid_t check_id(hid_t id, const std::string& what) {
-  if (id < 0) throw OutputError("HDF5: " + what + " failed");
+  if (id < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
   return id;
 }
 
@@ -183,6 +188,7 @@ void ResultFile::append(const std::string& dataset, const double* data) {
   auto it = series_.find(dataset);
   if (it == series_.end()) throw std::logic_error("ResultFile::append: unknown series " + dataset);
   Series& s = it->second;
+  errno = 0;
   std::vector<hsize_t> dims{static_cast<hsize_t>(s.written + 1)}, start{static_cast<hsize_t>(s.written)},
       count{1};
   for (hsize_t d : s.frame_dims) {
@@ -215,6 +221,7 @@ void ResultFile::end_frame(double time) {
 
 void ResultFile::flush_frames() {
   if (pending_times_.empty()) return;
+  errno = 0;
   // Two flushes: the frames' data first, then /time, whose length is the number of complete
   // frames. A kill during the first flush leaves /time short, never too long.
   check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frames");

@@ -67,7 +67,10 @@ RunPlan plan_run(const RunDef& run, double dt, const CaseSize& size, bool force)
   RunPlan plan;
   const std::string dt_ptr = run.has_time ? "/time/dt" : "/solver/increments";
   const double steps = run.end / dt;
+  const double solver_steps = steps * size.substeps;  // the finer solver's
   const std::string dt_text = number(dt) + " s" + (run.dt_auto ? " (chosen by \"auto\")" : "");
+  const std::string sub_text =
+      size.substeps > 1.0 ? " (" + number(solver_steps) + " with the substeps)" : std::string();
   if (!(dt >= kSmallestStep))
     throw CaseError(run.case_file, dt_ptr, "a step of " + dt_text + " is below the smallest step " +
                                                number(kSmallestStep) + " s (README, \"Limits\")");
@@ -79,10 +82,11 @@ RunPlan plan_run(const RunDef& run, double dt, const CaseSize& size, bool force)
     throw CaseError(run.case_file, dt_ptr,
                     "a step of " + dt_text + " makes " + number(steps) + " steps to /time/end " +
                         number(run.end) + " s, more than 2^40: the clock t += dt cannot resolve it");
-  if (steps > kMaxSteps && !force)
+  if (solver_steps > kMaxSteps && !force)
     throw CaseError(run.case_file, dt_ptr,
-                    "a step of " + dt_text + " makes " + number(steps) + " steps to /time/end " +
-                        number(run.end) + " s, above the limit of " + number(kMaxSteps) + kForce);
+                    "a step of " + dt_text + " makes " + number(steps) + " steps" + sub_text +
+                        " to /time/end " + number(run.end) + " s, above the limit of " +
+                        number(kMaxSteps) + kForce);
   plan.output_interval = run.output_interval;
   if (run.output_interval < dt) {
     plan.output_interval = dt;

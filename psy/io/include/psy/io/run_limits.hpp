@@ -16,6 +16,7 @@ struct CaseSize {
   std::size_t grains = 0;     // listed and generated
   std::size_t rod_nodes = 0;  // every rod node, mid-nodes included
   std::size_t supports = 0;   // supported nodes (one reaction each per frame)
+  double substeps = 1.0;      // steps of the finer solver per step of the run (Remark 3)
 };
 
 // Resident memory per grain and per rod node: measured peaks (README, "Limits") with a margin.
