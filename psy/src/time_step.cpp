@@ -146,6 +146,11 @@ TimeStepChoice choose_time_step(const SceneDef& def) {
   if (def.dt > 0.0) return {def.dt, format("dt = %.6g s, given in the case", def.dt)};
   const StiffestPair s = stiffest_pair(def);
   const double dt = s.contact_time / 20.0;
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument(
+        format("/time/dt: \"auto\" (Eq. 37) gives t_c = %g s for %s; %s: the material constants "
+               "or radii are beyond what a double resolves, give a number",
+               s.contact_time, s.pair_text.c_str(), s.v_reason.c_str()));
   return {dt, format("dt = %.6g s = t_c/20, Eq. (37): t_c = %.6g s for %s; %s", dt,
                      s.contact_time, s.pair_text.c_str(), s.v_reason.c_str())};
 }

@@ -1,5 +1,8 @@
 #include "psy/io/result_file.hpp"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -8,12 +11,17 @@ namespace psy::io {
 
 namespace {
 
+// The operating system's reason, when the failed HDF5 call set one (callers clear errno first).
+std::string os_reason() {
+  return errno ? std::string(": ") + std::strerror(errno) : std::string();
+}
+
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw OutputError("HDF5: " + what + " failed");
+  if (status < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
 }
 
 hid_t check_id(hid_t id, const std::string& what) {
-  if (id < 0) throw OutputError("HDF5: " + what + " failed");
+  if (id < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
   return id;
 }
 
@@ -51,7 +59,8 @@ void write_number_attribute(hid_t object, const std::string& name, hid_t type, T
 
 }  // namespace
 
-ResultFile::ResultFile(const std::string& path) : path_(path) {
+ResultFile::ResultFile(const std::string& path)
+    : path_(path), lock_(path), partial_(path + ".partial") {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   // Metadata reaches the disk only at our flushes, never by eviction in between, so the file
@@ -72,20 +81,25 @@ ResultFile::ResultFile(const std::string& path) : path_(path) {
   H5Pset_file_locking(fapl, false, true);
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_attr_phase_change(fcpl, 0, 0);
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  errno = 0;
+  file_ = H5Fcreate(partial_.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  const int err = errno;
   H5Pclose(fcpl);
   H5Pclose(fapl);
-  if (file_ < 0) throw OutputError("cannot create the result file " + path);
+  if (file_ < 0)
+    throw OutputError("cannot create the result file " + partial_ +
+                      (err ? std::string(": ") + std::strerror(err) : std::string()));
   add_series("time", {});
 }
 
 ResultFile::~ResultFile() {
   try {
-    if (file_ >= 0) flush_frames();  // an unfinished run (exception) keeps its last frames too
+    if (file_ >= 0 && renamed_) flush_frames();  // an unfinished run keeps its last frames too
   } catch (const std::exception&) {
     // the file is being abandoned on an error already: keep what the last flush wrote
   }
   close_all();
+  if (!renamed_) std::remove(partial_.c_str());  // abandoned before its first frame
 }
 
 void ResultFile::close_all() {
@@ -160,6 +174,12 @@ void ResultFile::begin_frames() {
   write_number_attribute(file_, "wall_time", H5T_NATIVE_DOUBLE, 0.0);
   write_number_attribute(file_, "steps", H5T_NATIVE_LONG, 0L);
   write_string_attribute(file_, "status", "running");
+  check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the layout");
+  std::error_code ec;
+  replaced_ = std::filesystem::exists(path_, ec);
+  std::filesystem::rename(partial_, path_, ec);
+  if (ec) throw OutputError("cannot rename " + partial_ + " to " + path_ + ": " + ec.message());
+  renamed_ = true;
   appending_ = true;
   write_xdmf_sidecar();
 }
@@ -168,6 +188,7 @@ void ResultFile::append(const std::string& dataset, const double* data) {
   auto it = series_.find(dataset);
   if (it == series_.end()) throw std::logic_error("ResultFile::append: unknown series " + dataset);
   Series& s = it->second;
+  errno = 0;
   std::vector<hsize_t> dims{static_cast<hsize_t>(s.written + 1)}, start{static_cast<hsize_t>(s.written)},
       count{1};
   for (hsize_t d : s.frame_dims) {
@@ -200,6 +221,7 @@ void ResultFile::end_frame(double time) {
 
 void ResultFile::flush_frames() {
   if (pending_times_.empty()) return;
+  errno = 0;
   // Two flushes: the frames' data first, then /time, whose length is the number of complete
   // frames. A kill during the first flush leaves /time short, never too long.
   check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the frames");
@@ -217,11 +239,16 @@ void ResultFile::write_xdmf_sidecar() {
   xmf.replace_extension(".xmf");
   const std::filesystem::path tmp = xmf.string() + ".tmp";
   {
+    errno = 0;
     std::ofstream out(tmp);
     out << xdmf_text(layout_, h5.filename().string(), times_);
-    if (!out) throw OutputError("cannot write " + tmp.string());
+    out.flush();
+    if (!out)
+      throw OutputError("cannot write " + tmp.string() + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
   }
-  std::filesystem::rename(tmp, xmf);  // atomic: a reader never sees half a sidecar
+  std::error_code ec;
+  std::filesystem::rename(tmp, xmf, ec);  // atomic: a reader never sees half a sidecar
+  if (ec) throw OutputError("cannot rename " + tmp.string() + " to " + xmf.string() + ": " + ec.message());
 }
 
 void ResultFile::finish(double wall_time, long steps, const std::string& status) {
