@@ -11,11 +11,12 @@ function(add_library_tests name)
   target_link_libraries(test_${name} PRIVATE test_main ${ARGN})
   target_compile_definitions(test_${name} PRIVATE
     SOURCE_DIR="${CMAKE_SOURCE_DIR}" BINARY_DIR="${CMAKE_BINARY_DIR}")
-  set(labels ${name})
+  # In the sanitizer build (GRANULAR_RODS_SANITIZE) every library test is labelled `sanitize`.
+  set(label ${name})
   if(GRANULAR_RODS_SANITIZE)
-    list(APPEND labels sanitize)
+    set(label sanitize)
   endif()
-  catch_discover_tests(test_${name} PROPERTIES LABELS "${labels}"
+  catch_discover_tests(test_${name} PROPERTIES LABELS ${label}
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
