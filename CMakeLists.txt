@@ -24,7 +24,9 @@ endif()
 # (scripts/run-sanitized-tests.sh, CTest label `sanitize`); any finding fails the test.
 option(GRANULAR_RODS_SANITIZE "Build with -fsanitize=address,undefined (tests labelled sanitize)" OFF)
 if(GRANULAR_RODS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1 -g1 (line tables for the reports): 2.3x less compile time than -O2 -g (giraffe/src/solver.cpp
+  # 13.5 s vs 31 s); placed after the build type's flags, so they win.
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   # GCC 12 reports false -Wmaybe-uninitialized in libstdc++'s <regex> (Catch2) under ASan.
   add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)

@@ -1,14 +1,13 @@
 #!/usr/bin/env bash
 # The library tests (psy, giraffe, coupling) built with AddressSanitizer and
-# UndefinedBehaviorSanitizer in ./build-sanitize (-O1 -g) and run as CTest label `sanitize`.
+# UndefinedBehaviorSanitizer in ./build-sanitize (-O1 -g1) and run as CTest label `sanitize`.
 # Any finding (memory error, leak, signed overflow, misaligned access...) aborts its test.
 # Builds only the libraries and the three test executables. CI runs it after run-tests.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh  # the packages (and the Release build the CLI tests use)
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-      -DGRANULAR_RODS_SANITIZE=ON >/dev/null
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANULAR_RODS_SANITIZE=ON >/dev/null
 if ! cmake --build build-sanitize -j"$jobs" --target test_psy test_giraffe test_coupling \
      >build-sanitize/build.log 2>&1; then
   grep -E "error|Error" build-sanitize/build.log | head -n 30
