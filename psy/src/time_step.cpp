@@ -42,7 +42,7 @@ std::string format(const char* fmt, auto... args) {
 
 StiffestPair stiffest_pair(const SceneDef& def) {
   if (def.particles.empty())
-    throw std::invalid_argument("psy: dt \"auto\" needs at least one particle");
+    throw std::invalid_argument("/time/dt: \"auto\" (Eq. 37) needs at least one particle; give a number");
 
   // Smallest radius present per material.
   const std::size_t nm = def.materials.size();

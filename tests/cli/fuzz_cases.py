@@ -28,7 +28,7 @@ import numpy
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 REGRESSIONS = os.path.join(ROOT, "tests", "data", "fuzz_regressions")
 CHECK_TIMEOUT = 30  # s; --check of the largest case takes about 1 s
-RUN_TIMEOUT = 60
+RUN_TIMEOUT = 240  # s; the slowest valid mutant seen (a sieve with 25 um rods, 53 cut-backs) stops after 90 s
 
 EXTREMES = [0, -1, 1e300, -1e300, 5e-324, 1e-300, 1e-15, 2147483647, -2147483648, 2 ** 40,
             1e15, 0.4999999999, -0.9999999999, 1000, "", "auto", None, True, [], {}]
@@ -236,7 +236,7 @@ def run_one(bin_dir, path):
             return None
         dt = float(m.group(1))
     h5 = path[:-5] + ".h5"
-    rc, err, hung = invoke(bin_dir, "giraffe", path, ["--quiet", "-o", h5, "--set", "/time/end=%r" % (20 * dt),
+    rc, err, hung = invoke(bin_dir, "giraffe", path, ["--quiet", "--threads", "1", "-o", h5, "--set", "/time/end=%r" % (20 * dt),
                                                       "--set", "/time/output_interval=%r" % (5 * dt)], RUN_TIMEOUT)
     outcome = classify(rc, err, hung, True)
     if outcome == "completed":
