@@ -75,8 +75,8 @@ psy::PairProperties grain_rod_pair(double grain_radius, double grain_mass,
 }
 
 GrainRodAuto derive_grain_rod(const GrainRodContactDef& law, const psy::SceneDef& scene,
-                              std::span<const psy::ParticleDef> grains,
-                              const giraffe::ModelDef& rods) {
+                              const giraffe::ModelDef& rods, const psy::ImpactSpeed& impact) {
+  const std::vector<psy::ParticleDef>& grains = scene.particles;
   if (grains.empty() || rods.rods.empty())
     throw std::runtime_error("grain-rod \"auto\" parameters need at least one grain and one rod");
   GrainRodAuto out;
@@ -119,38 +119,9 @@ GrainRodAuto derive_grain_rod(const GrainRodContactDef& law, const psy::SceneDef
 
   // Eq. (37) over grain-rod pairs: smallest grain of each material against every rod.
   std::vector<double> r_min(scene.materials.size(), std::numeric_limits<double>::infinity());
-  double vmax = 0.0;
-  for (const psy::ParticleDef& g : grains) {
+  for (const psy::ParticleDef& g : grains)
     r_min.at(static_cast<std::size_t>(g.material)) = std::min(r_min[g.material], g.radius);
-    vmax = std::max(vmax, g.velocity.norm());
-  }
-  for (const giraffe::RodDef& rod : rods.rods) vmax = std::max(vmax, rod.initial_velocity.norm());
-  double v_rel = scene.impact_velocity;
-  std::string v_reason = "given in the case";
-  if (!(v_rel > 0.0)) {
-    const double g = scene.gravity.norm();
-    double height = 0.0;
-    if (g > 0.0) {
-      const psy::Vec3 down = scene.gravity / g;
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const psy::ParticleDef& p : grains) {
-        lo = std::min(lo, p.position.dot(down));
-        hi = std::max(hi, p.position.dot(down));
-      }
-      for (const giraffe::RodDef& rod : rods.rods)
-        for (const Eigen::Vector3d& x : rod.nodes) {
-          lo = std::min(lo, x.dot(down));
-          hi = std::max(hi, x.dot(down));
-        }
-      height = hi - lo;
-    }
-    v_rel = 2.0 * vmax + std::sqrt(2.0 * g * height);
-    v_reason = format("estimated: 2 x %.4g m/s initial + free fall over %.4g m", vmax, height);
-    if (!(v_rel > 0.0)) {
-      v_rel = 1.0;
-      v_reason = "assumed (nothing moves initially)";
-    }
-  }
+  const double v_rel = impact.value;
   double tc = std::numeric_limits<double>::infinity();
   std::string which;
   for (std::size_t m = 0; m < r_min.size(); ++m) {
@@ -169,11 +140,11 @@ GrainRodAuto derive_grain_rod(const GrainRodContactDef& law, const psy::SceneDef
   }
   out.time_step = tc / 20.0;
   out.v_rel = v_rel;
-  out.v_reason = v_reason;
+  out.v_reason = impact.reason;
   out.lines.push_back(format(
-      "grain-rod Eq. (37): t_c = %.4g s for %s, v_rel = %.4g m/s (%s) -> dt <= %.4g s; the linear "
+      "grain-rod Eq. (37): t_c = %.4g s for %s, %s -> dt <= %.4g s; the linear "
       "penalty spring's own contact time pi sqrt(m*/eps_n) = %.4g s",
-      tc, which.c_str(), v_rel, v_reason.c_str(), out.time_step,
+      tc, which.c_str(), impact.reason.c_str(), out.time_step,
       std::numbers::pi * std::sqrt(typical.mass / out.penalty)));
   return out;
 }

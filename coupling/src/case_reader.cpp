@@ -384,7 +384,6 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
   } else if (!c.run.has_time) {
     root.at("time");  // "missing required key"
   }
-  c.rods.dt = c.run.dt;
   c.scene = psy::io::read_scene(root, materials, c.run);
   c.has_particles = root.has("particles");
   if (auto contact = root.find("contact"))

@@ -10,6 +10,7 @@
 
 #include "coupling/grain_rod_contribution.hpp"
 #include "coupling/rod_groups.hpp"
+#include "coupling/stability_report.hpp"
 #include "coupling/thread_choice.hpp"
 #include "psy/state_check.hpp"
 
@@ -61,30 +62,32 @@ void CoupledSimulation::count_rod_step(const giraffe::StepStatus& st) {
   stats_.full_newton_retries += st.full_newton_retries;
 }
 
-CoupledSimulation::CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::World> grains,
-                                     GrainRodLaw law, double dt, bool quiet)
-    : def_(def), world_(std::move(grains)), law_(law), dt_(dt),
-      dem_substeps_(def.stepping.dem_substeps), fem_substeps_(def.stepping.fem_substeps),
+void GrainLoads::assign_zero(std::size_t grains) {
+  force.assign(grains, Eigen::Vector3d::Zero());
+  moment.assign(grains, Eigen::Vector3d::Zero());
+}
+
+void GrainLoads::set_zero() {
+  std::fill(force.begin(), force.end(), Eigen::Vector3d::Zero());
+  std::fill(moment.begin(), moment.end(), Eigen::Vector3d::Zero());
+}
+
+CoupledSimulation::CoupledSimulation(const ResolvedCase& setup, bool quiet)
+    : def_(setup.def), law_(setup.law), dt_(setup.dt),
+      dem_substeps_(setup.def.stepping.dem_substeps), fem_substeps_(setup.def.stepping.fem_substeps),
       quiet_(quiet) {
-  if (!(dt_ > 0.0)) throw std::runtime_error("coupled step: time.dt must be positive");
-  if (dem_substeps_ < 1 || fem_substeps_ < 1 || (dem_substeps_ > 1 && fem_substeps_ > 1))
-    throw std::runtime_error(
-        "coupling: dem_substeps and fem_substeps must be >= 1 and at most one of them > 1");
-  if (world_) {
-    const double h = dt_ / dem_substeps_;
-    if (std::abs(world_->dt() - h) > 1e-12 * h)
-      throw std::runtime_error("coupled step: the psy world's dt differs from time.dt / dem_substeps");
+  if (setup.grains) {
+    world_ = std::make_unique<psy::World>(*setup.grains);
     const psy::ParticleStore& p = world_->particles();
-    const std::size_t n = p.size();
-    f_str_.assign(n, Eigen::Vector3d::Zero());
-    m_str_ = f_new_ = m_new_ = f_prev_ = m_prev_ = f_sub_ = m_sub_ = f_applied_ = m_applied_ = f_str_;
+    for (GrainLoads* l : {&current_, &next_, &previous_, &substep_, &applied_}) l->assign_zero(p.size());
     for (double r : p.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
     initial_grain_potential_ = world_->potential_energy();
   }
-  if (def.has_rods && !def.rods.rods.empty()) build_rods(def.rods);
-  static_ = def.rods.solver.analysis == giraffe::Analysis::static_analysis && !groups_.empty();
+  if (def_.has_rods && !def_.rods.rods.empty()) build_rods(def_.rods);
+  static_ = def_.rods.solver.analysis == giraffe::Analysis::static_analysis && !groups_.empty();
   if (static_ && world_ && world_->particles().size() > 0)
     throw std::runtime_error("a static rod analysis cannot hold grains: use \"analysis\": \"dynamic\"");
+  limits_ = coupled_step_limits(setup, *this);
 }
 
 CoupledSimulation::~CoupledSimulation() = default;
@@ -158,16 +161,7 @@ void CoupledSimulation::check_grains() const {
     }
 }
 
-void CoupledSimulation::predict_rotations() {
-  const psy::ParticleStore& p = world_->particles();
-  const double h = world_->dt();
-  rotation_.resize(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i)
-    rotation_[i] = h * (p.angular_velocity[i] + 0.5 * h * p.inv_inertia[i] * p.moment[i]);
-}
-
 void CoupledSimulation::dem_substep(int k) {
-  const psy::ParticleStore& p = world_->particles();
   // The reaction at the substep's end, extrapolated linearly from the last two FEM steps (the
   // rods are solved for the step's end only). A contact that has just started (no previous
   // reaction) holds its reaction; an extrapolation that would reverse it ends at zero.
@@ -177,30 +171,39 @@ void CoupledSimulation::dem_substep(int k) {
     const Eigen::Vector3d f = now + theta * (now - before);
     return f.dot(now) > 0.0 ? f : Eigen::Vector3d(Eigen::Vector3d::Zero());
   };
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    f_sub_[i] = extrapolate(f_str_[i], f_prev_[i]);
-    m_sub_[i] = extrapolate(m_str_[i], m_prev_[i]);
+  for (std::size_t i = 0; i < current_.force.size(); ++i) {
+    substep_.force[i] = extrapolate(current_.force[i], previous_.force[i]);
+    substep_.moment[i] = extrapolate(current_.moment[i], previous_.moment[i]);
   }
-  dem_step(f_sub_, m_sub_);
+  begin_dem_step();
+  finish_dem_step(substep_);
 }
 
-void CoupledSimulation::dem_step(const std::vector<Eigen::Vector3d>& f, const std::vector<Eigen::Vector3d>& m) {
+void CoupledSimulation::begin_dem_step() {
   const psy::ParticleStore& p = world_->particles();
-  x_mid_ = p.position;  // positions before the step (advance() compares them with the drift)
-  predict_rotations();
-  world_->set_external_loads(f, m);
-  const double before = drag_power();
+  x_before_ = p.position;
+  drag_power_before_ = drag_power();
   {
     const ScopedSeconds timer(stats_.dem_seconds);
-    world_->step();
+    world_->begin_step();
   }
-  drag_dissipated_ += 0.5 * world_->dt() * (before + drag_power());
-  // trapezoidal work of the grain-rod loads: f_applied_ at the step's start, f at its end
+  const double h = world_->dt();
+  rotation_.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) rotation_[i] = h * p.angular_velocity[i];  // omega_{n+1/2}
+}
+
+void CoupledSimulation::finish_dem_step(const GrainLoads& loads) {
+  const psy::ParticleStore& p = world_->particles();
+  {
+    const ScopedSeconds timer(stats_.dem_seconds);
+    world_->finish_step(loads.force, loads.moment);
+  }
+  drag_dissipated_ += 0.5 * world_->dt() * (drag_power_before_ + drag_power());
+  // trapezoidal work of the grain-rod loads: applied_ at the step's start, loads at its end
   for (std::size_t i = 0; i < p.size(); ++i)
-    work_on_grains_ += 0.5 * (f_applied_[i] + f[i]).dot(p.position[i] - x_mid_[i]) +
-                       0.5 * (m_applied_[i] + m[i]).dot(rotation_[i]);
-  f_applied_ = f;
-  m_applied_ = m;
+    work_on_grains_ += 0.5 * (applied_.force[i] + loads.force[i]).dot(p.position[i] - x_before_[i]) +
+                       0.5 * (applied_.moment[i] + loads.moment[i]).dot(rotation_[i]);
+  applied_ = loads;
   check_grains();
 }
 
@@ -237,45 +240,24 @@ void CoupledSimulation::advance() {
   const double t0 = time_;
   const double t1 = static_cast<double>(steps_ + 1) * dt_;
   const bool grains = world_ && world_->particles().size() > 0;
-  if (grains) {
-    const psy::ParticleStore& p = world_->particles();
-    x_start_ = p.position;
+  if (world_) {
+    x_start_ = world_->particles().position;
     for (int k = 1; k < dem_substeps_; ++k) dem_substep(k);
-    // The drift of psy's coming (last) step, exactly as psy computes it (integrator.hpp).
-    const double h = world_->dt();
-    x_end_.resize(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Eigen::Vector3d v_half = p.velocity[i] + 0.5 * h * p.inv_mass[i] * p.force[i];
-      x_end_[i] = p.position[i] + h * v_half;
-    }
+    begin_dem_step();
+    x_end_ = world_->particles().position;  // x(t1): psy's drift of its last (sub)step
   }
   if (!groups_.empty()) solve_rods(t0, t1, grains);
   if (world_) {
-    const psy::ParticleStore& p = world_->particles();
-    dem_step(f_new_, m_new_);
-    double mismatch = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      mismatch = std::max(mismatch, (p.position[i] - x_end_[i]).norm() /
-                                        (1.0 + (p.position[i] - x_mid_[i]).norm()));
-    f_prev_.swap(f_str_);
-    m_prev_.swap(m_str_);
-    f_str_ = f_new_;
-    m_str_ = m_new_;
-    if (mismatch > 1e-9 && !warned_prediction_) {
-      warned_prediction_ = true;
-      if (!quiet_)
-        std::cerr << "coupling: warning: psy moved the grains " << mismatch
-                  << " m away from the drift predicted for the rod solve (integrator changed?): "
-                     "the grain-rod coupling lags by up to one step\n";
-    }
+    finish_dem_step(next_);
+    std::swap(previous_, current_);
+    current_ = next_;
   }
   ++steps_;
   time_ = t1;
 }
 
 void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
-  std::fill(f_new_.begin(), f_new_.end(), Eigen::Vector3d::Zero());
-  std::fill(m_new_.begin(), m_new_.end(), Eigen::Vector3d::Zero());
+  next_.set_zero();
   double margin = 0.0;
   if (with_grains) {
     // Search margin [m]: half the grain travel over the step (grains are binned at mid-step)
@@ -389,8 +371,8 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     if (!r.active) continue;
     if (stats_.active_contacts == 0) stats_.first_contact_time = t1;
     ++stats_.active_contacts;
-    f_new_[g.pairs[k].grain] += r.force;
-    m_new_[g.pairs[k].grain] += r.grain_moment;
+    next_.force[g.pairs[k].grain] += r.force;
+    next_.moment[g.pairs[k].grain] += r.grain_moment;
   }
   if (with_grains && !g.pairs.empty())
     note_contacts(inspect_contacts(g.pairs, responses, x_start_, x_end_, world_->particles().radius,

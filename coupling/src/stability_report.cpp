@@ -7,16 +7,20 @@
 #include <numbers>
 #include <string>
 
+#include "coupling/coupled_simulation.hpp"
+
 namespace coupling {
 
-std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const CoupledSimulation& sim,
-                                                const GrainRodLaw& law, const GrainRodAuto* derived) {
+std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const CoupledSimulation& sim) {
+  const CaseDef& def = setup.def;
+  const GrainRodLaw& law = setup.law;
+  const GrainRodAuto* derived = setup.grain_rod ? &*setup.grain_rod : nullptr;
   std::vector<psy::StepLimit> out;
   if (def.rods.solver.analysis == giraffe::Analysis::static_analysis && sim.group_count() > 0)
     return out;
   const psy::World* world = sim.world();
   if (world && world->particles().size() > 0)
-    out = psy::granular_step_limits(world->definition(), world->dt());
+    out = psy::granular_step_limits(world->definition(), world->dt(), world->impact_speed());
 
   if (derived && world && world->particles().size() > 0 && sim.group_count() > 0) {
     // Smallest grain of each material against every rod (the pairs of Eq. 37 in
@@ -66,9 +70,8 @@ std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const Couple
     out.push_back({.key = "pass_through",
                    .name = "grain-rod pass-through speed",
                    .formula = psy::format_text("1/2 m* v^2 = 1/2 eps_n (R_rod + r)^2: the grain's centre "
-                                     "reaches the axis of a head-on hit on a node, %s; v_rel = "
-                                     "%.4g m/s (%s)",
-                                     pass_pair.c_str(), derived->v_rel, derived->v_reason.c_str()),
+                                     "reaches the axis of a head-on hit on a node, %s; %s",
+                                     pass_pair.c_str(), derived->v_reason.c_str()),
                    .limit = axis,
                    .unit = "m/s",
                    .value = derived->v_rel,

@@ -43,7 +43,7 @@ class GranularSimulation final : public Simulation {
   }
 
   std::vector<StepLimit> step_limits() const override {
-    return granular_step_limits(world_.definition(), world_.dt());
+    return granular_step_limits(world_.definition(), world_.dt(), world_.impact_speed());
   }
 
   // Balance: kinetic + contact + dissipated - external_work stays at its initial value

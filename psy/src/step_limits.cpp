@@ -50,10 +50,10 @@ double rayleigh_time(double r, const MaterialDef& m) {
   return std::acos(-1.0) * r * std::sqrt(m.density / G) / (0.1631 * m.poisson_ratio + 0.8766);
 }
 
-std::vector<StepLimit> granular_step_limits(const SceneDef& def, double dt) {
+std::vector<StepLimit> granular_step_limits(const SceneDef& def, double dt, const ImpactSpeed& v_rel) {
   std::vector<StepLimit> out;
   if (def.particles.empty()) return out;
-  const StiffestPair s = stiffest_pair(def);
+  const StiffestPair s = stiffest_pair(def, v_rel);
   if (!s.possible) return out;
 
   out.push_back({.key = "hertz_contact_time",

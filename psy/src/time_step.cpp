@@ -40,7 +40,35 @@ std::string format(const char* fmt, auto... args) {
 
 }  // namespace
 
-StiffestPair stiffest_pair(const SceneDef& def) {
+ImpactSpeed impact_speed(const SceneDef& def, std::span<const Vec3> other_points, double other_speed) {
+  if (def.impact_velocity > 0.0)
+    return {def.impact_velocity, format("v_rel = %.4g m/s given in the case", def.impact_velocity)};
+  double vmax = other_speed;
+  for (const ParticleDef& p : def.particles) vmax = std::max(vmax, p.velocity.norm());
+  const std::vector<PlaneWall> walls = expand_walls(def.walls);
+  const double g = def.gravity.norm();
+  double height = 0.0;
+  if (g > 0.0) {
+    const Vec3 down = def.gravity / g;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    auto extend = [&](const Vec3& x) {
+      lo = std::min(lo, x.dot(down));
+      hi = std::max(hi, x.dot(down));
+    };
+    for (const ParticleDef& p : def.particles) extend(p.position);
+    for (const PlaneWall& w : walls) extend(w.point);
+    for (const Vec3& x : other_points) extend(x);
+    height = hi - lo;
+  }
+  double vwall = 0.0;
+  for (const PlaneWall& w : walls) vwall = std::max(vwall, max_wall_speed(w.motion));
+  const double v_rel = 2.0 * vmax + vwall + std::sqrt(2.0 * g * height);
+  if (!(v_rel > 0.0)) return {1.0, "v_rel = 1 m/s assumed (nothing moves initially; set time.impact_velocity)"};
+  return {v_rel, format("v_rel = %.4g m/s estimated (2 x %.4g m/s initial + %.4g m/s walls + "
+                        "free fall over %.4g m)", v_rel, vmax, vwall, height)};
+}
+
+StiffestPair stiffest_pair(const SceneDef& def, const ImpactSpeed& impact) {
   if (def.particles.empty())
     throw std::invalid_argument("/time/dt: \"auto\" (Eq. 37) needs at least one particle; give a number");
 
@@ -48,49 +76,17 @@ StiffestPair stiffest_pair(const SceneDef& def) {
   const std::size_t nm = def.materials.size();
   std::vector<double> r_min(nm, std::numeric_limits<double>::infinity());
   std::vector<std::size_t> count(nm, 0);
-  double vmax = 0.0;
   for (const ParticleDef& p : def.particles) {
     r_min.at(p.material) = std::min(r_min[p.material], p.radius);
     ++count[p.material];
-    vmax = std::max(vmax, p.velocity.norm());
   }
   const std::vector<PlaneWall> walls = expand_walls(def.walls);
-
-  std::string v_reason;
-  double v_rel = def.impact_velocity;
-  if (v_rel > 0.0) {
-    v_reason = format("v_rel = %.4g m/s given in the case", v_rel);
-  } else {
-    const double g = def.gravity.norm();
-    double height = 0.0;
-    if (g > 0.0) {
-      const Vec3 down = def.gravity / g;
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const ParticleDef& p : def.particles) {
-        lo = std::min(lo, p.position.dot(down));
-        hi = std::max(hi, p.position.dot(down));
-      }
-      for (const PlaneWall& w : walls) {
-        lo = std::min(lo, w.point.dot(down));
-        hi = std::max(hi, w.point.dot(down));
-      }
-      height = hi - lo;
-    }
-    double vwall = 0.0;
-    for (const PlaneWall& w : walls) vwall = std::max(vwall, max_wall_speed(w.motion));
-    v_rel = 2.0 * vmax + vwall + std::sqrt(2.0 * g * height);
-    v_reason = format("v_rel = %.4g m/s estimated (2 x %.4g m/s initial + %.4g m/s walls + "
-                      "free fall over %.4g m)", v_rel, vmax, vwall, height);
-    if (!(v_rel > 0.0)) {
-      v_rel = 1.0;
-      v_reason = "v_rel = 1 m/s assumed (nothing moves initially; set time.impact_velocity)";
-    }
-  }
+  const double v_rel = impact.value;
 
   StiffestPair out;
   out.contact_time = std::numeric_limits<double>::infinity();
   out.v_rel = v_rel;
-  out.v_reason = v_reason;
+  out.v_reason = impact.reason;
   auto consider = [&](const PairProperties& p, const std::string& what) {
     const double tc = hertz_contact_time(p.mass, p.radius, p.modulus, v_rel);
     if (tc < out.contact_time) {
@@ -142,9 +138,9 @@ StiffestPair stiffest_pair(const SceneDef& def) {
   return out;
 }
 
-TimeStepChoice choose_time_step(const SceneDef& def) {
+TimeStepChoice choose_time_step(const SceneDef& def, const ImpactSpeed& v_rel) {
   if (def.dt > 0.0) return {def.dt, format("dt = %.6g s, given in the case", def.dt)};
-  const StiffestPair s = stiffest_pair(def);
+  const StiffestPair s = stiffest_pair(def, v_rel);
   const double dt = s.contact_time / 20.0;
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument(

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "psy/body_forces.hpp"
 #include "psy/contact_laws.hpp"
-#include "psy/generate.hpp"
 #include "psy/integrator.hpp"
 #include "psy/pair_law.hpp"
 #include "contact_batch.hpp"
@@ -28,17 +28,13 @@ const char* stage_name(Stage s) {
   return "?";
 }
 
-World::World(const SceneDef& def) : def_(def) {
-  if (def_.generate) {
-    const std::vector<ParticleDef> extra = generate_particles(*def_.generate);
-    def_.particles.insert(def_.particles.end(), extra.begin(), extra.end());
-    def_.generate.reset();
-  }
-  const TimeStepChoice choice = choose_time_step(def_);
-  dt_ = choice.dt;
-  dt_reason_ = choice.reason;
-  def_.dt = dt_;
-  if (!(dt_ > 0.0)) throw std::invalid_argument("psy::World: time step must be positive");
+World::World(const SceneDef& def) : World(resolve_scene(def)) {}
+
+World::World(ResolvedScene scene)
+    : def_(std::move(scene.def)), dt_reason_(std::move(scene.dt_reason)), impact_(std::move(scene.impact)) {
+  dt_ = def_.dt;
+  if (!(dt_ > 0.0) || def_.generate)
+    throw std::invalid_argument("psy::World: the scene is not resolved (resolve_scene)");
 
   double r_sum = 0.0;
   for (const ParticleDef& p : def_.particles) {
@@ -184,8 +180,28 @@ PairProperties World::grain_wall(std::size_t i, std::size_t w) const {
 }
 
 void World::step() {
+  begin_step();
+  finish_stages();
+}
+
+void World::begin_step() {
+  if (mid_step_) throw std::logic_error("psy::World::begin_step: the previous step is not finished");
   position_time_ = time_ + dt_;  // drift moves the positions to the end of the step
-  for (Stage s : step_stages) run_stage(s);
+  run_stage(Stage::opening_kick);
+  run_stage(Stage::drift);
+  mid_step_ = true;
+}
+
+void World::finish_step(std::span<const Vec3> forces, std::span<const Vec3> moments) {
+  if (!mid_step_) throw std::logic_error("psy::World::finish_step: begin_step() first");
+  set_external_loads(forces, moments);
+  finish_stages();
+}
+
+void World::finish_stages() {
+  static_assert(step_stages[0] == Stage::opening_kick && step_stages[1] == Stage::drift);
+  for (std::size_t k = 2; k < step_stages.size(); ++k) run_stage(step_stages[k]);
+  mid_step_ = false;
   time_ += dt_;
   ++steps_;
 }

@@ -1,5 +1,10 @@
 #pragma once
-// CaseDef builders for the coupling tests (by hand: the tests do not depend on the case reader).
+// CaseDef builders for the coupling tests: shipped cases read from their files, and rods by hand.
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "coupling/case_reader.hpp"
 #include "coupling/coupling_def.hpp"
 
 namespace coupling_test {
@@ -18,32 +23,26 @@ inline giraffe::RodDef straight_rod(const char* name, const Eigen::Vector3d& fro
   return rod;
 }
 
-// Example 6.1 (elastic): grain d 0.02 m, 1300 kg/m3, 10 GPa, nu 0.45, at (0, 0.05, 0.04) with
-// v = (0, -60, 0); clamped steel rod d 0.005 m, L 0.05 m along z, 10 quadratic elements;
-// eps_n 1.41e7 N/m, no damping or friction, no gravity, drag c_F = 0.005 N s/m (Sect. 6).
+// A shipped case as the host reads it (SOURCE_DIR-relative path), with --set overrides.
+inline coupling::CaseDef shipped_case(const std::string& path, const std::vector<std::string>& overrides) {
+  const std::string file = std::string(SOURCE_DIR) + "/" + path;
+  psy::io::Document doc = psy::io::Document::from_file(file);
+  for (const std::string& o : overrides) doc.apply_override(o);
+  return coupling::read_case(doc.root(), psy::io::read_run(doc.root(), file));
+}
+
+// Example 6.1 (elastic), cases/paper/6.1_elastic: grain d 0.02 m at 60 m/s on a clamped steel
+// rod d 0.005 m, L 0.05 m, 10 quadratic elements; eps_n 1.41e7 N/m, drag c_F = 0.005 N s/m.
 inline coupling::CaseDef paper_6_1_elastic(double dt, double end) {
-  coupling::CaseDef c;
-  c.run.end = end;
-  c.run.dt = dt;
-  c.run.output_interval = end / 100;
-  c.run.has_time = true;
-  c.scene.materials.push_back({"grain", 10e9, 0.45, 1300});
-  psy::ParticleDef p;
-  p.position = {0, 0.05, 0.04};
-  p.velocity = {0, -60, 0};
-  p.radius = 0.01;
-  c.scene.particles.push_back(p);
-  c.scene.drag = 0.005;
-  c.has_particles = true;
-  c.rods.materials.push_back({"steel", 210e9, 0.3, 8000});
-  c.rods.rods.push_back(straight_rod("post", {0, 0, 0}, {0, 0, 0.05}, 10, 0.005, true));
-  c.rods.dt = dt;
-  c.has_rods = true;
-  coupling::GrainRodContactDef law;
-  law.penalty_auto = false;
-  law.penalty = 1.41e7;
-  c.grain_rod = law;
-  return c;
+  const auto number = [](double v) {
+    std::ostringstream o;
+    o.precision(17);
+    o << v;
+    return o.str();
+  };
+  return shipped_case("cases/paper/6.1_elastic/case.json",
+                      {"/time/dt=" + number(dt), "/time/end=" + number(end),
+                       "/time/output_interval=" + number(end / 100)});
 }
 
 }  // namespace coupling_test

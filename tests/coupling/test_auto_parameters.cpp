@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "coupling/auto_parameters.hpp"
+#include "coupling/resolved_case.hpp"
 #include "coupling/spacing_check.hpp"
 
 namespace {
@@ -43,7 +44,7 @@ TEST_CASE("auto epsilon_n and c_n are Eq. (7) and Eq. (10) at 5 % of r*", "[coup
   coupling::GrainRodContactDef law;
   law.damping_auto = true;
   law.damping_ratio = 0.2;
-  const auto a = coupling::derive_grain_rod(law, scene, scene.particles, rods);
+  const auto a = coupling::derive_grain_rod(law, scene, rods, coupling::case_impact_speed(scene, rods));
   const double Es = 1.0 / ((1 - 0.45 * 0.45) / 10e9 + (1 - 0.09) / 210e9);
   const double rs = 0.01 * 0.0025 / 0.0125, delta = 0.05 * rs;
   CHECK(a.penalty == Approx(4.0 / 3.0 * std::sqrt(rs) * Es * std::sqrt(delta)).epsilon(1e-12));
@@ -67,7 +68,7 @@ TEST_CASE("given penalty and damping are kept", "[coupling]") {
   law.penalty_auto = false;
   law.penalty = 1.46e6;
   law.damping = 5.45;
-  const auto a = coupling::derive_grain_rod(law, scene, scene.particles, rods);
+  const auto a = coupling::derive_grain_rod(law, scene, rods, coupling::case_impact_speed(scene, rods));
   CHECK(a.penalty == 1.46e6);
   CHECK(a.damping == 5.45);
   CHECK(a.time_step > 0.0);

@@ -99,9 +99,11 @@ TEST_CASE("a grain passes between two rods only when the gap is large enough", "
     c.scene.drag = 0.0;
     c.scene.particles[0].position = {0.0, 0.02, 0.03};
     c.scene.particles[0].velocity = {0.0, -40.0, 0.0};
+    const int steel = c.rods.rods[0].material;
     c.rods.rods.clear();
     c.rods.rods.push_back(coupling_test::straight_rod("left", {-a, 0, 0}, {-a, 0, 0.05}, 10, 0.005, true));
     c.rods.rods.push_back(coupling_test::straight_rod("right", {a, 0, 0}, {a, 0, 0.05}, 10, 0.005, true));
+    for (giraffe::RodDef& rod : c.rods.rods) rod.material = steel;
     auto sim = make(c);
     REQUIRE(sim->group_count() == 2);  // independent rods: one model each
     run(*sim, 1e-3);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "psy/scene_setup.hpp"
 #include "psy/world.hpp"
 #include "scene_helpers.hpp"
 
@@ -34,8 +35,7 @@ SceneDef gas_in_box(int count, unsigned seed) {
 }
 
 void randomise_velocities(SceneDef& def, unsigned seed) {
-  World probe(def);  // materialise the generated particles
-  def = probe.definition();
+  def = resolve_scene(def).def;  // the generated particles listed
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (ParticleDef& p : def.particles) {

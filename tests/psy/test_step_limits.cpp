@@ -43,7 +43,7 @@ TEST_CASE("Hertz stiffness limit is 0.496 t_c of Eq. (37) undamped", "[psy][step
   def.materials = {psy_test::material(2e10, 0.25, 2500)};
   def.particles = {psy_test::particle(Vec3(-0.0105, 0, 0), Vec3(10, 0, 0), 0.01),
                    psy_test::particle(Vec3(0.0105, 0, 0), Vec3(-10, 0, 0), 0.01)};
-  const std::vector<StepLimit> limits = granular_step_limits(def, 3e-5);
+  const std::vector<StepLimit> limits = granular_step_limits(def, 3e-5, impact_speed(def));
   REQUIRE(limits.size() == 3);
   const double t_c = limits[0].limit, dt_max = limits[1].limit;
   CHECK(t_c == Approx(5.42338e-5).epsilon(1e-5));  // issue 10: "about 54 us"
@@ -53,7 +53,7 @@ TEST_CASE("Hertz stiffness limit is 0.496 t_c of Eq. (37) undamped", "[psy][step
   CHECK_FALSE(limits[0].exceeded());  // a resolution scale never warns
   // A lone grain without walls meets nothing: no granular limits.
   def.particles.pop_back();
-  CHECK(granular_step_limits(def, 3e-5).empty());
+  CHECK(granular_step_limits(def, 3e-5, impact_speed(def)).empty());
 }
 
 TEST_CASE("velocity-Verlet conserves H - dt^2/8 |f|^2/m on a linear spring", "[psy][step_limits]") {

@@ -66,7 +66,7 @@ TEST_CASE("dt auto is t_c/20 of Eq. 37 for the stiffest pair", "[psy][time_step]
   def.particles[1].material = 1;
   def.walls = {psy_test::floor_wall()};
   def.impact_velocity = 2.0;
-  const TimeStepChoice c = choose_time_step(def);
+  const TimeStepChoice c = choose_time_step(def, impact_speed(def));
   // Stiffest: the small steel grain on the rigid wall.
   const double m = psy_test::sphere_mass(0.002, 7800);
   const double tc = 2.87 * std::pow(m * m / (0.002 * std::pow(2e11 / 0.91, 2) * 2.0), 0.2);
@@ -77,7 +77,7 @@ TEST_CASE("dt auto is t_c/20 of Eq. 37 for the stiffest pair", "[psy][time_step]
   def.impact_velocity = 0.0;
   def.gravity = Vec3(0, 0, -9.81);
   const double v = std::sqrt(2 * 9.81 * 0.2);
-  CHECK(choose_time_step(def).dt ==
+  CHECK(choose_time_step(def, impact_speed(def)).dt ==
         Approx(2.87 * std::pow(m * m / (0.002 * std::pow(2e11 / 0.91, 2) * v), 0.2) / 20)
             .epsilon(1e-12));
   // Given dt wins, and the world reports the reason.

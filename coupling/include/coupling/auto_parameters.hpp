@@ -7,12 +7,12 @@
 // A "pair" is a grain and a rod-node sphere: the rod's cross-section radius and material, and
 // the mass of one rod element (the rod body the grain hits). A rod given by explicit section
 // constants has no E, nu: it is taken as rigid (E -> inf, Eq. 12) and the lines say so.
-#include <span>
 #include <string>
 #include <vector>
 
 #include "coupling/coupling_def.hpp"
 #include "psy/pair_properties.hpp"
+#include "psy/time_step.hpp"
 
 namespace coupling {
 
@@ -48,15 +48,13 @@ struct GrainRodAuto {
   std::vector<std::string> lines;
 };
 
-// Resolves the "auto" entries of `law` (penalty_auto, damping_auto) for the grains `grains`
-// (generated ones included) of `scene` and the rods of `rods`, and evaluates Eq. (37) for the
-// grain-rod pairs: the smallest grain of each material against every rod, v_rel =
-// scene.impact_velocity when positive, else 2 max|v| (grains and rods) + sqrt(2 |g| H), H the
-// extent of grains and rods along g. The typical pair for epsilon_n and c_n is a grain of the
-// mean radius (material of the first grain) against each rod; the stiffest rod is used.
+// Resolves the "auto" entries of `law` (penalty_auto, damping_auto) for the grains of the
+// resolved `scene` (generated ones included) and the rods of `rods`, and evaluates Eq. (37) for
+// the grain-rod pairs: the smallest grain of each material against every rod, at the case's
+// v_rel (resolved_case.hpp). The typical pair for epsilon_n and c_n is a grain of the mean radius
+// (material of the first grain) against each rod; the stiffest rod is used.
 // Throws std::runtime_error when there is no grain or no rod.
 GrainRodAuto derive_grain_rod(const GrainRodContactDef& law, const psy::SceneDef& scene,
-                              std::span<const psy::ParticleDef> grains,
-                              const giraffe::ModelDef& rods);
+                              const giraffe::ModelDef& rods, const psy::ImpactSpeed& v_rel);
 
 }  // namespace coupling

@@ -6,19 +6,19 @@
 //      reactions f_str, m_str of the previous step extrapolated linearly in time from the two
 //      previous FEM steps (held where a contact has just started, zero where the extrapolation
 //      would reverse them);
-//   2. the grains' end positions x(t1) are known before the last DEM (sub)step runs: psy's
-//      velocity-Verlet drift is x(t1) = x + h (v + h/2 f/m) with the loads of the previous step
-//      (the paper: "evaluated as a particle dynamics problem at the beginning of every time
-//      step ... function of the reactions supplied by the FEM model" at that point);
+//   2. psy's last (sub)step begins (psy::World::begin_step: opening kick and drift with the
+//      loads of the previous step), so the grains' end positions x(t1) are known before its
+//      loads are (the paper: "evaluated as a particle dynamics problem at the beginning of every
+//      time step ... function of the reactions supplied by the FEM model" at that point);
 //   3. per independent rod group (rod_groups.hpp), the grain-rod candidates come from psy's cell
 //      grid; a group with no candidate whose rods are all at rest (Model::rod_at_rest) is not
 //      solved; the others are solved by giraffe with the grains as prescribed points moving
 //      linearly from x(t0) to x(t1) ("displacement-controlled"), fem_substeps Model::step calls
 //      of (t1 - t0) / fem_substeps;
 //   4. the opposite of the converged contact reactions on the rods, i.e. the pair forces on the
-//      grains (Eq. 28) and the friction moments, become f_str, m_str; psy completes the last
-//      (sub)step with them, so its closing half-kick uses the reaction at x(t1) (a consistent
-//      velocity-Verlet step).
+//      grains (Eq. 28) and the friction moments, become f_str, m_str; psy finishes the last
+//      (sub)step with them (World::finish_step), so its closing half-kick uses the reaction at
+//      x(t1) (a consistent velocity-Verlet step).
 // Grain-grain, grain-wall (psy), rod-rod (giraffe) and grain-rod contacts are all active.
 #include <memory>
 #include <optional>
@@ -29,6 +29,7 @@
 #include "coupling/contact_watch.hpp"
 #include "coupling/coupling_def.hpp"
 #include "coupling/grain_rod_contact.hpp"
+#include "coupling/resolved_case.hpp"
 #include "giraffe/model.hpp"
 #include "psy/io/run_loop.hpp"
 #include "psy/world.hpp"
@@ -89,13 +90,18 @@ struct CouplingStats {
   double rod_linear_seconds = 0.0;   // of which LU factorisations and solves
 };
 
+// Loads on the grains from the rods, one per grain: f_str, m_str of Eq. (2-3).
+struct GrainLoads {
+  std::vector<Eigen::Vector3d> force, moment;
+  void assign_zero(std::size_t grains);
+  void set_zero();
+};
+
 class CoupledSimulation final : public psy::io::Simulation {
  public:
-  // `grains`: the psy world (or null: rods only); `law`: resolved penalty/damping/friction.
-  // dt: host step [s]. Throws std::runtime_error on a bad definition.
-  // quiet: no warnings on stderr.
-  CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::World> grains, GrainRodLaw law,
-                    double dt, bool quiet = true);
+  // Builds psy's world and giraffe's models of a resolved case. Throws std::runtime_error on a
+  // definition the solvers reject. quiet: no warnings on stderr.
+  explicit CoupledSimulation(const ResolvedCase& setup, bool quiet = true);
   ~CoupledSimulation() override;
 
   void advance() override;
@@ -108,7 +114,6 @@ class CoupledSimulation final : public psy::io::Simulation {
   psy::io::ThreadChoice threads_that_pay(int available) const override;
   std::vector<psy::StepLimit> step_limits() const override { return limits_; }
   std::optional<psy::io::EnergyLedger> energy_ledger(bool lower_bound) const override;  // none in statics
-  void set_step_limits(std::vector<psy::StepLimit> limits) { limits_ = std::move(limits); }
 
   // grain_contact false: grain_contact left at 0 (the costly sum over psy's pairs).
   SystemEnergy energy(bool grain_contact = true) const;
@@ -123,8 +128,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   // Reactions at every support, rods in order (case-format.md /supports/reaction).
   std::vector<Eigen::Matrix<double, 6, 1>> support_reactions() const;
   // f_str, m_str currently applied to the grains.
-  const std::vector<Eigen::Vector3d>& grain_rod_forces() const { return f_str_; }
-  const std::vector<Eigen::Vector3d>& grain_rod_moments() const { return m_str_; }
+  const GrainLoads& grain_rod_loads() const { return current_; }
 
  private:
   struct Group {
@@ -142,10 +146,10 @@ class CoupledSimulation final : public psy::io::Simulation {
 
   void build_rods(const giraffe::ModelDef& rods);
   void dem_substep(int k);  // k-th of dem_substeps (the last is taken in advance())
-  // One psy step ending with the grain-rod loads f, m; books their work and the drag.
-  void dem_step(const std::vector<Eigen::Vector3d>& f, const std::vector<Eigen::Vector3d>& m);
-  // rotation_ = the rotation vectors psy's coming step will drift the grains by.
-  void predict_rotations();
+  // One psy step in its two halves (World::begin_step, finish_step) ending with the grain-rod
+  // loads `loads`; the second books their work and the drag.
+  void begin_dem_step();
+  void finish_dem_step(const GrainLoads& loads);
   void solve_rods(double t0, double t1, bool with_grains);
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
   void check_grains() const;
@@ -154,7 +158,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   double drag_power() const;  // [W]
 
   CaseDef def_;
-  std::unique_ptr<psy::World> world_;
+  std::unique_ptr<psy::World> world_;  // null: rods only
   GrainRodLaw law_;
   double dt_ = 0.0;
   int dem_substeps_ = 1, fem_substeps_ = 1;
@@ -168,11 +172,16 @@ class CoupledSimulation final : public psy::io::Simulation {
   int support_count_ = 0;
 
   GrainRodBroadPhase broad_;
-  std::vector<Eigen::Vector3d> x_start_, x_end_, x_mid_;  // grains over the host step
-  std::vector<Eigen::Vector3d> f_str_, m_str_, f_new_, m_new_;
-  // dem_substeps: the reactions one FEM step earlier, those of the substep, those applied now
-  std::vector<Eigen::Vector3d> f_prev_, m_prev_, f_sub_, m_sub_, f_applied_, m_applied_;
-  std::vector<Eigen::Vector3d> rotation_;  // grain rotations over the coming psy step [rad]
+  // Grain positions at the host step's start and end, at its middle (binning), and before the
+  // psy step under way [m]
+  std::vector<Eigen::Vector3d> x_start_, x_end_, x_mid_, x_before_;
+  std::vector<Eigen::Vector3d> rotation_;  // grain rotations over the psy step under way [rad]
+  double drag_power_before_ = 0.0;         // drag power at the psy step's start [W]
+  GrainLoads current_;   // f_str, m_str of the last host step: the reaction at x(t0)
+  GrainLoads next_;      // this host step's, from the rod solve: the reaction at x(t1)
+  GrainLoads previous_;  // one host step before current_ (dem_substeps' extrapolation)
+  GrainLoads substep_;   // extrapolated to a DEM substep's end
+  GrainLoads applied_;   // those psy ended its last step with (trapezoidal work)
   double grain_radius_max_ = 0.0, node_radius_max_ = 0.0;
   double half_travel_ = 0.0;  // largest half travel of a grain over the step [m]
   double initial_grain_potential_ = 0.0;
@@ -180,7 +189,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   double drag_dissipated_ = 0.0;  // [J]
   bool quiet_ = true;
   bool static_ = false;  // static rod analysis: advance() solves one load increment
-  bool warned_prediction_ = false, warned_margin_ = false;
+  bool warned_margin_ = false;
   bool warned_pass_through_ = false, warned_deep_contact_ = false;
   std::vector<psy::StepLimit> limits_;
   CouplingStats stats_;

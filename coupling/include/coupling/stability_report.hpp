@@ -22,14 +22,14 @@
 // Static analyses: none.
 #include <vector>
 
-#include "coupling/auto_parameters.hpp"
-#include "coupling/coupled_simulation.hpp"
+#include "coupling/resolved_case.hpp"
 #include "psy/step_limits.hpp"
 
 namespace coupling {
 
-// `derived`: the grain-rod values of the case (v_rel); null without grains or rods.
-std::vector<psy::StepLimit> coupled_step_limits(const CaseDef& def, const CoupledSimulation& sim,
-                                                const GrainRodLaw& law, const GrainRodAuto* derived);
+class CoupledSimulation;
+
+// The limits of `setup` as built into `sim` (its rod models give the transit times).
+std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const CoupledSimulation& sim);
 
 }  // namespace coupling

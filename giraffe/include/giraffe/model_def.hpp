@@ -220,7 +220,6 @@ struct ModelDef {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero(); ///< "gravity" [m/s^2], load rhoA g per length
   RodRodContactDef rod_rod;  ///< "contact.rod_rod"
   SolverDef solver;          ///< "solver"
-  double dt = 0.0;           ///< "time.dt" [s] (used by hosts; Model::step takes dt explicitly)
 };
 
 }  // namespace giraffe

@@ -16,6 +16,7 @@
 
 #include "psy/pair_properties.hpp"
 #include "psy/scene_def.hpp"
+#include "psy/time_step.hpp"
 
 namespace psy {
 
@@ -54,7 +55,7 @@ double rayleigh_time(double radius, const MaterialDef& material);
 // Limits of the granular part of a scene (particles already generated, as World::definition()):
 // the Hertz contact time of Eq. (37) and the stability limit at the peak Hertz stiffness, both
 // for the pair of time_step.hpp's stiffest_pair, and the Rayleigh time of the smallest grain.
-// Empty without particles. dt: psy's step [s].
-std::vector<StepLimit> granular_step_limits(const SceneDef& def, double dt);
+// Empty without particles. dt: psy's step [s]; v_rel: the case's impact speed.
+std::vector<StepLimit> granular_step_limits(const SceneDef& def, double dt, const ImpactSpeed& v_rel);
 
 }  // namespace psy

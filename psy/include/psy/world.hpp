@@ -26,6 +26,7 @@
 #include "psy/pair_properties.hpp"
 #include "psy/particle_store.hpp"
 #include "psy/scene_def.hpp"
+#include "psy/scene_setup.hpp"
 #include "psy/time_step.hpp"
 #include "psy/walls.hpp"
 
@@ -45,14 +46,21 @@ const char* stage_name(Stage s);
 
 class World {
  public:
-  // Generates the particles of def.generate (appended after def.particles), picks dt
-  // (def.dt, or Eq. 37 when def.dt <= 0) and computes the loads at t = 0.
+  // Runs resolve_scene(def) (generated particles, dt of Eq. 37 when def.dt <= 0), then as below.
   explicit World(const SceneDef& def);
+  // Computes the loads at t = 0 of a resolved scene.
+  explicit World(ResolvedScene scene);
   ~World();
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;
 
-  void step();  // advance by dt()
+  void step();  // advance by dt(): begin_step(), then finish_step() with the loads held
+  // The step in two halves, for a host that needs the positions x_{n+1} before it can give the
+  // loads f_str, m_str at them (Sect. 5). begin_step() runs opening_kick and drift: positions,
+  // v_{n+1/2} and omega_{n+1/2} are then those of the step. finish_step(f, m) sets the loads as
+  // set_external_loads does and runs the other stages; time() and steps() advance there.
+  void begin_step();
+  void finish_step(std::span<const Vec3> forces, std::span<const Vec3> moments);
 
   double time() const { return time_; }
   double dt() const { return dt_; }
@@ -62,6 +70,8 @@ class World {
   const SceneDef& definition() const { return def_; }
   // The line saying how dt was chosen (Eq. 37 pair and v_rel, or "given in the case").
   const std::string& dt_reason() const { return dt_reason_; }
+  // v_rel of Eq. (37) for this scene (scene_setup.hpp).
+  const ImpactSpeed& impact_speed() const { return impact_; }
 
   // f_str and m_str of Eq. (2-3): loads from neighbouring structures, one per particle,
   // held until replaced. Sizes must equal particles().size().
@@ -102,6 +112,7 @@ class World {
   void build_material_tables();
   void build_wall_candidates();
   void run_stage(Stage s);
+  void finish_stages();  // neighbours to closing_kick, then the clock
   void compute_body_loads();
   void compute_pair_forces();
   void compute_wall_loads();
@@ -165,6 +176,8 @@ class World {
   double skin_ = 0.0;
   double near_field_cutoff_ = 0.0;
   std::string dt_reason_;
+  ImpactSpeed impact_;
+  bool mid_step_ = false;  // between begin_step() and finish_step()
   LoadPower last_power_;    // load_power() after the last closing kick (or at t = 0)
   double dissipated_ = 0.0;  // [J]
   double wall_work_ = 0.0;   // [J]

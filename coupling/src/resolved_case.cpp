@@ -1,0 +1,115 @@
+#include "coupling/resolved_case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "coupling/spacing_check.hpp"
+
+namespace coupling {
+
+namespace {
+
+// The rods as psy::impact_speed's other bodies: their nodes and fastest initial velocity.
+struct RodBodies {
+  std::vector<psy::Vec3> nodes;
+  double speed = 0.0;
+};
+
+RodBodies rod_bodies(const giraffe::ModelDef& rods) {
+  RodBodies b;
+  for (const giraffe::RodDef& rod : rods.rods) {
+    b.nodes.insert(b.nodes.end(), rod.nodes.begin(), rod.nodes.end());
+    b.speed = std::max(b.speed, rod.initial_velocity.norm());
+  }
+  return b;
+}
+
+std::string seconds(double s) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g s", s);
+  return buf;
+}
+
+std::string substep_text(const SteppingDef& st) {
+  if (st.dem_substeps > 1) return " with " + std::to_string(st.dem_substeps) + " DEM substeps";
+  if (st.fem_substeps > 1) return " with " + std::to_string(st.fem_substeps) + " FEM substeps";
+  return " (same step for DEM and FEM)";
+}
+
+// psy's scene, the host step and the grain-rod derivations.
+void resolve_steps(ResolvedCase& r) {
+  const CaseDef& def = r.def;
+  const SteppingDef& st = def.stepping;
+  r.dt = def.run.dt;
+  if (!def.has_particles) {
+    if (def.run.dt_auto)
+      throw std::invalid_argument("/time/dt: \"auto\" (Eq. 37) needs grains; give a number for a rod-only case");
+    return;
+  }
+  const RodBodies rods = rod_bodies(def.rods);
+  psy::SceneDef scene = def.scene;
+  scene.dt = def.run.dt_auto ? 0.0 : def.run.dt;  // 0: Eq. (37)
+  psy::ResolvedScene grains = psy::resolve_scene(scene, rods.nodes, rods.speed);
+  if (!def.rods.rods.empty() && !grains.def.particles.empty())
+    r.grain_rod = derive_grain_rod(def.grain_rod.value_or(GrainRodContactDef{}), grains.def, def.rods,
+                                   grains.impact);
+  if (def.run.dt_auto) {
+    // Eq. (37) over grain-grain and grain-wall pairs (psy) and grain-rod pairs.
+    r.lines.push_back("psy " + grains.dt_reason);
+    const double dt_dem = grains.def.dt;
+    r.dt = st.fem_substeps > 1 ? dt_dem : dt_dem * st.dem_substeps;
+    if (r.grain_rod) r.dt = std::min(r.dt, r.grain_rod->time_step);
+    r.lines.push_back("time.dt \"auto\": host step dt = " + seconds(r.dt) + substep_text(st));
+  }
+  if (!(r.dt > 0.0)) throw std::invalid_argument("/time/dt: the step must be positive");
+  grains.def.dt = r.dt / st.dem_substeps;
+  r.grains = std::move(grains);
+}
+
+void resolve_grain_rod_law(ResolvedCase& r) {
+  if (!r.grain_rod) return;
+  const GrainRodContactDef law_def = r.def.grain_rod.value_or(GrainRodContactDef{});
+  const GrainRodAuto& derived = *r.grain_rod;
+  r.lines.insert(r.lines.end(), derived.lines.begin(), derived.lines.end());
+  GrainRodLaw& law = r.law;
+  law.penalty = derived.penalty;
+  law.damping = derived.damping;
+  law.friction = law_def.friction;
+  law.slip_regularization = law_def.slip_velocity;
+  if (!(law.penalty > 0.0 && std::isfinite(law.penalty)))
+    throw std::invalid_argument("/contact/grain_rod/penalty: expected a positive finite penalty, found " +
+                                std::to_string(law.penalty) + (law_def.penalty_auto ? " (\"auto\", Sect. 6)" : ""));
+  if (law.damping < 0.0 || law.friction < 0.0 || !(law.slip_regularization > 0.0))
+    throw std::invalid_argument("/contact/grain_rod: damping and friction must be >= 0, slip_velocity > 0");
+  double r_min = std::numeric_limits<double>::infinity();
+  for (const psy::ParticleDef& p : r.grains->def.particles) r_min = std::min(r_min, p.radius);
+  for (const SpacingFinding& f : check_node_spacing(r.def.rods, r_min)) r.lines.push_back(describe(f));
+}
+
+}  // namespace
+
+psy::ImpactSpeed case_impact_speed(const psy::SceneDef& scene, const giraffe::ModelDef& rods) {
+  const RodBodies b = rod_bodies(rods);
+  return psy::impact_speed(scene, b.nodes, b.speed);
+}
+
+ResolvedCase resolve_case(const CaseDef& def) {
+  const bool rods = def.has_rods && !def.rods.rods.empty();
+  if (!rods && !def.has_particles) throw std::invalid_argument("/: the case has neither particles nor rods");
+  ResolvedCase r;
+  r.def = def;
+  resolve_steps(r);
+  resolve_grain_rod_law(r);
+  if (rods && def.rods.solver.newton.reuse_factorization == giraffe::ReuseFactorization::automatic)
+    r.lines.push_back(
+        def.rods.solver.analysis == giraffe::Analysis::dynamic
+            ? "solver.newton.reuse_factorization \"auto\": modified Newton (dynamics: the factorisation is kept "
+              "while the residual contracts 5x per iteration; a solve that fails with it is redone with full Newton)"
+            : "solver.newton.reuse_factorization \"auto\": full Newton (statics: load increments change the tangent)");
+  return r;
+}
+
+}  // namespace coupling
