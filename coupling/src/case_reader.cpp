@@ -165,7 +165,7 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     if (nodes > std::numeric_limits<int>::max())
       count.fail_expected("at most " + std::to_string((std::numeric_limits<int>::max() - 1) / (quadratic ? 2 : 1)) +
                           " elements (the node count must fit a 32-bit integer)");
-    psy::io::check_memory({0, static_cast<std::size_t>(nodes), 0}, count.document().file(),
+    psy::io::check_memory(rod_case_size(static_cast<double>(nodes), 0.0), count.document().file(),
                           count.pointer(), std::to_string(nodes) + " rod nodes");
     rod.nodes = giraffe::straight_nodes(from, to, elements, rod.element);
   }
@@ -404,15 +404,25 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
 
 namespace coupling {
 
-psy::io::CaseSize case_size(const CaseDef& def) {
+psy::io::CaseSize rod_case_size(double nodes, double supports) {
   psy::io::CaseSize size;
+  size.other_bytes = kBytesPerRodNode * nodes;
+  // position, rotation and velocity of every rod node; six reaction components per support
+  size.other_frame_values = 9.0 * nodes + 6.0 * supports;
+  size.other_basis = std::to_string(static_cast<long>(kBytesPerRodNode)) + " B per rod node";
+  return size;
+}
+
+psy::io::CaseSize case_size(const CaseDef& def) {
+  double nodes = 0.0, supports = 0.0;
+  for (const giraffe::RodDef& rod : def.rods.rods) {
+    nodes += static_cast<double>(rod.nodes.size());
+    for (const giraffe::SupportDef& s : rod.supports)
+      supports += s.node == giraffe::kAllNodes ? static_cast<double>(rod.nodes.size()) : 1.0;
+  }
+  psy::io::CaseSize size = rod_case_size(nodes, supports);
   size.grains = def.scene.particles.size();
   size.substeps = std::max(def.stepping.dem_substeps, def.stepping.fem_substeps);
-  for (const giraffe::RodDef& rod : def.rods.rods) {
-    size.rod_nodes += rod.nodes.size();
-    for (const giraffe::SupportDef& s : rod.supports)
-      size.supports += s.node == giraffe::kAllNodes ? rod.nodes.size() : 1;
-  }
   return size;
 }
 

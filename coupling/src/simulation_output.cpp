@@ -80,11 +80,7 @@ std::optional<psy::io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower
 }
 
 void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
-  psy::io::XdmfLayout layout;
-  if (world_) {
-    psy::io::describe_particle_output(file, world_->particles());
-    layout.particles = world_->particles().size();
-  }
+  if (world_) psy::io::describe_particle_output(file, world_->particles());
   const auto m = static_cast<hsize_t>(node_map_.size());
   if (m > 0) {
     const std::size_t k = elements_.empty() ? 2 : elements_.front().size();
@@ -93,14 +89,13 @@ void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
     file.write_static("rods/elements", {static_cast<hsize_t>(elements_.size()), k}, conn.data());
     for (const char* name : {"rods/position", "rods/rotation", "rods/velocity"})
       file.add_series(name, {m, 3});
-    layout.rod_nodes = node_map_.size();
-    layout.rod_elements = elements_.size();
-    layout.nodes_per_element = static_cast<int>(k);
+    file.add_xdmf_grid({.name = "rods", .points = node_map_.size(), .elements = elements_.size(),
+                        .nodes_per_element = static_cast<int>(k), .static_scalars = {},
+                        .vectors = {"velocity", "rotation"}});
   }
   if (support_count_ > 0) file.add_series("supports/reaction", {static_cast<hsize_t>(support_count_), 6});
   for (const Series& s : energy_series(SystemEnergy{})) file.add_series(s.first, {});
   for (const Series& s : stats_series(CouplingStats{})) file.add_series(s.first, {});
-  file.set_xdmf_layout(layout);
 }
 
 void CoupledSimulation::write_frame(psy::io::ResultFile& file) const {

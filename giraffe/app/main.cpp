@@ -13,8 +13,10 @@ int main(int argc, char** argv) {
         in.document.reject_unread_keys();  // before any expensive set-up
         in.run = def.run;
         in.size = coupling::case_size(def);
-        psy::io::check_memory(in.size, in.run.case_file, "", std::to_string(in.size.grains) + " grains and " +
-                                                            std::to_string(in.size.rod_nodes) + " rod nodes");
+        psy::io::check_memory(in.size, in.run.case_file, "",
+                              std::to_string(in.size.grains) + " grains and " +
+                                  std::to_string(static_cast<long>(in.size.other_bytes / coupling::kBytesPerRodNode)) +
+                                  " rod nodes");
         in.warnings = psy::io::scene_warnings(def.scene);
         return coupling::make_simulation(def, in.quiet);
       });

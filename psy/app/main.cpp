@@ -37,9 +37,6 @@ class GranularSimulation final : public Simulation {
     for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
                              "energy/external_work", "energy/total"})
       file.add_series(name, {});
-    XdmfLayout layout;
-    layout.particles = world_.particles().size();
-    file.set_xdmf_layout(layout);
   }
 
   std::vector<StepLimit> step_limits() const override {

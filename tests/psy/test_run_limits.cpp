@@ -37,22 +37,23 @@ std::string refusal(const RunDef& run, double dt, const CaseSize& size, bool for
 }  // namespace
 
 TEST_CASE("a frame interval below the step is rounded up to the step, with a note", "[io][limits]") {
-  const RunPlan plan = plan_run(run_of(1.0, 1e-9), 1e-3, {10, 0, 0}, false);
+  const RunPlan plan = plan_run(run_of(1.0, 1e-9), 1e-3, grain_case_size(10), false);
   CHECK(plan.output_interval == 1e-3);
   REQUIRE(plan.notes.size() == 1);
   CHECK_THAT(plan.notes[0], Catch::Contains("rounded up to the step"));
-  CHECK(plan_run(run_of(1.0, 1e-2), 1e-3, {10, 0, 0}, false).notes.empty());
+  CHECK(plan_run(run_of(1.0, 1e-2), 1e-3, grain_case_size(10), false).notes.empty());
 }
 
 TEST_CASE("steps, frames and file size past their limits are refused unless forced", "[io][limits]") {
-  const CaseSize small{10, 0, 0};
+  const CaseSize small = grain_case_size(10);
   CHECK_THAT(refusal(run_of(1.0, 0.1), 1e-10, small, false), Catch::StartsWith("/time/dt | ") &&
                                                                  Catch::Contains("1e+10 steps"));
   CHECK(refusal(run_of(1.0, 0.1), 1e-10, small, true).empty());
   CHECK_THAT(refusal(run_of(1.0, 1e-6), 1e-6, small, false),
              Catch::StartsWith("/time/output_interval | ") && Catch::Contains("1e+06 frames"));
   CHECK(refusal(run_of(1.0, 1e-5), 1e-6, small, false).empty());  // exactly 1e5 frames after the first
-  const CaseSize huge{0, 10000000, 0};  // 720 MB per frame
+  CaseSize huge;
+  huge.other_frame_values = 9e7;  // 720 MB per frame (1e7 rod nodes)
   CHECK_THAT(refusal(run_of(1.0, 1e-3), 1e-4, huge, false), Catch::Contains("a result file of about"));
   CHECK(refusal(run_of(1.0, 1e-3), 1e-4, huge, true).empty());
 }
@@ -65,8 +66,8 @@ TEST_CASE("the clock's resolution and a run of at least 10 steps are never lifte
 
 TEST_CASE("memory estimates above the machine's memory are refused", "[io][limits]") {
   CHECK(machine_memory() > 1e8);
-  CHECK_NOTHROW(check_memory({1000, 1000, 0}, "c.json", "/rods/0/elements", "x"));
-  CHECK_THROWS_AS(check_memory({0, 1000000000000, 0}, "c.json", "/rods/0/elements", "x"), CaseError);
+  CHECK_NOTHROW(check_memory(grain_case_size(1000), "c.json", "/rods/0/elements", "x"));
+  CHECK_THROWS_AS(check_memory(grain_case_size(1000000000000), "c.json", "/rods/0/elements", "x"), CaseError);
 }
 
 TEST_CASE("a result file is locked against a second writer", "[io][lock]") {

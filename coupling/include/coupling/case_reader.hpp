@@ -16,7 +16,15 @@ CaseDef read_case(const psy::io::JsonNode& root, const psy::io::RunDef& run);
 giraffe::ModelDef read_rod_model(const psy::io::JsonNode& root,
                                  const std::vector<psy::MaterialDef>& materials);
 
-// Grains, rod nodes and supported nodes of a case read by read_case (for the run's limits).
+// Resident memory per rod node (mid-nodes included): the measured peak (README, "Limits") with a
+// margin.
+inline constexpr double kBytesPerRodNode = 16384.0;
+
+// Rods of `nodes` nodes and `supports` supported nodes as the run's limits see them.
+psy::io::CaseSize rod_case_size(double nodes, double supports);
+
+// Grains and the rods' memory and output per frame of a case read by read_case (for the run's
+// limits).
 psy::io::CaseSize case_size(const CaseDef& def);
 
 }  // namespace coupling

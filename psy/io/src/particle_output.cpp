@@ -10,6 +10,8 @@ void describe_particle_output(ResultFile& file, const ParticleStore& p) {
   file.write_static("particles/radius", {n}, p.radius.data());
   for (const char* name : {"particles/position", "particles/velocity", "particles/angular_velocity"})
     file.add_series(name, {n, 3});
+  file.add_xdmf_grid({.name = "particles", .points = n, .elements = 0, .nodes_per_element = 2,
+                      .static_scalars = {"radius"}, .vectors = {"velocity", "angular_velocity"}});
 }
 
 void write_particle_frame(ResultFile& file, const ParticleStore& p) {

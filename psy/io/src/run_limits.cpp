@@ -44,8 +44,7 @@ const char* kForce = " (--force runs it anyway)";
 }  // namespace
 
 double memory_estimate(const CaseSize& size) {
-  return kBytesPerGrain * static_cast<double>(size.grains) +
-         kBytesPerRodNode * static_cast<double>(size.rod_nodes);
+  return kBytesPerGrain * static_cast<double>(size.grains) + size.other_bytes;
 }
 
 double machine_memory() {
@@ -59,8 +58,8 @@ void check_memory(const CaseSize& size, const std::string& file, const std::stri
   if (need > have)
     throw CaseError(file, pointer,
                     what + " need about " + bytes(need) + " of memory, more than this machine's " +
-                        bytes(have) + " (estimate: " + number(kBytesPerGrain) + " B per grain, " +
-                        number(kBytesPerRodNode) + " B per rod node)");
+                        bytes(have) + " (estimate: " + number(kBytesPerGrain) + " B per grain" +
+                        (size.other_basis.empty() ? "" : ", " + size.other_basis) + ")");
 }
 
 RunPlan plan_run(const RunDef& run, double dt, const CaseSize& size, bool force) {
@@ -101,11 +100,9 @@ RunPlan plan_run(const RunDef& run, double dt, const CaseSize& size, bool force)
                     "an interval of " + number(plan.output_interval) + " s makes " + number(frames) +
                         " frames, above the limit of " + number(kMaxFrames) +
                         " after the first (the XDMF sidecar lists every frame at each flush)" + kForce);
-  // Per frame: position, velocity, angular velocity of every grain; position, rotation,
-  // velocity of every rod node; six reaction components per support; about 32 scalars.
-  const double frame_bytes = 8.0 * (9.0 * static_cast<double>(size.grains) +
-                                    9.0 * static_cast<double>(size.rod_nodes) +
-                                    6.0 * static_cast<double>(size.supports) + 32.0);
+  // Per frame: position, velocity, angular velocity of every grain; the rest; about 32 scalars.
+  const double frame_bytes =
+      8.0 * (9.0 * static_cast<double>(size.grains) + size.other_frame_values + 32.0);
   const double file_bytes = frames * frame_bytes;
   const double space = free_space(run.output_file);
   const double limit = std::min(kMaxResultBytes, space);

@@ -263,7 +263,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
       // Generated here, at the edge, so that what follows (memory, overlaps, the solvers) sees
       // every grain, and a generator without room is named by its pointer.
       const GenerateDef g = read_generate(*gen, default_material, materials);
-      check_memory({generated_count_estimate(g), 0, 0}, gen->document().file(), gen->pointer(),
+      check_memory(grain_case_size(generated_count_estimate(g)), gen->document().file(), gen->pointer(),
                    "about " + std::to_string(generated_count_estimate(g)) + " generated grains");
       try {
         const std::vector<ParticleDef> extra = generate_particles(g);

@@ -55,33 +55,29 @@ std::string xdmf_text(const XdmfLayout& l, const std::string& h5, const std::vec
     }
     out << "  </Grid>\n";
   };
-  if (l.particles > 0) {
-    series("particles", [&](std::size_t f) {
-      out << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << l.particles << "\"/>\n"
-          << "      <Geometry GeometryType=\"XYZ\">\n";
-      hyperslab(out, h5, "/particles/position", f, frames, l.particles, 3);
-      out << "      </Geometry>\n"
-          << "      <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-          << "        <DataItem Dimensions=\"" << l.particles
-          << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5
-          << ":/particles/radius</DataItem>\n      </Attribute>\n";
-      vector_attribute(out, "velocity", h5, "/particles/velocity", f, frames, l.particles);
-      vector_attribute(out, "angular_velocity", h5, "/particles/angular_velocity", f, frames, l.particles);
-    });
-  }
-  if (l.rod_nodes > 0) {
-    series("rods", [&](std::size_t f) {
-      out << "      <Topology TopologyType=\"" << (l.nodes_per_element == 3 ? "Edge_3" : "Polyline")
-          << "\" NumberOfElements=\"" << l.rod_elements << "\" NodesPerElement=\""
-          << l.nodes_per_element << "\">\n"
-          << "        <DataItem Dimensions=\"" << l.rod_elements << " " << l.nodes_per_element
-          << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5
-          << ":/rods/elements</DataItem>\n      </Topology>\n"
-          << "      <Geometry GeometryType=\"XYZ\">\n";
-      hyperslab(out, h5, "/rods/position", f, frames, l.rod_nodes, 3);
+  for (const XdmfGrid& g : l) {
+    if (g.points == 0) continue;
+    const std::string group = "/" + g.name + "/";
+    series(g.name, [&](std::size_t f) {
+      if (g.elements == 0) {
+        out << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << g.points << "\"/>\n";
+      } else {
+        out << "      <Topology TopologyType=\"" << (g.nodes_per_element == 3 ? "Edge_3" : "Polyline")
+            << "\" NumberOfElements=\"" << g.elements << "\" NodesPerElement=\"" << g.nodes_per_element
+            << "\">\n"
+            << "        <DataItem Dimensions=\"" << g.elements << " " << g.nodes_per_element
+            << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << group
+            << "elements</DataItem>\n      </Topology>\n";
+      }
+      out << "      <Geometry GeometryType=\"XYZ\">\n";
+      hyperslab(out, h5, group + "position", f, frames, g.points, 3);
       out << "      </Geometry>\n";
-      vector_attribute(out, "velocity", h5, "/rods/velocity", f, frames, l.rod_nodes);
-      vector_attribute(out, "rotation", h5, "/rods/rotation", f, frames, l.rod_nodes);
+      for (const std::string& a : g.static_scalars)
+        out << "      <Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            << "        <DataItem Dimensions=\"" << g.points
+            << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << group << a
+            << "</DataItem>\n      </Attribute>\n";
+      for (const std::string& a : g.vectors) vector_attribute(out, a, h5, group + a, f, frames, g.points);
     });
   }
   out << "</Domain>\n</Xdmf>\n";

@@ -5,7 +5,8 @@
 
 namespace psy::io {
 
-// /particles/radius [N] and the series position, velocity, angular_velocity [F, N, 3].
+// /particles/radius [N] and the series position, velocity, angular_velocity [F, N, 3], and
+// their XDMF grid.
 void describe_particle_output(ResultFile& file, const ParticleStore& particles);
 void write_particle_frame(ResultFile& file, const ParticleStore& particles);
 

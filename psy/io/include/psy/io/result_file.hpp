@@ -47,7 +47,7 @@ class ResultFile {
   // A dataset that grows by one frame at a time: shape [F, frame_dims...].
   void add_series(const std::string& dataset, const std::vector<hsize_t>& frame_dims);
   // The sidecar's geometry (written beside the file as <stem>.xmf).
-  void set_xdmf_layout(const XdmfLayout& layout) { layout_ = layout; }
+  void add_xdmf_grid(const XdmfGrid& grid) { layout_.push_back(grid); }
   // Writes the summary placeholders, flushes, and renames the file into place.
   void begin_frames();
 

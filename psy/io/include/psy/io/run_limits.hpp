@@ -11,17 +11,23 @@
 
 namespace psy::io {
 
-// What a case holds, for the estimates.
+// What a case holds, for the estimates: its grains, and what a host adds (its rods).
 struct CaseSize {
-  std::size_t grains = 0;     // listed and generated
-  std::size_t rod_nodes = 0;  // every rod node, mid-nodes included
-  std::size_t supports = 0;   // supported nodes (one reaction each per frame)
-  double substeps = 1.0;      // steps of the finer solver per step of the run (Remark 3)
+  std::size_t grains = 0;          // listed and generated
+  double other_bytes = 0.0;        // resident memory of the rest [B]
+  double other_frame_values = 0.0; // doubles per frame of the rest
+  std::string other_basis;         // how other_bytes was estimated ("16384 B per rod node")
+  double substeps = 1.0;           // steps of the finer solver per step of the run (Remark 3)
 };
 
-// Resident memory per grain and per rod node: measured peaks (README, "Limits") with a margin.
+inline CaseSize grain_case_size(std::size_t grains) {
+  CaseSize s;
+  s.grains = grains;
+  return s;
+}
+
+// Resident memory per grain: measured peaks (README, "Limits") with a margin.
 inline constexpr double kBytesPerGrain = 4096.0;
-inline constexpr double kBytesPerRodNode = 16384.0;
 // Documented limits lifted by --force.
 inline constexpr double kMaxSteps = 1e9;
 inline constexpr double kMaxFrames = 1e5;  // the XDMF sidecar lists every frame at each flush
@@ -37,7 +43,7 @@ double memory_estimate(const CaseSize& size);  // [bytes]
 double machine_memory();                       // physical memory [bytes]
 
 // Throws CaseError at `pointer` of `file` when `size` alone would need more than the machine's
-// memory; `what` names it ("10000001 rod nodes").
+// memory; `what` names it ("10000001 grains").
 void check_memory(const CaseSize& size, const std::string& file, const std::string& pointer,
                   const std::string& what);
 

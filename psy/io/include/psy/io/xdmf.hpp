@@ -1,20 +1,24 @@
 #pragma once
-// XDMF 3 sidecar for ParaView: a temporal collection of frames; each frame holds the particles
-// (points with radius, velocity and angular velocity) and the rods (line elements, 2-node
-// "Polyline" or 3-node "Edge_3", with velocity and rotation), all read by hyperslab from the
-// HDF5 file written beside it.
+// XDMF 3 sidecar for ParaView: one temporal collection per grid, each frame read by hyperslab
+// from the HDF5 file written beside it. A grid is a set of points (the particles) or of line
+// elements on points (2-node "Polyline" or 3-node "Edge_3", e.g. a host's rods), with per-point
+// scalars written once and per-point vectors written every frame.
 #include <cstddef>
 #include <string>
 #include <vector>
 
 namespace psy::io {
 
-struct XdmfLayout {
-  std::size_t particles = 0;        // N, 0 -> no particle grid
-  std::size_t rod_nodes = 0;        // M, 0 -> no rod grid
-  std::size_t rod_elements = 0;     // E
+struct XdmfGrid {
+  std::string name;                 // grid and HDF5 group name, e.g. "particles": /particles/*
+  std::size_t points = 0;           // N; the geometry is <group>/position [F, N, 3]
+  std::size_t elements = 0;         // E, 0: points only; else <group>/elements [E, k]
   int nodes_per_element = 2;        // k: 2 or 3
+  std::vector<std::string> static_scalars;  // <group>/<name> [N], written once
+  std::vector<std::string> vectors;         // <group>/<name> [F, N, 3]
 };
+
+using XdmfLayout = std::vector<XdmfGrid>;
 
 // The XDMF text for `times.size()` frames of the HDF5 file named `h5_name` (relative to the
 // sidecar).
