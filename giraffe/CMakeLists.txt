@@ -12,3 +12,9 @@ target_link_libraries(giraffe_exe PRIVATE coupling)
 add_executable(bench_rod_newton bench/bench_rod_newton.cpp)
 set_target_properties(bench_rod_newton PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(bench_rod_newton PRIVATE giraffe OpenMP::OpenMP_CXX)
+
+# The README's example of giraffe used alone (run by tests/cli/test_examples.py).
+add_executable(example_cantilever examples/cantilever.cpp)
+set_target_properties(example_cantilever PROPERTIES OUTPUT_NAME cantilever
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/examples)
+target_link_libraries(example_cantilever PRIVATE giraffe)

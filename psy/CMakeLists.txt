@@ -26,3 +26,9 @@ target_link_libraries(psy_io PUBLIC psy nlohmann_json::nlohmann_json ${HDF5_C_LI
 add_executable(psy_exe app/main.cpp)
 set_target_properties(psy_exe PROPERTIES OUTPUT_NAME psy RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(psy_exe PRIVATE psy_io)
+
+# The README's example of psy used alone (run by tests/cli/test_examples.py).
+add_executable(example_bouncing_bead examples/bouncing_bead.cpp)
+set_target_properties(example_bouncing_bead PROPERTIES OUTPUT_NAME bouncing_bead
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/examples)
+target_link_libraries(example_bouncing_bead PRIVATE psy)

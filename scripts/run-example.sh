@@ -10,7 +10,7 @@ name=$(basename "$(dirname "$case_file")")
 mkdir -p out
 build/bin/giraffe "$case_file" -o "out/$name.h5" "$@"
 echo
-echo "Results: out/$name.h5 (layout in README.md, section 'Result files')"
+echo "Results: out/$name.h5 (layout in cases/README.md, section 'Result files')"
 echo "Open in ParaView: paraview out/$name.xmf   (particles as points: Glyph filter, scale by radius)"
 if [ "$name" = "6.1_elastic" ] || [ "$name" = "6.1_damped" ]; then
   /usr/bin/python3 scripts/plot_paper_6_1.py "out/$name.h5" -o "out/$name.png" >/dev/null

@@ -13,7 +13,7 @@ Sweep and families. `--sweep PTR=V1,V2,...` lists the values of one pointer from
 `--set` overrides apply to every run (e.g. a shorter `/time/end`). Values are JSON (a value
 that is not JSON is a string); lists split at top-level commas, so `[0,0,1]` is one value.
 
-Quantities, named by the result layout (README "Result files"):
+Quantities, named by the result layout (cases/README.md "Result files"):
   particles/position:I, particles/velocity:I, particles/angular_velocity:I   grain I's history
   rods/position:NODE, rods/velocity:NODE, rods/rotation:NODE                  rod node's history
   supports/reaction:S:C        component C (0-5: force x y z, moment x y z) of support S

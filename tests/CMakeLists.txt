@@ -45,6 +45,11 @@ add_test(NAME cli_study
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_study.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli_study PROPERTIES LABELS cli)
 
+# The README's two library examples, shown verbatim, built and run.
+add_test(NAME cli_examples
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(cli_examples PROPERTIES LABELS cli)
+
 # Seeded fuzzing: 2000 mutants of the shipped cases to --check, 40 short runs (tests/cli/fuzz_cases.py).
 add_test(NAME cli_fuzz_cases
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cases.py ${CMAKE_BINARY_DIR}/bin

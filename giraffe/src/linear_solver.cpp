@@ -1,4 +1,4 @@
-// KLU and UMFPACK backends of SparseLu (see README of cases/ for the measured choice).
+// KLU and UMFPACK backends of SparseLu (giraffe/README.md, "Speed": the measured choice).
 #include "giraffe/linear_solver.hpp"
 
 #include <suitesparse/klu.h>

@@ -1,4 +1,4 @@
-// The bounds checked before a run (README, "Limits"): steps, frames, result-file size, the
+// The bounds checked before a run (cases/README.md, "Limits"): steps, frames, result-file size, the
 // frame interval rounded up to the step, the result-file lock, duplicate keys.
 #include <catch2/catch.hpp>
 

@@ -16,7 +16,7 @@ CaseDef read_case(const psy::io::JsonNode& root, const psy::io::RunDef& run);
 giraffe::ModelDef read_rod_model(const psy::io::JsonNode& root,
                                  const std::vector<psy::MaterialDef>& materials);
 
-// Resident memory per rod node (mid-nodes included): the measured peak (README, "Limits") with a
+// Resident memory per rod node (mid-nodes included): the measured peak (cases/README.md, "Limits") with a
 // margin.
 inline constexpr double kBytesPerRodNode = 16384.0;
 

@@ -148,7 +148,7 @@ struct RodRodContactDef {
 };
 
 enum class Analysis { static_analysis, dynamic };  ///< "analysis": "static" | "dynamic"
-enum class LinearSolverType { klu, umfpack };      ///< "linear_solver" (measured: KLU, see README)
+enum class LinearSolverType { klu, umfpack };      ///< "linear_solver" (measured: KLU, giraffe/README.md)
 
 /// JSON: solver.newmark.{beta, gamma, rho_inf}. With rho_inf set, generalized-alpha
 /// (Chung & Hulbert 1993, in the Arnold & Bruls 2007 form); beta and gamma are then derived.

@@ -72,7 +72,7 @@ RunPlan plan_run(const RunDef& run, double dt, const CaseSize& size, bool force)
       size.substeps > 1.0 ? " (" + number(solver_steps) + " with the substeps)" : std::string();
   if (!(dt >= kSmallestStep))
     throw CaseError(run.case_file, dt_ptr, "a step of " + dt_text + " is below the smallest step " +
-                                               number(kSmallestStep) + " s (README, \"Limits\")");
+                                               number(kSmallestStep) + " s (cases/README.md, \"Limits\")");
   if (run.has_time && !(steps >= 10.0))
     throw CaseError(run.case_file, dt_ptr,
                     "a step of " + dt_text + " makes fewer than 10 steps to /time/end " +

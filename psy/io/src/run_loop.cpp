@@ -161,7 +161,7 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     return exit_output_error;
   } catch (const std::bad_alloc&) {
     std::cerr << program << ": error: " << cl.case_file
-              << ": out of memory: the case needs more than this machine has (README, \"Limits\")\n";
+              << ": out of memory: the case needs more than this machine has (cases/README.md, \"Limits\")\n";
     return exit_bad_input;
   } catch (const std::exception& e) {
     std::cerr << program << ": internal error: " << e.what() << "\n";

@@ -39,14 +39,14 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
         if (!dt->is_number()) dt->fail_expected("a positive number or \"auto\"");
         run.dt = dt->positive();
         if (run.dt < kSmallestStep)
-          dt->fail_expected("a step of at least 1e-280 s (README, \"Limits\")");
+          dt->fail_expected("a step of at least 1e-280 s (cases/README.md, \"Limits\")");
       }
     } else {
       run.dt_auto = true;
     }
     run.output_interval = time->positive_or("output_interval", run.end / 100.0);
     run.impact_velocity = time->positive_or("impact_velocity", 0.0);
-    // A run of fewer than 10 steps resolves nothing in time (README, "Limits").
+    // A run of fewer than 10 steps resolves nothing in time (cases/README.md, "Limits").
     if (!run.dt_auto && run.dt > run.end / 10.0)
       time->at("dt").fail_expected("a step of at most /time/end / 10 (a run of at least 10 steps)");
   }

@@ -3,7 +3,7 @@
 // explains is stopped (exit status 1), with the step, the time, the growth and the likely cause.
 //
 // Ledger: total = kinetic + strain + contact + dissipated - external_work stays at its initial
-// value E0 up to the integrators' error (README, "Energy bookkeeping"). The guard takes the
+// value E0 up to the integrators' error (cases/README.md, "Result files"). The guard takes the
 // grains' part as the energy velocity-Verlet conserves (psy::verlet_shadow_term), so that a
 // stable but coarse step, whose measured energy swings by 1/(1 - (omega dt)^2/4) in a sustained
 // contact, is not taken for a blow-up. Growth is measured

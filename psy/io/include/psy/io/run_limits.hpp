@@ -26,7 +26,7 @@ inline CaseSize grain_case_size(std::size_t grains) {
   return s;
 }
 
-// Resident memory per grain: measured peaks (README, "Limits") with a margin.
+// Resident memory per grain: measured peaks (cases/README.md, "Limits") with a margin.
 inline constexpr double kBytesPerGrain = 4096.0;
 // Documented limits lifted by --force.
 inline constexpr double kMaxSteps = 1e9;

@@ -1,6 +1,6 @@
 #pragma once
 // Physics a case cannot mean, refused at the edge (CaseError, exit 2), and physics it may mean
-// but that is risky, returned as warning lines (README, "Limits").
+// but that is risky, returned as warning lines (cases/README.md, "Limits").
 #include <cstddef>
 #include <string>
 #include <vector>
