@@ -21,6 +21,7 @@ function(add_library_tests name)
 endfunction()
 
 add_library_tests(psy psy psy_io)
+target_include_directories(test_psy PRIVATE ${CMAKE_SOURCE_DIR}/psy/src)  # tests of internal laws
 add_library_tests(giraffe giraffe)
 add_library_tests(coupling coupling)
 

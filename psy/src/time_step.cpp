@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "psy/pair_law.hpp"
+#include "pair_law.hpp"
 #include "psy/pair_properties.hpp"
 #include "psy/walls.hpp"
 

@@ -6,10 +6,10 @@
 #include <stdexcept>
 #include <utility>
 
-#include "psy/body_forces.hpp"
+#include "body_forces.hpp"
 #include "psy/contact_laws.hpp"
 #include "psy/integrator.hpp"
-#include "psy/pair_law.hpp"
+#include "pair_law.hpp"
 #include "contact_batch.hpp"
 #include "parallel.hpp"
 

@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "psy/body_forces.hpp"
+#include "body_forces.hpp"  // psy/src: internal
 #include "psy/contact_laws.hpp"
 
 using namespace psy;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "psy/contact_laws.hpp"
 #include "psy/world.hpp"
 #include "scene_helpers.hpp"
 

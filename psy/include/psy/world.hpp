@@ -21,7 +21,6 @@
 #include <string>
 #include <vector>
 
-#include "psy/contact_laws.hpp"
 #include "psy/neighbor_list.hpp"
 #include "psy/pair_properties.hpp"
 #include "psy/particle_store.hpp"
