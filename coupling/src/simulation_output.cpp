@@ -29,44 +29,39 @@ namespace {
 using Series = std::pair<const char*, double>;
 
 std::array<Series, 18> energy_series(const SystemEnergy& e) {
-  return {{{"energy/kinetic", e.kinetic()},
-           {"energy/strain", e.rod_strain},
-           {"energy/contact", e.contact()},
-           {"energy/dissipated", e.dissipated()},
-           {"energy/external_work", e.external_work()},
+  const double coupling_error =
+      e.grain_rod_work_on_grains + e.grain_rod_work_on_rods + e.grain_rod_contact + e.grain_rod_dissipated;
+  return {{// the whole system
+           {"energy/kinetic", e.kinetic()}, {"energy/strain", e.rod_strain}, {"energy/contact", e.contact()},
+           {"energy/dissipated", e.dissipated()}, {"energy/external_work", e.external_work()},
            {"energy/total", e.total()},
-           {"energy/grain_kinetic", e.grain_kinetic},
-           {"energy/rod_kinetic", e.rod_kinetic},
-           {"energy/grain_contact", e.grain_contact},
-           {"energy/rod_contact", e.rod_contact},
+           // its parts
+           {"energy/grain_kinetic", e.grain_kinetic}, {"energy/rod_kinetic", e.rod_kinetic},
+           {"energy/grain_contact", e.grain_contact}, {"energy/rod_contact", e.rod_contact},
            {"energy/grain_rod_contact", e.grain_rod_contact},
            {"energy/grain_rod_dissipated", e.grain_rod_dissipated},
            {"energy/grain_drag_dissipated", e.grain_drag_dissipated},
-           {"energy/grain_dissipated", e.grain_dissipated},
-           {"energy/grain_wall_work", e.grain_wall_work},
+           {"energy/grain_dissipated", e.grain_dissipated}, {"energy/grain_wall_work", e.grain_wall_work},
+           // the grain-rod exchange: its work on both sides, and what it creates or destroys
            {"energy/grain_rod_work_on_grains", e.grain_rod_work_on_grains},
            {"energy/grain_rod_work_on_rods", e.grain_rod_work_on_rods},
-           {"energy/coupling_error", e.grain_rod_work_on_grains + e.grain_rod_work_on_rods +
-                                         e.grain_rod_contact + e.grain_rod_dissipated}}};
+           {"energy/coupling_error", coupling_error}}};
 }
 
 std::array<Series, 16> stats_series(const CouplingStats& s) {
-  return {{{"stats/step_seconds", s.step_seconds},
-           {"stats/step_cpu_seconds", s.step_cpu_seconds},
-           {"stats/dem_seconds", s.dem_seconds},
-           {"stats/broad_phase_seconds", s.broad_phase_seconds},
-           {"stats/rod_seconds", s.rod_seconds},
-           {"stats/rod_assembly_seconds", s.rod_assembly_seconds},
+  const auto count = [](long n) { return static_cast<double>(n); };
+  return {{// seconds
+           {"stats/step_seconds", s.step_seconds}, {"stats/step_cpu_seconds", s.step_cpu_seconds},
+           {"stats/dem_seconds", s.dem_seconds}, {"stats/broad_phase_seconds", s.broad_phase_seconds},
+           {"stats/rod_seconds", s.rod_seconds}, {"stats/rod_assembly_seconds", s.rod_assembly_seconds},
            {"stats/rod_linear_seconds", s.rod_linear_seconds},
-           {"stats/rod_solves", static_cast<double>(s.group_solves)},
-           {"stats/rod_skips", static_cast<double>(s.group_skips)},
-           {"stats/newton_iterations", static_cast<double>(s.newton_iterations)},
-           {"stats/factorizations", static_cast<double>(s.factorizations)},
-           {"stats/candidate_pairs", static_cast<double>(s.candidate_pairs)},
-           {"stats/active_contacts", static_cast<double>(s.active_contacts)},
-           {"stats/missed_contact_risk", static_cast<double>(s.missed_contact_risk)},
-           {"stats/pass_through", static_cast<double>(s.pass_through)},
-           {"stats/deep_first_contact", static_cast<double>(s.deep_first_contact)}}};
+           // counts
+           {"stats/rod_solves", count(s.group_solves)}, {"stats/rod_skips", count(s.group_skips)},
+           {"stats/newton_iterations", count(s.newton_iterations)},
+           {"stats/factorizations", count(s.factorizations)},
+           {"stats/candidate_pairs", count(s.candidate_pairs)}, {"stats/active_contacts", count(s.active_contacts)},
+           {"stats/missed_contact_risk", count(s.missed_contact_risk)},
+           {"stats/pass_through", count(s.pass_through)}, {"stats/deep_first_contact", count(s.deep_first_contact)}}};
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "coupling/coupled_simulation.hpp"
 
@@ -67,27 +68,25 @@ std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const
                    .stability = true,
                    .consequence = "the explicit grain update on the penalty spring is unstable: "
                                   "grain-rod contacts gain energy"});
-    out.push_back({.key = "pass_through",
-                   .name = "grain-rod pass-through speed",
-                   .formula = psy::format_text("1/2 m* v^2 = 1/2 eps_n (R_rod + r)^2: the grain's centre "
-                                     "reaches the axis of a head-on hit on a node, %s; %s",
-                                     pass_pair.c_str(), derived->v_reason.c_str()),
-                   .limit = axis,
-                   .unit = "m/s",
-                   .value = derived->v_rel,
-                   .stability = true,
-                   .consequence = "grains can pass through the rods (counted in "
-                                  "/stats/pass_through); raise /contact/grain_rod/penalty"});
-    out.push_back({.key = "rod_radius_penetration",
-                   .name = "grain-rod penetration of a rod radius",
-                   .formula = psy::format_text("1/2 m* v^2 = 1/2 eps_n R_rod^2: the peak penetration reaches "
-                                     "the rod radius (the grain's surface reaches the axis) for %s",
-                                     pass_pair.c_str()),
-                   .limit = pass,
-                   .unit = "m/s",
-                   .value = derived->v_rel,
-                   .stability = false,
-                   .consequence = {}});
+    // Both compared with v_rel of Eq. (37).
+    const auto speed_limit = [&](const char* key, const char* name, std::string formula, double limit,
+                                 bool stability, std::string consequence) {
+      return psy::StepLimit{.key = key, .name = name, .formula = std::move(formula), .limit = limit,
+                            .unit = "m/s", .value = derived->v_rel, .stability = stability,
+                            .consequence = std::move(consequence)};
+    };
+    out.push_back(speed_limit("pass_through", "grain-rod pass-through speed",
+                              psy::format_text("1/2 m* v^2 = 1/2 eps_n (R_rod + r)^2: the grain's centre "
+                                               "reaches the axis of a head-on hit on a node, %s; %s",
+                                               pass_pair.c_str(), derived->v_reason.c_str()),
+                              axis, true,
+                              "grains can pass through the rods (counted in /stats/pass_through); "
+                              "raise /contact/grain_rod/penalty"));
+    out.push_back(speed_limit("rod_radius_penetration", "grain-rod penetration of a rod radius",
+                              psy::format_text("1/2 m* v^2 = 1/2 eps_n R_rod^2: the peak penetration reaches "
+                                               "the rod radius (the grain's surface reaches the axis) for %s",
+                                               pass_pair.c_str()),
+                              pass, false, {}));
   }
 
   double transit = std::numeric_limits<double>::infinity();

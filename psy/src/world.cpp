@@ -232,15 +232,9 @@ void World::run_stage(Stage s) {
         build_wall_candidates();
       }
       break;
-    case Stage::body_loads:
-      compute_body_loads();
-      break;
-    case Stage::pair_forces:
-      compute_pair_forces();
-      break;
-    case Stage::wall_loads:
-      compute_wall_loads();
-      break;
+    case Stage::body_loads: compute_body_loads(); break;
+    case Stage::pair_forces: compute_pair_forces(); break;
+    case Stage::wall_loads: compute_wall_loads(); break;
     case Stage::closing_kick:
       if (def_.drag == 0.0 && (n <= detail::min_parallel_items || omp_get_max_threads() == 1)) {
         last_power_ = load_power(0.5 * dt_);

@@ -35,16 +35,20 @@ psy::SceneDef grain_61(double E, double nu, double rho) {
   return s;
 }
 
+// derive_grain_rod at the case's impact speed, as resolve_case calls it.
+coupling::GrainRodAuto derive(const coupling::GrainRodContactDef& law, const psy::SceneDef& scene,
+                              const giraffe::ModelDef& rods) {
+  return coupling::derive_grain_rod(law, scene, rods, coupling::case_impact_speed(scene, rods));
+}
+
 }  // namespace
 
 TEST_CASE("auto epsilon_n and c_n are Eq. (7) and Eq. (10) at 5 % of r*", "[coupling]") {
   // Example 6.1 (elastic): E* = 1 / ((1 - 0.45^2) / 1e10 + (1 - 0.3^2) / 2.1e11), r* = 0.002 m.
-  const auto scene = grain_61(10e9, 0.45, 1300);
-  const auto rods = rod_61(210e9, 0.3, 8000);
   coupling::GrainRodContactDef law;
   law.damping_auto = true;
   law.damping_ratio = 0.2;
-  const auto a = coupling::derive_grain_rod(law, scene, rods, coupling::case_impact_speed(scene, rods));
+  const auto a = derive(law, grain_61(10e9, 0.45, 1300), rod_61(210e9, 0.3, 8000));
   const double Es = 1.0 / ((1 - 0.45 * 0.45) / 10e9 + (1 - 0.09) / 210e9);
   const double rs = 0.01 * 0.0025 / 0.0125, delta = 0.05 * rs;
   CHECK(a.penalty == Approx(4.0 / 3.0 * std::sqrt(rs) * Es * std::sqrt(delta)).epsilon(1e-12));
@@ -62,13 +66,11 @@ TEST_CASE("auto epsilon_n and c_n are Eq. (7) and Eq. (10) at 5 % of r*", "[coup
 }
 
 TEST_CASE("given penalty and damping are kept", "[coupling]") {
-  const auto scene = grain_61(210e9, 0.3, 8000);
-  const auto rods = rod_61(1e9, 0.45, 1300);
   coupling::GrainRodContactDef law;
   law.penalty_auto = false;
   law.penalty = 1.46e6;
   law.damping = 5.45;
-  const auto a = coupling::derive_grain_rod(law, scene, rods, coupling::case_impact_speed(scene, rods));
+  const auto a = derive(law, grain_61(210e9, 0.3, 8000), rod_61(1e9, 0.45, 1300));
   CHECK(a.penalty == 1.46e6);
   CHECK(a.damping == 5.45);
   CHECK(a.time_step > 0.0);

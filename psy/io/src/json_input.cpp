@@ -216,34 +216,6 @@ Vec3 JsonNode::unit_vec3() const {
   return norm > 0.0 && std::isfinite(norm) ? Vec3(v / norm) : (v / scale).normalized();
 }
 
-double JsonNode::number_or(const std::string& key, double fallback) const {
-  auto n = find(key);
-  return n ? n->number() : fallback;
-}
-double JsonNode::positive_or(const std::string& key, double fallback) const {
-  auto n = find(key);
-  return n ? n->positive() : fallback;
-}
-double JsonNode::non_negative_or(const std::string& key, double fallback) const {
-  auto n = find(key);
-  return n ? n->non_negative() : fallback;
-}
-int JsonNode::positive_integer_or(const std::string& key, int fallback) const {
-  auto n = find(key);
-  return n ? n->positive_integer() : fallback;
-}
-bool JsonNode::boolean_or(const std::string& key, bool fallback) const {
-  auto n = find(key);
-  return n ? n->boolean() : fallback;
-}
-std::string JsonNode::string_or(const std::string& key, const std::string& fallback) const {
-  auto n = find(key);
-  return n ? n->string() : fallback;
-}
-Vec3 JsonNode::vec3_or(const std::string& key, const Vec3& fallback) const {
-  auto n = find(key);
-  return n ? n->vec3() : fallback;
-}
 
 namespace {
 

@@ -120,23 +120,21 @@ void ResultFile::set_attribute(const std::string& name, const std::string& value
 
 void ResultFile::write_static(const std::string& dataset, const std::vector<hsize_t>& dims,
                               const double* data) {
-  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  const hid_t lcpl = intermediate_groups();
-  const hid_t id = check_id(H5Dcreate2(file_, dataset.c_str(), H5T_NATIVE_DOUBLE, space, lcpl,
-                                       H5P_DEFAULT, H5P_DEFAULT), "creating " + dataset);
-  check(H5Dwrite(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
-  H5Dclose(id);
-  H5Pclose(lcpl);
-  H5Sclose(space);
+  write_static_typed(dataset, dims, H5T_NATIVE_DOUBLE, data);
 }
 
 void ResultFile::write_static(const std::string& dataset, const std::vector<hsize_t>& dims,
                               const long long* data) {
+  write_static_typed(dataset, dims, H5T_NATIVE_LLONG, data);
+}
+
+void ResultFile::write_static_typed(const std::string& dataset, const std::vector<hsize_t>& dims,
+                                    hid_t type, const void* data) {
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   const hid_t lcpl = intermediate_groups();
-  const hid_t id = check_id(H5Dcreate2(file_, dataset.c_str(), H5T_NATIVE_LLONG, space, lcpl,
-                                       H5P_DEFAULT, H5P_DEFAULT), "creating " + dataset);
-  check(H5Dwrite(id, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
+  const hid_t id = check_id(H5Dcreate2(file_, dataset.c_str(), type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT),
+                            "creating " + dataset);
+  check(H5Dwrite(id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + dataset);
   H5Dclose(id);
   H5Pclose(lcpl);
   H5Sclose(space);

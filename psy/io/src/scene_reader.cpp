@@ -100,15 +100,14 @@ namespace {
 
 MotionDef read_motion(const JsonNode& node) {
   MotionDef m;
-  const std::string type = node.at("type").one_of({"sine", "linear"});
-  if (type == "sine") {
-    m.type = MotionDef::Type::sine;
-    m.amplitude = node.at("amplitude").vec3();
-    m.frequency = node.at("frequency").positive();
-  } else {
+  if (node.at("type").one_of({"sine", "linear"}) == "linear") {
     m.type = MotionDef::Type::linear;
     m.velocity = node.at("velocity").vec3();
+    return m;
   }
+  m.type = MotionDef::Type::sine;  // x = amplitude sin(2 pi f t)
+  m.amplitude = node.at("amplitude").vec3();
+  m.frequency = node.at("frequency").positive();
   return m;
 }
 

@@ -72,14 +72,19 @@ class JsonNode {
   Vec3 vec3() const;                        // [x, y, z] of finite numbers
   Vec3 unit_vec3() const;                   // non-zero, normalised
 
-  // Optional fields with defaults.
-  double number_or(const std::string& key, double fallback) const;
-  double positive_or(const std::string& key, double fallback) const;
-  double non_negative_or(const std::string& key, double fallback) const;
-  int positive_integer_or(const std::string& key, int fallback) const;
-  bool boolean_or(const std::string& key, bool fallback) const;
-  std::string string_or(const std::string& key, const std::string& fallback) const;
-  Vec3 vec3_or(const std::string& key, const Vec3& fallback) const;
+  // Optional fields with defaults: the member at `key` read by `read`, or `fallback` if absent.
+  template <class T>
+  T read_or(const std::string& key, T (JsonNode::*read)() const, const T& fallback) const {
+    const std::optional<JsonNode> n = find(key);
+    return n ? ((*n).*read)() : fallback;
+  }
+  double number_or(const std::string& k, double d) const { return read_or(k, &JsonNode::number, d); }
+  double positive_or(const std::string& k, double d) const { return read_or(k, &JsonNode::positive, d); }
+  double non_negative_or(const std::string& k, double d) const { return read_or(k, &JsonNode::non_negative, d); }
+  int positive_integer_or(const std::string& k, int d) const { return read_or(k, &JsonNode::positive_integer, d); }
+  bool boolean_or(const std::string& k, bool d) const { return read_or(k, &JsonNode::boolean, d); }
+  std::string string_or(const std::string& k, const std::string& d) const { return read_or(k, &JsonNode::string, d); }
+  Vec3 vec3_or(const std::string& k, const Vec3& d) const { return read_or(k, &JsonNode::vec3, d); }
 
   // Throws CaseError at this node: "expected <what>, found <describe(value)>".
   [[noreturn]] void fail_expected(const std::string& what) const;

@@ -66,6 +66,8 @@ class ResultFile {
     long written = 0;
   };
   void write_xdmf_sidecar();
+  void write_static_typed(const std::string& dataset, const std::vector<hsize_t>& dims, hid_t type,
+                          const void* data);
   void flush_frames();  // data, then the pending /time entries, then the sidecar
   void close_all();
 
