@@ -389,9 +389,14 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
   if (auto contact = root.find("contact"))
     if (auto gr = contact->find("grain_rod")) c.grain_rod = read_grain_rod(*gr);
   if (auto cp = root.find("coupling")) {
-    c.stepping.dem_substeps = cp->positive_integer_or("dem_substeps", 1);
+    if (auto k = cp->find("dem_substeps"); k && k->is_string()) {
+      k->one_of({"auto"});
+      c.stepping.dem_substeps_auto = true;
+    } else {
+      c.stepping.dem_substeps = cp->positive_integer_or("dem_substeps", 1);
+    }
     c.stepping.fem_substeps = cp->positive_integer_or("fem_substeps", 1);
-    if (c.stepping.dem_substeps > 1 && c.stepping.fem_substeps > 1)
+    if ((c.stepping.dem_substeps > 1 || c.stepping.dem_substeps_auto) && c.stepping.fem_substeps > 1)
       cp->fail("give dem_substeps or fem_substeps, not both above 1");
   }
   if (!c.has_rods && !c.has_particles) root.fail("a case needs \"particles\", \"rods\" or both");

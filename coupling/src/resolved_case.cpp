@@ -39,14 +39,27 @@ std::string substep_text(const SteppingDef& st) {
   return " (same step for DEM and FEM)";
 }
 
-// psy's scene, the host step and the grain-rod derivations.
+// dem_substeps "auto": the fewest psy steps per host step dt that keep psy's step at or below
+// `dem_step`, its own t_c/20 of Eq. (37) (`why`).
+int auto_dem_substeps(double dt, double dem_step, const std::string& why, std::vector<std::string>& lines) {
+  // A step within 1e-9 of a whole number of DEM steps is that number (dt given as a multiple).
+  const int k = std::max(1, static_cast<int>(std::ceil(dt / dem_step * (1.0 - 1e-9))));
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "coupling.dem_substeps \"auto\": %d, psy's step dt/%d = %.6g s <= %.6g s (", k, k,
+                dt / k, dem_step);
+  lines.push_back(buf + why + ")");
+  return k;
+}
+
+// psy's scene, the host step, the DEM substeps and the grain-rod derivations.
 void resolve_steps(ResolvedCase& r) {
   const CaseDef& def = r.def;
-  const SteppingDef& st = def.stepping;
+  SteppingDef& st = r.def.stepping;
   r.dt = def.run.dt;
   if (!def.has_particles) {
     if (def.run.dt_auto)
       throw std::invalid_argument("/time/dt: \"auto\" (Eq. 37) needs grains; give a number for a rod-only case");
+    st.dem_substeps_auto = false;  // no grains: nothing to substep
     return;
   }
   const RodBodies rods = rod_bodies(def.rods);
@@ -60,11 +73,22 @@ void resolve_steps(ResolvedCase& r) {
     // Eq. (37) over grain-grain and grain-wall pairs (psy) and grain-rod pairs.
     r.lines.push_back("psy " + grains.dt_reason);
     const double dt_dem = grains.def.dt;
-    r.dt = st.fem_substeps > 1 ? dt_dem : dt_dem * st.dem_substeps;
+    r.dt = st.fem_substeps > 1 || st.dem_substeps_auto ? dt_dem : dt_dem * st.dem_substeps;
     if (r.grain_rod) r.dt = std::min(r.dt, r.grain_rod->time_step);
+    if (st.dem_substeps_auto) {
+      st.dem_substeps = auto_dem_substeps(r.dt, dt_dem, grains.dt_reason, r.lines);
+      st.dem_substeps_auto = false;
+    }
     r.lines.push_back("time.dt \"auto\": host step dt = " + seconds(r.dt) + substep_text(st));
   }
   if (!(r.dt > 0.0)) throw std::invalid_argument("/time/dt: the step must be positive");
+  if (st.dem_substeps_auto && !grains.def.particles.empty()) {
+    psy::SceneDef eq37 = grains.def;
+    eq37.dt = 0.0;
+    const psy::TimeStepChoice own = psy::choose_time_step(eq37, grains.impact);
+    st.dem_substeps = auto_dem_substeps(r.dt, own.dt, own.reason, r.lines);
+  }
+  st.dem_substeps_auto = false;  // resolved
   grains.def.dt = r.dt / st.dem_substeps;
   r.grains = std::move(grains);
 }

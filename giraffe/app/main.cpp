@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
                                   std::to_string(static_cast<long>(in.size.other_bytes / coupling::kBytesPerRodNode)) +
                                   " rod nodes");
         in.warnings = psy::io::scene_warnings(def.scene);
-        return coupling::make_simulation(def, in.quiet);
+        std::unique_ptr<coupling::CoupledSimulation> sim = coupling::make_simulation(def, in.quiet);
+        in.size.substeps = sim->substeps();  // as resolved ("auto" substeps)
+        return sim;
       });
 }

@@ -14,13 +14,7 @@ using Eigen::Vector3d;
 
 namespace {
 
-std::unique_ptr<CoupledSimulation> make(const coupling::CaseDef& c) {
-  auto sim = coupling::make_simulation(c, true);
-  auto* coupled = dynamic_cast<CoupledSimulation*>(sim.get());
-  REQUIRE(coupled != nullptr);
-  sim.release();
-  return std::unique_ptr<CoupledSimulation>(coupled);
-}
+std::unique_ptr<CoupledSimulation> make(const coupling::CaseDef& c) { return coupling::make_simulation(c, true); }
 
 void run(CoupledSimulation& sim, double end) {
   while (sim.time() < end - 0.5 * sim.dt()) sim.advance();

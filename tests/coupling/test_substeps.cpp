@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "coupling/coupled_simulation.hpp"
+#include "coupling/resolved_case.hpp"
 #include "coupling/simulation.hpp"
 #include "coupling_cases.hpp"
 
@@ -21,9 +22,7 @@ Outcome run(double dt, int dem_substeps, int fem_substeps, double end) {
   coupling::CaseDef c = coupling_test::paper_6_1_elastic(dt, end);
   c.stepping.dem_substeps = dem_substeps;
   c.stepping.fem_substeps = fem_substeps;
-  auto base = coupling::make_simulation(c, true);
-  auto* sim = dynamic_cast<coupling::CoupledSimulation*>(base.get());
-  REQUIRE(sim != nullptr);
+  const auto sim = coupling::make_simulation(c, true);
   const double e0 = sim->energy().total();
   const int tip = sim->rod_node_count() - 1;
   Outcome o;
@@ -73,5 +72,26 @@ TEST_CASE("dem_substeps and fem_substeps converge to the single-rate run", "[cou
     CHECK(half.worst_energy * 1.6 < full.worst_energy);  // first order: 2x for 2x H
     CHECK(dv(half) * 1.6 < dv(full));
     CHECK(std::abs(half.tip_peak - fine.tip_peak) < 5e-2 * fine.tip_peak);
+  }
+}
+
+// dem_substeps "auto": the fewest psy steps per host step that keep psy's step at or below its
+// own t_c/20 of Eq. (37) (6.1's grain alone: its Eq. 37 pair is the grain and a copy of it).
+TEST_CASE("dem_substeps \"auto\" keeps psy's step at or below its Eq. (37) step", "[coupling]") {
+  for (double dt : {1e-6, 4e-6, 2e-5}) {
+    coupling::CaseDef c = coupling_test::paper_6_1_elastic(dt, 100 * dt);
+    c.stepping.dem_substeps_auto = true;
+    const coupling::ResolvedCase r = coupling::resolve_case(c);
+    psy::SceneDef scene = r.grains->def;
+    scene.dt = 0.0;
+    const double own = psy::choose_time_step(scene, r.grains->impact).dt;
+    const int k = r.def.stepping.dem_substeps;
+    CHECK(r.grains->def.dt <= own * (1.0 + 1e-9));
+    CHECK(r.grains->def.dt == Approx(dt / k).epsilon(1e-15));
+    CHECK((k == 1 || dt / (k - 1) > own));  // the fewest
+    CHECK(k == std::max(1, static_cast<int>(std::ceil(dt / own))));
+    const auto sim = coupling::make_simulation(c, true);
+    CHECK(sim->substeps() == k);
+    CHECK(sim->world()->dt() == r.grains->def.dt);
   }
 }

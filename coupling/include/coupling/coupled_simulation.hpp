@@ -20,6 +20,7 @@
 //      (sub)step with them (World::finish_step), so its closing half-kick uses the reaction at
 //      x(t1) (a consistent velocity-Verlet step).
 // Grain-grain, grain-wall (psy), rod-rod (giraffe) and grain-rod contacts are all active.
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -119,6 +120,8 @@ class CoupledSimulation final : public psy::io::Simulation {
   SystemEnergy energy(bool grain_contact = true) const;
   const CouplingStats& stats() const { return stats_; }
   const psy::World* world() const { return world_.get(); }
+  // Steps of the finer solver per host step (Remark 3): dem_substeps or fem_substeps as resolved.
+  int substeps() const { return std::max(dem_substeps_, fem_substeps_); }
   int group_count() const { return static_cast<int>(groups_.size()); }
   const giraffe::Model& group_model(int g) const { return *groups_[static_cast<std::size_t>(g)].model; }
   // Rod nodes in the case's numbering (rods in order, each rod's nodes from its start).

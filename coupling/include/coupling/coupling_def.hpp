@@ -26,6 +26,8 @@ struct GrainRodContactDef {
 // inside it, the grains moving linearly over them.
 struct SteppingDef {
   int dem_substeps = 1;  // /coupling/dem_substeps: DEM steps per FEM step
+  // "auto": the fewest that keep psy's step at or below its own Eq. (37) step (resolve_case)
+  bool dem_substeps_auto = false;
   int fem_substeps = 1;  // /coupling/fem_substeps: FEM steps per DEM step
 };
 

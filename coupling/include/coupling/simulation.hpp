@@ -2,8 +2,8 @@
 // The host's entry point: a whole case (grains only, rods only, or both) as one simulation.
 #include <memory>
 
+#include "coupling/coupled_simulation.hpp"
 #include "coupling/coupling_def.hpp"
-#include "psy/io/run_loop.hpp"
 
 namespace coupling {
 
@@ -13,6 +13,6 @@ namespace coupling {
 // reader cannot see (also those found by psy or giraffe) are thrown as std::invalid_argument,
 // the message opening with the JSON pointer where known; a step that fails later throws
 // psy::io::RunFailure.
-std::unique_ptr<psy::io::Simulation> make_simulation(const CaseDef& def, bool quiet);
+std::unique_ptr<CoupledSimulation> make_simulation(const CaseDef& def, bool quiet);
 
 }  // namespace coupling
