@@ -14,8 +14,10 @@ Run by CTest (label `cli`) as: test_guards.py BIN_DIR TEST_NAME
                     1/2 m* v^2 = 1/2 eps_n (R + r)^2, counted in /stats/pass_through
 Coarse grids: seconds each. Needs Debian's python3-h5py (so /usr/bin/python3).
 """
+import atexit
 import math
 import os
+import shutil
 import sys
 import tempfile
 
@@ -28,6 +30,7 @@ import runlib  # noqa: E402
 
 BIN = os.path.abspath(sys.argv[1])
 WORK = tempfile.mkdtemp(prefix="guards_test_")
+atexit.register(shutil.rmtree, WORK, True)  # tests clean up after themselves
 
 
 def expect(condition, what):

@@ -7,16 +7,19 @@ history and of the energy drift, the Richardson order printed, and that runs whi
 (exit 1, a contact too stiff for the step) or blow up are rows, marked, with their message;
 then a closed-form reference (the elastic rebound speed) for an @end quantity.
 """
+import atexit
 import csv
 import os
 import re
 import subprocess
+import shutil
 import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BIN = os.path.abspath(sys.argv[1])
 OUT = tempfile.mkdtemp(prefix="study_test_")
+atexit.register(shutil.rmtree, OUT, True)  # tests clean up after themselves
 
 
 def expect(condition, what):
