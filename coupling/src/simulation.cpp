@@ -10,7 +10,11 @@ std::unique_ptr<CoupledSimulation> make_simulation(const CaseDef& def, bool quie
   const ResolvedCase resolved = resolve_case(def);
   if (!quiet)
     for (const std::string& line : resolved.lines) std::cerr << "coupling: " << line << "\n";
-  return std::make_unique<CoupledSimulation>(resolved, quiet);
+  auto sim = std::make_unique<CoupledSimulation>(resolved, quiet);
+  if (!quiet && sim->world() && sim->world()->spin_free() && resolved.law.friction == 0.0)
+    std::cerr << "coupling: psy: no friction anywhere (grains, walls, rods): no moment acts on the grains, their "
+                 "angular velocities stay as given and their update is skipped\n";
+  return sim;
 }
 
 }  // namespace coupling

@@ -19,6 +19,9 @@ class GranularSimulation final : public Simulation {
  public:
   GranularSimulation(const SceneDef& scene, bool quiet) : world_(scene) {
     if (!quiet) std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason() << "\n";
+    if (!quiet && world_.spin_free())
+      std::cerr << "psy: no friction anywhere: no moment acts, the angular velocities stay as given and "
+                   "their update is skipped\n";
   }
 
   void advance() override {

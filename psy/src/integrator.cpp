@@ -15,7 +15,7 @@ double verlet_shadow_term(const ParticleStore& p, double dt) {
   return 0.125 * dt * dt * s;
 }
 
-void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
+void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end, bool spin) {
   const double h = 0.5 * dt;
   detail::parallel_ranges(begin, end, [&](std::size_t b, std::size_t e) {
     Vec3* v = p.velocity.data();
@@ -24,6 +24,10 @@ void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end) 
     const Vec3* m = p.moment.data();
     const double* inv_mass = p.inv_mass.data();
     const double* inv_inertia = p.inv_inertia.data();
+    if (!spin) {
+      for (std::size_t i = b; i < e; ++i) v[i] += h * inv_mass[i] * f[i];
+      return;
+    }
     for (std::size_t i = b; i < e; ++i)
       kick_particle(v[i], w[i], f[i], m[i], h, inv_mass[i], inv_inertia[i]);
   });
@@ -65,10 +69,10 @@ void rotate(ParticleStore& p, double dt, std::size_t begin, std::size_t end) {
 }
 
 void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3& v_fluid,
-                         std::size_t begin, std::size_t end) {
+                         std::size_t begin, std::size_t end, bool spin) {
   const double h = 0.5 * dt;
   if (c_fluid == 0.0) {  // the same update without drag: dividing by 1 + 0 is exact
-    kick_half(p, dt, begin, end);
+    kick_half(p, dt, begin, end, spin);
     return;
   }
   detail::parallel_ranges(begin, end, [&](std::size_t b, std::size_t e) {
@@ -83,7 +87,7 @@ void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3
       const double hc = h * c_fluid * inv_mass[i];
       v[i] = (v[i] + h * inv_mass[i] * (f[i] + c_fluid * v_fluid)) / (1.0 + hc);
       f[i] -= c_fluid * (v[i] - v_fluid);
-      w[i] += h * inv_inertia[i] * m[i];
+      if (spin) w[i] += h * inv_inertia[i] * m[i];
     }
   });
 }

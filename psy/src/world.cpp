@@ -49,6 +49,11 @@ World::World(ResolvedScene scene)
   walls_ = expand_walls(def_.walls);
   if (walls_.size() > 65535) throw std::invalid_argument("psy::World: more than 65535 wall planes");
   build_material_tables();
+  // No friction anywhere: no contact exerts a moment (Eq. 5, 7-12 are central), so omega is
+  // constant until a host sets a moment (set_external_loads).
+  spin_free_ = true;
+  for (const PairMaterial& m : grain_materials_) spin_free_ = spin_free_ && m.friction == 0.0;
+  for (const PairMaterial& m : wall_materials_) spin_free_ = spin_free_ && m.friction == 0.0;
   // Grains of one radius, mass and material (and planes of one material): every contact has
   // the same constants, written once into the batches instead of per contact.
   uniform_pairs_ = n > 0;
@@ -164,6 +169,7 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
   external_force_.assign(forces.begin(), forces.end());
   external_moment_.assign(moments.begin(), moments.end());
   external_loads_ = true;
+  for (std::size_t i = 0; spin_free_ && i < moments.size(); ++i) spin_free_ = moments[i].isZero(0.0);
 }
 
 PairProperties World::grain_pair(double ri, double mi, int ai, double rj, double mj,
@@ -211,7 +217,7 @@ void World::run_stage(Stage s) {
   const std::size_t n = particles_.size();
   switch (s) {
     case Stage::opening_kick:
-      kick_half(particles_, dt_, 0, n);
+      kick_half(particles_, dt_, 0, n, !spin_free_);
       dissipated_ -= 0.5 * dt_ * last_power_.nonelastic;
       wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
@@ -239,7 +245,7 @@ void World::run_stage(Stage s) {
       if (def_.drag == 0.0 && (n <= detail::min_parallel_items || omp_get_max_threads() == 1)) {
         last_power_ = load_power(0.5 * dt_);
       } else {
-        kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n);
+        kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n, !spin_free_);
         last_power_ = load_power(0.0);
       }
       dissipated_ -= 0.5 * dt_ * last_power_.nonelastic;
@@ -594,10 +600,17 @@ World::LoadPower World::load_power(double half_dt) {
   const double* inv_inertia = p.inv_inertia.data();
   const bool kick = half_dt > 0.0;
   LoadPower power;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (kick) kick_particle(v[i], w[i], f[i], m[i], half_dt, inv_mass[i], inv_inertia[i]);
-    // m - 0 is m to the bit: without external moments they are not read.
-    power.nonelastic += fd[i].dot(v[i]) + (external_loads_ ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
+  if (spin_free_) {  // no moments: only the translation (m . omega is 0)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (kick) v[i] += half_dt * inv_mass[i] * f[i];
+      power.nonelastic += fd[i].dot(v[i]);
+    }
+  } else {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (kick) kick_particle(v[i], w[i], f[i], m[i], half_dt, inv_mass[i], inv_inertia[i]);
+      // m - 0 is m to the bit: without external moments they are not read.
+      power.nonelastic += fd[i].dot(v[i]) + (external_loads_ ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
+    }
   }
   for (std::uint32_t i : wall_particles_) {
     power.nonelastic -= wall_dissipative_power_[i];

@@ -106,3 +106,39 @@ TEST_CASE("rotation vector update composes the increments", "[psy][integrator]")
   CHECK(plain.particles().orientation[0].coeffs() == Quat::Identity().coeffs());
   CHECK(plain.particles().angular_velocity[0] == w.particles().angular_velocity[0]);
 }
+
+// Without friction no contact law exerts a moment (Eq. 5, 7-12 act along the centre line), so
+// omega stays as given and World skips its update; a host's moment turns the update back on.
+TEST_CASE("frictionless grains keep their spin, and a host's moment turns the update on", "[psy]") {
+  psy::SceneDef def;
+  def.materials.push_back({"glass", 63e9, 0.23, 2500});
+  for (int k = 0; k < 2; ++k) {
+    psy::ParticleDef p;
+    p.position = {0.0, 0.0, 0.0021 + 0.005 * k};
+    p.velocity = {0.0, 0.0, -1.0 * k};
+    p.angular_velocity = {10.0, -20.0, 30.0};
+    p.radius = 0.002;
+    def.particles.push_back(p);
+  }
+  def.walls.push_back(psy::WallDef{});
+  def.gravity = {0.0, 0.0, -9.81};
+  psy::World world(def);
+  REQUIRE(world.spin_free());
+  std::size_t contact_steps = 0;
+  for (int s = 0; s < 4000; ++s) {
+    world.step();
+    contact_steps += world.pair_contacts() + world.wall_contacts();
+  }
+  CHECK(contact_steps > 20);  // both impacts resolved over several steps
+  for (const psy::Vec3& w : world.particles().angular_velocity) CHECK(w == psy::Vec3(10.0, -20.0, 30.0));
+  const std::vector<psy::Vec3> forces(2, psy::Vec3::Zero());
+  std::vector<psy::Vec3> moments(2, psy::Vec3::Zero());
+  moments[1] = {0.0, 0.0, 1e-6};
+  world.set_external_loads(forces, moments);
+  CHECK_FALSE(world.spin_free());
+  world.step();
+  world.step();
+  CHECK(world.particles().angular_velocity[1].z() > 30.0);
+  def.grain_wall.friction = 0.3;
+  CHECK_FALSE(psy::World(def).spin_free());
+}

@@ -21,7 +21,8 @@ inline void kick_particle(Vec3& v, Vec3& w, const Vec3& f, const Vec3& m, double
   v += half_dt * inv_mass * f;
   w += half_dt * inv_inertia * m;
 }
-void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
+// spin false: omega is left alone (no moment acts anywhere, so it is constant).
+void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end, bool spin = true);
 
 // x_{n+1} = x_n + dt v_{n+1/2}, then rotate() below.
 void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
@@ -68,7 +69,7 @@ Vec3 rotation_vector_of(const Quat& q);
 // Closing half-kick with the drag -c (v_{n+1} - v_F) solved exactly for v_{n+1};
 // on return p.force holds the full force at n+1 (drag included) for the next opening kick.
 void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3& v_fluid,
-                         std::size_t begin, std::size_t end);
+                         std::size_t begin, std::size_t end, bool spin = true);
 
 // Rotation vector of R(b) R(a): total rotation a followed by increment b (both rotation vectors).
 Vec3 compose_rotation(const Vec3& total, const Vec3& increment);

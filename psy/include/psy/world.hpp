@@ -69,6 +69,8 @@ class World {
   const SceneDef& definition() const { return def_; }
   // The line saying how dt was chosen (Eq. 37 pair and v_rel, or "given in the case").
   const std::string& dt_reason() const { return dt_reason_; }
+  // No friction and no external moment so far: omega is constant, and its update is skipped.
+  bool spin_free() const { return spin_free_; }
   // v_rel of Eq. (37) for this scene (scene_setup.hpp).
   const ImpactSpeed& impact_speed() const { return impact_; }
 
@@ -177,6 +179,7 @@ class World {
   std::string dt_reason_;
   ImpactSpeed impact_;
   bool mid_step_ = false;  // between begin_step() and finish_step()
+  bool spin_free_ = false;  // see spin_free()
   LoadPower last_power_;    // load_power() after the last closing kick (or at t = 0)
   double dissipated_ = 0.0;  // [J]
   double wall_work_ = 0.0;   // [J]
