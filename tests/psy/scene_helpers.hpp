@@ -3,9 +3,21 @@
 #include <cmath>
 #include <numbers>
 
+#include <string>
+
+#include "psy/io/scene_reader.hpp"
 #include "psy/scene_def.hpp"
 
 namespace psy_test {
+
+// A shipped case's granular scene, read from its file as the psy executable reads it
+// (`path` relative to the source tree).
+inline psy::SceneDef shipped_scene(const std::string& path) {
+  const std::string file = std::string(SOURCE_DIR) + "/" + path;
+  psy::io::Document doc = psy::io::Document::from_file(file);
+  const psy::io::RunDef run = psy::io::read_run(doc.root(), file);
+  return psy::io::read_scene(doc.root(), psy::io::read_materials(doc.root()), run);
+}
 
 inline psy::MaterialDef material(double E, double nu, double rho) {
   return {"m", E, nu, rho};

@@ -1,5 +1,4 @@
-// The documented cases, run in code with the same data as their case.json, checking the
-// metric their README promises (the JSON reader itself is tested with psy_io).
+// The documented cases, read from their case.json, checking the metric their README promises.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -14,13 +13,7 @@ using namespace psy;
 // (0.4954 here; 0.2 % at 1000 steps per contact in test_impact.cpp), so the apex is within
 // 2 e-error = 2 %; 3 % is asserted.
 TEST_CASE("case 03: bouncing particle, first impact and apex", "[psy][cases]") {
-  SceneDef def;
-  def.materials = {psy_test::material(63e9, 0.23, 2500)};
-  def.particles = {psy_test::particle(Vec3(0, 0, 0.11), Vec3::Zero(), 0.01)};
-  def.gravity = Vec3(0, 0, -9.81);
-  def.walls = {psy_test::floor_wall()};
-  def.grain_wall.damping_ratio = 0.1967;
-  World w(def);  // dt auto
+  World w(psy_test::shipped_scene("cases/03_bouncing_particle/case.json"));  // dt auto
   double t_impact = 0.0, apex = 0.0;
   bool bounced = false;
   while (w.time() < 0.28) {
