@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "coupling/grain_rod_contribution.hpp"
-#include "coupling/rod_groups.hpp"
+#include "giraffe/partition.hpp"
 #include "coupling/thread_choice.hpp"
 #include "psy/state_check.hpp"
 
@@ -90,29 +90,17 @@ CoupledSimulation::CoupledSimulation(const CaseDef& def, std::unique_ptr<psy::Wo
 CoupledSimulation::~CoupledSimulation() = default;
 
 void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
-  const std::vector<std::vector<int>> groups = rod_groups(rods);
-  std::vector<NodeRef> rod_first(rods.rods.size());  // (group, first model node) per case rod
-  std::vector<int> local_rod(rods.rods.size());
-  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+  giraffe::RodPartition partition = giraffe::partition_rods(rods);
+  for (giraffe::RodPartition::Part& part : partition.parts) {
     Group g;
-    g.rods = groups[gi];
-    g.model = std::make_unique<giraffe::Model>(group_definition(rods, g.rods));
-    for (std::size_t k = 0; k < g.rods.size(); ++k) {
-      const auto r = static_cast<std::size_t>(g.rods[k]);
-      rod_first[r] = {static_cast<int>(gi), g.model->rod_nodes(static_cast<int>(k)).first};
-      local_rod[r] = static_cast<int>(k);
-    }
+    g.rods = part.rods;
+    g.model = std::make_unique<giraffe::Model>(part.definition);
     g.radius.resize(static_cast<std::size_t>(g.model->node_count()));
     for (int n = 0; n < g.model->node_count(); ++n) {
       g.radius[static_cast<std::size_t>(n)] = g.model->contact_radius(n);
       node_radius_max_ = std::max(node_radius_max_, g.model->contact_radius(n));
     }
-    g.time_invariant = true;
-    for (const giraffe::LoadDef& l : rods.loads)
-      for (int r : g.rods) g.time_invariant = g.time_invariant && l.rod != r;
-    for (int r : g.rods)
-      for (const giraffe::SupportDef& sd : rods.rods[static_cast<std::size_t>(r)].supports)
-        g.time_invariant = g.time_invariant && !sd.motion;
+    g.time_invariant = !part.time_dependent;
     groups_.push_back(std::move(g));
   }
   // Case numbering of nodes, elements and supports (rods in order).
@@ -120,13 +108,14 @@ void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
   for (const giraffe::RodDef& r : rods.rods) mixed = mixed || r.element != rods.rods.front().element;
   for (std::size_t r = 0; r < rods.rods.size(); ++r) {
     const int first_case = static_cast<int>(node_map_.size());
-    const Group& g = groups_[static_cast<std::size_t>(rod_first[r].group)];
-    const int count = g.model->rod_nodes(local_rod[r]).count;
-    for (int k = 0; k < count; ++k) node_map_.push_back({rod_first[r].group, rod_first[r].node + k});
+    const giraffe::RodPartition::Place& place = partition.places[r];
+    const Group& g = groups_[static_cast<std::size_t>(place.part)];
+    const int count = g.model->rod_nodes(place.rod).count;
+    for (int k = 0; k < count; ++k) node_map_.push_back({place.part, place.first_node + k});
     for (int e = 0; e < g.model->element_count(); ++e) {
-      if (g.model->element_rod(e) != local_rod[r]) continue;
+      if (g.model->element_rod(e) != place.rod) continue;
       std::vector<int> nodes;
-      for (int n : g.model->element_nodes(e)) nodes.push_back(first_case + n - rod_first[r].node);
+      for (int n : g.model->element_nodes(e)) nodes.push_back(first_case + n - place.first_node);
       if (mixed && nodes.size() == 3) {  // one XDMF topology: split into two segments
         elements_.push_back({nodes[0], nodes[1]});
         elements_.push_back({nodes[1], nodes[2]});

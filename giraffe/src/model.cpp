@@ -1,23 +1,19 @@
 // Model construction from a ModelDef (validation, numbering, welds, supports) and accessors.
 #include "model_impl.hpp"
 
+#include "disjoint_sets.hpp"
+
 #include "giraffe/history.hpp"
 #include "giraffe/reference_geometry.hpp"
 #include "giraffe/rotation.hpp"
 
 #include <algorithm>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
 namespace giraffe {
 
 namespace {
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-  return i;
-}
 
 std::invalid_argument error(const std::string& where, const std::string& what) {
   return std::invalid_argument(where + ": " + what);
@@ -94,9 +90,8 @@ Model::Impl::Impl(const ModelDef& d) : def(d) {
   wdot.assign(n, Vector3d::Zero());
   wdot_hat.assign(n, Vector3d::Zero());
 
-  // welds: union-find over global nodes, then compact equation-node numbering
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
+  // welds: disjoint sets of global nodes, numbered in node order into equation nodes
+  DisjointSets welded(static_cast<int>(n));
   for (std::size_t j = 0; j < def.joints.size(); ++j) {
     const WeldDef& weld = def.joints[j];
     const std::string where = "joints[" + std::to_string(j) + "]";
@@ -113,16 +108,11 @@ Model::Impl::Impl(const ModelDef& d) : def(d) {
       }
       if (!weld_nodes_meet(x[static_cast<std::size_t>(first)], x[static_cast<std::size_t>(g)]))
         throw error(where, "welded nodes must coincide in the reference configuration");
-      parent[static_cast<std::size_t>(find_root(parent, g))] = find_root(parent, first);
+      welded.join(first, g);
     }
   }
-  dof_node.assign(n, -1);
-  std::vector<int> root_id(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int r = find_root(parent, static_cast<int>(i));
-    if (root_id[static_cast<std::size_t>(r)] < 0) root_id[static_cast<std::size_t>(r)] = equation_nodes++;
-    dof_node[i] = root_id[static_cast<std::size_t>(r)];
-  }
+  dof_node = welded.labels();
+  equation_nodes = dof_node.empty() ? 0 : *std::max_element(dof_node.begin(), dof_node.end()) + 1;
 
   // supports: fixed equations and prescribed motions
   std::vector<bool> fixed(static_cast<std::size_t>(6 * equation_nodes), false);

@@ -5,8 +5,9 @@
 // solves, and a space at rest that nothing touches is not solved at all.
 #include "model_impl.hpp"
 
+#include "disjoint_sets.hpp"
+
 #include <algorithm>
-#include <numeric>
 
 namespace giraffe {
 
@@ -14,12 +15,6 @@ namespace {
 
 /// Caches at most this many component spaces (contact topologies come and go).
 constexpr std::size_t kSpaceCacheLimit = 256;
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[static_cast<std::size_t>(i)] != i)
-    i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-  return i;
-}
 
 }  // namespace
 
@@ -66,30 +61,12 @@ SolveSpace& Model::Impl::space_of(const std::vector<int>& rods) {
 }
 
 std::vector<std::vector<int>> Model::Impl::components() const {
-  const int n = static_cast<int>(rod_range.size());
-  std::vector<int> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto join = [&](int a, int b) {
-    a = find_root(parent, a);
-    b = find_root(parent, b);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  };
+  DisjointSets sets(static_cast<int>(rod_range.size()));
   for (const WeldDef& w : def.joints)
-    for (std::size_t k = 1; k < w.members.size(); ++k) join(w.members[0].rod, w.members[k].rod);
+    for (std::size_t k = 1; k < w.members.size(); ++k) sets.join(w.members[0].rod, w.members[k].rod);
   for (const auto& p : step_pairs)
-    join(elements[static_cast<std::size_t>(p[0])].rod, elements[static_cast<std::size_t>(p[1])].rod);
-  std::vector<std::vector<int>> out;
-  std::vector<int> index(static_cast<std::size_t>(n), -1);
-  for (int r = 0; r < n; ++r) {
-    const int root = find_root(parent, r);
-    int& i = index[static_cast<std::size_t>(root)];
-    if (i < 0) {
-      i = static_cast<int>(out.size());
-      out.emplace_back();
-    }
-    out[static_cast<std::size_t>(i)].push_back(r);
-  }
-  return out;
+    sets.join(elements[static_cast<std::size_t>(p[0])].rod, elements[static_cast<std::size_t>(p[1])].rod);
+  return sets.sets();
 }
 
 bool Model::Impl::space_at_rest(const SolveSpace& s, double horizon) const {

@@ -10,7 +10,7 @@
 //      velocity-Verlet drift is x(t1) = x + h (v + h/2 f/m) with the loads of the previous step
 //      (the paper: "evaluated as a particle dynamics problem at the beginning of every time
 //      step ... function of the reactions supplied by the FEM model" at that point);
-//   3. per independent rod group (rod_groups.hpp), the grain-rod candidates come from psy's cell
+//   3. per independent rod group (giraffe/partition.hpp), the grain-rod candidates come from psy's cell
 //      grid; a group with no candidate whose rods are all at rest (Model::rod_at_rest) is not
 //      solved; the others are solved by giraffe with the grains as prescribed points moving
 //      linearly from x(t0) to x(t1) ("displacement-controlled"), fem_substeps Model::step calls
