@@ -75,11 +75,6 @@ void reference_triad(const std::array<Matrix3d, NN>& triads, const Shape<NN>& s,
   lambda = rotation_matrix(beta) * triads[0];
 }
 
-// Keeps a product of rotations orthonormal to round-off (one Newton step on Lambda^T Lambda = I).
-Matrix3d reorthonormalize(const Matrix3d& l) {
-  return 0.5 * l * (3.0 * Matrix3d::Identity() - l.transpose() * l);
-}
-
 }  // namespace
 
 template <int NN>
@@ -254,10 +249,10 @@ void RodElement<NN>::commit(const ElementTrial<NN>& t) {
     const Vector3d da = interpolate<NN>(gp.n, t.dalpha);
     const Vector3d dda = interpolate<NN>(gp.dn, t.dalpha);
     gp.k += gp.lambda.transpose() * (xi_matrix(da).transpose() * dda);
-    gp.lambda = reorthonormalize(rotation_matrix(da) * gp.lambda);
+    gp.lambda = retract(gp.lambda, da);
   }
   for (MassPoint& mp : mass_)
-    mp.lambda = reorthonormalize(rotation_matrix(interpolate<NN>(mp.n, t.dalpha)) * mp.lambda);
+    mp.lambda = retract(mp.lambda, interpolate<NN>(mp.n, t.dalpha));
 }
 
 template <int NN>

@@ -1,8 +1,6 @@
 // Rodrigues utilities that are not one-liners (design note §2, §7).
 #include "giraffe/rotation.hpp"
 
-#include <Eigen/SVD>
-
 #include <algorithm>
 #include <cmath>
 
@@ -26,9 +24,9 @@ Vector3d rotation_vector(const Matrix3d& q) {
   return theta * e;
 }
 
-Matrix3d orthonormalize(const Matrix3d& q) {
-  Eigen::JacobiSVD<Matrix3d> svd(q, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return svd.matrixU() * svd.matrixV().transpose();
+Matrix3d retract(const Matrix3d& lambda, const Vector3d& dalpha) {
+  const Matrix3d l = rotation_matrix(dalpha) * lambda;
+  return 0.5 * l * (3.0 * Matrix3d::Identity() - l.transpose() * l);
 }
 
 }  // namespace giraffe

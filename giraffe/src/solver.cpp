@@ -413,7 +413,7 @@ void Model::Impl::commit(SolveSpace& sp, const Assembly& a, double h) {
     const Vector3d d_u = du(g), d_a = dalpha(g);
     const Matrix3d q = rotation_matrix(d_a);
     x[i] += d_u;
-    triad[i] = orthonormalize(q * triad[i]);
+    triad[i] = retract(triad[i], d_a);
     if (!dynamic) continue;
     // note §8: translations, then rotations transported by Q(Delta alpha)
     const Vector3d v_new = sp.nm.a4 * d_u + v_pred[i];

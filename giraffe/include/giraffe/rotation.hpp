@@ -70,7 +70,10 @@ inline Vector3d rodrigues_vector(const Matrix3d& q) {
 /// Rotation vector theta e of a rotation matrix (log map), valid up to and including pi.
 Vector3d rotation_vector(const Matrix3d& q);
 
-/// Nearest rotation matrix (re-orthonormalisation of a drifting triad).
-Matrix3d orthonormalize(const Matrix3d& q);
+/// The one rotation update of a committed frame (design note §7): Lambda <- Q(Delta alpha) Lambda,
+/// with one Newton step of the polar decomposition, L (3 I - L^T L) / 2, so the product stays
+/// orthonormal to round-off over any number of steps. Used for the Gauss-point, mass-point and
+/// nodal triads alike.
+Matrix3d retract(const Matrix3d& lambda, const Vector3d& dalpha);
 
 }  // namespace giraffe
