@@ -22,6 +22,8 @@ endfunction()
 
 add_library_tests(psy psy psy_io)
 add_library_tests(giraffe giraffe)
+# giraffe's tests also check its internals (element, rotation update, contact kernels: giraffe/src).
+target_include_directories(test_giraffe PRIVATE ${CMAKE_SOURCE_DIR}/giraffe/src)
 add_library_tests(coupling coupling)
 
 # End-to-end checks of the executables (Debian's python3-h5py, hence /usr/bin/python3).

@@ -1,18 +1,17 @@
-// Assembly of the global residual R and tangent K of one Newton iteration: elements (internal,
-// inertia, Rayleigh damping), nodal loads with the moment load stiffness (note §5), gravity,
-// rod-rod contact (Sect. 3.2) and the ExternalContribution hook.
+// Assembly of the global residual R and tangent K of one Newton iteration (assembler.hpp).
 //
-// K is written straight into the CSC values of a pattern computed once (build_element_pattern):
-// every element entry has a precomputed value slot. Blocks outside that pattern (rod-rod contact
-// pairs and coupling stiffness between arbitrary nodes) are collected per iteration; the pattern
-// extended by them is cached under the set of such blocks (newton_matrix), so the symbolic LU is
-// redone only when that set changes. The element loop runs in parallel, one colour at a time.
-#include "model_impl.hpp"
+// K is written straight into the CSC values of a pattern computed once per space
+// (SolveSpace::build_pattern): every element entry has a precomputed value slot. Blocks outside
+// that pattern (rod-rod contact pairs and coupling stiffness between arbitrary nodes) are
+// collected per iteration; the pattern extended by them is cached under the set of such blocks
+// (newton_matrix), so the symbolic LU is redone only when that set changes. The element loop
+// runs in parallel, one colour at a time.
+#include "assembler.hpp"
 
-#include "giraffe/history.hpp"
-#include "giraffe/line_contact.hpp"
-#include "giraffe/rod_contact.hpp"
-#include "giraffe/rotation.hpp"
+#include "history.hpp"
+#include "line_contact.hpp"
+#include "rod_contact.hpp"
+#include "rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,31 +27,19 @@ namespace {
 constexpr int kParallelMin = 64;
 
 template <int NN>
-ElementTrial<NN> make_trial(const Model::Impl& m, const ElementRef& e) {
-  ElementTrial<NN> t;
-  for (int a = 0; a < NN; ++a) {
-    const int g = e.nodes[static_cast<std::size_t>(a)];
-    t.x[a] = m.x[static_cast<std::size_t>(g)];
-    t.du[a] = m.du(g);
-    t.dalpha[a] = m.dalpha(g);
-  }
-  return t;
-}
-
-template <int NN>
-std::array<int, 6 * NN> element_equations(const Model::Impl& m, const ElementRef& e) {
+std::array<int, 6 * NN> element_equations(const Topology& topo, const ElementRef& e) {
   std::array<int, 6 * NN> eqs{};
   for (int a = 0; a < NN; ++a)
-    for (int k = 0; k < 6; ++k) eqs[static_cast<std::size_t>(6 * a + k)] = m.eq(e.nodes[static_cast<std::size_t>(a)], k);
+    for (int k = 0; k < 6; ++k) eqs[static_cast<std::size_t>(6 * a + k)] = topo.eq(e.nodes[static_cast<std::size_t>(a)], k);
   return eqs;
 }
 
 // Adds a 3x3 block d r_{row, ki0..} / d q_{col, kj0..} to K: straight into the element pattern
 // when the block is there (values only with a tangent), otherwise as an extra block (always, so
 // the extra-block key of the iteration is known even without a tangent).
-void add_block(const Model::Impl& m, const SolveSpace& sp, Assembly& a, int row_node, int ki0, int col_node, int kj0,
+void add_block(const Topology& topo, const SolveSpace& sp, Assembly& a, int row_node, int ki0, int col_node, int kj0,
                const Matrix3d& k) {
-  const int rn = m.dof_node[static_cast<std::size_t>(row_node)], cn = m.dof_node[static_cast<std::size_t>(col_node)];
+  const int rn = topo.dof_node[static_cast<std::size_t>(row_node)], cn = topo.dof_node[static_cast<std::size_t>(col_node)];
   if (!sp.element_pattern.has_block(rn, cn)) {
     a.extra_blocks.push_back({rn, cn, ki0, kj0, k});
     return;
@@ -69,10 +56,11 @@ void add_block(const Model::Impl& m, const SolveSpace& sp, Assembly& a, int row_
 // Filters by the solve space: what a contribution adds at nodes of other spaces is dropped.
 class Sink final : public ContributionSink {
  public:
-  Sink(const Model::Impl& m, const SolveSpace& s, Assembly& a) : m_(m), s_(s), a_(a) {}
+  Sink(const Topology& topo, const StepTrial& trial, const SolveSpace& s, Assembly& a)
+      : topo_(topo), trial_(trial), s_(s), a_(a) {}
   void add_force(int node, const Vector3d& r) override {
     if (!here(node)) return;
-    const int e = m_.eq(node, 0);
+    const int e = topo_.eq(node, 0);
     a_.residual.segment<3>(e) += r;
     a_.extra_force.segment<3>(e) += r;
   }
@@ -81,14 +69,14 @@ class Sink final : public ContributionSink {
   // the work bookkeeping
   void add_moment(int node, const Vector3d& mo) override {
     if (!here(node)) return;
-    const int e = m_.eq(node, 3);
-    const Vector3d da = m_.dalpha(node);
+    const int e = topo_.eq(node, 3);
+    const Vector3d da = trial_.dalpha(topo_, node);
     a_.residual.segment<3>(e) += xi_matrix(da).transpose() * mo;
     a_.extra_force.segment<3>(e) += mo;
-    add_block(m_, s_, a_, node, 3, node, 3, v_matrix(da, mo));
+    add_block(topo_, s_, a_, node, 3, node, 3, v_matrix(da, mo));
   }
   void add_stiffness(int row_node, int col_node, const Matrix3d& k) override {
-    if (here(row_node) && here(col_node)) add_block(m_, s_, a_, row_node, 0, col_node, 0, k);
+    if (here(row_node) && here(col_node)) add_block(topo_, s_, a_, row_node, 0, col_node, 0, k);
   }
   void add_energy(int node, double potential) override {
     if (here(node)) a_.node_extra_energy[static_cast<std::size_t>(node)] += potential;
@@ -99,136 +87,130 @@ class Sink final : public ContributionSink {
 
  private:
   bool here(int node) const { return s_.solves[static_cast<std::size_t>(node)] != 0; }
-  const Model::Impl& m_;
+  const Topology& topo_;
+  const StepTrial& trial_;
   const SolveSpace& s_;
   Assembly& a_;
 };
+
+// Adds an element matrix into its precomputed value slots of `values`.
+template <class M>
+void scatter(const SolveSpace& sp, std::size_t index, const M& k, double* values) {
+  const int* slots = sp.element_slots.data() + sp.element_slot_offset[index];
+  const Eigen::Index dofs = k.rows();
+  for (Eigen::Index j = 0; j < dofs; ++j)
+    for (Eigen::Index i = 0; i < dofs; ++i) {
+      const int s = slots[j * dofs + i];
+      if (s >= 0) values[s] += k(i, j);
+    }
+}
+
+// Inertia and Rayleigh damping of one element (note §8) into r (and k), with the parts into
+// a.inertial and a.damping_force.
+template <int NN>
+void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t index, const RodElement<NN>& el,
+                      const ElementTrial<NN>& t, const std::array<int, 6 * NN>& eqs, Assembly& a,
+                      typename RodElement<NN>::Vec& r, typename RodElement<NN>::Mat* kp) {
+  using Vec = typename RodElement<NN>::Vec;
+  using Mat = typename RodElement<NN>::Mat;
+  constexpr int kDofs = 6 * NN;
+  const Topology& topo = as.topology();
+  const StepTrial& trial = as.trial();
+  const ElementRef& e = topo.elements[index];
+  ElementRates<NN> rates;
+  rates.c_v = sp.nm.a4;
+  rates.c_a = sp.nm.c1 * sp.nm.a1;
+  for (int n = 0; n < NN; ++n) {
+    const std::size_t g = static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(n)]);
+    rates.v_pred[n] = trial.v_pred[g];
+    rates.a_pred[n] = trial.a_pred[g];
+    rates.w_pred[n] = trial.w_pred[g];
+    rates.wdot_pred[n] = trial.wdot_pred[g];
+  }
+  Vec ri = Vec::Zero();
+  el.inertia(topo.inertia[static_cast<std::size_t>(e.rod)], t, rates, ri, kp);
+  for (int i = 0; i < kDofs; ++i) a.inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
+  r += ri;
+  const Eigen::MatrixXd& cd = trial.damping[index];
+  if (cd.size() == 0) return;
+  const Eigen::Map<const Mat> c(cd.data());
+  // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8);
+  // d v / d q is block diagonal: a4 I on translations, D_n = a4 Q - skew(w) Xi on rotations
+  Vec vel;
+  for (int n = 0; n < NN; ++n) {
+    const int g = e.nodes[static_cast<std::size_t>(n)];
+    vel.template segment<3>(6 * n) = as.trial_velocity(sp, g);
+    vel.template segment<3>(6 * n + 3) = as.trial_angular_velocity(sp, g);
+  }
+  const Vec fd = c * vel;
+  for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
+  r += fd;
+  if (kp == nullptr) return;
+  for (int n = 0; n < NN; ++n) {
+    const Vector3d da = t.dalpha[n];
+    const Matrix3d dn = sp.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
+    kp->template middleCols<3>(6 * n) += sp.nm.a4 * c.template middleCols<3>(6 * n);
+    kp->template middleCols<3>(6 * n + 3).noalias() += c.template middleCols<3>(6 * n + 3) * dn;
+  }
+}
 
 // One element: residual into a.residual (inertia also into `inertial`, Rayleigh into
 // a.damping_force), tangent into its precomputed slots of a.k, strain energy into
 // a.element_energy. Writes only entries of its own equation nodes, so the elements of one colour
 // run concurrently and every sum is formed in the same order whatever the thread count.
 template <int NN>
-void assemble_element(const Model::Impl& m, const SolveSpace& sp, std::size_t index, Assembly& a) {
+void assemble_element(const Assembler& as, const SolveSpace& sp, std::size_t index, const RodElement<NN>& el,
+                      Assembly& a) {
   using Vec = typename RodElement<NN>::Vec;
   using Mat = typename RodElement<NN>::Mat;
   constexpr int kDofs = 6 * NN;
-  const ElementRef& e = m.elements[index];
-  const RodElement<NN>* el = nullptr;
-  if constexpr (NN == 2)
-    el = &m.el2[static_cast<std::size_t>(e.index)];
-  else
-    el = &m.el3[static_cast<std::size_t>(e.index)];
-  const ElementTrial<NN> t = make_trial<NN>(m, e);
-  const auto eqs = element_equations<NN>(m, e);
-  const std::size_t rod = static_cast<std::size_t>(e.rod);
+  const Topology& topo = as.topology();
+  const ElementRef& e = topo.elements[index];
+  const ElementTrial<NN> t = element_trial<NN>(topo, as.state(), as.trial(), e);
+  const auto eqs = element_equations<NN>(topo, e);
   Vec r = Vec::Zero();
   Mat k = Mat::Zero();
   Mat* kp = a.with_tangent ? &k : nullptr;
-  a.element_energy[index] = el->internal(*m.section[rod], t, r, kp);
-  if (m.dynamic) {
-    ElementRates<NN> rates;
-    rates.c_v = sp.nm.a4;
-    rates.c_a = sp.nm.c1 * sp.nm.a1;
-    for (int n = 0; n < NN; ++n) {
-      const std::size_t g = static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(n)]);
-      rates.v_pred[n] = m.v_pred[g];
-      rates.a_pred[n] = m.a_pred[g];
-      rates.w_pred[n] = m.w_pred[g];
-      rates.wdot_pred[n] = m.wdot_pred[g];
-    }
-    Vec ri = Vec::Zero();
-    el->inertia(m.inertia[rod], t, rates, ri, kp);
-    for (int i = 0; i < kDofs; ++i) a.inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
-    r += ri;
-    const Eigen::MatrixXd& cd = m.damping[index];
-    if (cd.size() > 0) {
-      const Eigen::Map<const Mat> c(cd.data());
-      // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8);
-      // d v / d q is block diagonal: a4 I on translations, D_n = a4 Q - skew(w) Xi on rotations
-      Vec vel;
-      for (int n = 0; n < NN; ++n) {
-        const int g = e.nodes[static_cast<std::size_t>(n)];
-        vel.template segment<3>(6 * n) = m.trial_velocity(sp, g);
-        vel.template segment<3>(6 * n + 3) = m.trial_angular_velocity(sp, g);
-      }
-      const Vec fd = c * vel;
-      for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
-      r += fd;
-      if (kp != nullptr) {
-        for (int n = 0; n < NN; ++n) {
-          const Vector3d da = t.dalpha[n];
-          const Matrix3d dn = sp.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
-          k.template middleCols<3>(6 * n) += sp.nm.a4 * c.template middleCols<3>(6 * n);
-          k.template middleCols<3>(6 * n + 3).noalias() += c.template middleCols<3>(6 * n + 3) * dn;
-        }
-      }
-    }
-  }
+  a.element_energy[index] = el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
+  if (as.trial().dynamic) element_dynamics<NN>(as, sp, index, el, t, eqs, a, r, kp);
   for (int i = 0; i < kDofs; ++i) a.residual[eqs[static_cast<std::size_t>(i)]] += r[i];
-  if (kp == nullptr) return;
-  const int* slots = sp.element_slots.data() + sp.element_slot_offset[index];
-  double* values = a.k.valuePtr();
-  for (int j = 0; j < kDofs; ++j)
-    for (int i = 0; i < kDofs; ++i) {
-      const int s = slots[j * kDofs + i];
-      if (s >= 0) values[s] += k(i, j);
-    }
+  if (kp != nullptr) scatter(sp, index, k, a.k.valuePtr());
+}
+
+/// Geometry of a rod-rod contact pair at the trial state: end nodes, their positions, rod tips,
+/// far ends of the following elements (where not a tip), sum of the contact radii.
+struct PairGeometry {
+  std::array<int, 4> nodes{};
+  std::array<Vector3d, 4> x;
+  SegmentTips tips;
+  Vector3d n1 = Vector3d::Zero(), n2 = Vector3d::Zero();
+  double radius_sum = 0.0;
+  const Vector3d* next1() const { return tips.hi1 ? nullptr : &n1; }
+  const Vector3d* next2() const { return tips.hi2 ? nullptr : &n2; }
+};
+
+PairGeometry pair_geometry(const Topology& topo, const RodState& state, const StepTrial& trial,
+                           const std::array<int, 2>& pair) {
+  PairGeometry g;
+  const ElementRef& e1 = topo.elements[static_cast<std::size_t>(pair[0])];
+  const ElementRef& e2 = topo.elements[static_cast<std::size_t>(pair[1])];
+  g.nodes = {e1.nodes.front(), e1.nodes.back(), e2.nodes.front(), e2.nodes.back()};
+  const auto at = [&](int node) { return Vector3d(state.x[static_cast<std::size_t>(node)] + trial.du(topo, node)); };
+  for (std::size_t k = 0; k < 4; ++k) g.x[k] = at(g.nodes[k]);
+  const NodeRange r1 = topo.rod_range[static_cast<std::size_t>(e1.rod)], r2 = topo.rod_range[static_cast<std::size_t>(e2.rod)];
+  g.tips = {g.nodes[0] == r1.first, g.nodes[1] == r1.first + r1.count - 1, g.nodes[2] == r2.first,
+            g.nodes[3] == r2.first + r2.count - 1};
+  // far ends of the following elements of the rods (elements of a rod are consecutive)
+  if (!g.tips.hi1) g.n1 = at(topo.elements[static_cast<std::size_t>(pair[0] + 1)].nodes.back());
+  if (!g.tips.hi2) g.n2 = at(topo.elements[static_cast<std::size_t>(pair[1] + 1)].nodes.back());
+  g.radius_sum = topo.radius[static_cast<std::size_t>(g.nodes[0])] + topo.radius[static_cast<std::size_t>(g.nodes[2])];
+  return g;
 }
 
 }  // namespace
 
-ElementTrial<2> Model::Impl::trial2(const ElementRef& e) const { return make_trial<2>(*this, e); }
-ElementTrial<3> Model::Impl::trial3(const ElementRef& e) const { return make_trial<3>(*this, e); }
-
-void Model::Impl::build_element_pattern(SolveSpace& sp) const {
-  sp.numbering = FreeNumbering(sp.equation);
-  std::vector<std::vector<int>> rows(static_cast<std::size_t>(equation_nodes));
-  for (int n : sp.equation_nodes) rows[static_cast<std::size_t>(n)].push_back(n);
-  for (int i : sp.elements)
-    for (int a : elements[static_cast<std::size_t>(i)].nodes)
-      for (int b : elements[static_cast<std::size_t>(i)].nodes)
-        rows[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(b)])].push_back(dof_node[static_cast<std::size_t>(a)]);
-  sp.element_pattern = BlockPattern(sp.numbering, std::move(rows), sp.free_equations);
-  // value slot of every entry of every element matrix (column-major, as Eigen stores it)
-  sp.element_slot_offset.assign(elements.size(), -1);
-  sp.element_slots.clear();
-  for (int i : sp.elements) {
-    const ElementRef& e = elements[static_cast<std::size_t>(i)];
-    sp.element_slot_offset[static_cast<std::size_t>(i)] = static_cast<int>(sp.element_slots.size());
-    const int dofs = 6 * e.order;
-    for (int j = 0; j < dofs; ++j) {
-      const int cn = dof_node[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(j / 6)])];
-      for (int r = 0; r < dofs; ++r) {
-        const int rn = dof_node[static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(r / 6)])];
-        sp.element_slots.push_back(sp.element_pattern.slot(rn, r % 6, cn, j % 6));
-      }
-    }
-  }
-  // greedy colouring in element order: an element takes the lowest colour not used by any
-  // element sharing one of its equation nodes (2 colours for a chain of elements)
-  sp.element_colors.clear();
-  std::vector<std::vector<int>> node_colors(static_cast<std::size_t>(equation_nodes));
-  for (int i : sp.elements) {
-    const ElementRef& e = elements[static_cast<std::size_t>(i)];
-    std::vector<int> used;
-    for (int a : e.nodes) {
-      const auto& c = node_colors[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(a)])];
-      used.insert(used.end(), c.begin(), c.end());
-    }
-    int color = 0;
-    while (std::find(used.begin(), used.end(), color) != used.end()) ++color;
-    if (color == static_cast<int>(sp.element_colors.size())) sp.element_colors.emplace_back();
-    sp.element_colors[static_cast<std::size_t>(color)].push_back(i);
-    for (int a : e.nodes) node_colors[static_cast<std::size_t>(dof_node[static_cast<std::size_t>(a)])].push_back(color);
-  }
-}
-
-const SparseMatrix& Model::Impl::newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) {
-  key.clear();
-  for (const ExtraBlock& b : a.extra_blocks) key.emplace_back(b.row, b.col);
-  std::sort(key.begin(), key.end());
-  key.erase(std::unique(key.begin(), key.end()), key.end());
+const SparseMatrix& Assembler::newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) const {
+  key = extra_block_key(a.extra_blocks);
   if (key.empty()) return a.k;
   if (key != sp.extended.key) {
     std::vector<std::vector<int>> rows = sp.element_pattern.rows();
@@ -252,63 +234,81 @@ const SparseMatrix& Model::Impl::newton_matrix(SolveSpace& sp, Assembly& a, std:
   return k;
 }
 
-Vector3d Model::Impl::trial_velocity(const SolveSpace& sp, int node) const {
-  if (!dynamic) return Vector3d::Zero();
-  return sp.nm.a4 * du(node) + v_pred[static_cast<std::size_t>(node)];
+const SparseMatrix& Assembler::mass(SolveSpace& sp) const {
+  SparseMatrix& mass = sp.element_pattern.matrix();
+  double* values = mass.valuePtr();
+  std::fill(values, values + mass.nonZeros(), 0.0);
+  for (int i : sp.elements) {
+    const ElementRef& e = topo_.elements[static_cast<std::size_t>(i)];
+    const SectionInertia& in = topo_.inertia[static_cast<std::size_t>(e.rod)];
+    state_.with_element(e, [&](const auto& el) { scatter(sp, static_cast<std::size_t>(i), el.mass_matrix(in), values); });
+  }
+  return mass;
 }
 
-Vector3d Model::Impl::trial_angular_velocity(const SolveSpace& sp, int node) const {
-  if (!dynamic) return Vector3d::Zero();
-  const Vector3d da = dalpha(node);
-  return rotation_matrix(da) * (sp.nm.a4 * da + w_pred[static_cast<std::size_t>(node)]);
+void Assembler::form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>& damping) const {
+  for (int ei : sp.elements) {
+    const std::size_t i = static_cast<std::size_t>(ei);
+    const ElementRef& e = topo_.elements[i];
+    const RayleighDef& r = topo_.def.rods[static_cast<std::size_t>(e.rod)].rayleigh;
+    if (!trial_.dynamic || (r.alpha == 0.0 && r.beta == 0.0)) {
+      damping[i].resize(0, 0);
+      continue;
+    }
+    // C = alpha M0 + beta K_t at the committed state (re-formed every step: note §8 pitfall)
+    const RodSection& s = *topo_.section[static_cast<std::size_t>(e.rod)];
+    const SectionInertia& m = topo_.inertia[static_cast<std::size_t>(e.rod)];
+    state_.with_element(e, [&](const auto& el) {
+      using El = std::decay_t<decltype(el)>;
+      typename El::Vec rr = El::Vec::Zero();
+      typename El::Mat k = El::Mat::Zero();
+      el.internal(s, element_trial<El::kNodes>(topo_, state_, trial_, e), rr, &k);
+      damping[i] = r.beta * k;
+      if (r.alpha != 0.0) damping[i] += r.alpha * el.mass_matrix(m);
+    });
+  }
 }
 
-TrialState Model::Impl::trial_state(SolveSpace& sp, int iteration) const {
-  const std::size_t n = x.size();
+Vector3d Assembler::trial_velocity(const SolveSpace& sp, int node) const {
+  if (!trial_.dynamic) return Vector3d::Zero();
+  return sp.nm.a4 * trial_.du(topo_, node) + trial_.v_pred[static_cast<std::size_t>(node)];
+}
+
+Vector3d Assembler::trial_angular_velocity(const SolveSpace& sp, int node) const {
+  if (!trial_.dynamic) return Vector3d::Zero();
+  const Vector3d da = trial_.dalpha(topo_, node);
+  return rotation_matrix(da) * (sp.nm.a4 * da + trial_.w_pred[static_cast<std::size_t>(node)]);
+}
+
+TrialState Assembler::trial_state(SolveSpace& sp, int iteration) const {
+  const std::size_t n = state_.x.size();
   sp.trial_position.resize(n, Vector3d::Zero());
   sp.trial_velocity.resize(n, Vector3d::Zero());
   sp.trial_omega.resize(n, Vector3d::Zero());
   for (int i : sp.nodes) {
     const std::size_t k = static_cast<std::size_t>(i);
-    sp.trial_position[k] = x[k] + du(i);
+    sp.trial_position[k] = state_.x[k] + trial_.du(topo_, i);
     sp.trial_velocity[k] = trial_velocity(sp, i);
     sp.trial_omega[k] = trial_angular_velocity(sp, i);
   }
   TrialState s;
   s.time = sp.t_trial;
-  s.dt = dynamic ? sp.dt : 0.0;
-  s.velocity_factor = dynamic ? sp.nm.a4 : 0.0;
+  s.dt = trial_.dynamic ? sp.dt : 0.0;
+  s.velocity_factor = trial_.dynamic ? sp.nm.a4 : 0.0;
   s.iteration = iteration;
   s.position = &sp.trial_position;
   s.velocity = &sp.trial_velocity;
   s.angular_velocity = &sp.trial_omega;
-  s.contact_radius = &radius;
+  s.contact_radius = &topo_.radius;
   s.solving = sp.whole ? nullptr : &sp.solves;
   return s;
 }
 
-Model::Impl::PairGeometry Model::Impl::pair_geometry(const std::array<int, 2>& pair) const {
-  PairGeometry g;
-  const ElementRef& e1 = elements[static_cast<std::size_t>(pair[0])];
-  const ElementRef& e2 = elements[static_cast<std::size_t>(pair[1])];
-  g.nodes = {e1.nodes.front(), e1.nodes.back(), e2.nodes.front(), e2.nodes.back()};
-  const auto at = [&](int node) { return Vector3d(x[static_cast<std::size_t>(node)] + du(node)); };
-  for (std::size_t k = 0; k < 4; ++k) g.x[k] = at(g.nodes[k]);
-  const NodeRange r1 = rod_range[static_cast<std::size_t>(e1.rod)], r2 = rod_range[static_cast<std::size_t>(e2.rod)];
-  g.tips = {g.nodes[0] == r1.first, g.nodes[1] == r1.first + r1.count - 1, g.nodes[2] == r2.first,
-            g.nodes[3] == r2.first + r2.count - 1};
-  // far ends of the following elements of the rods (elements of a rod are consecutive)
-  if (!g.tips.hi1) g.n1 = at(elements[static_cast<std::size_t>(pair[0] + 1)].nodes.back());
-  if (!g.tips.hi2) g.n2 = at(elements[static_cast<std::size_t>(pair[1] + 1)].nodes.back());
-  g.radius_sum = radius[static_cast<std::size_t>(g.nodes[0])] + radius[static_cast<std::size_t>(g.nodes[2])];
-  return g;
-}
-
-int Model::Impl::recheck_contact_ownership(SolveSpace& sp) const {
+int Assembler::recheck_contact_ownership(SolveSpace& sp) const {
   int changed = 0;
   for (std::size_t k = 0; k < sp.contact_pairs.size(); ++k) {
     if (sp.pair_ownership[k] < 0) continue;  // not decided: the point contact was not needed
-    const PairGeometry g = pair_geometry(sp.contact_pairs[k]);
+    const PairGeometry g = pair_geometry(topo_, state_, trial_, sp.contact_pairs[k]);
     if (!(line_weight(g.x).v < 1.0)) continue;
     const SegmentGap s = closest_segment_gap(g.x, g.radius_sum, g.tips, g.next1(), g.next2());
     const signed char now = s.owned ? 1 : 0;
@@ -319,15 +319,15 @@ int Model::Impl::recheck_contact_ownership(SolveSpace& sp) const {
   return changed;
 }
 
-void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) {
-  const Eigen::Index n = dq.size();
+void Assembler::clear(const SolveSpace& sp, Assembly& a, bool with_tangent) const {
+  const Eigen::Index n = trial_.dq.size();
   if (a.residual.size() != n) {
     for (VectorXd* v : {&a.residual, &a.load, &a.extra_force, &a.damping_force, &a.inertial}) v->setZero(n);
-    a.element_energy.assign(elements.size(), 0.0);
-    a.element_contact_energy.assign(elements.size(), 0.0);
-    a.element_contact_power.assign(elements.size(), 0.0);
-    a.node_extra_energy.assign(x.size(), 0.0);
-    a.node_extra_power.assign(x.size(), 0.0);
+    a.element_energy.assign(topo_.elements.size(), 0.0);
+    a.element_contact_energy.assign(topo_.elements.size(), 0.0);
+    a.element_contact_power.assign(topo_.elements.size(), 0.0);
+    a.node_extra_energy.assign(state_.x.size(), 0.0);
+    a.node_extra_power.assign(state_.x.size(), 0.0);
   } else {
     for (int en : sp.equation_nodes)
       for (VectorXd* v : {&a.residual, &a.load, &a.extra_force, &a.damping_force, &a.inertial}) v->segment<6>(6 * en).setZero();
@@ -345,13 +345,13 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
   }
   a.extra_blocks.clear();
   a.contacts = 0;
+}
 
+void Assembler::add_elements(const SolveSpace& sp, Assembly& a) const {
   // colours in sequence, the elements of one colour in parallel (disjoint writes)
   const auto element = [&](int e) {
-    if (elements[static_cast<std::size_t>(e)].order == 2)
-      assemble_element<2>(*this, sp, static_cast<std::size_t>(e), a);
-    else
-      assemble_element<3>(*this, sp, static_cast<std::size_t>(e), a);
+    const std::size_t i = static_cast<std::size_t>(e);
+    state_.with_element(topo_.elements[i], [&](const auto& el) { assemble_element(*this, sp, i, el, a); });
   };
   const bool threads = omp_get_max_threads() > 1 && !omp_in_parallel();
   for (const std::vector<int>& color : sp.element_colors) {
@@ -363,86 +363,73 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
       for (int e : color) element(e);
     }
   }
+}
 
-  // the internal (and Rayleigh) part of R, for the references below
-  double internal_force = 0.0, internal_moment = 0.0;
-  for (int en : sp.equation_nodes) {
-    internal_force += (a.residual.segment<3>(6 * en) - a.inertial.segment<3>(6 * en)).squaredNorm();
-    internal_moment += (a.residual.segment<3>(6 * en + 3) - a.inertial.segment<3>(6 * en + 3)).squaredNorm();
-  }
-  internal_force = std::sqrt(internal_force);
-  internal_moment = std::sqrt(internal_moment);
-
+void Assembler::add_loads(const SolveSpace& sp, Assembly& a) const {
   // nodal loads: dead force, and fixed-axis moment m.dtheta = (Xi^T m).dalpha with stiffness -V(m)
   for (int l : sp.loads) {
-    const LoadDef& load = def.loads[static_cast<std::size_t>(l)];
-    const double h = dynamic ? evaluate(load.history, sp.t_trial) : sp.load_scale;
-    const int g = load_node[static_cast<std::size_t>(l)];
+    const LoadDef& load = topo_.def.loads[static_cast<std::size_t>(l)];
+    const double h = trial_.dynamic ? evaluate(load.history, sp.t_trial) : sp.load_scale;
+    const int g = topo_.load_node[static_cast<std::size_t>(l)];
     const Vector3d f = h * load.force, mo = h * load.moment;
-    a.residual.segment<3>(eq(g, 0)) -= f;
-    a.load.segment<3>(eq(g, 0)) += f;
+    a.residual.segment<3>(topo_.eq(g, 0)) -= f;
+    a.load.segment<3>(topo_.eq(g, 0)) += f;
     if (mo.squaredNorm() == 0.0) continue;
-    const Vector3d da = dalpha(g);
-    a.residual.segment<3>(eq(g, 3)) -= xi_matrix(da).transpose() * mo;
-    a.load.segment<3>(eq(g, 3)) += mo;
-    add_block(*this, sp, a, g, 3, g, 3, -v_matrix(da, mo));
+    const Vector3d da = trial_.dalpha(topo_, g);
+    a.residual.segment<3>(topo_.eq(g, 3)) -= xi_matrix(da).transpose() * mo;
+    a.load.segment<3>(topo_.eq(g, 3)) += mo;
+    add_block(topo_, sp, a, g, 3, g, 3, -v_matrix(da, mo));
   }
-  // gravity: consistent loads of rhoA g
-  if (def.gravity.squaredNorm() > 0.0) {
-    const double h = dynamic ? 1.0 : sp.load_scale;
-    for (int i : sp.elements) {
-      const ElementRef& e = elements[static_cast<std::size_t>(i)];
-      const Vector3d f = h * inertia[static_cast<std::size_t>(e.rod)].rhoA * def.gravity;
-      if (e.order == 2) {
-        const auto r = el2[static_cast<std::size_t>(e.index)].distributed_load(f);
-        const auto eqs = element_equations<2>(*this, e);
-        for (int k = 0; k < 12; ++k) {
-          a.load[eqs[static_cast<std::size_t>(k)]] += r[k];
-          a.residual[eqs[static_cast<std::size_t>(k)]] -= r[k];
-        }
-      } else {
-        const auto r = el3[static_cast<std::size_t>(e.index)].distributed_load(f);
-        const auto eqs = element_equations<3>(*this, e);
-        for (int k = 0; k < 18; ++k) {
-          a.load[eqs[static_cast<std::size_t>(k)]] += r[k];
-          a.residual[eqs[static_cast<std::size_t>(k)]] -= r[k];
-        }
-      }
-    }
-  }
+}
 
+void Assembler::add_gravity(const SolveSpace& sp, Assembly& a) const {
+  // consistent loads of rhoA g
+  if (topo_.def.gravity.squaredNorm() == 0.0) return;
+  const double h = trial_.dynamic ? 1.0 : sp.load_scale;
+  for (int i : sp.elements) {
+    const ElementRef& e = topo_.elements[static_cast<std::size_t>(i)];
+    const Vector3d f = h * topo_.inertia[static_cast<std::size_t>(e.rod)].rhoA * topo_.def.gravity;
+    state_.with_element(e, [&](const auto& el) {
+      constexpr int kNodes = std::decay_t<decltype(el)>::kNodes;
+      const auto r = el.distributed_load(f);
+      const auto eqs = element_equations<kNodes>(topo_, e);
+      for (int k = 0; k < 6 * kNodes; ++k) {
+        a.load[eqs[static_cast<std::size_t>(k)]] += r[k];
+        a.residual[eqs[static_cast<std::size_t>(k)]] -= r[k];
+      }
+    });
+  }
+}
+
+void Assembler::add_rod_contact(SolveSpace& sp, Assembly& a) const {
   // rod-rod contact (Sect. 3.2)
-  if (def.rod_rod.enabled) {
-    const double c_v = dynamic ? sp.nm.a4 : 0.0;
-    const double c_n = dynamic ? def.rod_rod.damping : 0.0;
-    for (std::size_t k = 0; k < sp.contact_pairs.size(); ++k) {
-      const std::array<int, 2>& pair = sp.contact_pairs[k];
-      const PairGeometry g = pair_geometry(pair);
-      const std::array<int, 4>& nd = g.nodes;
-      Vector12d xdot;
-      for (std::size_t l = 0; l < 4; ++l) xdot.segment<3>(static_cast<Eigen::Index>(3 * l)) = trial_velocity(sp, nd[l]);
-      // point contact (Eq. 19-22) blended into a line contact for nearly parallel elements; the
-      // node rule of the point contact stays as decided at the first iteration of the solve
-      const PairResponse p = rod_pair_contact(g.x, g.radius_sum, g.tips, g.next1(), g.next2(), xdot, def.rod_rod.penalty,
-                                              c_n, c_v, &sp.pair_ownership[k]);
-      if (!p.active) continue;
-      ++a.contacts;
-      a.element_contact_energy[static_cast<std::size_t>(pair[0])] += p.energy;
-      a.element_contact_power[static_cast<std::size_t>(pair[0])] += p.power;
-      for (std::size_t i = 0; i < 4; ++i) {
-        a.residual.segment<3>(eq(nd[i], 0)) += p.r.segment<3>(static_cast<Eigen::Index>(3 * i));
-        for (std::size_t j = 0; j < 4; ++j)
-          add_block(*this, sp, a, nd[i], 0, nd[j], 0, p.k.block<3, 3>(static_cast<Eigen::Index>(3 * i), static_cast<Eigen::Index>(3 * j)));
-      }
+  if (!topo_.def.rod_rod.enabled) return;
+  const double c_v = trial_.dynamic ? sp.nm.a4 : 0.0;
+  const double c_n = trial_.dynamic ? topo_.def.rod_rod.damping : 0.0;
+  for (std::size_t k = 0; k < sp.contact_pairs.size(); ++k) {
+    const std::array<int, 2>& pair = sp.contact_pairs[k];
+    const PairGeometry g = pair_geometry(topo_, state_, trial_, pair);
+    const std::array<int, 4>& nd = g.nodes;
+    Vector12d xdot;
+    for (std::size_t l = 0; l < 4; ++l) xdot.segment<3>(static_cast<Eigen::Index>(3 * l)) = trial_velocity(sp, nd[l]);
+    // point contact (Eq. 19-22) blended into a line contact for nearly parallel elements; the
+    // node rule of the point contact stays as decided at the first iteration of the solve
+    const PairResponse p = rod_pair_contact(g.x, g.radius_sum, g.tips, g.next1(), g.next2(), xdot,
+                                            topo_.def.rod_rod.penalty, c_n, c_v, &sp.pair_ownership[k]);
+    if (!p.active) continue;
+    ++a.contacts;
+    a.element_contact_energy[static_cast<std::size_t>(pair[0])] += p.energy;
+    a.element_contact_power[static_cast<std::size_t>(pair[0])] += p.power;
+    for (std::size_t i = 0; i < 4; ++i) {
+      a.residual.segment<3>(topo_.eq(nd[i], 0)) += p.r.segment<3>(static_cast<Eigen::Index>(3 * i));
+      for (std::size_t j = 0; j < 4; ++j)
+        add_block(topo_, sp, a, nd[i], 0, nd[j], 0,
+                  p.k.block<3, 3>(static_cast<Eigen::Index>(3 * i), static_cast<Eigen::Index>(3 * j)));
     }
   }
+}
 
-  if (extra != nullptr) {
-    const TrialState s = trial_state(sp, iteration);
-    Sink sink(*this, sp, a);
-    extra->assemble(s, sink);
-  }
-
+void Assembler::set_references(const SolveSpace& sp, Assembly& a, double internal_force, double internal_moment) const {
   // references for the relative norms (§10): largest force-like part over all equations
   a.ref_force = internal_force;
   a.ref_moment = internal_moment;
@@ -455,6 +442,27 @@ void Model::Impl::assemble(SolveSpace& sp, Assembly& a, const ExternalContributi
     a.ref_force = std::max(a.ref_force, std::sqrt(f));
     a.ref_moment = std::max(a.ref_moment, std::sqrt(mo));
   }
+}
+
+void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
+                         bool with_tangent) const {
+  clear(sp, a, with_tangent);
+  add_elements(sp, a);
+  // the internal (and Rayleigh) part of R, for the references
+  double internal_force = 0.0, internal_moment = 0.0;
+  for (int en : sp.equation_nodes) {
+    internal_force += (a.residual.segment<3>(6 * en) - a.inertial.segment<3>(6 * en)).squaredNorm();
+    internal_moment += (a.residual.segment<3>(6 * en + 3) - a.inertial.segment<3>(6 * en + 3)).squaredNorm();
+  }
+  add_loads(sp, a);
+  add_gravity(sp, a);
+  add_rod_contact(sp, a);
+  if (extra != nullptr) {
+    const TrialState s = trial_state(sp, iteration);
+    Sink sink(topo_, trial_, sp, a);
+    extra->assemble(s, sink);
+  }
+  set_references(sp, a, std::sqrt(internal_force), std::sqrt(internal_moment));
 }
 
 }  // namespace giraffe

@@ -1,7 +1,7 @@
 // Rod element: strains (note §4), residual (§5), tangent (§6), inertia (§8), initial triad (§11).
-#include "giraffe/element.hpp"
+#include "element.hpp"
 
-#include "giraffe/rotation.hpp"
+#include "rotation.hpp"
 
 #include <cmath>
 

@@ -1,5 +1,5 @@
 // Load and motion histories: constant, ramp, triangle, table, sine.
-#include "giraffe/history.hpp"
+#include "history.hpp"
 
 #include <algorithm>
 #include <cmath>

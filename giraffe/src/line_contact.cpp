@@ -1,6 +1,6 @@
 // Line contact of nearly parallel rod elements blended with the point contact of Sect. 3.2
 // (see line_contact.hpp; Meier, Popp & Wall 2016 for the line-to-line idea).
-#include "giraffe/line_contact.hpp"
+#include "line_contact.hpp"
 
 #include <Eigen/Dense>
 

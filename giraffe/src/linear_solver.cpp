@@ -1,5 +1,5 @@
 // KLU and UMFPACK backends of SparseLu (see README of cases/ for the measured choice).
-#include "giraffe/linear_solver.hpp"
+#include "linear_solver.hpp"
 
 #include <suitesparse/klu.h>
 #include <suitesparse/umfpack.h>

@@ -1,5 +1,5 @@
 // Newmark and generalized-alpha constants (design note §8).
-#include "giraffe/newmark.hpp"
+#include "newmark.hpp"
 
 #include <stdexcept>
 

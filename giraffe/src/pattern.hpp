@@ -7,7 +7,7 @@
 //
 // Ownership: a BlockPattern owns its CSC arrays (an Eigen matrix whose values are scratch).
 
-#include "giraffe/linear_solver.hpp"
+#include "linear_solver.hpp"
 
 #include <array>
 #include <cstdint>

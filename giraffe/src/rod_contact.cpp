@@ -1,6 +1,6 @@
 // Rod-to-rod contact between two straight segments (Sect. 3.2, Eq. 19-22, Remark 1) and the
 // pinball broad phase.
-#include "giraffe/rod_contact.hpp"
+#include "rod_contact.hpp"
 
 #include <Eigen/Dense>
 

@@ -1,5 +1,5 @@
 // Rodrigues utilities that are not one-liners (design note §2, §7).
-#include "giraffe/rotation.hpp"
+#include "rotation.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Rod-rod contact (Sect. 3.2): FD check of the pair tangent (interior, tip-clamped, damped),
 // two crossing rods pressed together vs a hand calculation, a rod tip sliding over another.
 #include "giraffe/model.hpp"
-#include "giraffe/rod_contact.hpp"
+#include "rod_contact.hpp"
 #include "section_beam.hpp"
 
 #include <Eigen/Geometry>

@@ -1,9 +1,9 @@
 // Element tangents vs central finite differences of the residual, and residual vs energy
 // (design note §13 (4)): curved 3-node and straight 2-node elements at a random committed and
 // trial state, internal and inertia parts.
-#include "giraffe/element.hpp"
+#include "element.hpp"
 #include "giraffe/reference_geometry.hpp"
-#include "giraffe/rotation.hpp"
+#include "rotation.hpp"
 
 #include <catch2/catch.hpp>
 

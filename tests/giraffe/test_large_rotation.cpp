@@ -1,9 +1,9 @@
 // Rigid multi-turn rotation (zero internal force, design note §13 (3)), the 45-degree bend of
 // Bathe & Bolourchi (1979), gravity, welds, mesh-convergence rates of both element types.
-#include "giraffe/element.hpp"
+#include "element.hpp"
 #include "giraffe/model.hpp"
 #include "giraffe/reference_geometry.hpp"
-#include "giraffe/rotation.hpp"
+#include "rotation.hpp"
 
 #include <catch2/catch.hpp>
 

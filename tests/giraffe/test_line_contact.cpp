@@ -2,7 +2,7 @@
 // differences), continuity as the angle goes to zero, the penalty share of a uniform gap, the
 // regression of paper example 6.2 (coplanar parallel elements) and energy conservation of two
 // parallel cantilevers colliding without damping.
-#include "giraffe/line_contact.hpp"
+#include "line_contact.hpp"
 #include "giraffe/model.hpp"
 #include "section_beam.hpp"
 

@@ -1,6 +1,6 @@
 // The one rotation update retract(Lambda, Delta alpha) = Q(Delta alpha) Lambda kept orthonormal
 // (design note §7), used for the Gauss-point, mass-point and nodal triads.
-#include "giraffe/rotation.hpp"
+#include "rotation.hpp"
 
 #include <catch2/catch.hpp>
 

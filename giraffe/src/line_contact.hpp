@@ -9,7 +9,7 @@
 // blended with a smooth weight of the angle; the blended energy is differentiated exactly, so the
 // penalty stays conservative.
 
-#include "giraffe/rod_contact.hpp"
+#include "rod_contact.hpp"
 
 #include <array>
 

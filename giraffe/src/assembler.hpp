@@ -1,0 +1,57 @@
+#pragma once
+// Assembly of the residual R and tangent K of one Newton iteration of a solve space (assembly.cpp):
+// elements (internal, inertia, Rayleigh damping), nodal loads with the moment load stiffness
+// (note §5), gravity, rod-rod contact (Sect. 3.2) and the ExternalContribution hook; the Newton
+// matrix on the element pattern or its extension by extra blocks; the consistent mass M0.
+//
+// An Assembler reads the fixed Topology, the committed RodState and the StepTrial; it writes
+// only into the SolveSpace and Assembly it is given.
+
+#include "giraffe/external.hpp"
+#include "rod_state.hpp"
+#include "solve_space.hpp"
+#include "topology.hpp"
+
+#include <utility>
+#include <vector>
+
+namespace giraffe {
+
+class Assembler {
+ public:
+  Assembler(const Topology& topo, const RodState& state, const StepTrial& trial)
+      : topo_(topo), state_(state), trial_(trial) {}
+
+  void assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) const;
+  /// The Newton matrix of `a` (element pattern, or the extended pattern when a has extra blocks);
+  /// `key` receives the extra-block key.
+  const SparseMatrix& newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) const;
+  /// The consistent mass M0 on the space's free equations, in its element pattern's matrix.
+  const SparseMatrix& mass(SolveSpace& sp) const;
+  /// Rayleigh C_e = alpha M0 + beta K_t per element of the space at the committed state (note §8).
+  void form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>& damping) const;
+  /// The state handed to an ExternalContribution, filled for the nodes of `sp` (its buffers).
+  TrialState trial_state(SolveSpace& sp, int iteration) const;
+  Vector3d trial_velocity(const SolveSpace& sp, int node) const;
+  Vector3d trial_angular_velocity(const SolveSpace& sp, int node) const;
+  /// Re-evaluates the node rules of the decided pairs at the trial state, stores the new decisions
+  /// and returns how many changed for a penetrating pair.
+  int recheck_contact_ownership(SolveSpace& sp) const;
+
+  const Topology& topology() const { return topo_; }
+  const RodState& state() const { return state_; }
+  const StepTrial& trial() const { return trial_; }
+
+ private:
+  void clear(const SolveSpace& sp, Assembly& a, bool with_tangent) const;
+  void add_elements(const SolveSpace& sp, Assembly& a) const;
+  void add_loads(const SolveSpace& sp, Assembly& a) const;
+  void add_gravity(const SolveSpace& sp, Assembly& a) const;
+  void add_rod_contact(SolveSpace& sp, Assembly& a) const;
+  void set_references(const SolveSpace& sp, Assembly& a, double internal_force, double internal_moment) const;
+  const Topology& topo_;
+  const RodState& state_;
+  const StepTrial& trial_;
+};
+
+}  // namespace giraffe

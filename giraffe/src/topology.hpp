@@ -1,0 +1,77 @@
+#pragma once
+// The fixed description of a model, built once from its ModelDef (model_build.cpp): rods and
+// their sections, the element list, the numbering of nodes into equation nodes and free
+// equations, supports and loads, and the scales of the norm floors. Nothing here changes during
+// a run; the state that does lives in RodState (rod_state.hpp).
+
+#include "giraffe/model.hpp"
+#include "giraffe/section.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace giraffe {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+/// One element of either order, with its rod and global nodes.
+struct ElementRef {
+  int rod = 0;
+  int order = 2;      ///< node count: 2 or 3
+  int index = 0;      ///< into RodState::el2 / el3
+  std::vector<int> nodes;  ///< global nodes
+  double arc_start = 0.0, arc_end = 0.0;  ///< reference arc length (sum of chords) of its ends along the rod [m]
+};
+
+/// A supported node (support reaction entry).
+struct SupportEntry {
+  int rod = 0;
+  int node = 0;       ///< global
+  std::array<bool, 6> fix{};
+  const MotionDef* motion = nullptr;  ///< into Topology::def (the Topology is never moved: Model holds it by pointer)
+};
+
+struct Topology {
+  ModelDef def;
+  // --- rods, sections
+  std::vector<NodeRange> rod_range;
+  std::vector<std::unique_ptr<RodSection>> section;  ///< per rod
+  std::vector<SectionInertia> inertia;                ///< per rod
+  std::vector<double> rod_radius;
+  double model_size = 1.0;  ///< [m] bounding-box diagonal of the reference nodes (norm floors)
+  double max_axial_stiffness = 0.0;    ///< [N] largest EA (or GA) of the rods (round-off floor of R_u)
+  double max_bending_stiffness = 0.0;  ///< [N m^2] largest EI (or GJ) of the rods (round-off floor of R_alpha)
+  double min_element_length = 1e300;   ///< [m] shortest reference element chord length
+  double axial_transit_time = 1e300;   ///< [s] shortest node spacing over the axial wave speed sqrt(E / rho)
+  // --- elements and nodes (global) with their equations
+  std::vector<ElementRef> elements;
+  std::vector<Matrix3d> reference_triad;  ///< per node
+  std::vector<double> radius;             ///< contact radius per node
+  std::vector<int> dof_node;   ///< node -> equation node (welded nodes share one)
+  int equation_nodes = 0;
+  std::vector<int> equation;   ///< 6 * equation node + k -> free equation index, or -1 (fixed)
+  int free_equations = 0;
+  std::vector<std::array<int, 6>> prescribed_motion;  ///< per equation node: support index or -1
+  std::vector<SupportEntry> supports;
+  std::vector<int> load_node;  ///< LoadDef -> global node
+
+  int eq(int node, int k) const { return 6 * dof_node[static_cast<std::size_t>(node)] + k; }
+  std::size_t node_count() const { return radius.size(); }
+  std::vector<int> all_rods() const;
+  /// Absolute round-off floors of the residual norms (force [N], moment [N m]); see topology.cpp.
+  std::pair<double, double> roundoff_floors() const;
+  /// True when the rods marked in `in_rod` have no gravity, no active load over [t, t + horizon]
+  /// and no driven support (their motion is checked by RodState::at_rest).
+  bool rods_undriven(const std::vector<char>& in_rod, double t, double horizon) const;
+};
+
+/// Factor c of the round-off floors (see Topology::roundoff_floors).
+inline constexpr double kRoundoffFactor = 1e3;
+
+}  // namespace giraffe
