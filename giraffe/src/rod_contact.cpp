@@ -43,6 +43,89 @@ SegmentGap segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, cons
   return g.owned ? g : SegmentGap{};
 }
 
+namespace {
+
+// Closest points of two segments: element coordinates and whether each is held at an end.
+struct ClosestPoints {
+  double z1 = 0.0, z2 = 0.0;
+  bool fixed1 = false, fixed2 = false;
+};
+
+// Eq. 20: (c1 + z1 t1 - c2 - z2 t2).t1 = 0, (...).t2 = 0, over the closed segments [-1, 1]^2:
+// the line solution when it lies inside, otherwise the best of the four edges of the box (one
+// coordinate at an end, the other projected and clamped; |d|^2 is convex, so its minimum over
+// the box is on an edge). Coplanar rods need this: their lines meet outside the elements.
+ClosestPoints closest_points(const Vector3d& t1, const Vector3d& t2, const Vector3d& dc) {
+  const double a = t1.dot(t1), b = t1.dot(t2), c = t2.dot(t2);
+  const double det = a * c - b * b;
+  // (sin^2 of the angle below 1e-14: nearly parallel pairs take the line solution or the edges,
+  // whose closest point sits at the right end; only truly parallel ones emulate a middle point)
+  const bool parallel = !(det > 1e-14 * a * c);
+  ClosestPoints p;
+  bool inside = false;
+  if (!parallel) {
+    p.z1 = (b * dc.dot(t2) - c * dc.dot(t1)) / det;
+    p.z2 = (a * dc.dot(t2) - b * dc.dot(t1)) / det;
+    inside = std::abs(p.z1) <= 1.0 + kEndBand && std::abs(p.z2) <= 1.0 + kEndBand;
+  } else {
+    p.z2 = dc.dot(t2) / c;  // parallel: emulate a point at the middle of element 1
+    inside = std::abs(p.z2) <= 1.0 + kEndBand;
+    p.fixed1 = inside;
+  }
+  if (inside) {
+    // a closest point on an element end where the rod runs on straight (within the band) slides:
+    // it keeps the point-to-segment linearisation (its coordinate stays free)
+    p.z1 = std::clamp(p.z1, -1.0, 1.0);
+    p.z2 = std::clamp(p.z2, -1.0, 1.0);
+    return p;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int edge = 0; edge < 4; ++edge) {
+    ClosestPoints e;
+    if (edge < 2) {
+      e.z1 = edge == 0 ? -1.0 : 1.0;
+      e.fixed1 = true;
+      e.z2 = (dc + e.z1 * t1).dot(t2) / c;
+      e.fixed2 = std::abs(e.z2) > 1.0 + kEndBand;
+      e.z2 = std::clamp(e.z2, -1.0, 1.0);
+    } else {
+      e.z2 = edge == 2 ? -1.0 : 1.0;
+      e.fixed2 = true;
+      e.z1 = -(dc - e.z2 * t2).dot(t1) / a;
+      e.fixed1 = std::abs(e.z1) > 1.0 + kEndBand;
+      e.z1 = std::clamp(e.z1, -1.0, 1.0);
+    }
+    const double dist2 = (dc + e.z1 * t1 - e.z2 * t2).squaredNorm();
+    if (dist2 < best) {
+      best = dist2;
+      p = e;
+    }
+  }
+  return p;
+}
+
+// Node contacts count once (Remark 1 extended): a closest point at a lower end that is not a rod
+// tip belongs to the preceding element (as its upper end); one at a non-tip upper end is kept
+// only where the following element (far end next1 / next2, when given) does not come closer,
+// i.e. where that element's own closest point sits at its lower end and is dropped there. Both
+// tests use the same band kEndBand, so exactly one of the two elements reports a node contact.
+bool owns_node_contact(const ClosestPoints& p, const std::array<Vector3d, 4>& x, const Vector3d& d0,
+                       const SegmentTips& tips, const Vector3d* next1, const Vector3d* next2) {
+  bool owned = !((p.z1 <= -1.0 + kEndBand && !tips.lo1) || (p.z2 <= -1.0 + kEndBand && !tips.lo2));
+  if (owned && p.fixed1 && p.z1 >= 1.0 && !tips.hi1 && next1 != nullptr) {
+    const Vector3d e = *next1 - x[1];
+    // the next element's coordinate of this point is about -1 - 2 d0.e / |e|^2
+    if (-2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) owned = false;
+  }
+  if (owned && p.fixed2 && p.z2 >= 1.0 && !tips.hi2 && next2 != nullptr) {
+    const Vector3d e = *next2 - x[3];
+    if (2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) owned = false;
+  }
+  return owned;
+}
+
+}  // namespace
+
 SegmentGap closest_segment_gap(const std::array<Vector3d, 4>& x, double radius_sum, const SegmentTips& tips,
                                const Vector3d* next1, const Vector3d* next2) {
   SegmentGap out;
@@ -52,75 +135,10 @@ SegmentGap closest_segment_gap(const std::array<Vector3d, 4>& x, double radius_s
   const Vector3d c2 = 0.5 * (x[2] + x[3]);
   const double a = t1.dot(t1), b = t1.dot(t2), c = t2.dot(t2);
   const Vector3d dc = c1 - c2;
-  // Eq. 20: (c1 + z1 t1 - c2 - z2 t2).t1 = 0, (...).t2 = 0, over the closed segments [-1, 1]^2:
-  // the line solution when it lies inside, otherwise the best of the four edges of the box (one
-  // coordinate at an end, the other projected and clamped; |d|^2 is convex, so its minimum over
-  // the box is on an edge). Coplanar rods need this: their lines meet outside the elements.
-  const double det = a * c - b * b;
-  // (sin^2 of the angle below 1e-14: nearly parallel pairs take the line solution or the edges,
-  // whose closest point sits at the right end; only truly parallel ones emulate a middle point)
-  const bool parallel = !(det > 1e-14 * a * c);
-  double z1 = 0.0, z2 = 0.0;
-  bool fixed1 = false, fixed2 = false, inside = false;
-  if (!parallel) {
-    z1 = (b * dc.dot(t2) - c * dc.dot(t1)) / det;
-    z2 = (a * dc.dot(t2) - b * dc.dot(t1)) / det;
-    inside = std::abs(z1) <= 1.0 + kEndBand && std::abs(z2) <= 1.0 + kEndBand;
-  } else {
-    z2 = dc.dot(t2) / c;  // parallel: emulate a point at the middle of element 1
-    inside = std::abs(z2) <= 1.0 + kEndBand;
-    fixed1 = inside;
-  }
-  if (inside) {
-    // a closest point on an element end where the rod runs on straight (within the band) slides:
-    // it keeps the point-to-segment linearisation (its coordinate stays free)
-    z1 = std::clamp(z1, -1.0, 1.0);
-    z2 = std::clamp(z2, -1.0, 1.0);
-  } else {
-    double best = std::numeric_limits<double>::infinity();
-    for (int edge = 0; edge < 4; ++edge) {
-      double e1, e2;
-      bool f1 = false, f2 = false;
-      if (edge < 2) {
-        e1 = edge == 0 ? -1.0 : 1.0;
-        f1 = true;
-        e2 = (dc + e1 * t1).dot(t2) / c;
-        f2 = std::abs(e2) > 1.0 + kEndBand;
-        e2 = std::clamp(e2, -1.0, 1.0);
-      } else {
-        e2 = edge == 2 ? -1.0 : 1.0;
-        f2 = true;
-        e1 = -(dc - e2 * t2).dot(t1) / a;
-        f1 = std::abs(e1) > 1.0 + kEndBand;
-        e1 = std::clamp(e1, -1.0, 1.0);
-      }
-      const double dist2 = (dc + e1 * t1 - e2 * t2).squaredNorm();
-      if (dist2 < best) {
-        best = dist2;
-        z1 = e1;
-        z2 = e2;
-        fixed1 = f1;
-        fixed2 = f2;
-      }
-    }
-  }
-  // Node contacts count once (Remark 1 extended): a closest point at a lower end that is not a rod
-  // tip belongs to the preceding element (as its upper end); one at a non-tip upper end is kept
-  // only where the following element (far end next1 / next2, when given) does not come closer,
-  // i.e. where that element's own closest point sits at its lower end and is dropped there. Both
-  // tests use the same band kEndBand, so exactly one of the two elements reports a node contact.
-  bool owned = !((z1 <= -1.0 + kEndBand && !tips.lo1) || (z2 <= -1.0 + kEndBand && !tips.lo2));
+  const ClosestPoints p = closest_points(t1, t2, dc);
+  const double z1 = p.z1, z2 = p.z2;
   const Vector3d d0 = dc + z1 * t1 - z2 * t2;  // from the point on segment 2 to the one on 1
-  if (owned && fixed1 && z1 >= 1.0 && !tips.hi1 && next1 != nullptr) {
-    const Vector3d e = *next1 - x[1];
-    // the next element's coordinate of this point is about -1 - 2 d0.e / |e|^2
-    if (-2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) owned = false;
-  }
-  if (owned && fixed2 && z2 >= 1.0 && !tips.hi2 && next2 != nullptr) {
-    const Vector3d e = *next2 - x[3];
-    if (2.0 * d0.dot(e) / e.squaredNorm() > kEndBand) owned = false;
-  }
-  out.owned = owned;
+  out.owned = owns_node_contact(p, x, d0, tips, next1, next2);
   const Eigen::Matrix<double, 3, 12> gm = g_matrix(z1, z2);
   Vector12d xv;
   for (int k = 0; k < 4; ++k) xv.segment<3>(3 * k) = x[k];
@@ -137,13 +155,13 @@ SegmentGap closest_segment_gap(const std::array<Vector3d, 4>& x, double radius_s
   pxz.col(1) = -gm.transpose() * t2;
   pxz.col(1).segment<3>(6) += 0.5 * d;
   pxz.col(1).segment<3>(9) -= 0.5 * d;
-  if (!fixed1 && !fixed2) {
+  if (!p.fixed1 && !p.fixed2) {
     Eigen::Matrix2d pzz;
     pzz << a, -b, -b, c;
     h -= pxz * pzz.inverse() * pxz.transpose();
-  } else if (!fixed1) {
+  } else if (!p.fixed1) {
     h -= pxz.col(0) * pxz.col(0).transpose() / a;
-  } else if (!fixed2) {
+  } else if (!p.fixed2) {
     h -= pxz.col(1) * pxz.col(1).transpose() / c;
   }
   out.valid = true;

@@ -45,6 +45,24 @@ TEST_CASE("cantilever natural frequencies match Euler-Bernoulli", "[giraffe][dyn
   }
 }
 
+TEST_CASE("natural_frequencies leaves the model's state and its next steps unchanged", "[giraffe][dynamics]") {
+  // a loaded, damped, moving rod: the steps after the modal solve are bitwise those without it
+  ModelDef d = nylon_rod(4);
+  d.rods[0].rayleigh = {2.0, 1e-4};
+  d.loads.push_back({0, 8, Vector3d(0.5, 0.2, 0.0), Vector3d::Zero(), {}});
+  Model plain(d), probed(d);
+  for (Model* m : {&plain, &probed}) REQUIRE(m->step(1e-4).converged);
+  const std::vector<double> w = probed.natural_frequencies(2);
+  CHECK(w == probed.natural_frequencies(2));
+  for (int s = 0; s < 3; ++s)
+    for (Model* m : {&plain, &probed}) REQUIRE(m->step(1e-4).converged);
+  for (int n = 0; n < plain.node_count(); ++n) {
+    CHECK(plain.position(n) == probed.position(n));
+    CHECK(plain.velocity(n) == probed.velocity(n));
+  }
+  CHECK(plain.energies().dissipated == probed.energies().dissipated);
+}
+
 TEST_CASE("undamped free vibration conserves energy with trapezoidal Newmark", "[giraffe][dynamics]") {
   // design note §13: 8 x 3-node, EI = 1, EA = GA = 1e4, rhoA = 1, v(s) = 5 s^2 (0, 1, 0.6)
   ModelDef d;
