@@ -9,8 +9,6 @@ namespace giraffe {
 
 Model::Model(const ModelDef& def) : impl_(std::make_unique<Impl>(def)) {}
 Model::~Model() = default;
-Model::Model(Model&&) noexcept = default;
-Model& Model::operator=(Model&&) noexcept = default;
 
 double Model::time() const { return impl_->state.t; }
 double Model::axial_transit_time() const { return impl_->topo.axial_transit_time; }

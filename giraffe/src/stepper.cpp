@@ -49,19 +49,20 @@ class TouchProbe final : public ContributionSink {
   void mark(int node) { touched[static_cast<std::size_t>(node)] = 1; }
 };
 
-// Sums the counters of one solve into a status.
-void add_status(StepStatus& st, const StepStatus& part) {
-  st.substeps += part.substeps;
-  st.cuts += part.cuts;
-  st.full_newton_retries += part.full_newton_retries;
-  st.iterations += part.iterations;
-  st.factorizations += part.factorizations;
-  st.assembly_seconds += part.assembly_seconds;
-  st.factor_seconds += part.factor_seconds;
-  st.newton = part.newton;
-}
-
 }  // namespace
+
+void StepStatus::add(const StepStatus& part) {
+  substeps += part.substeps;
+  cuts += part.cuts;
+  full_newton_retries += part.full_newton_retries;
+  iterations += part.iterations;
+  solved_components += part.solved_components;
+  skipped_components += part.skipped_components;
+  factorizations += part.factorizations;
+  assembly_seconds += part.assembly_seconds;
+  factor_seconds += part.factor_seconds;
+  newton = part.newton;
+}
 
 void Model::Impl::size_predictors() {
   const std::size_t n = state.x.size();
@@ -348,7 +349,7 @@ StepStatus solve_components(Model::Impl& m, const std::vector<std::vector<int>>&
   }
   st.solved_components = count;
   for (std::size_t i = 0; i < work.size(); ++i) {
-    add_status(st, part[i]);
+    st.add(part[i]);
     m.merge(*work[i]);
     if (!ok[i] && st.message.empty()) st.message = part[i].message;
   }
@@ -395,7 +396,7 @@ StepStatus Model::solve_static(int increments, const ExternalContribution* extra
   st.converged = true;
   for (int k = 1; k <= increments && st.converged && h > 0.0; ++k) {
     const StepStatus inc = solve_static_to(k == increments ? 1.0 : start + k * h, extra);
-    add_status(st, inc);
+    st.add(inc);
     st.converged = inc.converged;
     st.message = inc.message;
   }

@@ -1,6 +1,7 @@
 // Rod-rod contact (Sect. 3.2): FD check of the pair tangent (interior, tip-clamped, damped),
 // two crossing rods pressed together vs a hand calculation, a rod tip sliding over another.
 #include "giraffe/model.hpp"
+#include "central_difference.hpp"
 #include "rod_contact.hpp"
 #include "section_beam.hpp"
 
@@ -17,30 +18,18 @@ using Eigen::Vector3d;
 namespace {
 
 Vector12d pair_residual(const Vector12d& xv, const Vector12d& xdot, const SegmentTips& tips, double c) {
-  std::array<Vector3d, 4> x;
-  for (int k = 0; k < 4; ++k) x[static_cast<std::size_t>(k)] = xv.segment<3>(3 * k);
-  return pair_response(segment_gap(x, 0.3, tips), xdot, 100.0, c, 7.0).r;
+  return pair_response(segment_gap(test::points(xv), 0.3, tips), xdot, 100.0, c, 7.0).r;
 }
 
+// FD check of the pair tangent, with v = c_v x + const along the difference (c_v = 7).
 void check_pair(const Vector12d& xv, const SegmentTips& tips, double c) {
-  std::array<Vector3d, 4> x;
-  for (int k = 0; k < 4; ++k) x[static_cast<std::size_t>(k)] = xv.segment<3>(3 * k);
-  Vector12d xdot;
-  for (int i = 0; i < 12; ++i) xdot[i] = 0.1 * std::sin(1.0 + i);
-  const SegmentGap g = segment_gap(x, 0.3, tips);
+  const Vector12d xdot = test::pair_velocity();
+  const SegmentGap g = segment_gap(test::points(xv), 0.3, tips);
   REQUIRE(g.valid);
   const PairResponse p = pair_response(g, xdot, 100.0, c, 7.0);
   REQUIRE(p.active);
-  Matrix12d kfd;
-  const double h = 1e-7;
-  for (int j = 0; j < 12; ++j) {
-    Vector12d a = xv, b = xv, va = xdot, vb = xdot;
-    a[j] += h;
-    b[j] -= h;
-    va[j] += 7.0 * h;  // v = c_v x + const
-    vb[j] -= 7.0 * h;
-    kfd.col(j) = (pair_residual(a, va, tips, c) - pair_residual(b, vb, tips, c)) / (2 * h);
-  }
+  const Matrix12d kfd = test::central_jacobian<12>(
+      xv, [&](const Vector12d& x) { return pair_residual(x, xdot + 7.0 * (x - xv), tips, c); }, 1e-7);
   CHECK((p.k - kfd).norm() / p.k.norm() < 1e-6);
 }
 
@@ -104,18 +93,14 @@ TEST_CASE("two crossing rods pressed together: contact force vs hand calculation
   d.rods.push_back(beam(Vector3d::Zero(), Vector3d(1, 0, 0), ei, r));
   d.rods[0].supports.push_back(SupportDef{});
   d.rods.push_back(beam(Vector3d(a, -0.5, 2 * r), Vector3d(a, 0.5, 2 * r), ei, r));
-  SupportDef all;
-  all.node = kAllNodes;
-  d.rods[1].supports.push_back(all);
+  d.rods[1].supports.push_back(test::all_nodes_held());
   d.loads.push_back({0, 16, Vector3d(0, 0, f), Vector3d::Zero(), {}});
   d.rod_rod = {true, eps, 0.0, true};
   Model m(d);
   const StepStatus st = m.solve_static(4);
   INFO(st.message);
   REQUIRE(st.converged);
-  double reaction = 0.0;  // contact force carried by B = sum of its support z-reactions
-  for (const SupportReaction& s : m.reactions())
-    if (s.rod == 1) reaction += s.values[2];
+  const double reaction = test::reaction_sum(m, 1, 2);  // contact force carried by B
   const double shear = 1.0 / (1e4 * ei);  // Timoshenko shear compliance per length (small)
   const double wf = f * a * a * (3 - a) / (6 * ei) + f * a * shear;
   const double wr = a * a * a / (3 * ei) + a * shear;
@@ -135,18 +120,14 @@ TEST_CASE("a rod tip slides over another rod (Remark 1)", "[giraffe][contact]") 
   clamp.motion = MotionDef{Vector3d(0.5, 0, 0), {}};
   d.rods[0].supports.push_back(clamp);
   d.rods.push_back(beam(Vector3d(-1, 0, 0), Vector3d(1, 0, 0), 0.1, r));
-  SupportDef all;
-  all.node = kAllNodes;
-  d.rods[1].supports.push_back(all);
+  d.rods[1].supports.push_back(test::all_nodes_held());
   d.rod_rod = {true, eps, 0.0, true};
   Model m(d);
   const double expected = delta / (1.0 / eps + 1.0 / 1e3);
   const StepStatus st = m.solve_static(5);
   INFO(st.message);
   REQUIRE(st.converged);
-  double fz = 0.0;
-  for (const SupportReaction& s : m.reactions())
-    if (s.rod == 1) fz += s.values[2];
+  const double fz = test::reaction_sum(m, 1, 2);
   CHECK(m.position(16).x() == Approx(0.5).margin(1e-6));
   CHECK(fz == Approx(expected).epsilon(0.01));
 }

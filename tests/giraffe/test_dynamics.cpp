@@ -2,6 +2,7 @@
 // Rayleigh calibration of the paper (Sect. 6.1, Fig. 9), prescribed sine motion.
 #include "giraffe/damping_calibration.hpp"
 #include "giraffe/model.hpp"
+#include "section_beam.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -66,14 +67,7 @@ TEST_CASE("natural_frequencies leaves the model's state and its next steps uncha
 TEST_CASE("undamped free vibration conserves energy with trapezoidal Newmark", "[giraffe][dynamics]") {
   // design note §13: 8 x 3-node, EI = 1, EA = GA = 1e4, rhoA = 1, v(s) = 5 s^2 (0, 1, 0.6)
   ModelDef d;
-  RodDef rod;
-  rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(1, 0, 0), 8, ElementType::quadratic);
-  SectionDef s;
-  s.EI1 = s.EI2 = s.GJ = 1.0;
-  s.EA = s.GA1 = s.GA2 = 1e4;
-  s.rhoA = 1.0;
-  s.rhoI1 = s.rhoI2 = 1e-3;
-  rod.section = s;
+  RodDef rod = test::section_beam(Vector3d::Zero(), Vector3d(1, 0, 0), 8, 1.0, 0.0, 1e-3);
   rod.supports.push_back(SupportDef{});
   d.rods.push_back(rod);
   Model m(d);

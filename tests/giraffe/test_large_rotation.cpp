@@ -2,6 +2,7 @@
 // Bathe & Bolourchi (1979), gravity, welds, mesh-convergence rates of both element types.
 #include "element.hpp"
 #include "giraffe/model.hpp"
+#include "section_beam.hpp"
 #include "giraffe/reference_geometry.hpp"
 #include "rotation.hpp"
 
@@ -79,15 +80,7 @@ namespace {
 
 ModelDef straight(int elements, ElementType type, double length) {
   ModelDef d;
-  RodDef rod;
-  rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(length, 0, 0), elements, type);
-  rod.element = type;
-  SectionDef s;
-  s.EI1 = s.EI2 = s.GJ = 1.0;
-  s.EA = s.GA1 = s.GA2 = 1e5;
-  s.rhoA = 1.0;
-  s.rhoI1 = s.rhoI2 = 1e-3;
-  rod.section = s;
+  RodDef rod = test::section_beam(Vector3d::Zero(), Vector3d(length, 0, 0), elements, 1.0, 0.0, 1e-3, type, 1e5);
   rod.supports.push_back(SupportDef{});
   d.rods.push_back(rod);
   return d;

@@ -4,6 +4,7 @@
 // parallel cantilevers colliding without damping.
 #include "line_contact.hpp"
 #include "giraffe/model.hpp"
+#include "central_difference.hpp"
 #include "section_beam.hpp"
 
 #include <Eigen/Geometry>
@@ -15,14 +16,9 @@
 
 using namespace giraffe;
 using Eigen::Vector3d;
+using test::points;
 
 namespace {
-
-std::array<Vector3d, 4> points(const Vector12d& xv) {
-  std::array<Vector3d, 4> x;
-  for (int k = 0; k < 4; ++k) x[static_cast<std::size_t>(k)] = xv.segment<3>(3 * k);
-  return x;
-}
 
 Vector12d stack(const std::array<Vector3d, 4>& x) {
   Vector12d v;
@@ -34,16 +30,9 @@ Vector12d stack(const std::array<Vector3d, 4>& x) {
 template <class F, class G>
 void check_scalar(const Vector12d& xv, F value, G analytic, double tol) {
   const Scalar12 s = analytic(xv);
-  Vector12d dfd;
-  Matrix12d hfd;
   const double h = 1e-6;
-  for (int j = 0; j < 12; ++j) {
-    Vector12d a = xv, b = xv;
-    a[j] += h;
-    b[j] -= h;
-    dfd[j] = (value(a) - value(b)) / (2 * h);
-    hfd.col(j) = (analytic(a).d - analytic(b).d) / (2 * h);
-  }
+  const Vector12d dfd = test::central_gradient(xv, value, h);
+  const Matrix12d hfd = test::central_jacobian<12>(xv, [&](const Vector12d& x) { return Vector12d(analytic(x).d); }, h);
   INFO("value " << s.v << " |d| " << s.d.norm() << " |h| " << s.h.norm());
   CHECK((s.d - dfd).norm() <= tol * std::max(1.0, s.d.norm()));
   CHECK((s.h - hfd).norm() <= tol * std::max(1.0, s.h.norm()));
@@ -56,22 +45,14 @@ PairResponse response(const Vector12d& xv, const Vector12d& xdot, double c) {
 
 // Residual = exact gradient of the energy (undamped) and tangent = derivative of the residual.
 void check_pair(const Vector12d& xv, double c) {
-  Vector12d xdot;
-  for (int i = 0; i < 12; ++i) xdot[i] = 0.1 * std::sin(1.0 + i);
+  const Vector12d xdot = test::pair_velocity();
   const PairResponse p = response(xv, xdot, c);
   REQUIRE(p.active);
-  Matrix12d kfd;
-  Vector12d rfd;
   const double h = 1e-7;
-  for (int j = 0; j < 12; ++j) {
-    Vector12d a = xv, b = xv, va = xdot, vb = xdot;
-    a[j] += h;
-    b[j] -= h;
-    va[j] += 7.0 * h;  // v = c_v x + const
-    vb[j] -= 7.0 * h;
-    kfd.col(j) = (response(a, va, c).r - response(b, vb, c).r) / (2 * h);
-    rfd[j] = (response(a, xdot, 0.0).energy - response(b, xdot, 0.0).energy) / (2 * h);
-  }
+  // v = c_v x + const along the difference (c_v = 7)
+  const Matrix12d kfd = test::central_jacobian<12>(
+      xv, [&](const Vector12d& x) { return Vector12d(response(x, xdot + 7.0 * (x - xv), c).r); }, h);
+  const Vector12d rfd = test::central_gradient(xv, [&](const Vector12d& x) { return response(x, xdot, 0.0).energy; }, h);
   INFO("energy " << p.energy << " |r| " << p.r.norm());
   CHECK((p.k - kfd).norm() / p.k.norm() < 1e-6);
   CHECK((response(xv, xdot, 0.0).r - rfd).norm() / rfd.norm() < 1e-6);
@@ -237,17 +218,13 @@ TEST_CASE("two parallel rods pressed together: line contact carries the penalty 
   d.rods[0].supports.push_back(lo);
   d.rods[0].supports.push_back(hi);
   d.rods.push_back(beam(Vector3d(-0.25, 0, 0), Vector3d(1.25, 0, 0), 12, 1e3, r));
-  SupportDef all;
-  all.node = kAllNodes;
-  d.rods[1].supports.push_back(all);
+  d.rods[1].supports.push_back(test::all_nodes_held());
   d.rod_rod = {true, eps, 0.0, true};
   Model m(d);
   const StepStatus st = m.solve_static(4);
   INFO(st.message);
   REQUIRE(st.converged);
-  double fz = 0.0;
-  for (const SupportReaction& s : m.reactions())
-    if (s.rod == 1) fz += s.values[2];
+  const double fz = test::reaction_sum(m, 1, 2);
   const double bow = std::abs(m.position(8).z() - (2 * r + gap0 - delta));
   INFO("B carries " << fz << " N, A bows by " << bow);
   CHECK(bow < 1e-3 * (delta - gap0));

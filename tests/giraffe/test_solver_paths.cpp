@@ -31,6 +31,19 @@ ModelDef skew_cantilever(int elements, double length) {
   return d;
 }
 
+// An unsupported rod of 10 quadratic elements, d = 5 mm, 0.4 m long along (1, 2, 3) off the origin.
+ModelDef skew_rod(const MaterialDef& material) {
+  ModelDef d;
+  d.materials.push_back(material);
+  RodDef rod;
+  rod.material = 0;
+  rod.diameter = 0.005;
+  const Vector3d start(0.1, -0.2, 0.3);
+  rod.nodes = straight_nodes(start, start + 0.4 * Vector3d(1, 2, 3).normalized(), 10, ElementType::quadratic);
+  d.rods.push_back(rod);
+  return d;
+}
+
 std::vector<Vector3d> run(const ModelDef& d, int steps, double dt, int* factorizations = nullptr, int* iterations = nullptr) {
   Model m(d);
   for (int s = 0; s < steps; ++s) {
@@ -162,15 +175,8 @@ TEST_CASE("ContributionSink::add_moment acts as a moment load with its stiffness
 }
 
 TEST_CASE("round-off acceptance: a clamped rod at rest and unloaded converges at once", "[giraffe][newton]") {
-  ModelDef d;
-  d.materials.push_back({"steel", 210e9, 0.3, 8000});
-  RodDef rod;
-  rod.material = 0;
-  rod.diameter = 0.005;
-  rod.nodes = straight_nodes(Vector3d(0.1, -0.2, 0.3), Vector3d(0.1, -0.2, 0.3) + 0.4 * Vector3d(1, 2, 3).normalized(), 10,
-                             ElementType::quadratic);
-  rod.supports.push_back(SupportDef{});
-  d.rods.push_back(rod);
+  ModelDef d = skew_rod({"steel", 210e9, 0.3, 8000});
+  d.rods[0].supports.push_back(SupportDef{});
   Model m(d);
   for (int k = 0; k < 10; ++k) {
     const StepStatus st = m.step(1e-4);
@@ -182,19 +188,12 @@ TEST_CASE("round-off acceptance: a clamped rod at rest and unloaded converges at
 }
 
 TEST_CASE("round-off acceptance: a free rod flying at constant velocity", "[giraffe][newton]") {
-  ModelDef d;
   // the paper's nylon rod; the velocity of a converged step carries the round-off of the positions
   // and of the residual floor (~ eps EA) amplified by 1 / dt, so the 1e-12 check uses dt = 1e-2
   // (1.9e-12 at dt = 1e-4, 1.2e-12 at 1e-3, 1.4e-13 at 1e-2)
-  d.materials.push_back({"nylon", 1e9, 0.45, 1300.0});
-  RodDef rod;
-  rod.material = 0;
-  rod.diameter = 0.005;
-  rod.nodes = straight_nodes(Vector3d(0.1, -0.2, 0.3), Vector3d(0.1, -0.2, 0.3) + 0.4 * Vector3d(1, 2, 3).normalized(), 10,
-                             ElementType::quadratic);
+  ModelDef d = skew_rod({"nylon", 1e9, 0.45, 1300.0});
   const Vector3d v0(1.5, -0.7, 2.0);
-  rod.initial_velocity = v0;
-  d.rods.push_back(rod);
+  d.rods[0].initial_velocity = v0;
   Model m(d);
   for (int k = 0; k < 10; ++k) {
     const StepStatus st = m.step(1e-2);

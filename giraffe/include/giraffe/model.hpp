@@ -47,6 +47,10 @@ struct StepStatus {
   double factor_seconds = 0.0;    ///< wall time in LU factorisation + solves over all attempts
   NewtonStatus newton;     ///< the last Newton solve
   std::string message;     ///< when !converged: step, time, step size and what diverged
+
+  /// Adds the counters and times of a later solve (`newton` becomes part's; converged and
+  /// message stay): the one way to total step statuses, over components, increments or a run.
+  void add(const StepStatus& part);
 };
 
 /// Energies [J]. Balance: kinetic + strain + contact = initial + external_work
@@ -79,11 +83,7 @@ class Model {
  public:
   /// Builds and validates; throws std::invalid_argument on a bad definition.
   explicit Model(const ModelDef& def);
-  ~Model();
-  Model(Model&&) noexcept;
-  Model& operator=(Model&&) noexcept;
-  Model(const Model&) = delete;
-  Model& operator=(const Model&) = delete;
+  ~Model();  ///< a Model is neither copied nor moved (no user needs either; hold it by unique_ptr)
 
   /// One dynamic (Newmark / generalized-alpha) step of size dt, cut back by halving down to
   /// SolverDef::min_dt. `extra` is evaluated at every Newton iteration.
