@@ -256,6 +256,26 @@ void RodElement<NN>::commit(const ElementTrial<NN>& t) {
 }
 
 template <int NN>
+typename RodElement<NN>::Frames RodElement<NN>::frames() const {
+  Frames f;
+  for (int g = 0; g < kGauss; ++g) {
+    f.lambda[g] = gauss_[g].lambda;
+    f.k[g] = gauss_[g].k;
+  }
+  for (int g = 0; g < kMassPoints; ++g) f.mass_lambda[g] = mass_[g].lambda;
+  return f;
+}
+
+template <int NN>
+void RodElement<NN>::set_frames(const Frames& f) {
+  for (int g = 0; g < kGauss; ++g) {
+    gauss_[g].lambda = f.lambda[g];
+    gauss_[g].k = f.k[g];
+  }
+  for (int g = 0; g < kMassPoints; ++g) mass_[g].lambda = f.mass_lambda[g];
+}
+
+template <int NN>
 double RodElement<NN>::triad_misalignment() const {
   double e = 0.0;
   for (const GaussPoint& gp : gauss_) e = std::max(e, (gp.gamma0 - Vector3d::UnitZ()).norm());

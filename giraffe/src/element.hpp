@@ -60,6 +60,16 @@ class RodElement {
   /// Accept the trial increments (note §7): Lambda_i <- Q(Delta alpha_g) Lambda_i, k_i <- k_{i+1}.
   void commit(const ElementTrial<NN>& t);
 
+  /// The committed frame state, all that commit changes (a checkpoint saves it): Lambda_i and
+  /// k_i per Gauss point, Lambda_i per mass point.
+  struct Frames {
+    std::array<Eigen::Matrix3d, kGauss> lambda;
+    std::array<Eigen::Vector3d, kGauss> k;
+    std::array<Eigen::Matrix3d, kMassPoints> mass_lambda;
+  };
+  Frames frames() const;
+  void set_frames(const Frames& f);
+
   /// max over Gauss points of |Gamma_0 - e3| (triad alignment check, note §12).
   double triad_misalignment() const;
 

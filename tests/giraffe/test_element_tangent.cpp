@@ -145,3 +145,20 @@ TEST_CASE("curved reference configuration is stress-free", "[giraffe][element]")
   CHECK(r.norm() < 1e-12);
   CHECK(el.triad_misalignment() < 0.05);
 }
+
+TEST_CASE("an element's committed frames carry its whole state", "[giraffe][element]") {
+  // an element given the frames of a committed one answers a trial exactly as that one does
+  std::mt19937 rng(11);
+  Fixture<3> f = make_fixture<3>(true);
+  RodElement<3> moved(f.xr, f.triads), fresh(f.xr, f.triads);
+  const ElementTrial<3> first = random_trial<3>(rng, f.xr, 0.3);
+  moved.commit(first);
+  fresh.set_frames(moved.frames());
+  std::array<Vector3d, 3> xi;
+  for (int a = 0; a < 3; ++a) xi[a] = f.xr[a] + first.du[a];
+  const ElementTrial<3> t = random_trial<3>(rng, xi, 0.4);
+  RodElement<3>::Vec r1 = RodElement<3>::Vec::Zero(), r2 = RodElement<3>::Vec::Zero();
+  CHECK(moved.internal(f.section, t, r1, nullptr) == fresh.internal(f.section, t, r2, nullptr));
+  CHECK(r1 == r2);
+  CHECK(moved.mass_matrix(f.mass) == fresh.mass_matrix(f.mass));
+}
