@@ -21,6 +21,7 @@ function(add_library_tests name)
 endfunction()
 
 add_library_tests(psy psy psy_io)
+target_include_directories(test_psy PRIVATE ${CMAKE_SOURCE_DIR}/psy/src)  # tests of internal laws
 add_library_tests(giraffe giraffe)
 # giraffe's tests also check its internals (element, rotation update, contact kernels: giraffe/src).
 target_include_directories(test_giraffe PRIVATE ${CMAKE_SOURCE_DIR}/giraffe/src)
@@ -46,6 +47,11 @@ set_tests_properties(cases_schema_and_parser PROPERTIES LABELS cli)
 add_test(NAME cli_study
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_study.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli_study PROPERTIES LABELS cli)
+
+# The README's two library examples, shown verbatim, built and run.
+add_test(NAME cli_examples
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(cli_examples PROPERTIES LABELS cli)
 
 # Seeded fuzzing: 2000 mutants of the shipped cases to --check, 40 short runs (tests/cli/fuzz_cases.py).
 add_test(NAME cli_fuzz_cases

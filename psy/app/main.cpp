@@ -37,13 +37,10 @@ class GranularSimulation final : public Simulation {
     for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
                              "energy/external_work", "energy/total"})
       file.add_series(name, {});
-    XdmfLayout layout;
-    layout.particles = world_.particles().size();
-    file.set_xdmf_layout(layout);
   }
 
   std::vector<StepLimit> step_limits() const override {
-    return granular_step_limits(world_.definition(), world_.dt());
+    return granular_step_limits(world_.definition(), world_.dt(), world_.impact_speed());
   }
 
   // Balance: kinetic + contact + dissipated - external_work stays at its initial value

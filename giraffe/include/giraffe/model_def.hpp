@@ -148,7 +148,7 @@ struct RodRodContactDef {
 };
 
 enum class Analysis { static_analysis, dynamic };  ///< "analysis": "static" | "dynamic"
-enum class LinearSolverType { klu, umfpack };      ///< "linear_solver" (measured: KLU, see README)
+enum class LinearSolverType { klu, umfpack };      ///< "linear_solver" (measured: KLU, giraffe/README.md)
 
 /// JSON: solver.newmark.{beta, gamma, rho_inf}. With rho_inf set, generalized-alpha
 /// (Chung & Hulbert 1993, in the Arnold & Bruls 2007 form); beta and gamma are then derived.
@@ -220,7 +220,6 @@ struct ModelDef {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero(); ///< "gravity" [m/s^2], load rhoA g per length
   RodRodContactDef rod_rod;  ///< "contact.rod_rod"
   SolverDef solver;          ///< "solver"
-  double dt = 0.0;           ///< "time.dt" [s] (used by hosts; Model::step takes dt explicitly)
 };
 
 }  // namespace giraffe

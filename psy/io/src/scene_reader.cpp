@@ -39,14 +39,14 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
         if (!dt->is_number()) dt->fail_expected("a positive number or \"auto\"");
         run.dt = dt->positive();
         if (run.dt < kSmallestStep)
-          dt->fail_expected("a step of at least 1e-280 s (README, \"Limits\")");
+          dt->fail_expected("a step of at least 1e-280 s (cases/README.md, \"Limits\")");
       }
     } else {
       run.dt_auto = true;
     }
     run.output_interval = time->positive_or("output_interval", run.end / 100.0);
     run.impact_velocity = time->positive_or("impact_velocity", 0.0);
-    // A run of fewer than 10 steps resolves nothing in time (README, "Limits").
+    // A run of fewer than 10 steps resolves nothing in time (cases/README.md, "Limits").
     if (!run.dt_auto && run.dt > run.end / 10.0)
       time->at("dt").fail_expected("a step of at most /time/end / 10 (a run of at least 10 steps)");
   }
@@ -263,7 +263,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
       // Generated here, at the edge, so that what follows (memory, overlaps, the solvers) sees
       // every grain, and a generator without room is named by its pointer.
       const GenerateDef g = read_generate(*gen, default_material, materials);
-      check_memory({generated_count_estimate(g), 0, 0}, gen->document().file(), gen->pointer(),
+      check_memory(grain_case_size(generated_count_estimate(g)), gen->document().file(), gen->pointer(),
                    "about " + std::to_string(generated_count_estimate(g)) + " generated grains");
       try {
         const std::vector<ParticleDef> extra = generate_particles(g);
