@@ -1,7 +1,7 @@
 // Rod element: strains (note §4), residual (§5), tangent (§6), inertia (§8), initial triad (§11).
-#include "giraffe/element.hpp"
+#include "element.hpp"
 
-#include "giraffe/rotation.hpp"
+#include "rotation.hpp"
 
 #include <cmath>
 
@@ -73,11 +73,6 @@ void reference_triad(const std::array<Matrix3d, NN>& triads, const Shape<NN>& s,
     dbeta += s.dn[a] * ba;
   }
   lambda = rotation_matrix(beta) * triads[0];
-}
-
-// Keeps a product of rotations orthonormal to round-off (one Newton step on Lambda^T Lambda = I).
-Matrix3d reorthonormalize(const Matrix3d& l) {
-  return 0.5 * l * (3.0 * Matrix3d::Identity() - l.transpose() * l);
 }
 
 }  // namespace
@@ -254,10 +249,30 @@ void RodElement<NN>::commit(const ElementTrial<NN>& t) {
     const Vector3d da = interpolate<NN>(gp.n, t.dalpha);
     const Vector3d dda = interpolate<NN>(gp.dn, t.dalpha);
     gp.k += gp.lambda.transpose() * (xi_matrix(da).transpose() * dda);
-    gp.lambda = reorthonormalize(rotation_matrix(da) * gp.lambda);
+    gp.lambda = retract(gp.lambda, da);
   }
   for (MassPoint& mp : mass_)
-    mp.lambda = reorthonormalize(rotation_matrix(interpolate<NN>(mp.n, t.dalpha)) * mp.lambda);
+    mp.lambda = retract(mp.lambda, interpolate<NN>(mp.n, t.dalpha));
+}
+
+template <int NN>
+typename RodElement<NN>::Frames RodElement<NN>::frames() const {
+  Frames f;
+  for (int g = 0; g < kGauss; ++g) {
+    f.lambda[g] = gauss_[g].lambda;
+    f.k[g] = gauss_[g].k;
+  }
+  for (int g = 0; g < kMassPoints; ++g) f.mass_lambda[g] = mass_[g].lambda;
+  return f;
+}
+
+template <int NN>
+void RodElement<NN>::set_frames(const Frames& f) {
+  for (int g = 0; g < kGauss; ++g) {
+    gauss_[g].lambda = f.lambda[g];
+    gauss_[g].k = f.k[g];
+  }
+  for (int g = 0; g < kMassPoints; ++g) mass_[g].lambda = f.mass_lambda[g];
 }
 
 template <int NN>

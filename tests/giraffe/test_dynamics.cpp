@@ -2,6 +2,7 @@
 // Rayleigh calibration of the paper (Sect. 6.1, Fig. 9), prescribed sine motion.
 #include "giraffe/damping_calibration.hpp"
 #include "giraffe/model.hpp"
+#include "section_beam.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -45,17 +46,28 @@ TEST_CASE("cantilever natural frequencies match Euler-Bernoulli", "[giraffe][dyn
   }
 }
 
+TEST_CASE("natural_frequencies leaves the model's state and its next steps unchanged", "[giraffe][dynamics]") {
+  // a loaded, damped, moving rod: the steps after the modal solve are bitwise those without it
+  ModelDef d = nylon_rod(4);
+  d.rods[0].rayleigh = {2.0, 1e-4};
+  d.loads.push_back({0, 8, Vector3d(0.5, 0.2, 0.0), Vector3d::Zero(), {}});
+  Model plain(d), probed(d);
+  for (Model* m : {&plain, &probed}) REQUIRE(m->step(1e-4).converged);
+  const std::vector<double> w = probed.natural_frequencies(2);
+  CHECK(w == probed.natural_frequencies(2));
+  for (int s = 0; s < 3; ++s)
+    for (Model* m : {&plain, &probed}) REQUIRE(m->step(1e-4).converged);
+  for (int n = 0; n < plain.node_count(); ++n) {
+    CHECK(plain.position(n) == probed.position(n));
+    CHECK(plain.velocity(n) == probed.velocity(n));
+  }
+  CHECK(plain.energies().dissipated == probed.energies().dissipated);
+}
+
 TEST_CASE("undamped free vibration conserves energy with trapezoidal Newmark", "[giraffe][dynamics]") {
   // design note §13: 8 x 3-node, EI = 1, EA = GA = 1e4, rhoA = 1, v(s) = 5 s^2 (0, 1, 0.6)
   ModelDef d;
-  RodDef rod;
-  rod.nodes = straight_nodes(Vector3d::Zero(), Vector3d(1, 0, 0), 8, ElementType::quadratic);
-  SectionDef s;
-  s.EI1 = s.EI2 = s.GJ = 1.0;
-  s.EA = s.GA1 = s.GA2 = 1e4;
-  s.rhoA = 1.0;
-  s.rhoI1 = s.rhoI2 = 1e-3;
-  rod.section = s;
+  RodDef rod = test::section_beam(Vector3d::Zero(), Vector3d(1, 0, 0), 8, 1.0, 0.0, 1e-3);
   rod.supports.push_back(SupportDef{});
   d.rods.push_back(rod);
   Model m(d);

@@ -10,9 +10,9 @@
 //      loads of the previous step), so the grains' end positions x(t1) are known before its
 //      loads are (the paper: "evaluated as a particle dynamics problem at the beginning of every
 //      time step ... function of the reactions supplied by the FEM model" at that point);
-//   3. per independent rod group (rod_groups.hpp), the grain-rod candidates come from psy's cell
-//      grid; a group with no candidate whose rods are all at rest (Model::rod_at_rest) is not
-//      solved; the others are solved by giraffe with the grains as prescribed points moving
+//   3. per independent rod group (giraffe/partition.hpp), the grain-rod candidates come from
+//      psy's cell grid; a group with no candidate whose rods are all at rest
+//      (Model::rod_at_rest) is not solved; the others are solved by giraffe with the grains as prescribed points moving
 //      linearly from x(t0) to x(t1) ("displacement-controlled"), fem_substeps Model::step calls
 //      of (t1 - t0) / fem_substeps;
 //   4. the opposite of the converged contact reactions on the rods, i.e. the pair forces on the
