@@ -52,6 +52,7 @@ add_custom_target(code_version ALL
           -P ${CMAKE_SOURCE_DIR}/scripts/code_version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/code_version.hpp)
 
+add_subdirectory(common)
 add_subdirectory(psy)
 add_subdirectory(giraffe)
 add_subdirectory(coupling)

@@ -2,7 +2,7 @@
 file(GLOB GIRAFFE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(giraffe STATIC ${GIRAFFE_SOURCES})
 target_include_directories(giraffe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(giraffe PUBLIC Eigen3::Eigen PRIVATE SuiteSparse::all OpenMP::OpenMP_CXX)
+target_link_libraries(giraffe PUBLIC common Eigen3::Eigen PRIVATE SuiteSparse::all OpenMP::OpenMP_CXX)
 
 add_executable(giraffe_exe app/main.cpp)
 set_target_properties(giraffe_exe PROPERTIES OUTPUT_NAME giraffe RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -3,7 +3,7 @@
 file(GLOB PSY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(psy STATIC ${PSY_SOURCES})
 target_include_directories(psy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(psy PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(psy PUBLIC common Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Safe here: psy never reads errno nor enables floating-point traps. They let the compiler
 # inline sqrt and turn selects of computed values into vector blends. No FMA contraction: the
 # contact kernel's clones for wider instruction sets (contact_batch.hpp) and the generic code

@@ -32,6 +32,9 @@ class GranularSimulation final : public Simulation {
     return grain_threads(available, world_.particles().size());
   }
 
+  void save_state(common::StateArchive& out) override { world_.save_state(out); }
+  void restore_state(const common::StateArchive& in) override { world_.restore_state(in); }
+
   void describe_output(ResultFile& file) const override {
     describe_particle_output(file, world_.particles());
     for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",

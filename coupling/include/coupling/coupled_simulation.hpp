@@ -109,6 +109,11 @@ class CoupledSimulation final : public psy::io::Simulation {
   std::vector<psy::StepLimit> step_limits() const override { return limits_; }
   std::optional<psy::io::EnergyLedger> energy_ledger(bool lower_bound) const override;  // none in statics
   void set_step_limits(std::vector<psy::StepLimit> limits) { limits_ = std::move(limits); }
+  // Restart checkpoint (checkpoint.cpp): psy's world, every rod group's model and last travel,
+  // the exchanged reactions with the two FEM steps the substep extrapolation reads, the
+  // grain-side ledger, the warnings given, the counters and the clock.
+  void save_state(common::StateArchive& out) override;
+  void restore_state(const common::StateArchive& in) override;
 
   // grain_contact false: grain_contact left at 0 (the costly sum over psy's pairs).
   SystemEnergy energy(bool grain_contact = true) const;

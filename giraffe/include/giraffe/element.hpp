@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <vector>
 
 namespace giraffe {
 
@@ -62,6 +63,12 @@ class RodElement {
 
   /// max over Gauss points of |Gamma_0 - e3| (triad alignment check, note §12).
   double triad_misalignment() const;
+
+  /// Restart checkpoint (checkpoint.cpp): the committed Gauss-point state (Lambda_i, k_i) and
+  /// the mass points' Lambda_i, kStateSize doubles appended to / read from `state`.
+  static constexpr int kStateSize = kGauss * 12 + kMassPoints * 9;
+  void save_state(std::vector<double>& state) const;
+  const double* restore_state(const double* state);
 
  private:
   struct GaussPoint {

@@ -6,6 +6,7 @@
 // start (mid-nodes of quadratic elements included). Welded nodes stay separate global nodes but
 // share their six equations.
 
+#include "common/state_archive.hpp"
 #include "giraffe/external.hpp"
 #include "giraffe/model_def.hpp"
 
@@ -138,6 +139,17 @@ class Model {
   /// configuration (tangent stiffness and consistent mass on the free DOFs, dense solve: meant
   /// for calibration-size models of up to a few thousand DOFs).
   std::vector<double> natural_frequencies(int count) const;
+
+  /// Restart checkpoint (checkpoint.cpp): nodal positions, triads, velocities, accelerations
+  /// and the Newmark hat terms; the elements' Gauss-point state; clock and step count; the
+  /// running Newton references (§10 floors); the rod-rod pairs in contact; the energy ledger
+  /// with the forces of its trapezoidal rule; the reactions. Saving also drops the solver caches
+  /// (solve spaces, patterns, factorisations), which cannot be saved: the run that saved and
+  /// one restored from the archive then both form a fresh factorisation at the next step and
+  /// do the same arithmetic. restore_state expects a Model built from the same definition
+  /// (std::invalid_argument on a mismatch).
+  void save_state(common::StateArchive& out);
+  void restore_state(const common::StateArchive& in);
 
   struct Impl;  ///< implementation detail (src/model_impl.hpp), not part of the API
 

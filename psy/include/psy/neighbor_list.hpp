@@ -11,8 +11,10 @@
 // sums over stored pair results run in a fixed order.
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
+#include "common/state_archive.hpp"
 #include "psy/cell_grid.hpp"
 #include "psy/vec.hpp"
 
@@ -56,6 +58,11 @@ class NeighborList {
   const std::vector<Vec3>& history() const { return history_; }
 
   const CellGrid& grid() const { return grid_; }
+
+  // The pairs, their histories and the build positions (psy/src/checkpoint.cpp); the cell grid
+  // is rebuilt at the next build, the incoming lists on demand.
+  void save_state(common::StateArchive& out, const std::string& prefix) const;
+  void restore_state(const common::StateArchive& in, const std::string& prefix, std::size_t particles);
 
  private:
   CellGrid grid_;

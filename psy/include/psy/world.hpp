@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "common/state_archive.hpp"
 #include "psy/contact_laws.hpp"
 #include "psy/neighbor_list.hpp"
 #include "psy/pair_properties.hpp"
@@ -53,6 +54,15 @@ class World {
   World& operator=(World&&) noexcept;
 
   void step();  // advance by dt()
+
+  // Restart checkpoint (checkpoint.cpp): what the next step reads beyond the definition:
+  // kinematics and loads, external loads, the Verlet list with its build positions, pair
+  // states and histories, the wall candidates with theirs, the energy ledger, time, step count
+  // and dt. restore_state expects a World built from the same definition (throws
+  // std::invalid_argument on a mismatch); the next step() then gives the same bits as in the
+  // saved run.
+  void save_state(common::StateArchive& out) const;
+  void restore_state(const common::StateArchive& in);
 
   double time() const { return time_; }
   double dt() const { return dt_; }

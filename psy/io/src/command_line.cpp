@@ -13,7 +13,8 @@ std::string version_text(const std::string& program) {
 }
 
 std::string usage_text(const std::string& program, const std::string& purpose) {
-  return "Usage: " + program + " [options] CASE.json\n" + purpose +
+  return "Usage: " + program + " [options] CASE.json\n       " + program +
+         " --restart RESULT.h5 [options] [CASE.json]\n" + purpose +
          "\n\nOptions:\n"
          "  -o, --output FILE    write the results to FILE (default: the case's /output/file,\n"
          "                       or CASE.h5 in the current directory); FILE.xmf beside it\n"
@@ -22,6 +23,9 @@ std::string usage_text(const std::string& program, const std::string& purpose) {
          "                       this is how step size, mesh and tolerances are swept)\n"
          "  --threads N          OpenMP threads (default: all cores where the work per step pays\n"
          "                       for them, else 1; the run prints its choice)\n"
+         "  --restart RESULT.h5  continue the run of RESULT.h5 from its last checkpoint, in that\n"
+         "                       file, bit-identically (the case: the one it records, or\n"
+         "                       CASE.json; --set /time/end=... runs it further)\n"
          "  --check              read, validate and set up the case (every check of a run), run nothing\n"
          "  --force              run past the limits on steps, frames and result-file size\n"
          "  --quiet              no progress line; errors and the final summary only\n"
@@ -52,6 +56,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       cl.quiet = true;
     } else if (a == "-o" || a == "--output") {
       cl.output = value_of(i, a);
+    } else if (a == "--restart") {
+      cl.restart = value_of(i, a);
     } else if (a == "--set") {
       cl.overrides.push_back(value_of(i, a));
     } else if (a == "--threads") {
@@ -69,7 +75,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       throw UsageError("one case file expected, found a second: " + a);
     }
   }
-  if (cl.case_file.empty() && !cl.help && !cl.version) throw UsageError("no case file given");
+  if (cl.case_file.empty() && cl.restart.empty() && !cl.help && !cl.version)
+    throw UsageError("no case file given");
+  if (!cl.restart.empty() && !cl.output.empty())
+    throw UsageError("--restart continues RESULT.h5 in place: -o cannot be given with it");
   return cl;
 }
 

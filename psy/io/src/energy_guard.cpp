@@ -48,6 +48,18 @@ std::optional<std::string> EnergyGuard::check(const EnergyLedger& e, long step, 
   return msg.str();
 }
 
+void EnergyGuard::save_state(common::StateArchive& out, const std::string& prefix) const {
+  out.put_integer(prefix + "started", started_ ? 1 : 0);
+  out.put_all(prefix + "reference", std::vector<double>{e0_, stored0_, work_max_, largest_growth_});
+}
+
+void EnergyGuard::restore_state(const common::StateArchive& in, const std::string& prefix) {
+  started_ = in.integer(prefix + "started") != 0;
+  std::vector<double> r;
+  in.get_all(prefix + "reference", r, 4);
+  e0_ = r[0], stored0_ = r[1], work_max_ = r[2], largest_growth_ = r[3];
+}
+
 std::string EnergyGuard::likely_cause() const {
   std::ostringstream o;
   o.precision(4);

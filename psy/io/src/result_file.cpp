@@ -1,5 +1,7 @@
 #include "psy/io/result_file.hpp"
 
+#include "hdf5_util.hpp"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -9,59 +11,13 @@
 
 namespace psy::io {
 
+using namespace detail;
+
+
 namespace {
 
-// The operating system's reason, when the failed HDF5 call set one (callers clear errno first).
-std::string os_reason() {
-  return errno ? std::string(": ") + std::strerror(errno) : std::string();
-}
-
-void check(herr_t status, const std::string& what) {
-  if (status < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
-}
-
-hid_t check_id(hid_t id, const std::string& what) {
-  if (id < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
-  return id;
-}
-
-// Link creation property list that creates missing intermediate groups.
-hid_t intermediate_groups() {
-  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-  H5Pset_create_intermediate_group(lcpl, 1);
-  return lcpl;
-}
-
-void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
-  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, std::max<std::size_t>(value.size(), 1));
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = check_id(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
-                              "creating attribute " + name);
-  check(H5Awrite(attr, type, value.empty() ? " " : value.c_str()), "writing attribute " + name);
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
-template <class T>
-void write_number_attribute(hid_t object, const std::string& name, hid_t type, T value) {
-  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = check_id(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
-                              "creating attribute " + name);
-  check(H5Awrite(attr, type, &value), "writing attribute " + name);
-  H5Aclose(attr);
-  H5Sclose(space);
-}
-
-}  // namespace
-
-ResultFile::ResultFile(const std::string& path)
-    : path_(path), lock_(path), partial_(path + ".partial") {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
+// The file access properties of a result file, written or continued.
+hid_t result_file_access() {
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   // Metadata reaches the disk only at our flushes, never by eviction in between, so the file
   // on disk always is the state of the last completed frame.
@@ -79,6 +35,15 @@ ResultFile::ResultFile(const std::string& path)
   // No file lock: ParaView, h5py and the scripts may read a running result (every flush leaves a
   // consistent file; a reader sees the frames up to the last one, /time telling how many).
   H5Pset_file_locking(fapl, false, true);
+  return fapl;
+}
+
+}  // namespace
+
+ResultFile::ResultFile(const std::string& path)
+    : path_(path), lock_(path), partial_(path + ".partial") {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
+  const hid_t fapl = result_file_access();
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_attr_phase_change(fcpl, 0, 0);
   errno = 0;
@@ -89,6 +54,40 @@ ResultFile::ResultFile(const std::string& path)
   if (file_ < 0)
     throw OutputError("cannot create the result file " + partial_ +
                       (err ? std::string(": ") + std::strerror(err) : std::string()));
+  add_series("time", {});
+}
+
+ResultFile::ResultFile(const std::string& path, ContinueRun)
+    : path_(path), lock_(path), renamed_(true) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = result_file_access();
+  errno = 0;
+  file_ = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
+  const int err = errno;
+  H5Pclose(fapl);
+  if (file_ < 0)
+    throw RestartError("--restart " + path_ + ": cannot open it as a result file" +
+                       (err ? std::string(": ") + std::strerror(err) : std::string()));
+  restart_ = read_checkpoint(file_);
+  if (!restart_)
+    throw RestartError("--restart " + path_ + ": the file holds no checkpoint (the run was killed "
+                       "before its first, or ran with /output/checkpoint_interval false)");
+  checkpoint_slot_ = restart_->slot;
+  frames_ = restart_->frames;
+  // /time of the frames kept (flushed after their data: at least restart_->frames long)
+  const hid_t id = check_id(H5Dopen2(file_, "time", H5P_DEFAULT), "opening /time");
+  const hid_t space = H5Dget_space(id);
+  const hssize_t stored = H5Sget_simple_extent_npoints(space);
+  H5Sclose(space);
+  if (stored < frames_) {
+    H5Dclose(id);
+    throw RestartError("--restart " + path_ + ": /time holds " + std::to_string(stored) +
+                       " frames, fewer than the checkpoint's " + std::to_string(frames_));
+  }
+  std::vector<double> all(static_cast<std::size_t>(stored));
+  if (stored > 0) check(H5Dread(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, all.data()), "reading /time");
+  H5Dclose(id);
+  times_.assign(all.begin(), all.begin() + frames_);
   add_series("time", {});
 }
 
@@ -120,6 +119,7 @@ void ResultFile::set_attribute(const std::string& name, const std::string& value
 
 void ResultFile::write_static(const std::string& dataset, const std::vector<hsize_t>& dims,
                               const double* data) {
+  if (restart_ && H5Lexists(file_, dataset.c_str(), H5P_DEFAULT) > 0) return;  // kept from the run
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   const hid_t lcpl = intermediate_groups();
   const hid_t id = check_id(H5Dcreate2(file_, dataset.c_str(), H5T_NATIVE_DOUBLE, space, lcpl,
@@ -132,6 +132,7 @@ void ResultFile::write_static(const std::string& dataset, const std::vector<hsiz
 
 void ResultFile::write_static(const std::string& dataset, const std::vector<hsize_t>& dims,
                               const long long* data) {
+  if (restart_ && H5Lexists(file_, dataset.c_str(), H5P_DEFAULT) > 0) return;
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   const hid_t lcpl = intermediate_groups();
   const hid_t id = check_id(H5Dcreate2(file_, dataset.c_str(), H5T_NATIVE_LLONG, space, lcpl,
@@ -147,6 +148,30 @@ void ResultFile::add_series(const std::string& dataset, const std::vector<hsize_
   Series s;
   s.frame_dims = frame_dims;
   s.frame_size = std::accumulate(frame_dims.begin(), frame_dims.end(), hsize_t{1}, std::multiplies<>());
+  if (restart_) {  // the series of the run continued, cut back to the checkpoint's frames
+    if (H5Lexists(file_, dataset.c_str(), H5P_DEFAULT) <= 0)
+      throw RestartError("--restart " + path_ + ": the file has no series /" + dataset +
+                         " (written for another case?)");
+    s.id = check_id(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), "opening " + dataset);
+    std::vector<hsize_t> dims{static_cast<hsize_t>(frames_)};
+    dims.insert(dims.end(), frame_dims.begin(), frame_dims.end());
+    const hid_t space = H5Dget_space(s.id);
+    std::vector<hsize_t> found(static_cast<std::size_t>(std::max(H5Sget_simple_extent_ndims(space), 0)));
+    H5Sget_simple_extent_dims(space, found.data(), nullptr);
+    H5Sclose(space);
+    if (found.size() != dims.size() || !std::equal(found.begin() + 1, found.end(), dims.begin() + 1) ||
+        found[0] < dims[0]) {
+      H5Dclose(s.id);
+      throw RestartError("--restart " + path_ + ": the series /" + dataset +
+                         " does not have the layout of this case");
+    }
+    check(H5Dset_extent(s.id, dims.data()), "cutting back " + dataset);
+    s.written = dataset == "time" ? static_cast<long>(times_.size()) : frames_;
+    Series& slot = series_[dataset];
+    if (slot.id >= 0) H5Dclose(slot.id);
+    slot = s;
+    return;
+  }
   std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk{1};
   for (hsize_t d : frame_dims) {
     dims.push_back(d);
@@ -175,6 +200,11 @@ void ResultFile::begin_frames() {
   write_number_attribute(file_, "steps", H5T_NATIVE_LONG, 0L);
   write_string_attribute(file_, "status", "running");
   check(H5Fflush(file_, H5F_SCOPE_LOCAL), "flushing the layout");
+  if (restart_) {  // continued in place: nothing to rename
+    appending_ = true;
+    write_xdmf_sidecar();
+    return;
+  }
   std::error_code ec;
   replaced_ = std::filesystem::exists(path_, ec);
   std::filesystem::rename(partial_, path_, ec);
@@ -249,6 +279,23 @@ void ResultFile::write_xdmf_sidecar() {
   std::error_code ec;
   std::filesystem::rename(tmp, xmf, ec);  // atomic: a reader never sees half a sidecar
   if (ec) throw OutputError("cannot rename " + tmp.string() + " to " + xmf.string() + ": " + ec.message());
+}
+
+void ResultFile::note_restart(const std::string& line) {
+  const std::string before = read_string_attribute(file_, "restarts");
+  write_string_attribute(file_, "restarts", before.empty() ? line : before + "\n" + line);
+}
+
+void ResultFile::write_checkpoint(common::StateArchive state, double time, long steps) {
+  flush_frames();  // the frames it belongs with are on disk first
+  Checkpoint c;
+  c.slot.assign(1, checkpoint_slot_ == "a" ? 'b' : 'a');  // the newest one stays valid meanwhile
+  c.time = time;
+  c.steps = steps;
+  c.frames = frames_;
+  c.state = std::move(state);
+  psy::io::write_checkpoint(file_, c);
+  checkpoint_slot_ = c.slot;
 }
 
 void ResultFile::finish(double wall_time, long steps, const std::string& status) {

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <optional>
+#include <sstream>
 
 #include <omp.h>
 
@@ -30,9 +32,23 @@ void record_cost(const Simulation& sim, ResultFile& file) {
   std::cout << "cost: " << cost << "\n";
 }
 
+// The loop's own state beside the simulation's: where the next frame and checkpoint fall (sums
+// of intervals, kept to the bit) and the energy guard's references.
+void write_checkpoint(Simulation& sim, const EnergyGuard& guard, double next_output,
+                      double next_checkpoint, ResultFile& file) {
+  common::StateArchive state, own;
+  sim.save_state(own);
+  state.merge(own, "sim/");
+  state.put("run/next_output", next_output);
+  state.put("run/next_checkpoint", next_checkpoint);
+  guard.save_state(state, "run/guard/");
+  file.write_checkpoint(std::move(state), sim.time(), sim.steps());
+}
+
 }  // namespace
 
-void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet) {
+void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet,
+                const common::StateArchive* resume) {
   const std::vector<StepLimit> limits = sim.step_limits();
   const std::optional<EnergyLedger> ledger = sim.energy_ledger(false);
   EnergyGuard guard(ledger ? run.energy_guard : 0.0, limits);
@@ -40,7 +56,15 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   if (!quiet && (!limits.empty() || ledger)) print_step_report(std::cerr, limits, guard);
   Progress progress(run.end, quiet);
   double next_output = run.output_interval;
-  write_frame(sim, file);
+  const bool checkpoints = run.checkpoint_interval > 0.0;
+  double next_checkpoint = run.checkpoint_interval;
+  if (resume) {
+    next_output = resume->real("next_output");
+    next_checkpoint = resume->real("next_checkpoint");
+    if (guard.active()) guard.restore_state(*resume, "guard/");
+  } else {
+    write_frame(sim, file);
+  }
   std::string status = "completed";
   try {
     while (sim.time() < run.end - 0.5 * sim.dt()) {
@@ -55,6 +79,10 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
       if (sim.time() >= next_output - 0.5 * sim.dt()) {
         write_frame(sim, file);
         while (next_output <= sim.time() + 0.5 * sim.dt()) next_output += run.output_interval;
+      }
+      if (checkpoints && sim.time() >= next_checkpoint - 0.5 * sim.dt()) {
+        while (next_checkpoint <= sim.time() + 0.5 * sim.dt()) next_checkpoint += run.checkpoint_interval;
+        write_checkpoint(sim, guard, next_output, next_checkpoint, file);
       }
       progress.update(sim.time(), sim.steps());
     }
@@ -72,6 +100,18 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   }
   file.finish(progress.elapsed(), sim.steps(), status);
   progress.finish(sim.steps(), file.path(), status);
+}
+
+std::string checkpoint_line(const RunDef& run) {
+  if (!(run.checkpoint_interval > 0.0))
+    return "checkpoints: none (/output/checkpoint_interval false, or a static analysis): the run "
+           "cannot be continued with --restart";
+  std::ostringstream o;
+  o.precision(6);
+  o << "checkpoints: every " << run.checkpoint_interval << " s of simulated time ("
+    << (run.checkpoint_auto ? "auto: /time/end / 10" : "/output/checkpoint_interval")
+    << "), in the result file; --restart RESULT.h5 continues from the last";
+  return o.str();
 }
 
 ThreadChoice grain_threads(int available, std::size_t grains) {
@@ -102,10 +142,18 @@ int run_program(int argc, const char* const* argv, const std::string& program,
   if (cl.threads > 0) omp_set_num_threads(cl.threads);
 
   try {
-    Document doc = Document::from_file(cl.case_file);
+    const bool restart = !cl.restart.empty();
+    StoredCase stored;
+    if (restart && cl.case_file.empty()) {  // the case as the result file records it
+      stored = read_stored_case(cl.restart);
+      cl.case_file = stored.case_file.empty() ? cl.restart : stored.case_file;
+    }
+    Document doc = stored.json.empty() ? Document::from_file(cl.case_file)
+                                       : Document::from_text(stored.json, cl.case_file);
     for (const std::string& o : cl.overrides) doc.apply_override(o);
     CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet, {}, {}};
     if (!cl.output.empty()) input.run.output_file = cl.output;
+    if (restart) input.run.output_file = cl.restart;
     std::unique_ptr<Simulation> sim = factory(input);
     doc.reject_unread_keys();
     const RunPlan plan = plan_run(input.run, sim->dt(), input.size, cl.force);
@@ -113,13 +161,29 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     if (!cl.quiet) {
       for (const std::string& w : input.warnings) std::cerr << program << ": warning: " << w << "\n";
       for (const std::string& n : plan.notes) std::cerr << program << ": " << n << "\n";
+      std::cerr << program << ": " << checkpoint_line(input.run) << "\n";
     }
     if (cl.check) {
       std::cout << cl.case_file << ": valid\n";
       return exit_ok;
     }
 
-    ResultFile file(input.run.output_file);
+    std::unique_ptr<ResultFile> opened =
+        restart ? std::make_unique<ResultFile>(input.run.output_file, ResultFile::ContinueRun{})
+                : std::make_unique<ResultFile>(input.run.output_file);
+    ResultFile& file = *opened;
+    std::optional<common::StateArchive> resume;
+    if (restart) {
+      const Checkpoint& c = file.restart_point();
+      sim->restore_state(c.state.under("sim/"));
+      resume = c.state.under("run/");
+      std::ostringstream line;
+      line.precision(17);
+      line << "continued from the checkpoint at t = " << c.time << " s (step " << c.steps << ", "
+           << c.frames << " frames kept) by " << code_version();
+      file.note_restart(line.str());
+      if (!cl.quiet) std::cerr << program << ": restart: " << line.str() << "\n";
+    }
     file.set_attribute("case", doc.json().dump(2));
     file.set_attribute("case_file", cl.case_file);
     file.set_attribute("code_version", code_version());
@@ -141,9 +205,12 @@ int run_program(int argc, const char* const* argv, const std::string& program,
       std::cerr << program << ": " << cl.case_file << " -> " << input.run.output_file
                 << " (open " << xmf.string() << " in ParaView)\n";
     }
-    run_to_end(*sim, input.run, file, cl.quiet);
+    run_to_end(*sim, input.run, file, cl.quiet, resume ? &*resume : nullptr);
     return exit_ok;
   } catch (const CaseError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return exit_bad_input;
+  } catch (const RestartError& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
     return exit_bad_input;
   } catch (const RunFailure& e) {

@@ -64,6 +64,23 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
       if (run.output_file.empty()) file->fail_expected("a file name");
     }
   }
+  // Ten checkpoints a run unless told otherwise: a killed run loses at most a tenth of its
+  // work, for a few state copies (README, "Restart").
+  run.checkpoint_auto = true;
+  if (auto output = root.find("output"))
+    if (auto every = output->find("checkpoint_interval")) {
+      if (every->is_string()) {
+        every->one_of({"auto"});
+      } else if (every->raw().is_boolean()) {
+        if (every->boolean()) every->fail_expected("a time [s], \"auto\" or false");
+        run.checkpoint_auto = false;
+      } else {
+        if (!every->is_number()) every->fail_expected("a time [s], \"auto\" or false");
+        run.checkpoint_interval = every->positive();
+        run.checkpoint_auto = false;
+      }
+    }
+  if (run.checkpoint_auto) run.checkpoint_interval = run.end / 10.0;
   return run;
 }
 

@@ -16,6 +16,7 @@ enum ExitStatus : int {
 struct CommandLine {
   std::string case_file;
   std::string output;                  // -o/--output; empty -> the case's /output/file
+  std::string restart;                 // --restart RESULT.h5: continue it from its last checkpoint
   std::vector<std::string> overrides;  // --set /json/pointer=value, in order
   int threads = 0;                     // --threads N; 0 -> Simulation::threads_that_pay
   bool quiet = false;                  // --quiet: no progress, only errors and the summary

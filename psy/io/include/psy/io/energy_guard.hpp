@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "common/state_archive.hpp"
 #include "psy/step_limits.hpp"
 
 namespace psy::io {
@@ -64,6 +65,9 @@ class EnergyGuard {
   // total may be a lower bound), else nothing.
   std::optional<std::string> check(const EnergyLedger& e, long step, double time);
   double largest_growth() const { return largest_growth_; }  // so far [-]
+  // Restart checkpoint: the reference state and the largest growth so far.
+  void save_state(common::StateArchive& out, const std::string& prefix) const;
+  void restore_state(const common::StateArchive& in, const std::string& prefix);
 
  private:
   std::string likely_cause() const;

@@ -8,13 +8,17 @@
 // The file is built under `<path>.partial` and renamed to `path` by begin_frames(), once its
 // layout and attributes are on disk: a run killed before that leaves any earlier file at `path`
 // untouched, and one killed after leaves a file that opens. A FileLock is held throughout.
+// Restart (checkpoint_file.hpp): write_checkpoint() keeps the state the next step needs; a
+// ResultFile opened with ContinueRun goes on in the same file from its newest checkpoint.
 #include <chrono>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <hdf5.h>
 
+#include "psy/io/checkpoint_file.hpp"
 #include "psy/io/file_lock.hpp"
 #include "psy/io/xdmf.hpp"
 
@@ -31,6 +35,12 @@ class ResultFile {
   // Takes the lock of `path` and creates `<path>.partial`; OutputError (with the operating
   // system's reason) when either fails.
   explicit ResultFile(const std::string& path);
+  // Continues the run in the existing result file `path` from its newest checkpoint
+  // (--restart): takes the lock and opens it; add_series then opens each series and cuts it
+  // back to the checkpoint's frames, write_static keeps what is there, begin_frames marks the
+  // run running again. RestartError when the file holds no checkpoint.
+  struct ContinueRun {};
+  ResultFile(const std::string& path, ContinueRun);
   ~ResultFile();
   ResultFile(const ResultFile&) = delete;
   ResultFile& operator=(const ResultFile&) = delete;
@@ -54,6 +64,14 @@ class ResultFile {
   // During frames: fill every series, then end_frame(time) (appends /time at the next flush).
   void append(const std::string& dataset, const double* data);
   void end_frame(double time);
+
+  // The checkpoint the run continues from (ContinueRun only).
+  const Checkpoint& restart_point() const { return *restart_; }
+  // Appends one line to the root attribute "restarts" (where each continued run came from).
+  void note_restart(const std::string& line);
+  // During frames: flushes every frame so far, then stores `state` as the newest checkpoint
+  // (checkpoint_file.hpp), taken after step `steps` at `time`.
+  void write_checkpoint(common::StateArchive state, double time, long steps);
 
   // Closes the file and stores wall_time [s], steps and status ("completed", "diverged", ...).
   void finish(double wall_time, long steps, const std::string& status);
@@ -80,6 +98,8 @@ class ResultFile {
   long frames_ = 0;
   bool appending_ = false;
   XdmfLayout layout_;
+  std::optional<Checkpoint> restart_;  // ContinueRun: the checkpoint continued from
+  std::string checkpoint_slot_;        // slot of the newest checkpoint ("": none yet)
   std::chrono::steady_clock::time_point last_flush_{};
 };
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/state_archive.hpp"
 #include "psy/io/energy_guard.hpp"
 #include "psy/io/json_input.hpp"
 #include "psy/io/result_file.hpp"
@@ -22,6 +23,9 @@ class RunFailure : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The line printed at the start of a run on its checkpoints (README, "Restart").
+std::string checkpoint_line(const RunDef& run);
 
 // How many OpenMP threads a run uses by default, and why (printed at the start of the run).
 struct ThreadChoice {
@@ -51,6 +55,12 @@ class Simulation {
   // The threads that pay for this run's work per step, of `available` (used when neither
   // --threads nor OMP_NUM_THREADS is given; results are bit-identical for any count).
   virtual ThreadChoice threads_that_pay(int available) const = 0;
+  // Restart checkpoint (README, "Restart"): the whole state the next advance() reads. Saving
+  // may drop solver caches that cannot be saved (giraffe's factorisations; both the saving and
+  // the restored run then start the next step without them), hence not const.
+  virtual void save_state(common::StateArchive& out) = 0;
+  // Into a simulation built from the same case; std::invalid_argument on a mismatch.
+  virtual void restore_state(const common::StateArchive& in) = 0;
   // What limits dt (printed before the first step, named by the energy guard); empty: nothing.
   virtual std::vector<StepLimit> step_limits() const { return {}; }
   // The energy ledger now (energy_guard.hpp); nothing: the run has none (static analyses).
@@ -80,7 +90,10 @@ using SimulationFactory = std::function<std::unique_ptr<Simulation>(CaseInput&)>
 int run_program(int argc, const char* const* argv, const std::string& program,
                 const std::string& purpose, const SimulationFactory& factory);
 
-// Advances `sim` to `end`, writing a frame at t = 0 and every `interval`.
-void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet);
+// Advances `sim` to `end`, writing a frame at t = 0 and every `interval`, and a checkpoint
+// every run.checkpoint_interval. `resume`: the time loop's part ("run/...") of the checkpoint
+// a restored `sim` continues from (its frames are in `file` already).
+void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet,
+                const common::StateArchive* resume = nullptr);
 
 }  // namespace psy::io

@@ -22,6 +22,10 @@ struct RunDef {
   double impact_velocity = 0.0;  // /time/impact_velocity [m/s]: v_rel of Eq. (37); 0 -> estimated
   bool has_time = false;         // /time was given (static rod analyses may leave it out)
   double energy_guard = kDefaultEnergyGuard;  // /solver/energy_guard (energy_guard.hpp); 0: off
+  // /output/checkpoint_interval [s] of simulated time between restart checkpoints; 0: none.
+  // Absent or "auto": end / 10 (checkpoint_auto), false: none.
+  double checkpoint_interval = 0.0;
+  bool checkpoint_auto = false;
 };
 
 // `description`, `output`, `/solver/energy_guard` and, when present, `time`. `case_path` gives the default output name.

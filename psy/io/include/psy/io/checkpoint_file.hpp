@@ -1,0 +1,46 @@
+#pragma once
+// Restart checkpoints in the result file (README, "Restart"):
+//   /checkpoint/a, /checkpoint/b   two slots, each one common::StateArchive: every entry a 1-D
+//                                  dataset (double, or int64 for counters, indices and flags)
+//                                  named by its archive name; attributes time [s], steps,
+//                                  frames (the frames written when it was taken)
+//   /checkpoint  attribute current: the slot of the newest complete checkpoint
+// A checkpoint is written into the other slot and named current only once it is on disk, so a
+// run killed while writing one keeps the one before.
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <hdf5.h>
+
+#include "common/state_archive.hpp"
+
+namespace psy::io {
+
+// A file given to --restart that cannot be continued (no checkpoint, not a result file):
+// exit status 2.
+class RestartError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Checkpoint {
+  common::StateArchive state;  // "sim/...": the Simulation's; "run/...": the time loop's
+  double time = 0.0;           // [s]
+  long steps = 0;
+  long frames = 0;             // frames of the result file it belongs with
+  std::string slot;            // "a" or "b"
+};
+
+// The newest checkpoint of an open result file; nothing when it holds none.
+std::optional<Checkpoint> read_checkpoint(hid_t file);
+// Writes `c` into slot c.slot (replacing what was there) and then names it current; flushes.
+void write_checkpoint(hid_t file, const Checkpoint& c);
+
+// The case as run (root attributes "case" and "case_file") of the result file at `path`.
+struct StoredCase {
+  std::string json, case_file;
+};
+StoredCase read_stored_case(const std::string& path);
+
+}  // namespace psy::io

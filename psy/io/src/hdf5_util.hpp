@@ -1,0 +1,87 @@
+#pragma once
+// Small HDF5 helpers of the result file (result_file.cpp, checkpoint_file.cpp); errors become
+// OutputError with the operating system's reason.
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+#include <hdf5.h>
+
+#include "psy/io/result_file.hpp"
+
+namespace psy::io::detail {
+
+// The operating system's reason, when the failed HDF5 call set one (callers clear errno first).
+inline std::string os_reason() {
+  return errno ? std::string(": ") + std::strerror(errno) : std::string();
+}
+
+inline void check(herr_t status, const std::string& what) {
+  if (status < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
+}
+
+inline hid_t check_id(hid_t id, const std::string& what) {
+  if (id < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
+  return id;
+}
+
+// Link creation property list that creates missing intermediate groups.
+inline hid_t intermediate_groups() {
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  return lcpl;
+}
+
+inline void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, std::max<std::size_t>(value.size(), 1));
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = check_id(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                              "creating attribute " + name);
+  check(H5Awrite(attr, type, value.empty() ? " " : value.c_str()), "writing attribute " + name);
+  H5Aclose(attr);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+template <class T>
+inline void write_number_attribute(hid_t object, const std::string& name, hid_t type, T value) {
+  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = check_id(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
+                              "creating attribute " + name);
+  check(H5Awrite(attr, type, &value), "writing attribute " + name);
+  H5Aclose(attr);
+  H5Sclose(space);
+}
+
+
+// A string attribute's value; empty when the object has no such attribute.
+inline std::string read_string_attribute(hid_t object, const std::string& name) {
+  if (H5Aexists(object, name.c_str()) <= 0) return {};
+  const hid_t attr = check_id(H5Aopen(object, name.c_str(), H5P_DEFAULT), "opening attribute " + name);
+  const hid_t type = H5Aget_type(attr);
+  std::string value;
+  if (H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
+    value.resize(H5Tget_size(type));
+    check(H5Aread(attr, type, value.data()), "reading attribute " + name);
+    value.resize(std::strlen(value.c_str()));  // fixed-size strings may be padded with NULs
+  }
+  H5Tclose(type);
+  H5Aclose(attr);
+  return value;
+}
+
+template <class T>
+inline T read_number_attribute(hid_t object, const std::string& name, hid_t type) {
+  T value{};
+  const hid_t attr = check_id(H5Aopen(object, name.c_str(), H5P_DEFAULT), "opening attribute " + name);
+  check(H5Aread(attr, type, &value), "reading attribute " + name);
+  H5Aclose(attr);
+  return value;
+}
+
+}  // namespace psy::io::detail

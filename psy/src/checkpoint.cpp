@@ -1,0 +1,118 @@
+// Restart checkpoints of psy (world.hpp, neighbor_list.hpp): the state a step reads that the
+// definition does not give, written into and read back from a common::StateArchive.
+#include <stdexcept>
+
+#include "psy/neighbor_list.hpp"
+#include "psy/world.hpp"
+
+namespace psy {
+
+namespace {
+
+std::invalid_argument mismatch(const std::string& what) {
+  return std::invalid_argument("the checkpoint does not belong to this case: " + what);
+}
+
+}  // namespace
+
+void NeighborList::save_state(common::StateArchive& out, const std::string& prefix) const {
+  out.put_integers(prefix + "first", i_);
+  out.put_integers(prefix + "second", j_);
+  out.put_integers(prefix + "row", row_);
+  out.put_all(prefix + "history", history_);
+  out.put_all(prefix + "build_positions", x_at_build_);
+  out.put(prefix + "skin", skin_);
+  out.put_integer(prefix + "builds", builds_);
+}
+
+void NeighborList::restore_state(const common::StateArchive& in, const std::string& prefix,
+                                 std::size_t particles) {
+  in.get_integers(prefix + "first", i_);
+  const long pairs = static_cast<long>(i_.size());
+  in.get_integers(prefix + "second", j_, pairs);
+  in.get_integers(prefix + "row", row_);
+  in.get_all(prefix + "history", history_, pairs);
+  in.get_all(prefix + "build_positions", x_at_build_);
+  if (!row_.empty() && row_.size() != particles + 1)
+    throw mismatch("its neighbour list has " + std::to_string(row_.size() - 1) + " rows for " +
+                   std::to_string(particles) + " particles");
+  for (std::size_t p = 0; p < i_.size(); ++p)
+    if (i_[p] >= particles || j_[p] >= particles) throw mismatch("a listed pair names no particle");
+  skin_ = in.real(prefix + "skin");
+  builds_ = static_cast<long>(in.integer(prefix + "builds"));
+  incoming_indexed_ = false;  // index_incoming() rebuilds them from the pairs
+}
+
+void World::save_state(common::StateArchive& out) const {
+  const ParticleStore& p = particles_;
+  out.put_all("position", p.position);
+  out.put_all("velocity", p.velocity);
+  out.put_all("angular_velocity", p.angular_velocity);
+  std::vector<Eigen::Vector4d> q(p.orientation.size());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = p.orientation[i].coeffs();
+  out.put_all("orientation", q);
+  out.put_all("force", p.force);  // of the previous step: the opening half-kick's
+  out.put_all("moment", p.moment);
+  out.put_all("external_force", external_force_);
+  out.put_all("external_moment", external_moment_);
+  out.put_integer("external_loads", external_loads_ ? 1 : 0);
+  neighbors_.save_state(out, "neighbors/");
+  out.put_integers("pair_state", pair_active_);
+  out.put_integers("wall/candidate_row", wall_candidate_row_);
+  out.put_integers("wall/candidates", wall_candidates_);
+  out.put_integers("wall/particles", wall_particles_);
+  out.put_all("wall/history", wall_history_);
+  out.put_integers("wall/touching", wall_touching_);
+  out.put("ledger/last_nonelastic_power", last_power_.nonelastic);
+  out.put("ledger/last_wall_power", last_power_.wall);
+  out.put("ledger/dissipated", dissipated_);
+  out.put("ledger/wall_work", wall_work_);
+  out.put("max_displacement2", max_displacement2_);
+  out.put("position_time", position_time_);
+  out.put("dt", dt_);
+  out.put("time", time_);
+  out.put_integer("steps", steps_);
+}
+
+void World::restore_state(const common::StateArchive& in) {
+  ParticleStore& p = particles_;
+  const long n = static_cast<long>(p.size());
+  if (in.real("dt") != dt_)
+    throw mismatch("its psy step " + std::to_string(in.real("dt")) + " s differs from the case's " +
+                   std::to_string(dt_) + " s");
+  in.get_all("position", p.position, n);
+  in.get_all("velocity", p.velocity, n);
+  in.get_all("angular_velocity", p.angular_velocity, n);
+  std::vector<Eigen::Vector4d> q;
+  in.get_all("orientation", q, n);
+  for (std::size_t i = 0; i < q.size(); ++i) p.orientation[i].coeffs() = q[i];
+  in.get_all("force", p.force, n);
+  in.get_all("moment", p.moment, n);
+  in.get_all("external_force", external_force_, n);
+  in.get_all("external_moment", external_moment_, n);
+  external_loads_ = in.integer("external_loads") != 0;
+  neighbors_.restore_state(in, "neighbors/", p.size());
+  in.get_integers("pair_state", pair_active_, static_cast<long>(neighbors_.size()));
+  in.get_integers("wall/candidate_row", wall_candidate_row_, n + 1);
+  in.get_integers("wall/candidates", wall_candidates_);
+  const long candidates = static_cast<long>(wall_candidates_.size());
+  in.get_integers("wall/particles", wall_particles_);
+  in.get_all("wall/history", wall_history_, candidates);
+  in.get_integers("wall/touching", wall_touching_, candidates);
+  for (std::uint16_t w : wall_candidates_)
+    if (w >= walls_.size()) throw mismatch("a wall candidate names no wall plane");
+  if (wall_candidate_row_.back() != wall_candidates_.size())
+    throw mismatch("its wall candidate rows do not end at the candidate count");
+  for (std::uint32_t i : wall_particles_)
+    if (i >= p.size()) throw mismatch("a wall particle names no particle");
+  last_power_.nonelastic = in.real("ledger/last_nonelastic_power");
+  last_power_.wall = in.real("ledger/last_wall_power");
+  dissipated_ = in.real("ledger/dissipated");
+  wall_work_ = in.real("ledger/wall_work");
+  max_displacement2_ = in.real("max_displacement2");
+  position_time_ = in.real("position_time");
+  time_ = in.real("time");
+  steps_ = static_cast<long>(in.integer("steps"));
+}
+
+}  // namespace psy
