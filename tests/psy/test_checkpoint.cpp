@@ -1,0 +1,87 @@
+// Restart checkpoints of psy::World: a world restored from another's archive takes the same
+// steps to the bit (README, "Restart"), with stick-slip histories on grain pairs and walls, a
+// moving wall and neighbour-list rebuilds in play; an archive of another scene is refused.
+#include "psy/world.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+
+#include "scene_helpers.hpp"
+
+using namespace psy;
+
+namespace {
+
+// A column of grains of two sizes poured onto a shaken floor, stick-slip friction everywhere.
+SceneDef shaken_column(int layers) {
+  SceneDef s;
+  s.materials.push_back(psy_test::material(1e7, 0.3, 2500));
+  s.gravity = Vec3(0, 0, -9.81);
+  for (int k = 0; k < layers; ++k)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const double r = (i + j + k) % 2 ? 0.010 : 0.008;
+        s.particles.push_back(psy_test::particle(Vec3(0.021 * i + 0.001 * k, 0.021 * j, 0.011 + 0.021 * k),
+                                                 Vec3(0.1 * (j - 1.5), 0.05 * i, 0), r));
+      }
+  WallDef floor = psy_test::floor_wall();
+  floor.motion.type = MotionDef::Type::sine;
+  floor.motion.amplitude = Vec3(0.001, 0, 0.0005);
+  floor.motion.frequency = 20;
+  s.walls.push_back(floor);
+  s.grain_grain.tangential = TangentialLaw::stick_slip;
+  s.grain_grain.friction = 0.4;
+  s.grain_grain.damping_ratio = 0.3;
+  s.grain_wall = s.grain_grain;
+  s.track_orientation = true;
+  s.dt = 2e-5;
+  return s;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("psy checkpoint: a restored world takes the same steps to the bit", "[checkpoint]") {
+  const SceneDef def = shaken_column(4);
+  World a(def);
+  for (int k = 0; k < 3000; ++k) a.step();
+  common::StateArchive state;
+  a.save_state(state);
+  World b(def);
+  b.restore_state(state);
+  const long builds = a.neighbors().builds();
+  for (int k = 0; k < 3000; ++k) {
+    a.step();
+    b.step();
+  }
+  CHECK(a.neighbors().builds() > builds);  // the list was rebuilt after the checkpoint
+  CHECK(a.pair_contacts() > 0);
+  CHECK(a.wall_contacts() > 0);
+  CHECK(a.steps() == b.steps());
+  CHECK(a.time() == b.time());
+  CHECK(same_bits(a.particles().position, b.particles().position));
+  CHECK(same_bits(a.particles().velocity, b.particles().velocity));
+  CHECK(same_bits(a.particles().angular_velocity, b.particles().angular_velocity));
+  CHECK(same_bits(a.particles().force, b.particles().force));
+  CHECK(same_bits(a.neighbors().history(), b.neighbors().history()));
+  CHECK(a.dissipated_energy() == b.dissipated_energy());
+  CHECK(a.wall_work() == b.wall_work());
+}
+
+TEST_CASE("psy checkpoint: an archive of another scene is refused", "[checkpoint]") {
+  World a(shaken_column(4));
+  a.step();
+  common::StateArchive state;
+  a.save_state(state);
+  World b(shaken_column(3));
+  CHECK_THROWS_AS(b.restore_state(state), std::invalid_argument);
+  SceneDef finer = shaken_column(4);
+  finer.dt = 1e-5;
+  World c(finer);
+  CHECK_THROWS_AS(c.restore_state(state), std::invalid_argument);
+}
