@@ -249,7 +249,7 @@ void ResultFile::end_frame(double time) {
   if (frames_ == 1 || now - last_flush_ >= std::chrono::seconds(1)) flush_frames();
 }
 
-void ResultFile::flush_frames() {
+void ResultFile::flush_frames(bool sidecar) {
   if (pending_times_.empty()) return;
   errno = 0;
   // Two flushes: the frames' data first, then /time, whose length is the number of complete
@@ -260,7 +260,7 @@ void ResultFile::flush_frames() {
   times_.insert(times_.end(), pending_times_.begin(), pending_times_.end());
   pending_times_.clear();
   last_flush_ = std::chrono::steady_clock::now();
-  write_xdmf_sidecar();  // lists the flushed frames only
+  if (sidecar) write_xdmf_sidecar();  // lists the flushed frames only
 }
 
 void ResultFile::write_xdmf_sidecar() {
@@ -287,7 +287,9 @@ void ResultFile::note_restart(const std::string& line) {
 }
 
 void ResultFile::write_checkpoint(common::StateArchive state, double time, long steps) {
-  flush_frames();  // the frames it belongs with are on disk first
+  // The frames it belongs with are on disk first; the sidecar (1.1 MB for 6.1's 400 frames,
+  // most of a checkpoint's cost) follows at the next flush, within a second.
+  flush_frames(false);
   Checkpoint c;
   c.slot.assign(1, checkpoint_slot_ == "a" ? 'b' : 'a');  // the newest one stays valid meanwhile
   c.time = time;

@@ -1,5 +1,6 @@
 #include "psy/io/run_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -102,6 +103,10 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   progress.finish(sim.steps(), file.path(), status);
 }
 
+double auto_checkpoint_interval(double end, double dt) {
+  return std::max(end / 10.0, 1000.0 * dt);
+}
+
 std::string checkpoint_line(const RunDef& run) {
   if (!(run.checkpoint_interval > 0.0))
     return "checkpoints: none (/output/checkpoint_interval false, or a static analysis): the run "
@@ -109,7 +114,8 @@ std::string checkpoint_line(const RunDef& run) {
   std::ostringstream o;
   o.precision(6);
   o << "checkpoints: every " << run.checkpoint_interval << " s of simulated time ("
-    << (run.checkpoint_auto ? "auto: /time/end / 10" : "/output/checkpoint_interval")
+    << (run.checkpoint_auto ? "auto: the larger of /time/end / 10 and 1000 steps"
+                            : "/output/checkpoint_interval")
     << "), in the result file; --restart RESULT.h5 continues from the last";
   return o.str();
 }
@@ -158,6 +164,8 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     doc.reject_unread_keys();
     const RunPlan plan = plan_run(input.run, sim->dt(), input.size, cl.force);
     input.run.output_interval = plan.output_interval;
+    if (input.run.checkpoint_auto)
+      input.run.checkpoint_interval = auto_checkpoint_interval(input.run.end, sim->dt());
     if (!cl.quiet) {
       for (const std::string& w : input.warnings) std::cerr << program << ": warning: " << w << "\n";
       for (const std::string& n : plan.notes) std::cerr << program << ": " << n << "\n";

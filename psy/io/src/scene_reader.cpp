@@ -64,8 +64,7 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
       if (run.output_file.empty()) file->fail_expected("a file name");
     }
   }
-  // Ten checkpoints a run unless told otherwise: a killed run loses at most a tenth of its
-  // work, for a few state copies (README, "Restart").
+  // "auto" unless told otherwise (the interval is set once dt is known: run_program).
   run.checkpoint_auto = true;
   if (auto output = root.find("output"))
     if (auto every = output->find("checkpoint_interval")) {
@@ -80,7 +79,6 @@ RunDef read_run(const JsonNode& root, const std::string& case_path) {
         run.checkpoint_auto = false;
       }
     }
-  if (run.checkpoint_auto) run.checkpoint_interval = run.end / 10.0;
   return run;
 }
 

@@ -84,7 +84,8 @@ class ResultFile {
     long written = 0;
   };
   void write_xdmf_sidecar();
-  void flush_frames();  // data, then the pending /time entries, then the sidecar
+  // data, then the pending /time entries, then (unless told not to) the sidecar
+  void flush_frames(bool sidecar = true);
   void close_all();
 
   std::string path_;

@@ -24,6 +24,10 @@ class RunFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// /output/checkpoint_interval "auto": the larger of end / 10 (a killed run loses at most a
+// tenth of its work) and 1000 steps (a checkpoint costs about a step or two: a state copy and,
+// for rods, a fresh factorisation; README, "Restart").
+double auto_checkpoint_interval(double end, double dt);
 // The line printed at the start of a run on its checkpoints (README, "Restart").
 std::string checkpoint_line(const RunDef& run);
 

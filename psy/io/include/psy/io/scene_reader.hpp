@@ -23,7 +23,7 @@ struct RunDef {
   bool has_time = false;         // /time was given (static rod analyses may leave it out)
   double energy_guard = kDefaultEnergyGuard;  // /solver/energy_guard (energy_guard.hpp); 0: off
   // /output/checkpoint_interval [s] of simulated time between restart checkpoints; 0: none.
-  // Absent or "auto": end / 10 (checkpoint_auto), false: none.
+  // Absent or "auto" (checkpoint_auto): auto_checkpoint_interval(), false: none.
   double checkpoint_interval = 0.0;
   bool checkpoint_auto = false;
 };
