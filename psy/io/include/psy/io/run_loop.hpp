@@ -25,8 +25,8 @@ class RunFailure : public std::runtime_error {
 };
 
 // /output/checkpoint_interval "auto": the larger of end / 10 (a killed run loses at most a
-// tenth of its work) and 1000 steps (a checkpoint costs about a step or two: a state copy and,
-// for rods, a fresh factorisation; README, "Restart").
+// tenth of its work) and 1000 steps (a checkpoint costs 5 to 40 steps' worth: a state copy,
+// HDF5 metadata and, for rods, a fresh factorisation; README, "Restart").
 double auto_checkpoint_interval(double end, double dt);
 // The line printed at the start of a run on its checkpoints (README, "Restart").
 std::string checkpoint_line(const RunDef& run);
