@@ -16,8 +16,9 @@ double Progress::elapsed() const {
 std::string Progress::line(double time, long steps) const {
   const double wall = elapsed();
   const double fraction = end_ > 0.0 ? std::min(1.0, time / end_) : 1.0;
-  const double rate = wall > 0.0 ? steps / wall : 0.0;
-  const double eta = fraction > 0.0 ? wall * (1.0 - fraction) / fraction : 0.0;
+  const double done = end_ > time0_ ? std::min(1.0, (time - time0_) / (end_ - time0_)) : 1.0;
+  const double rate = wall > 0.0 ? static_cast<double>(steps - steps0_) / wall : 0.0;
+  const double eta = done > 0.0 ? wall * (1.0 - done) / done : 0.0;
   char buf[160];
   std::snprintf(buf, sizeof buf, "%5.1f %%  t = %.6g s  %ld steps  %.4g steps/s  ETA %.0f s",
                 100.0 * fraction, time, steps, rate, eta);

@@ -60,6 +60,7 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   const bool checkpoints = run.checkpoint_interval > 0.0;
   double next_checkpoint = run.checkpoint_interval;
   if (resume) {
+    progress.start_from(sim.time(), sim.steps());
     next_output = resume->real("next_output");
     next_checkpoint = resume->real("next_checkpoint");
     if (guard.active()) guard.restore_state(*resume, "guard/");

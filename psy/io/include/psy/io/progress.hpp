@@ -10,6 +10,11 @@ class Progress {
  public:
   Progress(double end_time, bool quiet);
   void update(double time, long steps);
+  // A continued run (--restart) starts at `time` after `steps`: rate and ETA count from there.
+  void start_from(double time, long steps) {
+    time0_ = time;
+    steps0_ = steps;
+  }
   // Ends the live line and prints the one-line summary.
   void finish(long steps, const std::string& output_path, const std::string& status);
   double elapsed() const;  // wall seconds since construction
@@ -17,6 +22,8 @@ class Progress {
  private:
   std::string line(double time, long steps) const;
   double end_;
+  double time0_ = 0.0;
+  long steps0_ = 0;
   bool quiet_, terminal_;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point start_, last_;
