@@ -32,7 +32,8 @@ std::string usage_text(const std::string& program, const std::string& purpose) {
          "  --version            print the code version and exit\n"
          "  -h, --help           print this help and exit\n"
          "\nExit status: 0 completed, 1 run stopped (diverged or did not converge; the results\n"
-         "written so far are kept), 2 bad command line or case file, 3 result file not writable\n"
+         "written so far are kept), 2 bad command line or case file (or a --restart file with\n"
+         "no checkpoint or of another case), 3 result file not writable\n"
          "or being written by another run.\n";
 }
 

@@ -59,6 +59,7 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   double next_output = run.output_interval;
   const bool checkpoints = run.checkpoint_interval > 0.0;
   double next_checkpoint = run.checkpoint_interval;
+  long checkpointed = resume ? sim.steps() : -1;  // step of the newest checkpoint
   if (resume) {
     progress.start_from(sim.time(), sim.steps());
     next_output = resume->real("next_output");
@@ -85,9 +86,13 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
       if (checkpoints && sim.time() >= next_checkpoint - 0.5 * sim.dt()) {
         while (next_checkpoint <= sim.time() + 0.5 * sim.dt()) next_checkpoint += run.checkpoint_interval;
         write_checkpoint(sim, guard, next_output, next_checkpoint, file);
+        checkpointed = sim.steps();
       }
       progress.update(sim.time(), sim.steps());
     }
+    // A completed run ends with one, so that it can be run further (--set /time/end=...).
+    if (checkpoints && checkpointed != sim.steps())
+      write_checkpoint(sim, guard, next_output, next_checkpoint, file);
   } catch (const RunFailure&) {
     record_cost(sim, file);
     file.finish(progress.elapsed(), sim.steps(), "stopped");
