@@ -55,12 +55,12 @@ def checkpoint_and_frames(path):
         return None
 
 
-def kill_between_checkpoints(program, args, out, after_frames):
-    """Starts the run and SIGKILLs it once a checkpoint is on disk (after_frames: and frames
-    after it, which the restart must drop); returns the step of that checkpoint."""
+def kill_between_checkpoints(program, args, out):
+    """Starts the run and SIGKILLs it once a checkpoint is on disk; returns the step of that
+    checkpoint and the frames after it on disk (which the restart drops and writes again)."""
     proc = subprocess.Popen(command(program, *args, "-o", out), cwd=WORK, stderr=subprocess.DEVNULL)
     seen = None
-    while seen is None or (after_frames and seen[2] <= seen[1]):
+    while seen is None:
         expect(proc.poll() is None, "the run ended before it could be killed (seen: %s)" % (seen,))
         time.sleep(0.005)
         seen = checkpoint_and_frames(out)
@@ -95,14 +95,14 @@ def expect_same_bits(reference, continued):
         return len(da), a["time"].shape[0]
 
 
-def killed_and_continued(program, args, name, after_frames=False):
+def killed_and_continued(program, args, name):
     reference = os.path.join(WORK, name + "_reference.h5")
     killed = os.path.join(WORK, name + ".h5")
     rc, err = run(program, *args, "-o", reference)
     expect(rc == 0, "uninterrupted run: exit %d, %s" % (rc, err))
     with h5py.File(reference, "r") as f:
         total = int(f.attrs["steps"])
-    steps, dropped = kill_between_checkpoints(program, args, killed, after_frames)
+    steps, dropped = kill_between_checkpoints(program, args, killed)
     expect(0 < steps < total, "killed at the checkpoint of step %d of %d" % (steps, total))
     rc, err = run(program, "--restart", killed)
     expect(rc == 0, "restart: exit %d, %s" % (rc, err))
@@ -111,12 +111,34 @@ def killed_and_continued(program, args, name, after_frames=False):
           "%d datasets of %d frames bit-identical" % (name, steps, total, dropped, count, frames))
 
 
+def late_kill(program, name):
+    """A run killed once frames after its checkpoint were flushed (at most once a second, so a
+    kill at the right instant depends on the machine's speed): the uninterrupted run's file with
+    its newest checkpoint un-named, the older one current, as a kill before the newest would
+    leave it. The restart drops the frames after the older one and writes them again."""
+    reference = os.path.join(WORK, name + "_reference.h5")
+    late = os.path.join(WORK, name + "_late.h5")
+    shutil.copy(reference, late)
+    with h5py.File(late, "r+") as f:
+        current = f["checkpoint"].attrs["current"]
+        current = current.decode() if isinstance(current, bytes) else current
+        older = "a" if current == "b" else "b"
+        f["checkpoint"].attrs["current"] = older
+        f.attrs["status"] = "running"
+        kept, frames = int(f["checkpoint"][older].attrs["frames"]), f["time"].shape[0]
+    expect(kept < frames, "frames after the older checkpoint: %d of %d" % (kept, frames))
+    rc, err = run(program, "--restart", late)
+    expect(rc == 0, "restart: exit %d, %s" % (rc, err))
+    expect_same_bits(reference, late)
+    print("%s: %d frames after the older checkpoint dropped and written again: bit-identical"
+          % (name, frames - kept))
+
+
 def test_psy_settling():
-    # One checkpoint mid-way, over a second of wall time before the end: the run is killed once
-    # frames after it are flushed (at most once a second), which the restart drops and rewrites.
-    killed_and_continued("psy", [case("02_settling_column"), "--set", "/time/end=0.2",
+    killed_and_continued("psy", [case("02_settling_column"), "--set", "/time/end=0.1",
                                  "--set", "/time/output_interval=0.002",
-                                 "--set", "/output/checkpoint_interval=0.1"], "settling", after_frames=True)
+                                 "--set", "/output/checkpoint_interval=0.025"], "settling")
+    late_kill("psy", "settling")
 
 
 def test_paper_6_1():
@@ -136,6 +158,7 @@ def test_sieve():
     killed_and_continued("giraffe", [case("paper/6.3_sieve_small_shaken_sample1"), "--set", "/time/end=0.3",
                                      "--set", "/time/output_interval=0.01",
                                      "--set", "/output/checkpoint_interval=0.1"], "sieve")
+    late_kill("giraffe", "sieve")
 
 
 def test_refusals():

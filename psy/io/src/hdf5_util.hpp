@@ -65,7 +65,16 @@ inline std::string read_string_attribute(hid_t object, const std::string& name) 
   const hid_t attr = check_id(H5Aopen(object, name.c_str(), H5P_DEFAULT), "opening attribute " + name);
   const hid_t type = H5Aget_type(attr);
   std::string value;
-  if (H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
+  if (H5Tget_class(type) == H5T_STRING && H5Tis_variable_str(type) > 0) {  // as h5py writes them
+    const hid_t mem = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mem, H5T_VARIABLE);
+    H5Tset_cset(mem, H5Tget_cset(type));
+    char* text = nullptr;
+    check(H5Aread(attr, mem, &text), "reading attribute " + name);
+    if (text) value = text;
+    H5free_memory(text);
+    H5Tclose(mem);
+  } else if (H5Tget_class(type) == H5T_STRING) {
     value.resize(H5Tget_size(type));
     check(H5Aread(attr, type, value.data()), "reading attribute " + name);
     value.resize(std::strlen(value.c_str()));  // fixed-size strings may be padded with NULs
