@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <vector>
 
 namespace giraffe {
 
@@ -72,6 +73,7 @@ class RodElement {
 
   /// max over Gauss points of |Gamma_0 - e3| (triad alignment check, note §12).
   double triad_misalignment() const;
+
 
  private:
   struct GaussPoint {

@@ -21,9 +21,11 @@
 //      x(t1) (a consistent velocity-Verlet step).
 // Grain-grain, grain-wall (psy), rod-rod (giraffe) and grain-rod contacts are all active.
 #include <algorithm>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coupling/broad_phase.hpp"
@@ -115,6 +117,11 @@ class CoupledSimulation final : public psy::io::Simulation {
   psy::io::ThreadChoice threads_that_pay(int available) const override;
   std::vector<psy::StepLimit> step_limits() const override { return limits_; }
   std::optional<psy::io::EnergyLedger> energy_ledger(bool lower_bound) const override;  // none in statics
+  // Restart checkpoint (checkpoint.cpp): psy's world, every rod group's model and last travel,
+  // the exchanged reactions with the two FEM steps the substep extrapolation reads, the
+  // grain-side ledger, the warnings given, the counters and the clock.
+  void save_state(psy::StateArchive& out) override;
+  void restore_state(const psy::StateArchive& in) override;
 
   // grain_contact false: grain_contact left at 0 (the costly sum over psy's pairs).
   SystemEnergy energy(bool grain_contact = true) const;
@@ -153,6 +160,10 @@ class CoupledSimulation final : public psy::io::Simulation {
   // loads `loads`; the second books their work and the drag.
   void begin_dem_step();
   void finish_dem_step(const GrainLoads& loads);
+  // The exchanged loads a step reads, by name (checkpoint.cpp): all but substep_ (rebuilt).
+  std::array<std::pair<std::string, GrainLoads*>, 4> exchanged() {
+    return {{{"current", &current_}, {"next", &next_}, {"previous", &previous_}, {"applied", &applied_}}};
+  }
   void solve_rods(double t0, double t1, bool with_grains);
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
   void check_grains() const;

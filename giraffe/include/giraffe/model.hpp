@@ -13,6 +13,8 @@
 
 #include <array>
 #include <memory>
+#include <map>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,13 @@ struct NodeRange {
   int count = 0; ///< number of nodes of the rod
 };
 
+/// A restart checkpoint's named arrays (Model::save_state); the host stores them. Reals are
+/// copied bit for bit; counters, indices and flags are 64-bit integers.
+struct StateArrays {
+  std::map<std::string, std::vector<double>> reals;
+  std::map<std::string, std::vector<std::int64_t>> integers;
+};
+
 class Model {
  public:
   /// Builds and validates; throws std::invalid_argument on a bad definition.
@@ -138,6 +147,17 @@ class Model {
   /// configuration (tangent stiffness and consistent mass on the free DOFs, dense solve: meant
   /// for calibration-size models of up to a few thousand DOFs).
   std::vector<double> natural_frequencies(int count) const;
+
+  /// Restart checkpoint (checkpoint.cpp): nodal positions, triads, velocities, accelerations
+  /// and the Newmark hat terms; the elements' Gauss-point state; clock and step count; the
+  /// running Newton references (§10 floors); the rod-rod pairs in contact; the energy ledger
+  /// with the forces of its trapezoidal rule; the reactions. Saving also drops the solver caches
+  /// (solve spaces, patterns, factorisations), which cannot be saved: the run that saved and
+  /// one restored from the archive then both form a fresh factorisation at the next step and
+  /// do the same arithmetic. restore_state expects a Model built from the same definition
+  /// (std::invalid_argument on a mismatch).
+  void save_state(StateArrays& out);
+  void restore_state(const StateArrays& in);
 
   struct Impl;  ///< implementation detail (src/model_impl.hpp), not part of the API
 

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "psy/state_archive.hpp"
 #include "psy/neighbor_list.hpp"
 #include "psy/pair_properties.hpp"
 #include "psy/particle_store.hpp"
@@ -60,6 +61,15 @@ class World {
   // set_external_loads does and runs the other stages; time() and steps() advance there.
   void begin_step();
   void finish_step(std::span<const Vec3> forces, std::span<const Vec3> moments);
+
+  // Restart checkpoint (checkpoint.cpp): what the next step reads beyond the definition:
+  // kinematics and loads, external loads, the Verlet list with its build positions, pair
+  // states and histories, the wall candidates with theirs, the energy ledger, time, step count
+  // and dt. restore_state expects a World built from the same definition (throws
+  // std::invalid_argument on a mismatch); the next step() then gives the same bits as in the
+  // saved run.
+  void save_state(psy::StateArchive& out) const;
+  void restore_state(const psy::StateArchive& in);
 
   double time() const { return time_; }
   double dt() const { return dt_; }

@@ -1,0 +1,192 @@
+// Restart checkpoints of giraffe (Model::save_state / restore_state): the committed state a step
+// reads (RodState, the elements' frames, the EnergyLedger), as named arrays of StateArrays.
+#include "model_impl.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace giraffe {
+
+namespace {
+
+// Flattening of fixed-size Eigen objects and doubles into a checkpoint's array of reals.
+template <class T>
+constexpr long width() {
+  if constexpr (std::is_arithmetic_v<T>) return 1;
+  else return T::SizeAtCompileTime;
+}
+
+template <class T>
+void put(StateArrays& out, const std::string& name, const std::vector<T>& v) {
+  std::vector<double>& r = out.reals[name];
+  r.clear();
+  for (const T& x : v) {
+    if constexpr (std::is_arithmetic_v<T>) r.push_back(static_cast<double>(x));
+    else r.insert(r.end(), x.data(), x.data() + width<T>());
+  }
+}
+
+void put(StateArrays& out, const std::string& name, const VectorXd& v) { out.reals[name].assign(v.data(), v.data() + v.size()); }
+
+const std::vector<double>& reals(const StateArrays& in, const std::string& name, long count) {
+  const auto it = in.reals.find(name);
+  if (it == in.reals.end() || static_cast<long>(it->second.size()) != count)
+    throw std::invalid_argument("the checkpoint's rod state " + name + " does not fit this case's model (" +
+                                std::to_string(count) + " values expected; restart with the case it was run with)");
+  return it->second;
+}
+
+template <class T>
+void get(const StateArrays& in, const std::string& name, std::vector<T>& v) {
+  const double* p = reals(in, name, static_cast<long>(v.size()) * width<T>()).data();
+  for (T& x : v) {
+    if constexpr (std::is_arithmetic_v<T>) x = static_cast<T>(*p);
+    else std::copy(p, p + width<T>(), x.data());
+    p += width<T>();
+  }
+}
+
+void get(const StateArrays& in, const std::string& name, VectorXd& v) {
+  const std::vector<double>& r = reals(in, name, v.size());
+  std::copy(r.begin(), r.end(), v.data());
+}
+
+std::int64_t integer(const StateArrays& in, const std::string& name) {
+  const auto it = in.integers.find(name);
+  if (it == in.integers.end() || it->second.size() != 1)
+    throw std::invalid_argument("the checkpoint holds no rod " + name + " (restart with the case it was run with)");
+  return it->second[0];
+}
+
+// The elements' frames in element order: Lambda_i and k_i per Gauss point, Lambda_i per mass point.
+template <int NN>
+void put_frames(std::vector<double>& out, const std::vector<RodElement<NN>>& elements) {
+  for (const RodElement<NN>& e : elements) {
+    const typename RodElement<NN>::Frames f = e.frames();
+    for (std::size_t g = 0; g < f.lambda.size(); ++g) {
+      out.insert(out.end(), f.lambda[g].data(), f.lambda[g].data() + 9);
+      out.insert(out.end(), f.k[g].data(), f.k[g].data() + 3);
+    }
+    for (const Matrix3d& l : f.mass_lambda) out.insert(out.end(), l.data(), l.data() + 9);
+  }
+}
+
+template <int NN>
+const double* get_frames(const double* p, std::vector<RodElement<NN>>& elements) {
+  for (RodElement<NN>& e : elements) {
+    typename RodElement<NN>::Frames f = e.frames();
+    for (std::size_t g = 0; g < f.lambda.size(); ++g, p += 12) {
+      std::copy(p, p + 9, f.lambda[g].data());
+      std::copy(p + 9, p + 12, f.k[g].data());
+    }
+    for (Matrix3d& l : f.mass_lambda) {
+      std::copy(p, p + 9, l.data());
+      p += 9;
+    }
+    e.set_frames(f);
+  }
+  return p;
+}
+
+std::vector<double> energy_values(const Energies& e) {
+  return {e.kinetic, e.strain, e.contact, e.dissipated, e.external_work,
+          e.external_contribution_work, e.external_contribution_potential, e.external_contribution_dissipated};
+}
+
+}  // namespace
+
+void Model::save_state(StateArrays& out) {
+  const RodState& s = impl_->state;
+  const EnergyLedger& l = impl_->ledger;
+  put(out, "x", s.x);
+  put(out, "triad", s.triad);
+  put(out, "v", s.v);
+  put(out, "a", s.acc);
+  put(out, "a_hat", s.acc_hat);
+  put(out, "w", s.w);
+  put(out, "wdot", s.wdot);
+  put(out, "wdot_hat", s.wdot_hat);
+  std::vector<double> frames;
+  put_frames(frames, s.el2);
+  put_frames(frames, s.el3);
+  out.reals["element_frames"] = frames;
+  out.reals["t"] = {s.t};
+  out.integers["step_count"] = {s.step_count};
+  out.integers["initial_acceleration_done"] = {s.initial_acceleration_done ? 1 : 0};
+  std::vector<double> refs;
+  for (const RunningReferences& r : s.references) refs.insert(refs.end(), {r.force, r.moment, r.du, r.da, r.energy});
+  out.reals["newton_references"] = refs;
+  std::vector<std::int64_t>& pairs = out.integers["active_pairs"];
+  pairs.clear();
+  for (const auto& p : s.active_pairs) pairs.insert(pairs.end(), {p[0], p[1]});
+  std::vector<Eigen::Matrix<double, 6, 1>> reactions;
+  for (const SupportReaction& r : s.reactions) reactions.push_back(r.values);
+  put(out, "reactions", reactions);
+  out.reals["energy"] = energy_values(l.energy);
+  put(out, "last_load", l.last_load);
+  put(out, "last_extra_force", l.last_extra_force);
+  put(out, "last_reaction_force", l.last_reaction_force);
+  put(out, "last_damping_force", l.last_damping_force);
+  put(out, "element_strain", l.element_strain);
+  put(out, "element_kinetic", l.element_kinetic);
+  put(out, "element_contact", l.element_contact);
+  put(out, "element_contact_power", l.element_contact_power);
+  put(out, "node_extra_energy", l.node_extra_energy);
+  put(out, "node_extra_power", l.node_extra_power);
+  // The caches that cannot be saved go in the saving run too (see model.hpp).
+  impl_->spaces = SpaceCache{};
+}
+
+void Model::restore_state(const StateArrays& in) {
+  RodState& s = impl_->state;
+  EnergyLedger& l = impl_->ledger;
+  get(in, "x", s.x);
+  get(in, "triad", s.triad);
+  get(in, "v", s.v);
+  get(in, "a", s.acc);
+  get(in, "a_hat", s.acc_hat);
+  get(in, "w", s.w);
+  get(in, "wdot", s.wdot);
+  get(in, "wdot_hat", s.wdot_hat);
+  const long per2 = RodElement<2>::kGauss * 12 + RodElement<2>::kMassPoints * 9;
+  const long per3 = RodElement<3>::kGauss * 12 + RodElement<3>::kMassPoints * 9;
+  const double* p = reals(in, "element_frames", static_cast<long>(s.el2.size()) * per2 +
+                                                    static_cast<long>(s.el3.size()) * per3).data();
+  p = get_frames(p, s.el2);
+  get_frames(p, s.el3);
+  s.t = reals(in, "t", 1)[0];
+  s.step_count = static_cast<int>(integer(in, "step_count"));
+  s.initial_acceleration_done = integer(in, "initial_acceleration_done") != 0;
+  const std::vector<double>& refs = reals(in, "newton_references", 5 * static_cast<long>(s.references.size()));
+  for (std::size_t r = 0; r < s.references.size(); ++r)
+    s.references[r] = {refs[5 * r], refs[5 * r + 1], refs[5 * r + 2], refs[5 * r + 3], refs[5 * r + 4]};
+  const auto pairs = in.integers.find("active_pairs");
+  if (pairs == in.integers.end() || pairs->second.size() % 2 != 0)
+    throw std::invalid_argument("the checkpoint holds no rod-rod pairs (restart with the case it was run with)");
+  s.active_pairs.clear();
+  const auto elements = static_cast<std::int64_t>(impl_->topo.elements.size());
+  for (std::size_t k = 0; k < pairs->second.size(); k += 2) {
+    const std::int64_t a = pairs->second[k], b = pairs->second[k + 1];
+    if (a < 0 || b < 0 || a >= elements || b >= elements)
+      throw std::invalid_argument("the checkpoint's rod-rod pairs name elements this case does not have");
+    s.active_pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
+  }
+  std::vector<Eigen::Matrix<double, 6, 1>> reactions(s.reactions.size());
+  get(in, "reactions", reactions);
+  for (std::size_t k = 0; k < reactions.size(); ++k) s.reactions[k].values = reactions[k];
+  const std::vector<double>& e = reals(in, "energy", 8);
+  l.energy = {e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7]};
+  get(in, "last_load", l.last_load);
+  get(in, "last_extra_force", l.last_extra_force);
+  get(in, "last_reaction_force", l.last_reaction_force);
+  get(in, "last_damping_force", l.last_damping_force);
+  get(in, "element_strain", l.element_strain);
+  get(in, "element_kinetic", l.element_kinetic);
+  get(in, "element_contact", l.element_contact);
+  get(in, "element_contact_power", l.element_contact_power);
+  get(in, "node_extra_energy", l.node_extra_energy);
+  get(in, "node_extra_power", l.node_extra_power);
+  impl_->spaces = SpaceCache{};
+}
+
+}  // namespace giraffe
