@@ -3,7 +3,7 @@
 // file, run for NSTEPS steps. Prints one line: N, steps, wall seconds of the stepping loop,
 // particle-steps/s, listed pairs and contacts at the end, the centre of mass height, the kinetic
 // energy, and the time per stage.
-// Usage: bench_dem_driver LATTICE.txt LX LY NSTEPS
+// Usage: bench_dem_driver LATTICE.txt LX LY NSTEPS   (env SPATIAL_ORDER: on, off, automatic)
 #include <omp.h>
 
 #include <cstdio>
@@ -51,7 +51,12 @@ int main(int argc, char** argv) {
   def.walls = {plane({0, 0, 0}, {0, 0, 1}), plane({0, 0, 0}, {1, 0, 0}),
                plane({lx, 0, 0}, {-1, 0, 0}), plane({0, 0, 0}, {0, 1, 0}),
                plane({0, ly, 0}, {0, -1, 0})};
+  if (const char* order = std::getenv("SPATIAL_ORDER"))  // on | off | automatic (default)
+    def.spatial_order = std::string(order) == "on"    ? psy::SpatialOrder::on
+                        : std::string(order) == "off" ? psy::SpatialOrder::off
+                                                      : psy::SpatialOrder::automatic;
   psy::World world(def);
+  std::printf("psy %s\n", world.spatial_order_reason().c_str());
   const double t0 = omp_get_wtime();
   for (long s = 0; s < nsteps; ++s) world.step();
   const double wall = omp_get_wtime() - t0;

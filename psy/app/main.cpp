@@ -18,7 +18,9 @@ using namespace psy::io;
 class GranularSimulation final : public Simulation {
  public:
   GranularSimulation(const SceneDef& scene, bool quiet) : world_(scene) {
-    if (!quiet) std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason() << "\n";
+    if (!quiet)
+      std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason()
+                << "\npsy: " << world_.spatial_order_reason() << "\n";
   }
 
   void advance() override {
@@ -53,7 +55,7 @@ class GranularSimulation final : public Simulation {
     e.stored = world_.kinetic_energy() + (lower_bound ? 0.0 : world_.contact_energy());
     e.external_work = external_work();
     e.total = e.stored + world_.dissipated_energy() - e.external_work -
-              verlet_shadow_term(world_.particles(), world_.dt());
+              verlet_shadow_term(world_.particles_as_stored(), world_.dt());
     return e;
   }
 
@@ -77,7 +79,8 @@ class GranularSimulation final : public Simulation {
   }
 
   void check_state() const {
-    if (auto problem = find_runaway_particle(world_.particles(), world_.dt())) {
+    if (auto problem = find_runaway_particle(world_.particles_as_stored(), world_.dt(),
+                                             world_.stable_ids())) {
       std::ostringstream msg;
       msg << "diverged at step " << world_.steps() << ", t = " << world_.time() << " s: " << *problem;
       throw RunFailure(msg.str());

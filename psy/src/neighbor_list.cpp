@@ -95,6 +95,41 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
   ++builds_;
 }
 
+void NeighborList::renumber(std::span<const std::uint32_t> new_of_old) {
+  const std::size_t n = new_of_old.size();
+  if (row_.size() != n + 1) return;  // never built for these particles: nothing to keep
+  const std::size_t npairs = j_.size();
+  // Counting sort of the pairs by their new first particle into the old_* scratch.
+  old_row_.assign(n + 1, 0);
+  for (std::size_t p = 0; p < npairs; ++p)
+    ++old_row_[std::min(new_of_old[i_[p]], new_of_old[j_[p]]) + 1];
+  for (std::size_t i = 0; i < n; ++i) old_row_[i + 1] += old_row_[i];
+  cursor_.assign(old_row_.begin(), old_row_.end() - 1);
+  old_j_.resize(npairs);
+  old_history_.resize(npairs);
+  for (std::size_t p = 0; p < npairs; ++p) {
+    const std::uint32_t a = new_of_old[i_[p]], b = new_of_old[j_[p]];
+    const std::uint32_t q = cursor_[std::min(a, b)]++;
+    old_j_[q] = std::max(a, b);
+    old_history_[q] = a < b ? history_[p] : Vec3(-history_[p]);
+  }
+  for (std::size_t i = 0; i < n; ++i)  // rows ascending (short: insertion sort)
+    for (std::uint32_t a = old_row_[i] + 1; a < old_row_[i + 1]; ++a)
+      for (std::uint32_t b = a; b > old_row_[i] && old_j_[b - 1] > old_j_[b]; --b) {
+        std::swap(old_j_[b - 1], old_j_[b]);
+        std::swap(old_history_[b - 1], old_history_[b]);
+      }
+  std::swap(row_, old_row_);
+  std::swap(j_, old_j_);
+  std::swap(history_, old_history_);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t p = row_[i]; p < row_[i + 1]; ++p) i_[p] = static_cast<std::uint32_t>(i);
+  std::vector<Vec3> x(x_at_build_.size());
+  for (std::size_t i = 0; i < x.size(); ++i) x[new_of_old[i]] = x_at_build_[i];
+  x_at_build_.swap(x);
+  incoming_indexed_ = false;
+}
+
 void NeighborList::index_incoming() {
   if (incoming_indexed_) return;
   const std::size_t n = row_.size() - 1, npairs = j_.size();

@@ -47,6 +47,7 @@ World::World(const SceneDef& def) : def_(def) {
     r_sum += p.radius;
   }
   const std::size_t n = particles_.size();
+  choose_spatial_order();
   skin_ = def_.neighbor_skin > 0.0 ? def_.neighbor_skin
                                    : (n > 0 ? 0.2 * r_sum / static_cast<double>(n) : 0.0);
   near_field_cutoff_ = def_.grain_grain.near_field.cutoff;
@@ -167,6 +168,10 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
     throw std::invalid_argument("psy::World::set_external_loads: one load per particle expected");
   external_force_.assign(forces.begin(), forces.end());
   external_moment_.assign(moments.begin(), moments.end());
+  for (std::size_t k = 0; k < stable_id_.size(); ++k) {  // ids to slots
+    external_force_[k] = forces[stable_id_[k]];
+    external_moment_[k] = moments[stable_id_[k]];
+  }
   external_loads_ = true;
 }
 
@@ -188,6 +193,7 @@ void World::step() {
   for (Stage s : step_stages) run_stage(s);
   time_ += dt_;
   ++steps_;
+  ++state_version_;
 }
 
 void World::run_stage(Stage s) {
@@ -205,6 +211,7 @@ void World::run_stage(Stage s) {
       break;
     case Stage::neighbours:
       if (neighbors_.needs_rebuild(max_displacement2_, n)) {
+        if (spatial_order_due()) apply_spatial_order();
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
         // A carried-over history marks a pair that touched last step: it must be cleared
         // if the pair has separated since.

@@ -25,6 +25,11 @@ class NeighborList {
   void build(std::span<const Vec3> x, std::span<const double> radius, double skin,
              double near_field_cutoff);
 
+  // Renames particle i to new_of_old[i] (a permutation): every listed pair and its history
+  // stay (a pair whose order flips gets -h: h is the tangential spring of first against
+  // second), rows stay ascending, and the next build carries them over as before.
+  void renumber(std::span<const std::uint32_t> new_of_old);
+
   // True when some particle moved more than skin/2 since the last build (or never built).
   bool needs_rebuild(std::span<const Vec3> x) const;
   // The same test from max_i |x_i - x_i(build)|^2 (see drift_positions), for n particles.

@@ -25,6 +25,7 @@ struct NearFieldDef {
 
 enum class TangentialLaw { sliding, stick_slip };          // Eq. 13-16 | spring-dashpot + Coulomb cap
 enum class SlidingVelocity { contact_point, centers };     // with omega x r | Eq. 15 literally
+enum class SpatialOrder { automatic, off, on };  // of the grains in memory (World)
 
 // Damping ratio and friction for one pair of materials, overriding the law's defaults.
 // Grain-grain: materials a and b of the two grains (either order). Grain-wall: a is the grain's
@@ -103,6 +104,9 @@ struct SceneDef {
   // Integrate ParticleStore::orientation (~7 % of a settling run when on; no law, output or
   // coupling reads it: spheres' loads do not depend on their orientation).
   bool track_orientation = false;
+  // Grains kept in memory along a space-filling curve (World::stable_ids; see reorder.cpp).
+  // automatic: on when the grains' hot data exceed the L2 cache and no external loads are set.
+  SpatialOrder spatial_order = SpatialOrder::automatic;
 };
 
 }  // namespace psy

@@ -57,7 +57,17 @@ class World {
   double time() const { return time_; }
   double dt() const { return dt_; }
   long steps() const { return steps_; }
-  const ParticleStore& particles() const { return particles_; }
+  // The particles in id order: id i is the i-th particle of the definition (generated ones
+  // after the listed ones), as the result file and set_external_loads see them. While the
+  // grains are stored in spatial order (see stable_ids) this is a copy refreshed by the first
+  // call after each step: hold no reference to it across step().
+  const ParticleStore& particles() const;
+  // The particles as stored: slot k holds id stable_ids()[k] (slot k is id k while
+  // stable_ids() is empty). For sums and scans that do not care about the order.
+  const ParticleStore& particles_as_stored() const { return particles_; }
+  std::span<const std::uint32_t> stable_ids() const { return stable_id_; }
+  // The line saying whether and why the grains are kept along a space-filling curve.
+  const std::string& spatial_order_reason() const { return spatial_order_reason_; }
   // The definition as run: generated particles are in its particle list, and dt is set.
   const SceneDef& definition() const { return def_; }
   // The line saying how dt was chosen (Eq. 37 pair and v_rel, or "given in the case").
@@ -101,6 +111,10 @@ class World {
   };
   void build_material_tables();
   void build_wall_candidates();
+  // Spatial order (reorder.cpp): chosen in the constructor, applied at neighbour-list rebuilds.
+  void choose_spatial_order();
+  bool spatial_order_due();
+  void apply_spatial_order();
   void run_stage(Stage s);
   void compute_body_loads();
   void compute_pair_forces();
@@ -159,6 +173,15 @@ class World {
   std::vector<std::uint16_t> old_wall_candidates_;
   std::vector<Vec3> old_wall_history_;
   std::vector<unsigned char> old_wall_touching_;
+  // Stable ids: stable_id_[k] is the id (see particles()) of the particle in slot k of
+  // particles_ and of every per-particle array here; empty while slot k holds id k.
+  std::vector<std::uint32_t> stable_id_;
+  bool spatial_order_ = false;       // re-sort the slots at rebuilds (choose_spatial_order)
+  long rebuilds_since_order_ = 0;    // neighbour-list rebuilds since the last sort
+  std::string spatial_order_reason_;
+  mutable ParticleStore id_view_;    // particles() while stable_id_ is not empty
+  mutable long id_view_version_ = -1;
+  long state_version_ = 0;           // bumped by every step
   std::vector<PairMaterial> grain_materials_;  // [a * M + b]
   std::vector<PairMaterial> wall_materials_;   // [w * M + a]
   std::array<double, step_stages.size()> stage_seconds_{};

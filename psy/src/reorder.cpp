@@ -1,0 +1,192 @@
+// Spatial order of the grains in memory: at neighbour-list rebuilds the slots are re-sorted
+// along a Morton (Z-order) curve of cells one neighbour reach wide, so that the grains a pair
+// loop touches together sit close in every per-particle array. Behind stable ids
+// (World::stable_id_): particles(), set_external_loads, the result file and every index a
+// user sees stay in id order; pair and wall histories move with their grains.
+// The sums over a particle's contacts then run in another order than without the sort: the
+// results agree to rounding, not to the bit (tests/psy/test_spatial_order.cpp).
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+
+#include "psy/world.hpp"
+
+namespace psy {
+
+namespace {
+
+// Bytes per grain that the pair stage reads or writes at random: x, v, omega, f, m, the
+// non-elastic force (3 doubles each) and r.
+constexpr double pair_stage_bytes = 6 * 24 + 8;
+// Rebuilds between two sorts: grains travel about skin/2 between rebuilds, so the order decays
+// over many; the sort (O(N log N) and a copy of every array) then costs well under 1 %.
+constexpr long rebuilds_per_sort = 20;
+
+double l2_cache_bytes() {
+  const long l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
+  return l2 > 0 ? static_cast<double>(l2) : 1024.0 * 1024.0;  // 1 MiB when not reported
+}
+
+// Spreads the low 21 bits of v to every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// order[k]: the current slot that goes to slot k (by Morton code of the cell, then slot).
+std::vector<std::uint32_t> morton_order(std::span<const Vec3> x, double cell) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
+  for (const Vec3& p : x) lo = lo.cwiseMin(p);
+  const double inv = 1.0 / cell;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> key(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double c = std::clamp((x[i][a] - lo[a]) * inv, 0.0, double(0x1fffff));
+      code |= spread_bits(static_cast<std::uint64_t>(c == c ? c : 0.0)) << a;  // NaN: cell 0
+    }
+    key[i] = {code, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<std::uint32_t> order(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) order[k] = key[k].second;
+  return order;
+}
+
+template <class T>
+void gather(std::vector<T>& v, std::span<const std::uint32_t> order) {
+  if (v.size() != order.size()) return;  // not sized for the particles (unused)
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+
+void gather(ParticleStore& p, std::span<const std::uint32_t> order) {
+  gather(p.position, order), gather(p.velocity, order), gather(p.angular_velocity, order);
+  gather(p.orientation, order), gather(p.force, order), gather(p.moment, order);
+  gather(p.radius, order), gather(p.mass, order), gather(p.inv_mass, order);
+  gather(p.inv_inertia, order), gather(p.material, order);
+}
+
+// dst[ids[k]] = src[k] for every field.
+template <class T>
+void scatter(std::vector<T>& dst, const std::vector<T>& src, std::span<const std::uint32_t> ids) {
+  dst.resize(src.size());
+  for (std::size_t k = 0; k < src.size(); ++k) dst[ids[k]] = src[k];
+}
+
+}  // namespace
+
+void World::choose_spatial_order() {
+  const std::size_t n = particles_.size();
+  const double bytes = pair_stage_bytes * static_cast<double>(n), l2 = l2_cache_bytes();
+  char line[256];
+  switch (def_.spatial_order) {
+    case SpatialOrder::off:
+      spatial_order_ = false;
+      spatial_order_reason_ = "grains stored in id order (spatial order off in the definition)";
+      return;
+    case SpatialOrder::on:
+      spatial_order_ = n > 1;
+      std::snprintf(line, sizeof line,
+                    "grains stored along a Morton curve, re-sorted every %ld neighbour-list "
+                    "rebuilds (spatial order on in the definition)", rebuilds_per_sort);
+      break;
+    case SpatialOrder::automatic:
+      spatial_order_ = bytes > l2;
+      if (spatial_order_)
+        std::snprintf(line, sizeof line,
+                      "grains stored along a Morton curve, re-sorted every %ld neighbour-list "
+                      "rebuilds: their pair-stage data (%.3g MB) exceed the L2 cache (%.3g MB)",
+                      rebuilds_per_sort, bytes / 1e6, l2 / 1e6);
+      else
+        std::snprintf(line, sizeof line,
+                      "grains stored in id order: their pair-stage data (%.3g MB) fit the L2 "
+                      "cache (%.3g MB)", bytes / 1e6, l2 / 1e6);
+      break;
+  }
+  spatial_order_reason_ = line;
+}
+
+// The first rebuild of a run and every rebuilds_per_sort-th after it. Not once external loads
+// are set: their owner (the coupling) reads and writes grains by index every step, and the
+// id-order copy of particles() would then be made every step.
+bool World::spatial_order_due() {
+  if (!spatial_order_ || external_loads_) return false;
+  const bool due = stable_id_.empty() || ++rebuilds_since_order_ >= rebuilds_per_sort;
+  if (due) rebuilds_since_order_ = 0;
+  return due;
+}
+
+void World::apply_spatial_order() {
+  const std::size_t n = particles_.size();
+  double r_max = 0.0;
+  for (double r : particles_.radius) r_max = std::max(r_max, r);
+  const std::vector<std::uint32_t> order =
+      morton_order(particles_.position, std::max(2.0 * r_max, near_field_cutoff_) + skin_);
+  std::vector<std::uint32_t> new_of_old(n);
+  for (std::size_t k = 0; k < n; ++k) new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+
+  if (stable_id_.empty()) {
+    stable_id_.resize(n);
+    std::iota(stable_id_.begin(), stable_id_.end(), 0u);
+  }
+  gather(stable_id_, order);
+  gather(particles_, order);
+  gather(external_force_, order), gather(external_moment_, order);
+  gather(dissipative_force_, order);
+  gather(wall_dissipative_power_, order), gather(wall_power_, order);
+  neighbors_.renumber(new_of_old);
+
+  // Wall candidates: row k is the old row of order[k]; each candidate keeps its history.
+  if (wall_candidate_row_.size() == n + 1) {
+    std::vector<std::uint32_t> row(n + 1, 0);
+    std::vector<std::uint16_t> cand;
+    std::vector<Vec3> history;
+    std::vector<unsigned char> touching;
+    cand.reserve(wall_candidates_.size());
+    history.reserve(wall_candidates_.size());
+    touching.reserve(wall_candidates_.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::uint32_t c = wall_candidate_row_[order[k]]; c < wall_candidate_row_[order[k] + 1];
+           ++c) {
+        cand.push_back(wall_candidates_[c]);
+        history.push_back(wall_history_[c]);
+        touching.push_back(wall_touching_[c]);
+      }
+      row[k + 1] = static_cast<std::uint32_t>(cand.size());
+    }
+    wall_candidate_row_.swap(row);
+    wall_candidates_.swap(cand);
+    wall_history_.swap(history);
+    wall_touching_.swap(touching);
+  }
+}
+
+const ParticleStore& World::particles() const {
+  if (stable_id_.empty()) return particles_;
+#pragma omp critical(psy_world_id_view)
+  if (id_view_version_ != state_version_) {
+    const ParticleStore& p = particles_;
+    ParticleStore& v = id_view_;
+    const std::span<const std::uint32_t> ids = stable_id_;
+    scatter(v.position, p.position, ids), scatter(v.velocity, p.velocity, ids);
+    scatter(v.angular_velocity, p.angular_velocity, ids);
+    scatter(v.orientation, p.orientation, ids), scatter(v.force, p.force, ids);
+    scatter(v.moment, p.moment, ids), scatter(v.radius, p.radius, ids);
+    scatter(v.mass, p.mass, ids), scatter(v.inv_mass, p.inv_mass, ids);
+    scatter(v.inv_inertia, p.inv_inertia, ids), scatter(v.material, p.material, ids);
+    id_view_version_ = state_version_;
+  }
+  return id_view_;
+}
+
+}  // namespace psy
