@@ -60,12 +60,14 @@ int main(int argc, char** argv) {
   const double t0 = omp_get_wtime();
   for (long s = 0; s < nsteps; ++s) world.step();
   const double wall = omp_get_wtime() - t0;
-  const double n = static_cast<double>(world.particles().size());
+  // As stored (no id-order copy of the grains: it would count in the peak memory).
+  const psy::ParticleStore& p = world.particles_as_stored();
+  const double n = static_cast<double>(p.size());
   double zc = 0.0;
-  for (const psy::Vec3& x : world.particles().position) zc += x.z() / n;
+  for (const psy::Vec3& x : p.position) zc += x.z() / n;
   std::printf("psy N=%zu steps=%ld threads=%d wall=%.3f s rate=%.4g particle-steps/s "
               "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f kinetic=%.3g J rebuilds=%ld\n",
-              world.particles().size(), nsteps, omp_get_max_threads(), wall,
+              p.size(), nsteps, omp_get_max_threads(), wall,
               n * static_cast<double>(nsteps) / wall, world.neighbors().size(), world.pair_contacts(),
               world.wall_contacts(), zc, world.kinetic_energy(), world.neighbors().builds());
   std::printf("psy stages:");

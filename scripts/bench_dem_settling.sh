@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # DEM settling benchmark (/work/shared/bench/dem-settling): psy and LIGGGHTS on the same
-# initial states, in the same invocation, serial. Prints particle-steps/s of both, their ratio
+# initial states, in the same invocation, serial (or THREADS: psy on THREADS OpenMP threads,
+# LIGGGHTS on THREADS MPI ranks through Debian's openmpi mpirun). Prints particle-steps/s of both, their ratio
 # and the peak memory of each process (/usr/bin/time -v), in MB and in bytes per grain.
 # Each size runs REPEAT times, psy and LIGGGHTS alternated; the table gives the medians.
 # Not a CI gate.
@@ -10,7 +11,12 @@
 # Env:   BENCH_DIR (default /work/shared/bench/dem-settling), NSTEPS (default per size: 5000
 #        up to 50k, 2000 at 200k, 1000 at 1M: the large beds are then still falling onto
 #        the floor, so they have fewer contacts per grain; the line under each row says how
-#        many), REPEAT (default 3), BUILD_DIR (default build-psy), LIGGGHTS (default liggghts).
+#        many), REPEAT (default 3), BUILD_DIR (default build-psy), LIGGGHTS (default liggghts),
+#        THREADS (default 1), CSV (also write the table to this file), SPATIAL_ORDER (on, off:
+#        psy's grain order in memory; default automatic, see psy/src/reorder.cpp).
+# With THREADS > 1 the CPU time is that of all threads or ranks together (busy waits included):
+# its rate is per core-second; the wall-time rate is what a user waits, on a loaded machine
+# mostly a measure of the other jobs.
 # 200k = 100x100x20 grains in a 1.2 m box, 1M = 224x224x20 in 2.688 m (the 50k bed's depth).
 # psy runs through scripts/bench_dem_driver.cpp, which builds the scene of to_case.py as a
 # SceneDef directly (no case-file parsing or result writing). Rates are N x steps over the
@@ -21,6 +27,8 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BENCH_DIR=${BENCH_DIR:-/work/shared/bench/dem-settling}
 REPEAT=${REPEAT:-3}
+THREADS=${THREADS:-1}
+CSV=${CSV:-}
 BUILD_DIR=${BUILD_DIR:-$ROOT/build-psy}
 LIGGGHTS=${LIGGGHTS:-liggghts}
 SIZES=("$@")
@@ -29,6 +37,12 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 
 command -v "$LIGGGHTS" >/dev/null || { echo "LIGGGHTS not found ($LIGGGHTS)" >&2; exit 1; }
+LAUNCH=()
+if [ "$THREADS" -gt 1 ]; then
+  command -v mpirun >/dev/null || { echo "mpirun not found (Debian openmpi-bin)" >&2; exit 1; }
+  LAUNCH=(mpirun -np "$THREADS" --bind-to none)
+  [ "$(id -u)" -eq 0 ] && LAUNCH+=(--allow-run-as-root)
+fi
 cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD_DIR" --target psy -j2 >/dev/null
 LIB=$(find "$BUILD_DIR" -name libpsy.a | head -1)
@@ -45,7 +59,10 @@ median() { printf '%s\n' "$@" | sort -g | awk '{a[NR] = $1} END {print a[int((NR
 rate() { awk -v n="$1" -v s="$steps" -v t="$2" 'BEGIN {printf "%.3g", n * s / t / 1e6}'; }
 per_grain() { awk -v k="$1" -v n="$2" 'BEGIN {printf "%.0f", k * 1024 / n}'; }
 
-echo "particle-steps/s in millions (median of $REPEAT, psy and LIGGGHTS alternated); peak RSS"
+echo "particle-steps/s in millions (median of $REPEAT, psy and LIGGGHTS alternated;" \
+  "$THREADS thread(s) / MPI rank(s)); peak RSS of the largest process"
+echo "load average at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
+[ -n "$CSV" ] && echo "N,steps,threads,psy_wall,psy_cpu,psy_MB,psy_B_per_grain,liggghts_wall,liggghts_cpu,liggghts_MB,liggghts_B_per_grain,ratio_wall,ratio_cpu,load" >"$CSV"
 printf "%-8s %5s | %-17s %5s %5s | %-17s %5s %5s | %-11s\n" "" "" "psy [M p-steps/s]" "" "" \
   "LIGGGHTS" "" "" "psy/LIGGGHTS"
 printf "%-8s %5s | %8s %8s %5s %5s | %8s %8s %5s %5s | %5s %5s\n" N steps wall cpu MB B/gr \
@@ -65,9 +82,9 @@ for size in "${SIZES[@]}"; do
   n=$((dims[0] * dims[1] * dims[2]))
   pw=(); pc=(); pm=(); lw=(); lc=(); lm=()
   for r in $(seq "$REPEAT"); do
-    OMP_NUM_THREADS=1 /usr/bin/time -v "$WORK/driver" "$lat.txt" $L $L "$steps" \
+    OMP_NUM_THREADS=$THREADS /usr/bin/time -v "$WORK/driver" "$lat.txt" $L $L "$steps" \
       >"$WORK/psy$size.out" 2>"$WORK/psy$size.time"
-    (cd "$BENCH_DIR" && /usr/bin/time -v "$LIGGGHTS" -in liggghts/bench.in -var data "$lat.data" \
+    (cd "$BENCH_DIR" && /usr/bin/time -v "${LAUNCH[@]}" "$LIGGGHTS" -in liggghts/bench.in -var data "$lat.data" \
         -var lx $L -var ly $L -var nsteps "$steps" -var ntail 0 -var thermo "$steps" \
         -var post liggghts/post_none.in -var final "$WORK/final" -log none -screen none \
         -nocite) 2>"$WORK/lig$size.time"
@@ -78,11 +95,15 @@ for size in "${SIZES[@]}"; do
   done
   pwm=$(median "${pw[@]}"); pcm=$(median "${pc[@]}"); pmm=$(median "${pm[@]}")
   lwm=$(median "${lw[@]}"); lcm=$(median "${lc[@]}"); lmm=$(median "${lm[@]}")
-  printf "%-8s %5s | %8s %8s %5.0f %5s | %8s %8s %5.0f %5s | %5.2f %5.2f\n" "$n" "$steps" \
-    "$(rate $n "$pwm")" "$(rate $n "$pcm")" "$(awk -v k="$pmm" 'BEGIN {print k / 1024}')" \
-    "$(per_grain "$pmm" $n)" "$(rate $n "$lwm")" "$(rate $n "$lcm")" \
-    "$(awk -v k="$lmm" 'BEGIN {print k / 1024}')" "$(per_grain "$lmm" $n)" \
-    "$(awk -v a="$lwm" -v b="$pwm" 'BEGIN {print a / b}')" \
-    "$(awk -v a="$lcm" -v b="$pcm" 'BEGIN {print a / b}')"
+  row=("$n" "$steps" "$(rate $n "$pwm")" "$(rate $n "$pcm")"
+       "$(awk -v k="$pmm" 'BEGIN {printf "%.0f", k / 1024}')" "$(per_grain "$pmm" $n)"
+       "$(rate $n "$lwm")" "$(rate $n "$lcm")"
+       "$(awk -v k="$lmm" 'BEGIN {printf "%.0f", k / 1024}')" "$(per_grain "$lmm" $n)"
+       "$(awk -v a="$lwm" -v b="$pwm" 'BEGIN {printf "%.2f", a / b}')"
+       "$(awk -v a="$lcm" -v b="$pcm" 'BEGIN {printf "%.2f", a / b}')")
+  printf "%-8s %5s | %8s %8s %5s %5s | %8s %8s %5s %5s | %5s %5s\n" "${row[@]}"
+  load=$(cut -d' ' -f1 /proc/loadavg)
+  [ -n "$CSV" ] && (IFS=,; echo "${row[*]:0:2},$THREADS,${row[*]:2},$load") >>"$CSV"
+  echo "    load average $load"
   sed 's/^/    /' "$WORK/psy$size.out"
 done

@@ -116,11 +116,21 @@ void World::choose_spatial_order() {
   spatial_order_reason_ = line;
 }
 
-// The first rebuild of a run and every rebuilds_per_sort-th after it. Not once external loads
-// are set: their owner (the coupling) reads and writes grains by index every step, and the
-// id-order copy of particles() would then be made every step.
+// External loads are set by index every step by their owner (the coupling), which reads the
+// grains by index every step too: the id-order copy of particles() would then be made every
+// step. The grains stay in their present order from then on.
+void World::stop_spatial_order() {
+  if (!spatial_order_) return;
+  spatial_order_ = false;
+  spatial_order_reason_ = stable_id_.empty()
+                              ? "grains stored in id order: external loads are set by index"
+                              : "grains kept in their last spatial order: external loads are "
+                                "set by index";
+}
+
+// The first rebuild of a run and every rebuilds_per_sort-th after it.
 bool World::spatial_order_due() {
-  if (!spatial_order_ || external_loads_) return false;
+  if (!spatial_order_) return false;
   const bool due = stable_id_.empty() || ++rebuilds_since_order_ >= rebuilds_per_sort;
   if (due) rebuilds_since_order_ = 0;
   return due;

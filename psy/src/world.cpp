@@ -173,6 +173,7 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
     external_moment_[k] = moments[stable_id_[k]];
   }
   external_loads_ = true;
+  stop_spatial_order();
 }
 
 PairProperties World::grain_pair(double ri, double mi, int ai, double rj, double mj,

@@ -114,6 +114,7 @@ class World {
   // Spatial order (reorder.cpp): chosen in the constructor, applied at neighbour-list rebuilds.
   void choose_spatial_order();
   bool spatial_order_due();
+  void stop_spatial_order();  // for good, once external loads are set
   void apply_spatial_order();
   void run_stage(Stage s);
   void compute_body_loads();
