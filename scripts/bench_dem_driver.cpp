@@ -66,10 +66,11 @@ int main(int argc, char** argv) {
   double zc = 0.0;
   for (const psy::Vec3& x : p.position) zc += x.z() / n;
   std::printf("psy N=%zu steps=%ld threads=%d wall=%.3f s rate=%.4g particle-steps/s "
-              "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f kinetic=%.3g J rebuilds=%ld\n",
+              "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f kinetic=%.3g J rebuilds=%ld sorted=%s\n",
               p.size(), nsteps, omp_get_max_threads(), wall,
               n * static_cast<double>(nsteps) / wall, world.neighbors().size(), world.pair_contacts(),
-              world.wall_contacts(), zc, world.kinetic_energy(), world.neighbors().builds());
+              world.wall_contacts(), zc, world.kinetic_energy(), world.neighbors().builds(),
+              world.stable_ids().empty() ? "no" : "yes");
   std::printf("psy stages:");
   for (psy::Stage s : psy::step_stages)
     std::printf(" %s=%.3f", psy::stage_name(s), world.stage_seconds(s));

@@ -24,6 +24,9 @@ constexpr double pair_stage_bytes = 6 * 24 + 8;
 // Rebuilds between two sorts: grains travel about skin/2 between rebuilds, so the order decays
 // over many; the sort (O(N log N) and a copy of every array) then costs well under 1 %.
 constexpr long rebuilds_per_sort = 20;
+// Mean distance between consecutive slots, in neighbour reaches, past which the order is lost
+// (a lattice stored row by row: about 2; grains in random order: about the box size).
+constexpr double lost_order_reaches = 4.0;
 
 double l2_cache_bytes() {
   const long l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
@@ -88,7 +91,8 @@ void scatter(std::vector<T>& dst, const std::vector<T>& src, std::span<const std
 void World::choose_spatial_order() {
   const std::size_t n = particles_.size();
   const double bytes = pair_stage_bytes * static_cast<double>(n), l2 = l2_cache_bytes();
-  char line[256];
+  rebuilds_since_order_ = rebuilds_per_sort - 1;  // the first rebuild checks
+  char line[320];
   switch (def_.spatial_order) {
     case SpatialOrder::off:
       spatial_order_ = false;
@@ -104,9 +108,11 @@ void World::choose_spatial_order() {
       spatial_order_ = bytes > l2;
       if (spatial_order_)
         std::snprintf(line, sizeof line,
-                      "grains stored along a Morton curve, re-sorted every %ld neighbour-list "
-                      "rebuilds: their pair-stage data (%.3g MB) exceed the L2 cache (%.3g MB)",
-                      rebuilds_per_sort, bytes / 1e6, l2 / 1e6);
+                      "grains re-sorted along a Morton curve when their order has lost its "
+                      "locality (mean gap between slots > %g neighbour reaches; checked every "
+                      "%ld neighbour-list rebuilds): their pair-stage data (%.3g MB) exceed the "
+                      "L2 cache (%.3g MB)", lost_order_reaches, rebuilds_per_sort, bytes / 1e6,
+                      l2 / 1e6);
       else
         std::snprintf(line, sizeof line,
                       "grains stored in id order: their pair-stage data (%.3g MB) fit the L2 "
@@ -128,12 +134,24 @@ void World::stop_spatial_order() {
                                 "set by index";
 }
 
-// The first rebuild of a run and every rebuilds_per_sort-th after it.
+// Checked at the first rebuild of a run and every rebuilds_per_sort-th after it. Automatic:
+// only once the stored order has lost its locality, i.e. consecutive slots lie farther apart
+// than lost_order_reaches neighbour reaches on average. An order that has it (a lattice in
+// rows, a sorted bed) is kept: its pair partners form regular streams that the prefetcher
+// follows, and a Morton order measured slower there (1M-grain lattice: pair stage 8.2 ->
+// 14.4 s) but faster on the same grains in random order (50k: 3.5-4.1 -> 2.7-3.0 CPU s).
 bool World::spatial_order_due() {
   if (!spatial_order_) return false;
-  const bool due = stable_id_.empty() || ++rebuilds_since_order_ >= rebuilds_per_sort;
-  if (due) rebuilds_since_order_ = 0;
-  return due;
+  if (++rebuilds_since_order_ < rebuilds_per_sort) return false;
+  rebuilds_since_order_ = 0;
+  if (def_.spatial_order == SpatialOrder::on) return true;
+  const std::vector<Vec3>& x = particles_.position;
+  double gap = 0.0;
+  for (std::size_t k = 1; k < x.size(); ++k) gap += (x[k] - x[k - 1]).norm();
+  double r_max = 0.0;
+  for (double r : particles_.radius) r_max = std::max(r_max, r);
+  const double reach = std::max(2.0 * r_max, near_field_cutoff_) + skin_;
+  return gap > lost_order_reaches * reach * static_cast<double>(x.size() - 1);
 }
 
 void World::apply_spatial_order() {

@@ -178,7 +178,7 @@ class World {
   // particles_ and of every per-particle array here; empty while slot k holds id k.
   std::vector<std::uint32_t> stable_id_;
   bool spatial_order_ = false;       // re-sort the slots at rebuilds (choose_spatial_order)
-  long rebuilds_since_order_ = 0;    // neighbour-list rebuilds since the last sort
+  long rebuilds_since_order_ = 0;    // neighbour-list rebuilds since the last check
   std::string spatial_order_reason_;
   mutable ParticleStore id_view_;    // particles() while stable_id_ is not empty
   mutable long id_view_version_ = -1;
