@@ -105,7 +105,8 @@ struct SceneDef {
   // coupling reads it: spheres' loads do not depend on their orientation).
   bool track_orientation = false;
   // Grains kept in memory along a space-filling curve (World::stable_ids; see reorder.cpp).
-  // automatic: on when the grains' hot data exceed the L2 cache and no external loads are set.
+  // automatic: sorts when the grains' pair-stage data exceed the L2 cache, their stored order
+  // has lost its locality and no external loads are set; on: sorts every 20 rebuilds.
   SpatialOrder spatial_order = SpatialOrder::automatic;
 };
 
