@@ -3,7 +3,7 @@
 // file, run for NSTEPS steps. Prints one line: N, steps, wall seconds of the stepping loop,
 // particle-steps/s, listed pairs and contacts at the end, the centre of mass height, the kinetic
 // energy, and the time per stage.
-// Usage: bench_dem_driver LATTICE.txt LX LY NSTEPS
+// Usage: bench_dem_driver LATTICE.txt LX LY NSTEPS   (env SPATIAL_ORDER: on, off, automatic)
 #include <omp.h>
 
 #include <cstdio>
@@ -51,18 +51,26 @@ int main(int argc, char** argv) {
   def.walls = {plane({0, 0, 0}, {0, 0, 1}), plane({0, 0, 0}, {1, 0, 0}),
                plane({lx, 0, 0}, {-1, 0, 0}), plane({0, 0, 0}, {0, 1, 0}),
                plane({0, ly, 0}, {0, -1, 0})};
+  if (const char* order = std::getenv("SPATIAL_ORDER"))  // on | off | automatic (default)
+    def.spatial_order = std::string(order) == "on"    ? psy::SpatialOrder::on
+                        : std::string(order) == "off" ? psy::SpatialOrder::off
+                                                      : psy::SpatialOrder::automatic;
   psy::World world(def);
+  std::printf("psy %s\n", world.spatial_order_reason().c_str());
   const double t0 = omp_get_wtime();
   for (long s = 0; s < nsteps; ++s) world.step();
   const double wall = omp_get_wtime() - t0;
-  const double n = static_cast<double>(world.particles().size());
+  // As stored (no id-order copy of the grains: it would count in the peak memory).
+  const psy::ParticleStore& p = world.particles_as_stored();
+  const double n = static_cast<double>(p.size());
   double zc = 0.0;
-  for (const psy::Vec3& x : world.particles().position) zc += x.z() / n;
+  for (const psy::Vec3& x : p.position) zc += x.z() / n;
   std::printf("psy N=%zu steps=%ld threads=%d wall=%.3f s rate=%.4g particle-steps/s "
-              "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f kinetic=%.3g J rebuilds=%ld\n",
-              world.particles().size(), nsteps, omp_get_max_threads(), wall,
+              "listed_pairs=%zu pair_contacts=%zu wall_contacts=%zu zcm=%.5f kinetic=%.3g J rebuilds=%ld sorted=%s\n",
+              p.size(), nsteps, omp_get_max_threads(), wall,
               n * static_cast<double>(nsteps) / wall, world.neighbors().size(), world.pair_contacts(),
-              world.wall_contacts(), zc, world.kinetic_energy(), world.neighbors().builds());
+              world.wall_contacts(), zc, world.kinetic_energy(), world.neighbors().builds(),
+              world.stable_ids().empty() ? "no" : "yes");
   std::printf("psy stages:");
   for (psy::Stage s : psy::step_stages)
     std::printf(" %s=%.3f", psy::stage_name(s), world.stage_seconds(s));

@@ -44,7 +44,10 @@ void NeighborList::restore_state(const psy::StateArchive& in, const std::string&
 }
 
 void World::save_state(psy::StateArchive& out) const {
-  const ParticleStore& p = particles_;
+  const ParticleStore& p = particles_;  // in slot order (reorder.cpp)
+  out.put_integers("stable_id", stable_id_);
+  out.put_integer("spatial_order", spatial_order_ ? 1 : 0);
+  out.put_integer("rebuilds_since_order", rebuilds_since_order_);
   out.put_all("position", p.position);
   out.put_all("velocity", p.velocity);
   out.put_all("angular_velocity", p.angular_velocity);
@@ -81,6 +84,11 @@ void World::restore_state(const psy::StateArchive& in) {
   if (in.real("dt") != dt_)
     throw mismatch("its psy step " + std::to_string(in.real("dt")) + " s differs from the case's " +
                    std::to_string(dt_) + " s");
+  std::vector<std::uint32_t> ids;
+  in.get_integers("stable_id", ids);
+  restore_slot_order(ids);
+  spatial_order_ = in.integer("spatial_order") != 0;
+  rebuilds_since_order_ = static_cast<long>(in.integer("rebuilds_since_order"));
   in.get_all("position", p.position, n);
   in.get_all("velocity", p.velocity, n);
   in.get_all("angular_velocity", p.angular_velocity, n);

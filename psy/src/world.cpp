@@ -43,6 +43,7 @@ World::World(ResolvedScene scene)
     r_sum += p.radius;
   }
   const std::size_t n = particles_.size();
+  choose_spatial_order();
   skin_ = def_.neighbor_skin > 0.0 ? def_.neighbor_skin
                                    : (n > 0 ? 0.2 * r_sum / static_cast<double>(n) : 0.0);
   near_field_cutoff_ = def_.grain_grain.near_field.cutoff;
@@ -168,8 +169,13 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
     throw std::invalid_argument("psy::World::set_external_loads: one load per particle expected");
   external_force_.assign(forces.begin(), forces.end());
   external_moment_.assign(moments.begin(), moments.end());
+  for (std::size_t k = 0; k < stable_id_.size(); ++k) {  // ids to slots
+    external_force_[k] = forces[stable_id_[k]];
+    external_moment_[k] = moments[stable_id_[k]];
+  }
   external_loads_ = true;
   for (std::size_t i = 0; spin_free_ && i < moments.size(); ++i) spin_free_ = moments[i].isZero(0.0);
+  stop_spatial_order();
 }
 
 PairProperties World::grain_pair(double ri, double mi, int ai, double rj, double mj,
@@ -196,6 +202,7 @@ void World::begin_step() {
   run_stage(Stage::opening_kick);
   run_stage(Stage::drift);
   mid_step_ = true;
+  ++state_version_;  // particles() of a host mid-step: the drifted positions
 }
 
 void World::finish_step(std::span<const Vec3> forces, std::span<const Vec3> moments) {
@@ -210,6 +217,7 @@ void World::finish_stages() {
   mid_step_ = false;
   time_ += dt_;
   ++steps_;
+  ++state_version_;
 }
 
 void World::run_stage(Stage s) {
@@ -227,6 +235,7 @@ void World::run_stage(Stage s) {
       break;
     case Stage::neighbours:
       if (neighbors_.needs_rebuild(max_displacement2_, n)) {
+        if (spatial_order_due()) apply_spatial_order();
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
         // A carried-over history marks a pair that touched last step: it must be cleared
         // if the pair has separated since.

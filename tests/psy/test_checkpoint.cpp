@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 
 #include "scene_helpers.hpp"
@@ -47,7 +48,9 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 }  // namespace
 
 TEST_CASE("psy checkpoint: a restored world takes the same steps to the bit", "[checkpoint]") {
-  const SceneDef def = shaken_column(4);
+  SceneDef def = shaken_column(4);
+  // Grains stored along the Morton curve (reorder.cpp) or in id order: the slots are saved too.
+  def.spatial_order = GENERATE(SpatialOrder::off, SpatialOrder::on);
   World a(def);
   for (int k = 0; k < 3000; ++k) a.step();
   psy::StateArchive state;
@@ -71,6 +74,8 @@ TEST_CASE("psy checkpoint: a restored world takes the same steps to the bit", "[
   CHECK(same_bits(a.neighbors().history(), b.neighbors().history()));
   CHECK(a.dissipated_energy() == b.dissipated_energy());
   CHECK(a.wall_work() == b.wall_work());
+  CHECK(std::equal(a.stable_ids().begin(), a.stable_ids().end(), b.stable_ids().begin(), b.stable_ids().end()));
+  if (def.spatial_order == SpatialOrder::on) CHECK(!a.stable_ids().empty());
 }
 
 TEST_CASE("psy checkpoint: an archive of another scene is refused", "[checkpoint]") {
