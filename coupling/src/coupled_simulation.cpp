@@ -418,16 +418,19 @@ SystemEnergy CoupledSimulation::energy(bool grain_contact) const {
     e.grain_dissipated = world_->dissipated_energy();
     e.grain_wall_work = world_->wall_work();
   }
+  // Each rod-group energy and the system energy it adds to (the grain-rod ones are giraffe's
+  // ExternalContribution books).
+  using giraffe::Energies;
+  static constexpr std::pair<double SystemEnergy::*, double Energies::*> kFromRods[] = {
+      {&SystemEnergy::rod_kinetic, &Energies::kinetic}, {&SystemEnergy::rod_strain, &Energies::strain},
+      {&SystemEnergy::rod_contact, &Energies::contact}, {&SystemEnergy::rod_dissipated, &Energies::dissipated},
+      {&SystemEnergy::rod_external_work, &Energies::external_work},
+      {&SystemEnergy::grain_rod_contact, &Energies::external_contribution_potential},
+      {&SystemEnergy::grain_rod_dissipated, &Energies::external_contribution_dissipated},
+      {&SystemEnergy::grain_rod_work_on_rods, &Energies::external_contribution_work}};
   for (const Group& g : groups_) {
-    const giraffe::Energies r = g.model->energies();
-    e.rod_kinetic += r.kinetic;
-    e.rod_strain += r.strain;
-    e.rod_contact += r.contact;
-    e.rod_dissipated += r.dissipated;
-    e.rod_external_work += r.external_work;
-    e.grain_rod_contact += r.external_contribution_potential;
-    e.grain_rod_dissipated += r.external_contribution_dissipated;
-    e.grain_rod_work_on_rods += r.external_contribution_work;
+    const Energies r = g.model->energies();
+    for (const auto& [to, from] : kFromRods) e.*to += r.*from;
   }
   return e;
 }

@@ -88,6 +88,18 @@ const double* get_frames(const double* p, std::vector<RodElement<NN>>& elements)
   return p;
 }
 
+// The per-node state and the ledger's arrays by name, for save and restore alike.
+template <class State, class Ledger, class F>
+void each_array(State& s, Ledger& l, F&& f) {
+  f("x", s.x), f("triad", s.triad), f("v", s.v), f("a", s.acc), f("a_hat", s.acc_hat);
+  f("w", s.w), f("wdot", s.wdot), f("wdot_hat", s.wdot_hat);
+  f("last_load", l.last_load), f("last_extra_force", l.last_extra_force);
+  f("last_reaction_force", l.last_reaction_force), f("last_damping_force", l.last_damping_force);
+  f("element_strain", l.element_strain), f("element_kinetic", l.element_kinetic);
+  f("element_contact", l.element_contact), f("element_contact_power", l.element_contact_power);
+  f("node_extra_energy", l.node_extra_energy), f("node_extra_power", l.node_extra_power);
+}
+
 std::vector<double> energy_values(const Energies& e) {
   return {e.kinetic, e.strain, e.contact, e.dissipated, e.external_work,
           e.external_contribution_work, e.external_contribution_potential, e.external_contribution_dissipated};
@@ -98,14 +110,7 @@ std::vector<double> energy_values(const Energies& e) {
 void Model::save_state(StateArrays& out) {
   const RodState& s = impl_->state;
   const EnergyLedger& l = impl_->ledger;
-  put(out, "x", s.x);
-  put(out, "triad", s.triad);
-  put(out, "v", s.v);
-  put(out, "a", s.acc);
-  put(out, "a_hat", s.acc_hat);
-  put(out, "w", s.w);
-  put(out, "wdot", s.wdot);
-  put(out, "wdot_hat", s.wdot_hat);
+  each_array(s, l, [&](const char* name, const auto& v) { put(out, name, v); });
   std::vector<double> frames;
   put_frames(frames, s.el2);
   put_frames(frames, s.el3);
@@ -123,16 +128,6 @@ void Model::save_state(StateArrays& out) {
   for (const SupportReaction& r : s.reactions) reactions.push_back(r.values);
   put(out, "reactions", reactions);
   out.reals["energy"] = energy_values(l.energy);
-  put(out, "last_load", l.last_load);
-  put(out, "last_extra_force", l.last_extra_force);
-  put(out, "last_reaction_force", l.last_reaction_force);
-  put(out, "last_damping_force", l.last_damping_force);
-  put(out, "element_strain", l.element_strain);
-  put(out, "element_kinetic", l.element_kinetic);
-  put(out, "element_contact", l.element_contact);
-  put(out, "element_contact_power", l.element_contact_power);
-  put(out, "node_extra_energy", l.node_extra_energy);
-  put(out, "node_extra_power", l.node_extra_power);
   // The caches that cannot be saved go in the saving run too (see model.hpp).
   impl_->spaces = SpaceCache{};
 }
@@ -140,14 +135,7 @@ void Model::save_state(StateArrays& out) {
 void Model::restore_state(const StateArrays& in) {
   RodState& s = impl_->state;
   EnergyLedger& l = impl_->ledger;
-  get(in, "x", s.x);
-  get(in, "triad", s.triad);
-  get(in, "v", s.v);
-  get(in, "a", s.acc);
-  get(in, "a_hat", s.acc_hat);
-  get(in, "w", s.w);
-  get(in, "wdot", s.wdot);
-  get(in, "wdot_hat", s.wdot_hat);
+  each_array(s, l, [&](const char* name, auto& v) { get(in, name, v); });
   const long per2 = RodElement<2>::kGauss * 12 + RodElement<2>::kMassPoints * 9;
   const long per3 = RodElement<3>::kGauss * 12 + RodElement<3>::kMassPoints * 9;
   const double* p = reals(in, "element_frames", static_cast<long>(s.el2.size()) * per2 +
@@ -176,16 +164,6 @@ void Model::restore_state(const StateArrays& in) {
   for (std::size_t k = 0; k < reactions.size(); ++k) s.reactions[k].values = reactions[k];
   const std::vector<double>& e = reals(in, "energy", 8);
   l.energy = {e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7]};
-  get(in, "last_load", l.last_load);
-  get(in, "last_extra_force", l.last_extra_force);
-  get(in, "last_reaction_force", l.last_reaction_force);
-  get(in, "last_damping_force", l.last_damping_force);
-  get(in, "element_strain", l.element_strain);
-  get(in, "element_kinetic", l.element_kinetic);
-  get(in, "element_contact", l.element_contact);
-  get(in, "element_contact_power", l.element_contact_power);
-  get(in, "node_extra_energy", l.node_extra_energy);
-  get(in, "node_extra_power", l.node_extra_power);
   impl_->spaces = SpaceCache{};
 }
 

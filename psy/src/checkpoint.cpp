@@ -67,14 +67,10 @@ void World::save_state(psy::StateArchive& out) const {
   out.put_integers("wall/particles", wall_particles_);
   out.put_all("wall/history", wall_history_);
   out.put_integers("wall/touching", wall_touching_);
-  out.put("ledger/last_nonelastic_power", last_power_.nonelastic);
-  out.put("ledger/last_wall_power", last_power_.wall);
-  out.put("ledger/dissipated", dissipated_);
-  out.put("ledger/wall_work", wall_work_);
-  out.put("max_displacement2", max_displacement2_);
-  out.put("position_time", position_time_);
+  // the ledger (its last load powers: the trapezoidal rule's), the rebuild test, the clock
+  out.put_all("scalars", std::vector<double>{last_power_.nonelastic, last_power_.wall, dissipated_, wall_work_,
+                                             max_displacement2_, position_time_, time_});
   out.put("dt", dt_);
-  out.put("time", time_);
   out.put_integer("steps", steps_);
 }
 
@@ -115,13 +111,10 @@ void World::restore_state(const psy::StateArchive& in) {
     throw mismatch("its wall candidate rows do not end at the candidate count");
   for (std::uint32_t i : wall_particles_)
     if (i >= p.size()) throw mismatch("a wall particle names no particle");
-  last_power_.nonelastic = in.real("ledger/last_nonelastic_power");
-  last_power_.wall = in.real("ledger/last_wall_power");
-  dissipated_ = in.real("ledger/dissipated");
-  wall_work_ = in.real("ledger/wall_work");
-  max_displacement2_ = in.real("max_displacement2");
-  position_time_ = in.real("position_time");
-  time_ = in.real("time");
+  std::vector<double> v;
+  in.get_all("scalars", v, 7);
+  last_power_ = {v[0], v[1]};
+  dissipated_ = v[2], wall_work_ = v[3], max_displacement2_ = v[4], position_time_ = v[5], time_ = v[6];
   steps_ = static_cast<long>(in.integer("steps"));
 }
 

@@ -14,12 +14,9 @@ Run by CTest (label `cli`) as: test_guards.py BIN_DIR TEST_NAME
                     1/2 m* v^2 = 1/2 eps_n (R + r)^2, counted in /stats/pass_through
 Coarse grids: seconds each. Needs Debian's python3-h5py (so /usr/bin/python3).
 """
-import atexit
 import math
 import os
-import shutil
 import sys
-import tempfile
 
 import h5py
 import numpy as np
@@ -28,14 +25,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import runlib  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_common import expect, work_dir  # noqa: E402
+
 BIN = os.path.abspath(sys.argv[1])
-WORK = tempfile.mkdtemp(prefix="guards_test_")
-atexit.register(shutil.rmtree, WORK, True)  # tests clean up after themselves
-
-
-def expect(condition, what):
-    if not condition:
-        raise AssertionError(what)
+WORK = work_dir("guards_test_")
 
 
 def run(case, overrides, program="giraffe", name="run"):

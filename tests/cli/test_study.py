@@ -7,24 +7,18 @@ history and of the energy drift, the Richardson order printed, and that runs whi
 (exit 1, a contact too stiff for the step) or blow up are rows, marked, with their message;
 then a closed-form reference (the elastic rebound speed) for an @end quantity.
 """
-import atexit
 import csv
 import os
 import re
 import subprocess
-import shutil
 import sys
-import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_common import expect, work_dir  # noqa: E402
+
 BIN = os.path.abspath(sys.argv[1])
-OUT = tempfile.mkdtemp(prefix="study_test_")
-atexit.register(shutil.rmtree, OUT, True)  # tests clean up after themselves
-
-
-def expect(condition, what):
-    if not condition:
-        raise AssertionError(what)
+OUT = work_dir("study_test_")
 
 
 dts = ["4e-6", "2e-6", "1e-6", "5e-7", "2.5e-7"]

@@ -23,6 +23,17 @@ inline psy::MaterialDef material(double E, double nu, double rho) {
   return {"m", E, nu, rho};
 }
 
+// Random sequential addition in [lo, hi] of radii mean +- std (seeded); count or packing set after.
+inline psy::GenerateDef generator(const psy::Vec3& lo, const psy::Vec3& hi, double mean, double std, unsigned seed) {
+  psy::GenerateDef g;
+  g.region_min = lo;
+  g.region_max = hi;
+  g.radius_mean = mean;
+  g.radius_std = std;
+  g.seed = seed;
+  return g;
+}
+
 inline double sphere_mass(double r, double rho) {
   return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }

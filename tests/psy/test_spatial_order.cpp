@@ -21,13 +21,8 @@ namespace {
 SceneDef settling_bed(SpatialOrder order) {
   SceneDef def;
   def.materials = {psy_test::material(1e7, 0.3, 2500.0)};
-  GenerateDef g;
-  g.region_min = Vec3(0.0, 0.0, 0.0);
-  g.region_max = Vec3(0.05, 0.05, 0.08);
+  GenerateDef g = psy_test::generator(Vec3(0.0, 0.0, 0.0), Vec3(0.05, 0.05, 0.08), 0.002, 0.0003, 7);
   g.count = 800;
-  g.radius_mean = 0.002;
-  g.radius_std = 0.0003;
-  g.seed = 7;
   def.generate = g;
   WallDef box;
   box.type = WallDef::Type::box;

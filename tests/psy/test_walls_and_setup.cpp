@@ -88,13 +88,8 @@ TEST_CASE("dt auto is t_c/20 of Eq. 37 for the stiffest pair", "[psy][time_step]
 }
 
 TEST_CASE("random sequential addition: count, no overlap, inside the region", "[psy][generate]") {
-  GenerateDef g;
-  g.region_min = Vec3(0, 0, 0);
-  g.region_max = Vec3(0.1, 0.1, 0.2);
+  GenerateDef g = psy_test::generator(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.2), 0.004, 0.0008, 42);
   g.packing_fraction = 0.3;
-  g.radius_mean = 0.004;
-  g.radius_std = 0.0008;
-  g.seed = 42;
   const std::vector<ParticleDef> ps = generate_particles(g);
   double volume = 0.0;
   for (std::size_t i = 0; i < ps.size(); ++i) {

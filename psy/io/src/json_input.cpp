@@ -29,7 +29,7 @@ std::string printable(const std::string& text) {
 
 CaseError::CaseError(const std::string& file, const std::string& pointer,
                      const std::string& message)
-    : std::runtime_error(printable(file + ": " + (pointer.empty() ? std::string("/") : pointer) +
+    : InputError(printable(file + ": " + (pointer.empty() ? std::string("/") : pointer) +
                                    ": " + message)),
       file_(file),
       pointer_(pointer) {}

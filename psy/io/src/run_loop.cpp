@@ -221,10 +221,7 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     }
     run_to_end(*sim, input.run, file, cl.quiet, resume ? &*resume : nullptr);
     return exit_ok;
-  } catch (const CaseError& e) {
-    std::cerr << program << ": error: " << e.what() << "\n";
-    return exit_bad_input;
-  } catch (const RestartError& e) {
+  } catch (const InputError& e) {  // a bad case, or a file --restart cannot continue
     std::cerr << program << ": error: " << e.what() << "\n";
     return exit_bad_input;
   } catch (const RunFailure& e) {

@@ -13,15 +13,16 @@
 
 #include <hdf5.h>
 
+#include "psy/io/json_input.hpp"
 #include "psy/state_archive.hpp"
 
 namespace psy::io {
 
 // A file given to --restart that cannot be continued (no checkpoint, not a result file):
 // exit status 2.
-class RestartError : public std::runtime_error {
+class RestartError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct Checkpoint {

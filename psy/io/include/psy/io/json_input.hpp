@@ -18,8 +18,15 @@ namespace psy::io {
 
 using Json = nlohmann::json;
 
+// Input a run cannot start from (exit status 2): a bad case (CaseError) or a result file that
+// --restart cannot continue (checkpoint_file.hpp).
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A bad input. what() is the full one-line message: "FILE: POINTER: expected X, found Y".
-class CaseError : public std::runtime_error {
+class CaseError : public InputError {
  public:
   CaseError(const std::string& file, const std::string& pointer, const std::string& message);
   const std::string& file() const { return file_; }
