@@ -20,7 +20,7 @@
 # 200k = 100x100x20 grains in a 1.2 m box, 1M = 224x224x20 in 2.688 m (the 50k bed's depth).
 # psy runs through scripts/bench_dem_driver.cpp, which builds the scene of to_case.py as a
 # SceneDef directly (no case-file parsing or result writing). Rates are N x steps over the
-# whole process of each code (setup included, as in the README's peer table), once over wall
+# whole process of each code (setup included, as in psy/README.md's peer table), once over wall
 # time and once over CPU time (user + sys from /usr/bin/time): on a shared, loaded machine
 # the CPU-time rate is the fairer comparison, the wall-time one what a user waits.
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Restart (README, "Restart"): a run killed with SIGKILL between two checkpoints and continued
+"""Restart (cases/README.md, "Restart"): a run killed with SIGKILL between two checkpoints and continued
 with --restart writes, from its last checkpoint on, the same bits as the uninterrupted run; the
 continued file equals the uninterrupted one dataset for dataset (wall-time series aside).
 

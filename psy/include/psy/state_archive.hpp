@@ -1,11 +1,12 @@
 #pragma once
 // A restart checkpoint as named arrays of plain numbers: what a solver needs to continue
-// bit-identically (README, "Restart"). Reals are doubles copied bit for bit; counters, indices
+// bit-identically (cases/README.md, "Restart"). Reals are doubles copied bit for bit; counters, indices
 // and flags are 64-bit integers. Names may hold '/': the result file keeps every entry as a
 // dataset /checkpoint/<slot>/<name> (psy/io/checkpoint_file.hpp).
 //
-// psy::World, giraffe::Model and coupling::CoupledSimulation each write their state under a
-// prefix and read it back from an object built from the same case. A missing entry or one of
+// psy::World and coupling::CoupledSimulation write their state into one (giraffe::Model into
+// its own plain giraffe::StateArrays, which the coupling files under a prefix: psy and giraffe
+// never include each other) and read it back into an object built from the same case. A missing entry or one of
 // the wrong size is std::invalid_argument (exit status 2: the checkpoint is not of this case).
 #include <cstdint>
 #include <map>

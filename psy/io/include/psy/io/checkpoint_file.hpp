@@ -1,5 +1,5 @@
 #pragma once
-// Restart checkpoints in the result file (README, "Restart"):
+// Restart checkpoints in the result file (cases/README.md, "Restart"):
 //   /checkpoint/a, /checkpoint/b   two slots, each one psy::StateArchive: every entry a 1-D
 //                                  dataset (double, or int64 for counters, indices and flags)
 //                                  named by its archive name; attributes time [s], steps,

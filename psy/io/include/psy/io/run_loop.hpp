@@ -26,9 +26,9 @@ class RunFailure : public std::runtime_error {
 
 // /output/checkpoint_interval "auto": the larger of end / 10 (a killed run loses at most a
 // tenth of its work) and 1000 steps (a checkpoint costs 5 to 40 steps' worth: a state copy,
-// HDF5 metadata and, for rods, a fresh factorisation; README, "Restart").
+// HDF5 metadata and, for rods, a fresh factorisation; cases/README.md, "Restart").
 double auto_checkpoint_interval(double end, double dt);
-// The line printed at the start of a run on its checkpoints (README, "Restart").
+// The line printed at the start of a run on its checkpoints (cases/README.md, "Restart").
 std::string checkpoint_line(const RunDef& run);
 
 // How many OpenMP threads a run uses by default, and why (printed at the start of the run).
@@ -59,7 +59,7 @@ class Simulation {
   // The threads that pay for this run's work per step, of `available` (used when neither
   // --threads nor OMP_NUM_THREADS is given; results are bit-identical for any count).
   virtual ThreadChoice threads_that_pay(int available) const = 0;
-  // Restart checkpoint (README, "Restart"): the whole state the next advance() reads. Saving
+  // Restart checkpoint (cases/README.md, "Restart"): the whole state the next advance() reads. Saving
   // may drop solver caches that cannot be saved (giraffe's factorisations; both the saving and
   // the restored run then start the next step without them), hence not const.
   virtual void save_state(psy::StateArchive& out) = 0;
