@@ -122,19 +122,18 @@ double element_share(double zeta, double& d1, double& d2) {
   return 1.0 - s;
 }
 
-PointLineGap point_line_gap(const std::array<Vector3d, 4>& x, double xi, double radius_sum) {
+PointLineGap point_line_gap(const std::array<Vector3d, 4>& x, double xi, double radius_sum, double zeta_reach) {
   PointLineGap out;
-  Vector12d xv;
-  for (int k = 0; k < 4; ++k) xv.segment<3>(3 * k) = x[static_cast<std::size_t>(k)];
-  const Mat3x12 qm = offset_map(xi), tm = tangent_map(1);
-  const Vector3d q = qm * xv, t2 = tm * xv;
+  // q = offset_map(xi) x and t2 = tangent_map(1) x, formed directly: most calls end at the gap
+  const Vector3d q = 0.5 * (1.0 - xi) * x[0] + 0.5 * (1.0 + xi) * x[1] - 0.5 * (x[2] + x[3]);
+  const Vector3d t2 = 0.5 * (x[3] - x[2]);
   const double c = t2.dot(t2);
   // zeta = q.t2 / c (second relation of Eq. 20 with zeta1 = xi fixed) and its derivatives:
   // c zeta = q.t2 differentiated once and twice
   const double zeta = q.dot(t2) / c;
   out.zeta.v = zeta;
+  if (std::abs(zeta) >= zeta_reach) return out;
   // d = z1(xi) - z2(zeta) = (qm - zeta tm) x
-  const Mat3x12 gm = qm - zeta * tm;
   const Vector3d d = q - zeta * t2;
   const double dist = d.norm();
   if (!(dist > 1e-14 * std::sqrt(c))) return out;
@@ -144,6 +143,8 @@ PointLineGap point_line_gap(const std::array<Vector3d, 4>& x, double xi, double 
   g.zeta2 = zeta;
   g.gap = dist - radius_sum;
   if (g.gap >= 0.0) return out;  // no contact: the derivatives are not needed
+  const Mat3x12 qm = offset_map(xi), tm = tangent_map(1);
+  const Mat3x12 gm = qm - zeta * tm;
   const Vector12d dn = qm.transpose() * t2 + tm.transpose() * q, dcv = 2.0 * tm.transpose() * t2;
   const Matrix12d hn = qm.transpose().lazyProduct(tm) + tm.transpose().lazyProduct(qm),
                   hc = 2.0 * tm.transpose().lazyProduct(tm);
@@ -181,7 +182,9 @@ PairResponse rod_pair_contact(const std::array<Vector3d, 4>& x, double radius_su
   }
   if (w.v > 0.0) {
     for (std::size_t k = 0; k < kGaussXi.size(); ++k) {
-      const PointLineGap p = point_line_gap(x, kGaussXi[k], radius_sum);
+      // a straight rod's own elements lie on each other's lines: most points project beyond the
+      // share band and cost only their zeta
+      const PointLineGap p = point_line_gap(x, kGaussXi[k], radius_sum, 1.0 + kShareBand);
       if (!p.gap.valid || p.gap.gap >= 0.0) continue;
       double m1, m2;
       const double m = element_share(p.zeta.v, m1, m2);

@@ -12,6 +12,7 @@
 #include "rod_contact.hpp"
 
 #include <array>
+#include <limits>
 
 namespace giraffe {
 
@@ -40,12 +41,14 @@ double element_share(double zeta, double& d1, double& d2);
 /// Point xi (fixed) of segment 1 to the line of segment 2: gap (Eq. 21) with gradient and Hessian
 /// (zeta eliminated, as in segment_gap), and the coordinate zeta of the projection with its
 /// gradient and Hessian; the derivatives only where the point penetrates (gap < 0). gap.valid is
-/// false where the point lies on the line.
+/// false where the point lies on the line, and where the projection falls at |zeta| >= zeta_reach
+/// (the caller's share of it vanishes there with its derivatives: element_share beyond 1 + b).
 struct PointLineGap {
   SegmentGap gap;
   Scalar12 zeta;
 };
-PointLineGap point_line_gap(const std::array<Eigen::Vector3d, 4>& x, double xi, double radius_sum);
+PointLineGap point_line_gap(const std::array<Eigen::Vector3d, 4>& x, double xi, double radius_sum,
+                            double zeta_reach = std::numeric_limits<double>::infinity());
 
 /// The response of one element pair: (1 - w) times the point contact of segment_gap (same tips and
 /// next-element rule) plus w times the sum over the Gauss points of segment 1 of their line-contact
