@@ -4,6 +4,7 @@
 
 #include "psy/neighbor_list.hpp"
 #include "psy/world.hpp"
+#include "pair_blocks.hpp"
 
 namespace psy {
 
@@ -40,7 +41,6 @@ void NeighborList::restore_state(const psy::StateArchive& in, const std::string&
     if (i_[p] >= particles || j_[p] >= particles) throw mismatch("a listed pair names no particle");
   skin_ = in.real(prefix + "skin");
   builds_ = static_cast<long>(in.integer(prefix + "builds"));
-  incoming_indexed_ = false;  // index_incoming() rebuilds them from the pairs
 }
 
 void World::save_state(psy::StateArchive& out) const {
@@ -98,6 +98,7 @@ void World::restore_state(const psy::StateArchive& in) {
   external_loads_ = in.integer("external_loads") != 0;
   spin_free_ = in.integer("spin_free") != 0;
   neighbors_.restore_state(in, "neighbors/", p.size());
+  pair_blocks_->clear();
   in.get_integers("pair_state", pair_active_, static_cast<long>(neighbors_.size()));
   in.get_integers("wall/candidate_row", wall_candidate_row_, n + 1);
   in.get_integers("wall/candidates", wall_candidates_);

@@ -26,6 +26,7 @@ struct ContactBatch {
   int count = 0;
   // Filled by the caller, per contact q < count.
   std::uint32_t pair[N], i[N], j[N];  // the caller's own indices (pair or candidate, particles)
+  std::uint32_t item[N];  // and where the contact stands in the caller's own list
   // Grain pair: dx = x_j - x_i, gap = |dx|^2, touch = r_i + r_j (the kernel forms n and the
   // overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
   alignas(64) double dx[N], dy[N], dz[N], gap[N], touch[N];

@@ -88,8 +88,6 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
     }
   }
 
-  incoming_indexed_ = false;
-
   x_at_build_.assign(x.begin(), x.end());
   skin_ = skin;
   ++builds_;
@@ -127,21 +125,6 @@ void NeighborList::renumber(std::span<const std::uint32_t> new_of_old) {
   std::vector<Vec3> x(x_at_build_.size());
   for (std::size_t i = 0; i < x.size(); ++i) x[new_of_old[i]] = x_at_build_[i];
   x_at_build_.swap(x);
-  incoming_indexed_ = false;
-}
-
-void NeighborList::index_incoming() {
-  if (incoming_indexed_) return;
-  const std::size_t n = row_.size() - 1, npairs = j_.size();
-  // Pairs grouped by their second particle, ascending pair index.
-  in_row_.assign(n + 1, 0);
-  for (std::size_t p = 0; p < npairs; ++p) ++in_row_[j_[p] + 1];
-  for (std::size_t i = 0; i < n; ++i) in_row_[i + 1] += in_row_[i];
-  in_pairs_.resize(npairs);
-  cursor_.assign(in_row_.begin(), in_row_.end() - 1);
-  for (std::size_t p = 0; p < npairs; ++p)
-    in_pairs_[cursor_[j_[p]]++] = static_cast<std::uint32_t>(p);
-  incoming_indexed_ = true;
 }
 
 bool NeighborList::needs_rebuild(std::span<const Vec3> x) const {

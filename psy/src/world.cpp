@@ -11,6 +11,7 @@
 #include "psy/integrator.hpp"
 #include "pair_law.hpp"
 #include "contact_batch.hpp"
+#include "pair_blocks.hpp"
 #include "parallel.hpp"
 
 namespace psy {
@@ -72,6 +73,7 @@ World::World(ResolvedScene scene)
   }
   external_force_.assign(n, Vec3::Zero());
   external_moment_.assign(n, Vec3::Zero());
+  pair_blocks_ = std::make_unique<detail::PairBlocks>();
   wall_velocity_.resize(walls_.size());
   wall_point_.resize(walls_.size());
   dissipative_force_.assign(n, Vec3::Zero());
@@ -237,6 +239,7 @@ void World::run_stage(Stage s) {
       if (neighbors_.needs_rebuild(max_displacement2_, n)) {
         if (spatial_order_due()) apply_spatial_order();
         neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
+        pair_blocks_->clear();
         // A carried-over history marks a pair that touched last step: it must be cleared
         // if the pair has separated since.
         pair_active_.resize(neighbors_.size());
@@ -292,38 +295,52 @@ void World::compute_body_loads() {
 
 // Pairs are listed in batches (contact_batch.hpp): a pass over the pair list finds the
 // interacting pairs and keeps their separation, the laws run over the batch, and the loads go
-// to both particles in ascending pair order. Both paths add, to each particle, its pairs in
-// that order (pairs where it is the second particle come first: they belong to rows of lower
-// indices), so one thread and several agree to the bit.
+// to both particles in ascending pair order. With threads each particle still gets its pairs
+// in that order (pair_blocks.hpp), so one thread and several agree to the bit.
 // Raw pointers: the byte stores to pair_active_ may alias any member, which would make the
 // compiler reload every vector's data pointer on every pair.
-std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b) {
+template <bool Halo>
+std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t second_end,
+                                   detail::ContactBatch& b) {
   constexpr int group = 32;  // pairs tested at once
   const double near2 = near_field_cutoff_ * near_field_cutoff_;
   unsigned char* state = pair_active_.data();
   Vec3* history = neighbors_.history().data();
   const std::uint32_t* first = neighbors_.firsts().data();
   const std::uint32_t* second = neighbors_.seconds().data();
+  const std::uint32_t* halo = pair_blocks_->halo.data();
   const double* x = particles_.position.data()->data();
   const double* r = particles_.radius.data();
   const double touch = uniform_pairs_ ? 2.0 * particles_.radius[0] : 0.0;
   unsigned char now[group];
+  std::uint32_t listed_first[group], listed_second[group];
   int c = 0;
   while (k < end && c <= detail::contact_batch_size - group) {
     const int g = static_cast<int>(std::min<std::size_t>(group, end - k));
-    detail::pair_states(first + k, second + k, x, r, touch, near2, g, now);
+    const std::uint32_t* gf = first + k;
+    const std::uint32_t* gs = second + k;
+    if constexpr (Halo) {
+      for (int t = 0; t < g; ++t)
+        listed_first[t] = first[halo[k + t]], listed_second[t] = second[halo[k + t]];
+      gf = listed_first, gs = listed_second;
+    }
+    detail::pair_states(gf, gs, x, r, touch, near2, g, now);
     // Every pair is written to the next free slot, which is kept only when the pair interacts
     // (about half do: a branch would be mispredicted about every other pair). The state
-    // changes seldom, so it is compared, not stored, for every pair.
+    // changes seldom, so it is compared, not stored, for every pair. A halo pair is the halo
+    // pass's (it has set its state already).
     for (int t = 0; t < g; ++t, ++k) {
-      if (now[t] != state[k]) [[unlikely]] {
+      const std::size_t p = Halo ? halo[k] : k;
+      const bool mine = Halo || gs[t] < second_end;
+      if (now[t] != state[p] && mine) [[unlikely]] {
         // A pair that separated since the last step drops its stick-slip history.
-        if ((state[k] & detail::pair_touching) && !(now[t] & detail::pair_touching))
-          history[k] = Vec3::Zero();
-        state[k] = now[t];
+        if ((state[p] & detail::pair_touching) && !(now[t] & detail::pair_touching))
+          history[p] = Vec3::Zero();
+        state[p] = now[t];
       }
-      b.pair[c] = static_cast<std::uint32_t>(k);
-      c += now[t] & detail::pair_interacting;
+      b.pair[c] = static_cast<std::uint32_t>(p);
+      b.item[c] = static_cast<std::uint32_t>(k);
+      c += (now[t] & detail::pair_interacting) & mine;
     }
   }
   b.count = c;
@@ -437,70 +454,86 @@ void World::apply_pair_batch(const detail::ContactBatch& b) {
   }
 }
 
-void World::store_pair_batch(const detail::ContactBatch& b) {
+void World::store_halo_batch(const detail::ContactBatch& b) {
+  detail::PairBlocks& blocks = *pair_blocks_;
   Vec3* history = neighbors_.history().data();
   const bool stick_slip = def_.grain_grain.tangential == TangentialLaw::stick_slip;
   for (int q = 0; q < b.count; ++q) {
-    const std::uint32_t k = b.pair[q];
-    pair_force_[k] = Vec3(b.fx[q], b.fy[q], b.fz[q]);
-    pair_torque_[k] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
-    pair_dissipative_[k] = Vec3(b.ex[q], b.ey[q], b.ez[q]);
-    if (stick_slip) history[k] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+    const std::uint32_t s = b.item[q];
+    blocks.force[s] = Vec3(b.fx[q], b.fy[q], b.fz[q]);
+    blocks.torque[s] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    blocks.nonelastic[s] = Vec3(b.ex[q], b.ey[q], b.ez[q]);
+    if (stick_slip) history[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
+  }
+}
+
+// Loads of the halo pairs whose second particle is in `block`, ascending pair index per
+// particle (pair_blocks.hpp: they come before all of its other pairs).
+void World::apply_halo_loads(int block) {
+  const detail::PairBlocks& blocks = *pair_blocks_;
+  ParticleStore& p = particles_;
+  const std::uint32_t* second = neighbors_.seconds().data();
+  for (std::uint32_t c = blocks.incoming_begin[block]; c < blocks.incoming_begin[block + 1]; ++c) {
+    const std::uint32_t s = blocks.incoming[c], k = blocks.halo[s], j = second[k];
+    if (!(pair_active_[k] & detail::pair_interacting)) continue;
+    p.force[j] -= blocks.force[s];
+    p.moment[j] += p.radius[j] * blocks.torque[s];
+    dissipative_force_[j] -= blocks.nonelastic[s];
+  }
+}
+
+// Loads of the halo pairs whose first particle is in `block` (the tails of its rows: they
+// come after all of its other pairs).
+void World::apply_outgoing_halo_loads(int block) {
+  const detail::PairBlocks& blocks = *pair_blocks_;
+  ParticleStore& p = particles_;
+  const std::uint32_t* first = neighbors_.firsts().data();
+  for (std::uint32_t s = blocks.halo_begin[block]; s < blocks.halo_begin[block + 1]; ++s) {
+    const std::uint32_t k = blocks.halo[s], i = first[k];
+    if (!(pair_active_[k] & detail::pair_interacting)) continue;
+    p.force[i] += blocks.force[s];
+    p.moment[i] += p.radius[i] * blocks.torque[s];
+    dissipative_force_[i] += blocks.nonelastic[s];
   }
 }
 
 void World::compute_pair_forces() {
-  ParticleStore& p = particles_;
-  const std::size_t np = neighbors_.size(), n = p.size();
-  const int threads = omp_get_max_threads();
+  const std::size_t np = neighbors_.size(), n = particles_.size();
+  const int threads = np > detail::min_parallel_items ? omp_get_max_threads() : 1;
   prepare_batches();
-  if (threads == 1 || np <= detail::min_parallel_items) {
+  if (threads == 1) {  // one block, no halo (and no parallel region, see parallel.hpp)
     detail::ContactBatch& b = batches_[0];
     for (std::size_t k = 0; k < np;) {
-      k = fill_pair_batch(k, np, b);
+      k = fill_pair_batch<false>(k, np, static_cast<std::uint32_t>(n), b);
       evaluate_pair_batch(b);
       apply_pair_batch(b);
     }
     return;
   }
-  // Threads: every pair stores its result, then every particle gathers its own.
-  pair_force_.resize(np);
-  pair_torque_.resize(np);
-  pair_dissipative_.resize(np);
-  neighbors_.index_incoming();
-  const std::size_t chunk = 4096;
-  const std::size_t chunks = (np + chunk - 1) / chunk;
-#pragma omp parallel
+  // Owner computes (pair_blocks.hpp): the halo first, shared evenly between the threads, then
+  // each block by its owner. A team smaller than asked for takes the blocks in turn.
+  detail::PairBlocks& blocks = *pair_blocks_;
+  if (blocks.threads != threads) blocks.build(neighbors_, n, threads);
+#pragma omp parallel num_threads(threads)
   {
-    detail::ContactBatch& b = batches_[omp_get_thread_num()];
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t end = std::min(np, (c + 1) * chunk);
-      for (std::size_t k = c * chunk; k < end;) {
-        k = fill_pair_batch(k, end, b);
-        evaluate_pair_batch(b);
-        store_pair_batch(b);
-      }
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    detail::ContactBatch& b = batches_[t];
+    const std::size_t h = blocks.halo.size();
+    for (std::size_t s = h * t / nt, end = h * (t + 1) / nt; s < end;) {
+      s = fill_pair_batch<true>(s, end, 0, b);
+      evaluate_pair_batch(b);
+      store_halo_batch(b);
     }
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f = p.force[i], m = p.moment[i], fd = dissipative_force_[i];
-      const double ri = p.radius[i];
-      for (std::uint32_t k : neighbors_.incoming(i)) {
-        if (!pair_active_[k]) continue;
-        f -= pair_force_[k];
-        m += ri * pair_torque_[k];
-        fd -= pair_dissipative_[k];
+#pragma omp barrier
+    for (int block = t; block < threads; block += nt) {
+      apply_halo_loads(block);
+      const std::size_t end = blocks.pair_begin[block + 1];
+      for (std::size_t k = blocks.pair_begin[block]; k < end;) {
+        k = fill_pair_batch<false>(k, end, blocks.block_begin[block + 1], b);
+        evaluate_pair_batch(b);
+        apply_pair_batch(b);
       }
-      for (std::uint32_t k = neighbors_.row_begin(i); k < neighbors_.row_begin(i + 1); ++k) {
-        if (!pair_active_[k]) continue;
-        f += pair_force_[k];
-        m += ri * pair_torque_[k];
-        fd += pair_dissipative_[k];
-      }
-      p.force[i] = f;
-      p.moment[i] = m;
-      dissipative_force_[i] = fd;
+      apply_outgoing_halo_loads(block);
     }
   }
 }

@@ -103,8 +103,9 @@ TEST_CASE("momentum conservation in pair interactions", "[psy][conservation]") {
 }
 
 // Every per-pair and per-particle result is computed by one thread with the same arithmetic
-// and summed in the fixed pair-list order, so 1 and 2 threads agree to the bit.
-TEST_CASE("same trajectory with 1 and 2 threads, to the bit", "[psy][conservation]") {
+// and summed in the fixed pair-list order (pair_blocks.hpp), so 1, 2 and 3 threads agree to the
+// bit. The gas is generated in random order: about half its pairs join two blocks (the halo).
+TEST_CASE("same trajectory with 1, 2 and 3 threads, to the bit", "[psy][conservation]") {
   SceneDef def = gas_in_box(3000, 8);  // above the serial threshold of every loop
   def.generate->region_max = Vec3(0.27, 0.27, 0.27);  // solid fraction ~0.33
   def.walls[0].max = Vec3(0.27, 0.27, 0.27);
@@ -115,7 +116,7 @@ TEST_CASE("same trajectory with 1 and 2 threads, to the bit", "[psy][conservatio
   def.grain_grain.tangential = def.grain_wall.tangential = TangentialLaw::stick_slip;
   randomise_velocities(def, 9);
   std::size_t pairs = 0;
-  std::array<double, 2> dissipated{}, wall_work{};
+  std::array<double, 3> dissipated{}, wall_work{};
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     World w(def);
@@ -126,18 +127,23 @@ TEST_CASE("same trajectory with 1 and 2 threads, to the bit", "[psy][conservatio
     return w.particles();
   };
   const int saved = omp_get_max_threads();
-  const ParticleStore a = run(1), b = run(2);
+  const ParticleStore a = run(1), b = run(2), c = run(3);
   omp_set_num_threads(saved);
   CHECK(dissipated[0] > 0.0);
   CHECK(dissipated[0] == dissipated[1]);
+  CHECK(dissipated[0] == dissipated[2]);
   CHECK(wall_work[0] == wall_work[1]);
-  // Above 2048 pairs the 2-thread run takes the stored-then-gathered path, the 1-thread run
-  // the direct one: the test covers both and their agreement.
+  CHECK(wall_work[0] == wall_work[2]);
+  // Above 2048 pairs the threaded runs take the owner-computes blocks, the 1-thread run the
+  // plain loop: the test covers both and their agreement (3 threads: a middle block with halo
+  // pairs on both sides).
   REQUIRE(pairs > 2048);
   REQUIRE(a.size() == b.size());
+  REQUIRE(a.size() == c.size());
   bool same = true;
   for (std::size_t i = 0; i < a.size(); ++i)
-    same = same && a.position[i] == b.position[i] && a.velocity[i] == b.velocity[i] &&
-           a.angular_velocity[i] == b.angular_velocity[i];
+    for (const ParticleStore* o : {&b, &c})
+      same = same && a.position[i] == o->position[i] && a.velocity[i] == o->velocity[i] &&
+             a.angular_velocity[i] == o->angular_velocity[i];
   CHECK(same);
 }

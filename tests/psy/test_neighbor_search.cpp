@@ -52,15 +52,6 @@ TEST_CASE("Verlet list equals brute force on polydisperse clouds", "[psy][neighb
     }
   CHECK(found.size() == list.size());  // no duplicates
   CHECK(found == expected);
-  // Incoming lists hold every pair exactly once, at its second particle.
-  list.index_incoming();
-  std::size_t incoming = 0;
-  for (std::uint32_t i = 0; i < c.x.size(); ++i)
-    for (std::uint32_t p : list.incoming(i)) {
-      REQUIRE(list.second(p) == i);
-      ++incoming;
-    }
-  CHECK(incoming == list.size());
 }
 
 TEST_CASE("Verlet list rebuild criterion is half the skin", "[psy][neighbours]") {

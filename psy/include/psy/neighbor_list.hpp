@@ -6,9 +6,7 @@
 // The list stays valid until some particle has moved more than skin/2 since the build (then
 // two particles may have closed the skin between them). Polydisperse radii are handled by
 // cells of edge 2 r_max + skin and the per-pair test above.
-// Pairs are sorted by i then j (a CSR "row" per i), independent of the thread count. On demand
-// (index_incoming) each pair also appears in the "incoming" list of j, so that per-particle
-// sums over stored pair results run in a fixed order.
+// Pairs are sorted by i then j (a CSR "row" per i), independent of the thread count.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -51,12 +49,6 @@ class NeighborList {
   std::span<const std::uint32_t> seconds() const { return j_; }
   // Pairs with first == i: [row_begin(i), row_begin(i+1)).
   std::uint32_t row_begin(std::size_t i) const { return row_[i]; }
-  // Builds the incoming lists of the current pairs (once per build; serial runs never need it).
-  void index_incoming();
-  // Pairs with second == i, ascending (after index_incoming).
-  std::span<const std::uint32_t> incoming(std::size_t i) const {
-    return {in_pairs_.data() + in_row_[i], in_pairs_.data() + in_row_[i + 1]};
-  }
 
   // Per-pair tangential history h (stick-slip law) [m], zero when the pair is apart.
   std::vector<Vec3>& history() { return history_; }
@@ -65,15 +57,13 @@ class NeighborList {
   const CellGrid& grid() const { return grid_; }
 
   // The pairs, their histories and the build positions (psy/src/checkpoint.cpp); the cell grid
-  // is rebuilt at the next build, the incoming lists on demand.
+  // is rebuilt at the next build.
   void save_state(psy::StateArchive& out, const std::string& prefix) const;
   void restore_state(const psy::StateArchive& in, const std::string& prefix, std::size_t particles);
 
  private:
   CellGrid grid_;
   std::vector<std::uint32_t> i_, j_, row_;      // pairs and CSR rows by first index
-  std::vector<std::uint32_t> in_row_, in_pairs_;  // CSR of pairs by second index
-  bool incoming_indexed_ = false;
   std::vector<Vec3> history_;
   std::vector<Vec3> x_at_build_;
   double skin_ = 0.0;

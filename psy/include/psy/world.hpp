@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@ namespace psy {
 
 namespace detail {
 struct ContactBatch;  // psy/src/contact_batch.hpp
+struct PairBlocks;    // psy/src/pair_blocks.hpp
 }
 
 enum class Stage {
@@ -145,15 +147,21 @@ class World {
   void compute_pair_forces();
   void compute_wall_loads();
   // Pair stage in batches (see contact_batch.hpp): fill_pair_batch lists the interacting pairs
-  // of [k, end) into b, at most a batch, and returns where it stopped; the pairs' loads then
-  // go to the particles (apply) or, with threads, into pair_force_ etc. (store).
-  std::size_t fill_pair_batch(std::size_t k, std::size_t end, detail::ContactBatch& b);
+  // of [k, end) into b, at most a batch, and returns where it stopped. Halo: [k, end) are
+  // positions in the halo list (pair_blocks.hpp); otherwise pairs, those with a second
+  // particle at or beyond second_end left out (the halo's). The pairs' loads then go to the
+  // particles (apply) or, for the halo, into its table (store_halo_batch).
+  template <bool Halo>
+  std::size_t fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t second_end,
+                              detail::ContactBatch& b);
   void evaluate_pair_batch(detail::ContactBatch& b);
   void pair_constants(detail::ContactBatch& b, int q, std::uint32_t i, std::uint32_t j) const;
   void wall_constants(detail::ContactBatch& b, int q, std::uint32_t i, std::uint32_t w) const;
   void prepare_batches();  // one pair and one wall batch per thread
   void apply_pair_batch(const detail::ContactBatch& b);
-  void store_pair_batch(const detail::ContactBatch& b);
+  void store_halo_batch(const detail::ContactBatch& b);
+  void apply_halo_loads(int block);  // the halo's loads on the particles of block, before
+  void apply_outgoing_halo_loads(int block);  // and after its in-block pairs
   // Wall stage likewise over the candidates of wall particles [q, end), from candidate c on.
   void fill_wall_batch(std::size_t& q, std::uint32_t& c, std::size_t end,
                        detail::ContactBatch& b);
@@ -176,10 +184,9 @@ class World {
   NeighborList neighbors_;
   std::vector<detail::ContactBatch> batches_, wall_batches_;  // one per thread
   bool uniform_pairs_ = false, uniform_walls_ = false;  // constants written once (see ctor)
-  // With threads: per listed pair (sized on first use)
-  std::vector<Vec3> pair_force_;   // force on the pair's first particle [N]
-  std::vector<Vec3> pair_torque_;  // n x f_t; the moment on a particle is its radius times it
-  std::vector<Vec3> pair_dissipative_;  // non-elastic part of pair_force_ [N]
+  // With threads: the owner-computes partition of the pair list, built for the current list
+  // on first use.
+  std::unique_ptr<detail::PairBlocks> pair_blocks_;
   // Per listed pair, this step: detail::pair_interacting (it exerted a load: touching or
   // within the near field) | detail::pair_touching.
   std::vector<unsigned char> pair_active_;
