@@ -95,12 +95,14 @@ template <bool OneRadius>
                                           const double* __restrict x,
                                           const double* __restrict r, double one_touch,
                                           double near2, int count,
-                                          unsigned char* __restrict state) {
+                                          unsigned char* __restrict state,
+                                          PairSeparation& __restrict out) {
   for (int k = 0; k < count; ++k) {
     // 32-bit offsets (the vectoriser gathers with them): fine below 1.4e9 particles.
     const std::uint32_t i = 3 * first[k], j = 3 * second[k];
     const double dx = x[j] - x[i], dy = x[j + 1] - x[i + 1], dz = x[j + 2] - x[i + 2];
     const double dist2 = dx * dx + dy * dy + dz * dz;
+    out.dx[k] = dx, out.dy[k] = dy, out.dz[k] = dz, out.dist2[k] = dist2;
     const double touch = OneRadius ? one_touch : r[first[k]] + r[second[k]];
     const bool apart = !(dist2 > 0.0);
     const bool contact = (dist2 < touch * touch) & !apart;
@@ -115,9 +117,9 @@ template <bool OneRadius>
 __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void pair_states(
     const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
     const double* __restrict x, const double* __restrict r, double touch, double near2,
-    int count, unsigned char* __restrict state) {
-  if (touch > 0.0) return states<true>(first, second, x, r, touch, near2, count, state);
-  states<false>(first, second, x, r, touch, near2, count, state);
+    int count, unsigned char* __restrict state, PairSeparation& __restrict out) {
+  if (touch > 0.0) return states<true>(first, second, x, r, touch, near2, count, state, out);
+  states<false>(first, second, x, r, touch, near2, count, state, out);
 }
 
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt) {

@@ -27,8 +27,8 @@ struct ContactBatch {
   // Filled by the caller, per contact q < count.
   std::uint32_t pair[N], i[N], j[N];  // the caller's own indices (pair or candidate, particles)
   std::uint32_t item[N];  // and where the contact stands in the caller's own list
-  // Grain pair: dx = x_j - x_i, gap = |dx|^2, touch = r_i + r_j (the kernel forms n and the
-  // overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
+  // Grain pair: dx = x_j - x_i, gap = |dx|^2 (from pair_states), touch = r_i + r_j (the
+  // kernel forms n and the overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
   alignas(64) double dx[N], dy[N], dz[N], gap[N], touch[N];
   alignas(64) double vx[N], vy[N], vz[N];  // v_j - v_i (the plane's velocity for j) [m/s]
   alignas(64) double sx[N], sy[N], sz[N];  // r_i omega_i + r_j omega_j (r_j = 0: plane)
@@ -46,12 +46,19 @@ struct ContactBatch {
 enum class ContactKind { grain_pair, plane };
 
 // Contact state of listed pairs k in [0, count) from positions x and radii r: touching
-// (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2).
+// (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2),
+// and their separations x_j - x_i and its square (the batch's dx, gap: not gathered twice).
 // touch > 0: every r_i + r_j equals it (one radius), r is not read.
 inline constexpr unsigned char pair_interacting = 1, pair_touching = 2;
+inline constexpr int pair_state_group = 32;  // pairs at most per call
+struct PairSeparation {
+  alignas(64) double dx[pair_state_group], dy[pair_state_group], dz[pair_state_group];
+  alignas(64) double dist2[pair_state_group];
+};
 void pair_states(const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
                  const double* __restrict x, const double* __restrict r, double touch,
-                 double near2, int count, unsigned char* __restrict state);
+                 double near2, int count, unsigned char* __restrict state,
+                 PairSeparation& __restrict out);
 
 // Runs the law over contacts [0, b.count) of b (see ContactBatch).
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt);

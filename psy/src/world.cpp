@@ -302,7 +302,7 @@ void World::compute_body_loads() {
 template <bool Halo>
 std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t second_end,
                                    detail::ContactBatch& b) {
-  constexpr int group = 32;  // pairs tested at once
+  constexpr int group = detail::pair_state_group;  // pairs tested at once
   const double near2 = near_field_cutoff_ * near_field_cutoff_;
   unsigned char* state = pair_active_.data();
   Vec3* history = neighbors_.history().data();
@@ -313,6 +313,7 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
   const double* r = particles_.radius.data();
   const double touch = uniform_pairs_ ? 2.0 * particles_.radius[0] : 0.0;
   unsigned char now[group];
+  detail::PairSeparation sep;
   std::uint32_t listed_first[group], listed_second[group];
   int c = 0;
   while (k < end && c <= detail::contact_batch_size - group) {
@@ -324,7 +325,7 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
         listed_first[t] = first[halo[k + t]], listed_second[t] = second[halo[k + t]];
       gf = listed_first, gs = listed_second;
     }
-    detail::pair_states(gf, gs, x, r, touch, near2, g, now);
+    detail::pair_states(gf, gs, x, r, touch, near2, g, now, sep);
     // Every pair is written to the next free slot, which is kept only when the pair interacts
     // (about half do: a branch would be mispredicted about every other pair). The state
     // changes seldom, so it is compared, not stored, for every pair. A halo pair is the halo
@@ -340,6 +341,7 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
       }
       b.pair[c] = static_cast<std::uint32_t>(p);
       b.item[c] = static_cast<std::uint32_t>(k);
+      b.dx[c] = sep.dx[t], b.dy[c] = sep.dy[t], b.dz[c] = sep.dz[t], b.gap[c] = sep.dist2[t];
       c += (now[t] & detail::pair_interacting) & mine;
     }
   }
@@ -399,7 +401,6 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
   const std::uint32_t* first = neighbors_.firsts().data();
   const std::uint32_t* second = neighbors_.seconds().data();
   const unsigned char* state = pair_active_.data();
-  const Vec3* x = particles_.position.data();
   const Vec3* v = particles_.velocity.data();
   const Vec3* w = particles_.angular_velocity.data();
   const double* r = particles_.radius.data();
@@ -407,9 +408,6 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
   for (int q = 0; q < b.count; ++q) {
     const std::uint32_t k = b.pair[q], i = first[k], j = second[k];
     b.i[q] = i, b.j[q] = j;
-    const Vec3 d = x[j] - x[i];
-    b.dx[q] = d.x(), b.dy[q] = d.y(), b.dz[q] = d.z();
-    b.gap[q] = d.squaredNorm();
     const Vec3 dv = v[j] - v[i];
     const Vec3 spin = r[j] * w[j] + r[i] * w[i];
     b.vx[q] = dv.x(), b.vy[q] = dv.y(), b.vz[q] = dv.z();
