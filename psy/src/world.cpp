@@ -639,17 +639,20 @@ World::LoadPower World::load_power(double half_dt) {
   const double* inv_mass = p.inv_mass.data();
   const double* inv_inertia = p.inv_inertia.data();
   const bool kick = half_dt > 0.0;
+  // Locals: through the stores to v and w the compiler would reload members every grain.
+  const bool external = external_loads_;
+  const std::size_t n = p.size();
   LoadPower power;
   if (spin_free_) {  // no moments: only the translation (m . omega is 0)
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (kick) v[i] += half_dt * inv_mass[i] * f[i];
       power.nonelastic += fd[i].dot(v[i]);
     }
   } else {
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (kick) kick_particle(v[i], w[i], f[i], m[i], half_dt, inv_mass[i], inv_inertia[i]);
       // m - 0 is m to the bit: without external moments they are not read.
-      power.nonelastic += fd[i].dot(v[i]) + (external_loads_ ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
+      power.nonelastic += fd[i].dot(v[i]) + (external ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
     }
   }
   for (std::uint32_t i : wall_particles_) {
