@@ -24,6 +24,20 @@ void parallel_for(std::size_t begin, std::size_t end, Body&& body) {
   }
 }
 
+// body(c) for the chunks c of [0, items), `chunk` items each (the last may be shorter), on the
+// threads when the items are many enough (as parallel_for) however few the chunks: a sum over
+// fixed chunks, added in chunk order, is the same for every thread count.
+template <class Body>
+void parallel_chunks(std::size_t items, std::size_t chunk, Body&& body) {
+  const std::size_t chunks = (items + chunk - 1) / chunk;
+  if (items > min_parallel_items && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) body(c);
+  } else {
+    for (std::size_t c = 0; c < chunks; ++c) body(c);
+  }
+}
+
 // range(b, e) over consecutive parts of [begin, end), one per thread (as parallel_for). A range
 // body that copies the arrays' data pointers into locals first keeps them in registers: in a
 // per-item lambda the compiler reloads them after every store through Eigen's SSE types.

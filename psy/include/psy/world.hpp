@@ -7,9 +7,9 @@
 //   neighbours     rebuild the Verlet list if a particle moved more than skin/2
 //   body_loads     f = m g + f_str, m = m_str (Eq. 2-3)
 //   pair_forces    per pair: near field (Eq. 5), Hertz normal (Eq. 7-11), friction (13-16 or
-//                  stick-slip), added to both particles in ascending pair order (one thread:
-//                  directly; several: stored per pair, then gathered per particle in that
-//                  same order, so the sums do not depend on the thread count)
+//                  stick-slip), added to both particles in ascending pair order (several
+//                  threads: each owns a block of particles and adds in that same order,
+//                  src/pair_blocks.hpp, so the sums do not depend on the thread count)
 //   wall_loads     rigid walls (Eq. 12) with their prescribed motion
 //   closing_kick   v += dt/2 f/m with the drag of Eq. (4) taken implicitly; then the energy
 //                  ledger (see dissipated_energy) takes the power of this step's loads
@@ -224,6 +224,7 @@ class World {
   bool mid_step_ = false;  // between begin_step() and finish_step()
   bool spin_free_ = false;  // see spin_free()
   LoadPower last_power_;    // load_power() after the last closing kick (or at t = 0)
+  std::vector<double> power_parts_;  // load_power()'s partial sums, one per chunk of grains
   double dissipated_ = 0.0;  // [J]
   double wall_work_ = 0.0;   // [J]
   double max_displacement2_ = 0.0;  // since the neighbour list's build, from the drift [m^2]
