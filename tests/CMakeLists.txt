@@ -41,7 +41,7 @@ foreach(check silent_failures guard_setting hertz_boundary spring_boundary pass_
   set_tests_properties(cli_guards_${check} PROPERTIES LABELS cli)
 endforeach()
 # Restart: runs killed with SIGKILL between checkpoints and continued, bit-identical (--restart).
-foreach(check psy_settling paper_6_1 sieve refusals)
+foreach(check psy_settling paper_6_1 adaptive sieve refusals)
   add_test(NAME cli_restart_${check}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.py ${CMAKE_BINARY_DIR}/bin ${check})
   set_tests_properties(cli_restart_${check} PROPERTIES LABELS cli)

@@ -399,6 +399,13 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
     if ((c.stepping.dem_substeps > 1 || c.stepping.dem_substeps_auto) && c.stepping.fem_substeps > 1)
       cp->fail("give dem_substeps or fem_substeps, not both above 1");
   }
+  if (auto time = root.find("time"))
+    if (auto tol = time->find("tolerance")) {  // error-controlled steps (step_control.hpp)
+      c.stepping.tolerance = tol->positive();
+      if (!c.has_rods) tol->fail("the step error is the rods' (Zienkiewicz-Xie): a case without rods has none");
+      if (c.run.dt_auto) tol->fail("needs /time/dt as a number: the largest step the controller may take");
+      if (c.stepping.fem_substeps > 1) tol->fail("give /time/tolerance or /coupling/fem_substeps, not both");
+    }
   if (!c.has_rods && !c.has_particles) root.fail("a case needs \"particles\", \"rods\" or both");
   if (c.run.dt_auto && c.has_rods && !c.has_particles)
     root.at("time").at("dt").fail_expected("a number: \"auto\" (Eq. 37) needs grains");

@@ -50,6 +50,10 @@ void CoupledSimulation::save_state(psy::StateArchive& out) {
                    std::vector<int>{warned_margin_, warned_pass_through_, warned_deep_contact_});
   out.put_integers("coupling/stats/counters", counters(stats_));
   out.put_all("coupling/stats/seconds", seconds(stats_));
+  if (control_) {
+    control_->save_state(out, "coupling/step_control/");
+    out.put("coupling/step_control/last_h", last_h_);
+  }
 }
 
 void CoupledSimulation::restore_state(const psy::StateArchive& in) {
@@ -87,6 +91,12 @@ void CoupledSimulation::restore_state(const psy::StateArchive& in) {
   stats_.first_contact_time = s[0], stats_.step_seconds = s[1], stats_.step_cpu_seconds = s[2];
   stats_.dem_seconds = s[3], stats_.broad_phase_seconds = s[4], stats_.rod_seconds = s[5];
   stats_.rod_assembly_seconds = s[6], stats_.rod_linear_seconds = s[7];
+  if (control_) {
+    if (!in.reals.contains("coupling/step_control/last_h"))
+      throw std::invalid_argument("the checkpoint was written with fixed steps: restart without /time/tolerance");
+    control_->restore_state(in, "coupling/step_control/");
+    last_h_ = in.real("coupling/step_control/last_h");
+  }
 }
 
 }  // namespace coupling

@@ -87,7 +87,8 @@ CoupledSimulation::CoupledSimulation(const ResolvedCase& setup, bool quiet)
   static_ = def_.rods.solver.analysis == giraffe::Analysis::static_analysis && !groups_.empty();
   if (static_ && world_ && world_->particles().size() > 0)
     throw std::runtime_error("a static rod analysis cannot hold grains: use \"analysis\": \"dynamic\"");
-  limits_ = coupled_step_limits(setup, *this);
+  limits_ = coupled_step_limits(setup, *this);  // judges dt_, the largest step the controller takes
+  if (def_.stepping.tolerance > 0.0 && !static_) start_step_control();
 }
 
 CoupledSimulation::~CoupledSimulation() = default;
@@ -150,11 +151,10 @@ void CoupledSimulation::check_grains() const {
     }
 }
 
-void CoupledSimulation::dem_substep(int k) {
+void CoupledSimulation::dem_substep(double theta) {
   // The reaction at the substep's end, extrapolated linearly from the last two FEM steps (the
   // rods are solved for the step's end only). A contact that has just started (no previous
   // reaction) holds its reaction; an extrapolation that would reverse it ends at zero.
-  const double theta = static_cast<double>(k) / dem_substeps_;
   const auto extrapolate = [theta](const Eigen::Vector3d& now, const Eigen::Vector3d& before) {
     if (now.squaredNorm() == 0.0 || before.squaredNorm() == 0.0) return Eigen::Vector3d(now);
     const Eigen::Vector3d f = now + theta * (now - before);
@@ -226,12 +226,29 @@ void CoupledSimulation::advance() {
     time_ = factor;
     return;
   }
-  const double t0 = time_;
+  if (control_) {
+    advance_adaptive();
+    return;
+  }
   const double t1 = static_cast<double>(steps_ + 1) * dt_;
+  take_step(time_, t1);
+  ++steps_;
+  time_ = t1;
+}
+
+void CoupledSimulation::take_step(double t0, double t1) {
   const bool grains = world_ && world_->particles().size() > 0;
   if (world_) {
     x_start_ = world_->particles().position;
-    for (int k = 1; k < dem_substeps_; ++k) dem_substep(k);
+    if (control_) {
+      // as many psy steps as fit: the substeps follow the host step (step_control.hpp); the
+      // extrapolation of the reactions runs over the previous host step
+      const long n = std::max(1L, static_cast<long>(std::llround((t1 - t0) / world_->dt())));
+      for (long k = 1; k < n; ++k)
+        dem_substep(last_h_ > 0.0 ? static_cast<double>(k) * world_->dt() / last_h_ : 0.0);
+    } else {
+      for (int k = 1; k < dem_substeps_; ++k) dem_substep(static_cast<double>(k) / dem_substeps_);
+    }
     begin_dem_step();
     x_end_ = world_->particles().position;  // x(t1): psy's drift of its last (sub)step
   }
@@ -241,8 +258,6 @@ void CoupledSimulation::advance() {
     std::swap(previous_, current_);
     current_ = next_;
   }
-  ++steps_;
-  time_ = t1;
 }
 
 void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
@@ -401,6 +416,7 @@ std::string CoupledSimulation::cost_summary() const {
   o << ", " << c.factorizations << " LU factorisations, " << c.cuts << " step cuts";
   if (c.full_newton_retries > 0) o << ", " << c.full_newton_retries << " modified-Newton solves redone with full Newton";
   if (stats_.active_contacts > 0) o << "; first grain-rod contact at t = " << stats_.first_contact_time << " s";
+  if (control_) o << "; " << control_->summary();
   if (world_ && steps_ > 0)
     o << "; grain-rod: " << static_cast<double>(c.candidate_pairs) / static_cast<double>(steps_) << " candidate pairs and "
       << static_cast<double>(c.active_contacts) / static_cast<double>(steps_) << " contacts per step";

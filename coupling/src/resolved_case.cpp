@@ -85,7 +85,14 @@ void resolve_steps(ResolvedCase& r) {
   if (st.dem_substeps_auto && !grains.def.particles.empty()) {
     psy::SceneDef eq37 = grains.def;
     eq37.dt = 0.0;
-    const psy::TimeStepChoice own = psy::choose_time_step(eq37, grains.impact);
+    psy::TimeStepChoice own = psy::choose_time_step(eq37, grains.impact);
+    // /time/tolerance: every host step is a whole number of psy steps (step_control.hpp), so
+    // psy's step is also the shortest host step: at most the grain-rod pair's Eq. (37) step,
+    // that the steps into a grain-rod contact can shrink to what it needs
+    if (st.tolerance > 0.0 && r.grain_rod && r.grain_rod->time_step > 0.0 && r.grain_rod->time_step < own.dt) {
+      own.dt = r.grain_rod->time_step;
+      own.reason = "the grain-rod pair's Eq. (37) step, the shortest host step of /time/tolerance";
+    }
     st.dem_substeps = auto_dem_substeps(r.dt, own.dt, own.reason, r.lines);
   }
   st.dem_substeps_auto = false;  // resolved

@@ -14,7 +14,8 @@
 //   broad_phase, rod, rod_assembly, rod_linear) and counts (rod_solves, rod_skips,
 //   newton_iterations, factorizations, candidate_pairs, active_contacts, missed_contact_risk,
 //   pass_through, deep_first_contact: contact_watch.hpp);
-//   differences between frames give the cost of a window of the run (scripts/stats_window.py).
+//   differences between frames give the cost of a window of the run (scripts/stats_window.py);
+//   with /time/tolerance also step_smallest, step_largest, step_mean [s], steps_rejected.
 #include <array>
 #include <utility>
 
@@ -64,6 +65,12 @@ std::array<Series, 16> stats_series(const CouplingStats& s) {
            {"stats/pass_through", count(s.pass_through)}, {"stats/deep_first_contact", count(s.deep_first_contact)}}};
 }
 
+// With /time/tolerance: the step statistics so far (StepControl), cases/README.md "Result files".
+std::array<Series, 4> step_series(const StepControl& c) {
+  return {{{"stats/step_smallest", c.smallest()}, {"stats/step_largest", c.largest()},
+           {"stats/step_mean", c.mean()}, {"stats/steps_rejected", static_cast<double>(c.rejected())}}};
+}
+
 }  // namespace
 
 std::optional<psy::io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_bound) const {
@@ -91,6 +98,8 @@ void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
   if (support_count_ > 0) file.add_series("supports/reaction", {static_cast<hsize_t>(support_count_), 6});
   for (const Series& s : energy_series(SystemEnergy{})) file.add_series(s.first, {});
   for (const Series& s : stats_series(CouplingStats{})) file.add_series(s.first, {});
+  if (control_)
+    for (const Series& s : step_series(*control_)) file.add_series(s.first, {});
 }
 
 void CoupledSimulation::write_frame(psy::io::ResultFile& file) const {
@@ -120,6 +129,8 @@ void CoupledSimulation::write_frame(psy::io::ResultFile& file) const {
   }
   for (const Series& s : energy_series(energy())) file.append(s.first, &s.second);
   for (const Series& s : stats_series(stats_)) file.append(s.first, &s.second);
+  if (control_)
+    for (const Series& s : step_series(*control_)) file.append(s.first, &s.second);
 }
 
 }  // namespace coupling

@@ -154,6 +154,23 @@ def test_paper_6_1():
     print("paper_6_1: a completed run to 2 ms continued to 4 ms: bit-identical")
 
 
+def test_adaptive():
+    """/time/tolerance: the controller's proposal, the previous step and the statistics are in the
+    checkpoint; a killed run and a completed one continued further give the same bits."""
+    args = [case("paper/6.1_elastic"), "--set", "/time/dt=2e-5", "--set", "/coupling={\"dem_substeps\": \"auto\"}",
+            "--set", "/time/tolerance=1e-6", "--set", "/output/checkpoint_interval=0.0005"]
+    killed_and_continued("giraffe", args, "adaptive")
+    short = os.path.join(WORK, "adaptive_short.h5")
+    rc, err = run("giraffe", *args, "--set", "/time/end=0.002", "-o", short)
+    expect(rc == 0, "short run: exit %d, %s" % (rc, err))
+    rc, err = run("giraffe", "--restart", short, "--set", "/time/end=0.004")
+    expect(rc == 0, "continued further: exit %d, %s" % (rc, err))
+    expect_same_bits(os.path.join(WORK, "adaptive_reference.h5"), short)
+    with h5py.File(short, "r") as f:
+        expect(f["stats/steps_rejected"][-1] > 0, "rejected steps in the run")
+    print("adaptive: a completed run to 2 ms continued to 4 ms: bit-identical")
+
+
 def test_sieve():
     killed_and_continued("giraffe", [case("paper/6.3_sieve_small_shaken_sample1"), "--set", "/time/end=0.3",
                                      "--set", "/time/output_interval=0.01",

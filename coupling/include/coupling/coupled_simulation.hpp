@@ -33,6 +33,7 @@
 #include "coupling/coupling_def.hpp"
 #include "coupling/grain_rod_contact.hpp"
 #include "coupling/resolved_case.hpp"
+#include "coupling/step_control.hpp"
 #include "giraffe/model.hpp"
 #include "psy/io/run_loop.hpp"
 #include "psy/world.hpp"
@@ -110,7 +111,9 @@ class CoupledSimulation final : public psy::io::Simulation {
   void advance() override;
   double time() const override { return time_; }
   long steps() const override { return steps_; }
-  double dt() const override { return dt_; }
+  // The step size: /time/dt, or with /time/tolerance the last step taken (dt_ before the first)
+  double dt() const override { return control_ && steps_ > 0 ? last_h_ : dt_; }
+  void land_on(double t) override { stop_ = t; }
   void describe_output(psy::io::ResultFile& file) const override;
   void write_frame(psy::io::ResultFile& file) const override;
   std::string cost_summary() const override;
@@ -127,6 +130,8 @@ class CoupledSimulation final : public psy::io::Simulation {
   SystemEnergy energy(bool grain_contact = true) const;
   const CouplingStats& stats() const { return stats_; }
   const psy::World* world() const { return world_.get(); }
+  // The step controller of /time/tolerance (null: fixed steps).
+  const StepControl* step_control() const { return control_ ? &*control_ : nullptr; }
   // Steps of the finer solver per host step (Remark 3): dem_substeps or fem_substeps as resolved.
   int substeps() const { return std::max(dem_substeps_, fem_substeps_); }
   int group_count() const { return static_cast<int>(groups_.size()); }
@@ -149,13 +154,26 @@ class CoupledSimulation final : public psy::io::Simulation {
     std::vector<Eigen::Vector3d> scratch;  // node positions / angular velocities
     bool time_invariant = true;            // no loads, no prescribed motions: may lag the host
     double last_travel = -1.0;             // largest node travel of the last host step [m]; < 0: none yet
+    giraffe::StateCopy undo;               // its state before the step under way (adaptive steps)
+    double undo_travel = -1.0;             // last_travel then
   };
   struct NodeRef {
     int group = 0, node = 0;
   };
 
   void build_rods(const giraffe::ModelDef& rods);
-  void dem_substep(int k);  // k-th of dem_substeps (the last is taken in advance())
+  // A DEM substep (all but the last of a host step, taken in take_step) ending theta host
+  // steps after t0 (theta in units of the previous host step: the reactions' extrapolation)
+  void dem_substep(double theta);
+  // The host step [t0, t1] (Fig. 6), time_ and steps_ left to the caller.
+  void take_step(double t0, double t1);
+  // Error-controlled steps (adaptive_step.cpp): the step from the controller's proposal, redone
+  // from the copies of keep_for_undo() while its error is too large.
+  void advance_adaptive();
+  void start_step_control();
+  void keep_for_undo();
+  void undo();
+  double step_error() const;
   // One psy step in its two halves (World::begin_step, finish_step) ending with the grain-rod
   // loads `loads`; the second books their work and the drag.
   void begin_dem_step();
@@ -207,6 +225,14 @@ class CoupledSimulation final : public psy::io::Simulation {
   bool warned_pass_through_ = false, warned_deep_contact_ = false;
   std::vector<psy::StepLimit> limits_;
   CouplingStats stats_;
+  // /time/tolerance (adaptive_step.cpp)
+  std::optional<StepControl> control_;
+  double stop_ = 0.0;     // the next frame time or the run's end: a step ends at or before it
+  double last_h_ = 0.0;   // the last host step taken [s] (0: none)
+  bool warned_min_step_ = false;
+  psy::StateArchive undo_grains_;  // psy before the step under way
+  std::array<GrainLoads, 3> undo_loads_;  // current_, previous_, applied_ then
+  double undo_work_ = 0.0, undo_drag_ = 0.0;  // work_on_grains_, drag_dissipated_ then
 };
 
 }  // namespace coupling

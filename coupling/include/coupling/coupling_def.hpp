@@ -29,6 +29,9 @@ struct SteppingDef {
   // "auto": the fewest that keep psy's step at or below its own Eq. (37) step (resolve_case)
   bool dem_substeps_auto = false;
   int fem_substeps = 1;  // /coupling/fem_substeps: FEM steps per DEM step
+  // /time/tolerance: local error per step that chooses the host step (step_control.hpp); 0:
+  // fixed /time/dt
+  double tolerance = 0.0;
 };
 
 // A whole case as read by the host.

@@ -88,6 +88,27 @@ struct StateArrays {
   std::map<std::string, std::vector<std::int64_t>> integers;
 };
 
+/// Zienkiewicz & Xie (1991) estimate of the local error of the steps since a StateCopy
+/// (Model::step_error): the largest nodal |(beta - 1/6) h^2 (a_{n+1} - a_n)|.
+struct StepError {
+  double displacement = 0.0;  ///< [m]
+  double rotation = 0.0;      ///< [rad] (from the spatial angular accelerations)
+  double surface = 0.0;       ///< [m] largest |e_u| + r |e_theta| (r the node's contact radius): a section's surface point
+};
+
+/// In-memory copy of a model's committed state (Model::keep_state), for a host that rejects
+/// a step: the nodal kinematics, the elements' frames, the Newton references, the pairs, the
+/// reactions and the energy ledger. The solver caches are not copied and stay warm.
+class StateCopy {
+ public:
+  StateCopy();
+  ~StateCopy();
+  StateCopy(StateCopy&&) noexcept;
+  StateCopy& operator=(StateCopy&&) noexcept;
+  struct Data;  ///< step_error.cpp
+  std::unique_ptr<Data> data;
+};
+
 class Model {
  public:
   /// Builds and validates; throws std::invalid_argument on a bad definition.
@@ -158,6 +179,14 @@ class Model {
   /// (std::invalid_argument on a mismatch).
   void save_state(StateArrays& out);
   void restore_state(const StateArrays& in);
+
+  /// Copies the committed state into `into` / returns to it (step_error.cpp). A model that
+  /// returns to a copy goes on from it as if the steps since had not been taken.
+  void keep_state(StateCopy& into) const;
+  void return_to(const StateCopy& copy);
+  /// Local error estimate of the steps since `before` (one step of h = time() - before's time
+  /// without cut-backs), with beta of SolverDef::newmark (design note §8).
+  StepError step_error(const StateCopy& before) const;
 
   struct Impl;  ///< implementation detail (src/model_impl.hpp), not part of the API
 

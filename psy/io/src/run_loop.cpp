@@ -71,6 +71,7 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
   std::string status = "completed";
   try {
     while (sim.time() < run.end - 0.5 * sim.dt()) {
+      sim.land_on(std::min(next_output, run.end));
       sim.advance();
       if (guard.active() && sim.steps() == 1) guard.start(*sim.energy_ledger(false));
       if (guard.active())

@@ -49,6 +49,9 @@ class Simulation {
   virtual double time() const = 0;
   virtual long steps() const = 0;
   virtual double dt() const = 0;
+  // The next advance() ends at or before t (the next frame time or the run's end): a host that
+  // chooses its steps (/time/tolerance) shortens one to land on it; fixed steps ignore it.
+  virtual void land_on(double t) { (void)t; }
   // Declares the series of the result file (static datasets, series, XDMF layout).
   virtual void describe_output(ResultFile& file) const = 0;
   // Fills every declared series for the current state (not /time).
