@@ -54,6 +54,11 @@ StepControl::Verdict StepControl::judge(double t0, double t1, double err) {
   return err > kReject * tol_ ? Verdict::keep_at_min : Verdict::keep;
 }
 
+void StepControl::redo_at(double h) {
+  ++rejected_;
+  h_ = std::clamp(h, h_min_, h_max_);
+}
+
 std::string StepControl::describe() const {
   char buf[400];
   std::snprintf(buf, sizeof buf,

@@ -22,6 +22,7 @@
 // Grain-grain, grain-wall (psy), rod-rod (giraffe) and grain-rod contacts are all active.
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -228,7 +229,9 @@ class CoupledSimulation final : public psy::io::Simulation {
   // /time/tolerance (adaptive_step.cpp)
   std::optional<StepControl> control_;
   double stop_ = 0.0;     // the next frame time or the run's end: a step ends at or before it
-  double last_h_ = 0.0;   // the last host step taken [s] (0: none)
+  double last_h_ = 0.0;   // the last host step kept [s] (0: none)
+  double last_step_taken_ = 0.0;  // the step under judgement [s]
+  double contact_cap_ = std::numeric_limits<double>::infinity();  // longest step with grain-rod candidates [s]
   bool warned_min_step_ = false;
   psy::StateArchive undo_grains_;  // psy before the step under way
   std::array<GrainLoads, 3> undo_loads_;  // current_, previous_, applied_ then

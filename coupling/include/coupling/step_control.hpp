@@ -19,6 +19,7 @@
 // step at h_min is kept whatever its error (one line says so, once).
 // With a grid (coupled runs with grains: psy's fixed step), every step is a whole number of
 // grid steps (the DEM substeps of that step), at most h_max / grid.
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -45,6 +46,11 @@ class StepControl {
   // shortened proposal, or keep it although it is too large because it is at h_min. Either
   // way the proposal for the next try is updated.
   Verdict judge(double t0, double t1, double err);
+  // A step that broke a rule beside the error (the grain-rod contact cap of adaptive_step.cpp):
+  // redo it at most `h` long (counted as rejected).
+  void redo_at(double h);
+  // The next step at most `h` long.
+  void cap(double h) { h_ = std::min(h_, std::max(h, h_min_)); }
   double proposal() const { return h_; }
   double h_max() const { return h_max_; }
   double grid() const { return grid_; }
