@@ -3,6 +3,7 @@
 # rows scripts/study.py wrote), NAME_work_precision.png, NAME_convergence.png. Not run in CI.
 #
 # Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3
+#                                            tolerance (/time/tolerance on 6.1, 15 and a 6.2 window)
 #                                            (default: all; about 15 min of CPU)
 # Env:   REPEAT (default 3: costs are the median of 3 runs), BUILD_DIR (default build).
 # Every run is serial (--jobs 1, --threads 1): the cost charted is CPU seconds (user + sys) of
@@ -13,7 +14,7 @@ BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 BIN=$BUILD_DIR/bin
 REPEAT=${REPEAT:-3}
 CHARTS=("$@")
-[ ${#CHARTS[@]} -eq 0 ] && CHARTS=(hertz elastica bend vibration 6.1 6.2 6.3)
+[ ${#CHARTS[@]} -eq 0 ] && CHARTS=(hertz elastica bend vibration 6.1 6.2 6.3 tolerance)
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 export OMP_WAIT_POLICY=passive
@@ -87,6 +88,30 @@ for chart in "${CHARTS[@]}"; do
         --family "other seeds at dt 1e-3" /time/dt=1e-3 /particles/generate/seed=2,3,4,5 \
         --quantity scripts/sieve_retained.py:retained --quantity scripts/sieve_retained.py:retained@end \
         --quantity energy/total ;;
+    tolerance)  # error-controlled steps (cases/README.md "Error-controlled steps"): the tolerance
+      # swept over three decades against fixed steps, each against a fine fixed run; then the
+      # adaptive cost over the fixed one at equal error (scripts/adaptive_vs_fixed.py)
+      adaptive=(/coupling/dem_substeps=auto /solver/min_dt=1e-7 /time/tolerance=1e-3,1e-4,1e-5,1e-6)
+      reference cases/paper/6.1_elastic ref61 /time/dt=6.25e-8 /solver/newton/reuse_factorization=false
+      study cases/paper/6.1_elastic tolerance --reference "$WORK/ref61.h5" \
+        --sweep /time/dt=4e-6,2e-6,1e-6,5e-7,2.5e-7 --family "fixed dt" \
+        --family "tolerance, dt <= 5e-6" /time/dt=5e-6 "${adaptive[@]}" \
+        --quantity particles/velocity:0 --quantity supports/reaction:0:1
+      reference cases/15_grain_on_steel_rod ref15 /time/dt=6.25e-7
+      study cases/15_grain_on_steel_rod tolerance --reference "$WORK/ref15.h5" \
+        --sweep /time/dt=2e-5,1e-5,5e-6,2.5e-6,1.25e-6 --family "fixed dt" \
+        --family "tolerance, dt <= 1e-4" /time/dt=1e-4 "${adaptive[@]}" \
+        --quantity particles/velocity:0 --quantity rods/position:-1
+      reference cases/paper/6.2_grass ref62 /time/end=0.002 /time/dt=5e-7
+      study cases/paper/6.2_grass tolerance --reference "$WORK/ref62.h5" --set /time/end=0.002 --repeat 1 \
+        --sweep /time/dt=4e-6,2e-6,1e-6 --family "fixed dt" \
+        --family "tolerance, dt <= 5e-6" /time/dt=5e-6 "${adaptive[@]}" \
+        --quantity energy/grain_kinetic --quantity energy/total
+      for dir in cases/paper/6.1_elastic cases/15_grain_on_steel_rod cases/paper/6.2_grass; do
+        /usr/bin/python3 "$ROOT/scripts/adaptive_vs_fixed.py" "$dir/tolerance.csv" --fixed "fixed dt" \
+          --adaptive "$(grep -o 'tolerance, dt <= [0-9e.-]*' "$dir/tolerance.csv" | head -1)" \
+          --quantity "$(head -1 "$dir/tolerance.csv" | grep -o 'error:[^,]*' | head -1 | cut -d: -f2-)" || true
+      done ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
   esac
 done

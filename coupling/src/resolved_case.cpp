@@ -93,6 +93,11 @@ void resolve_steps(ResolvedCase& r) {
       own.dt = r.grain_rod->time_step;
       own.reason = "the grain-rod pair's Eq. (37) step, the shortest host step of /time/tolerance";
     }
+    const double min_dt = def.rods.solver.min_dt;
+    if (st.tolerance > 0.0 && min_dt > 0.0 && min_dt < own.dt) {
+      own.dt = min_dt;
+      own.reason = "/solver/min_dt, the shortest host step of /time/tolerance";
+    }
     st.dem_substeps = auto_dem_substeps(r.dt, own.dt, own.reason, r.lines);
   }
   st.dem_substeps_auto = false;  // resolved
