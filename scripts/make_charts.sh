@@ -105,7 +105,7 @@ for chart in "${CHARTS[@]}"; do
       reference cases/paper/6.2_grass ref62 /time/end=0.002 /time/dt=5e-7
       study cases/paper/6.2_grass tolerance --reference "$WORK/ref62.h5" --set /time/end=0.002 --repeat 1 \
         --sweep /time/dt=4e-6,2e-6,1e-6 --family "fixed dt" \
-        --family "tolerance, dt <= 5e-6" /time/dt=5e-6 "${adaptive[@]}" \
+        --family "tolerance, dt <= 5e-6" /time/dt=5e-6 "${adaptive[@]:0:2}" /time/tolerance=1e-4,1e-5,1e-6,1e-7 \
         --quantity energy/grain_kinetic --quantity energy/total
       for dir in cases/paper/6.1_elastic cases/15_grain_on_steel_rod cases/paper/6.2_grass; do
         /usr/bin/python3 "$ROOT/scripts/adaptive_vs_fixed.py" "$dir/tolerance.csv" --fixed "fixed dt" \
