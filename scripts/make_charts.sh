@@ -3,7 +3,7 @@
 # rows scripts/study.py wrote), NAME_work_precision.png, NAME_convergence.png. Not run in CI.
 #
 # Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3
-#                                            tolerance (/time/tolerance on 6.1, 15 and a 6.2 window)
+#                                            tolerance (/time/tolerance on 6.1, 15, 14 and a 6.2 window)
 #                                            (default: all; about 15 min of CPU)
 # Env:   REPEAT (default 3: costs are the median of 3 runs), BUILD_DIR (default build).
 # Every run is serial (--jobs 1, --threads 1): the cost charted is CPU seconds (user + sys) of
@@ -102,12 +102,17 @@ for chart in "${CHARTS[@]}"; do
         --sweep /time/dt=2e-5,1e-5,5e-6,2.5e-6,1.25e-6 --family "fixed dt" \
         --family "tolerance, dt <= 1e-4" /time/dt=1e-4 "${adaptive[@]}" \
         --quantity particles/velocity:0 --quantity rods/position:-1
+      reference cases/14_cantilever_vibration ref14 /time/dt=7.8125e-6
+      study cases/14_cantilever_vibration tolerance --reference "$WORK/ref14.h5" \
+        --sweep /time/dt=1e-3,5e-4,2.5e-4,1.25e-4,6.25e-5 --family "fixed dt" \
+        --family "tolerance, dt <= 2e-3" /time/dt=2e-3 "${adaptive[@]:1}" \
+        --quantity rods/position:-1 --quantity energy/total
       reference cases/paper/6.2_grass ref62 /time/end=0.002 /time/dt=5e-7
       study cases/paper/6.2_grass tolerance --reference "$WORK/ref62.h5" --set /time/end=0.002 --repeat 1 \
         --sweep /time/dt=4e-6,2e-6,1e-6 --family "fixed dt" \
         --family "tolerance, dt <= 5e-6" /time/dt=5e-6 "${adaptive[@]:0:2}" /time/tolerance=1e-4,1e-5,1e-6,1e-7 \
         --quantity energy/grain_kinetic --quantity energy/total
-      for dir in cases/paper/6.1_elastic cases/15_grain_on_steel_rod cases/paper/6.2_grass; do
+      for dir in cases/paper/6.1_elastic cases/15_grain_on_steel_rod cases/14_cantilever_vibration cases/paper/6.2_grass; do
         /usr/bin/python3 "$ROOT/scripts/adaptive_vs_fixed.py" "$dir/tolerance.csv" --fixed "fixed dt" \
           --adaptive "$(grep -o 'tolerance, dt <= [0-9e.-]*' "$dir/tolerance.csv" | head -1)" \
           --quantity "$(head -1 "$dir/tolerance.csv" | grep -o 'error:[^,]*' | head -1 | cut -d: -f2-)" || true
