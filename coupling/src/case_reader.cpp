@@ -221,6 +221,13 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     rod.rayleigh.beta = r->non_negative_or("beta", 0.0);
   }
   rod.initial_velocity = node.vec3_or("initial_velocity", psy::Vec3::Zero());
+  // "auto" (the default): automatic, made exact before the run where the linear estimate passes
+  // the limit (coupling::choose_rod_models)
+  const std::string model = node.has("model") ? node.at("model").one_of({"exact", "linear", "auto"}) : "auto";
+  rod.model = model == "exact" ? giraffe::RodModel::exact
+              : model == "linear" ? giraffe::RodModel::linear
+                                  : giraffe::RodModel::automatic;
+  rod.linear_limit = node.positive_or("linear_limit", giraffe::kDefaultLinearLimit);
   return rod;
 }
 

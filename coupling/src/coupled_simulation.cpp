@@ -60,6 +60,7 @@ void CoupledSimulation::count_rod_step(const giraffe::StepStatus& st) {
   stats_.components_skipped += st.skipped_components;
   stats_.cuts += st.cuts;
   stats_.full_newton_retries += st.full_newton_retries;
+  if (!st.notice.empty() && !quiet_) std::cerr << st.notice;  // a linear rod past its linear_limit
 }
 
 void GrainLoads::assign_zero(std::size_t grains) {

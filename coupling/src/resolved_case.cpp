@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "coupling/spacing_check.hpp"
+#include "giraffe/rod_model_choice.hpp"
 
 namespace coupling {
 
@@ -113,6 +115,30 @@ void resolve_grain_rod_law(ResolvedCase& r) {
   for (const SpacingFinding& f : check_node_spacing(r.def.rods, r_min)) r.lines.push_back(describe(f));
 }
 
+// What the grains add to every rod part for RodModel "auto" (giraffe::choose_rod_models): the
+// weight of all grains (they may all come to rest on one part, as on the sieve screen) and the
+// peak force of the heaviest grain striking a rigid rod at v_rel through the penalty spring,
+// v sqrt(eps_n m) (Eq. 22; a compliant rod takes less).
+giraffe::ExpectedContact expected_contact(const ResolvedCase& r) {
+  giraffe::ExpectedContact c;
+  if (!r.grains || !r.grain_rod) return c;
+  const psy::SceneDef& s = r.grains->def;
+  double mass = 0.0, heaviest = 0.0;
+  for (const psy::ParticleDef& p : s.particles) {
+    const double m = s.materials[static_cast<std::size_t>(p.material)].density * 4.0 / 3.0 * std::numbers::pi *
+                     p.radius * p.radius * p.radius;
+    mass += m;
+    heaviest = std::max(heaviest, m);
+  }
+  c.weight = mass * s.gravity.norm();
+  c.impact_force = r.grains->impact.value * std::sqrt(r.law.penalty * heaviest);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%.3g N of grains resting, %.3g N impact (v_rel %.3g m/s, eps_n %.3g N/m)", c.weight,
+                c.impact_force, r.grains->impact.value, r.law.penalty);
+  c.source = buf;
+  return c;
+}
+
 }  // namespace
 
 psy::ImpactSpeed case_impact_speed(const psy::SceneDef& scene, const giraffe::ModelDef& rods) {
@@ -127,6 +153,10 @@ ResolvedCase resolve_case(const CaseDef& def) {
   r.def = def;
   resolve_steps(r);
   resolve_grain_rod_law(r);
+  if (rods) {
+    const std::vector<std::string> models = giraffe::choose_rod_models(r.def.rods, expected_contact(r));
+    r.lines.insert(r.lines.end(), models.begin(), models.end());
+  }
   if (rods && def.rods.solver.newton.reuse_factorization == giraffe::ReuseFactorization::automatic)
     r.lines.push_back(
         def.rods.solver.analysis == giraffe::Analysis::dynamic

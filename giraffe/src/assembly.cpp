@@ -10,6 +10,7 @@
 
 #include "history.hpp"
 #include "line_contact.hpp"
+#include "linear_rod.hpp"
 #include "rod_contact.hpp"
 #include "rotation.hpp"
 
@@ -128,7 +129,17 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
     rates.wdot_pred[n] = trial.wdot_pred[g];
   }
   Vec ri = Vec::Zero();
-  el.inertia(topo.inertia[static_cast<std::size_t>(e.rod)], t, rates, ri, kp);
+  const LinearElement* lin = as.state().linear_of(topo, index);
+  if (lin != nullptr) {  // M0 [a; omega dot], both linear in the increments
+    Vec acc;
+    for (int n = 0; n < NN; ++n) {
+      acc.template segment<3>(6 * n) = rates.c_a * t.du[n] + rates.a_pred[n];
+      acc.template segment<3>(6 * n + 3) = rates.c_a * t.dalpha[n] + rates.wdot_pred[n];
+    }
+    lin->inertia<NN>(acc, rates.c_a, ri, kp);
+  } else {
+    el.inertia(topo.inertia[static_cast<std::size_t>(e.rod)], t, rates, ri, kp);
+  }
   for (int i = 0; i < kDofs; ++i) a.inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
   r += ri;
   const Eigen::MatrixXd& cd = trial.damping[index];
@@ -136,16 +147,22 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
   const Eigen::Map<const Mat> c(cd.data());
   // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8);
   // d v / d q is block diagonal: a4 I on translations, D_n = a4 Q - skew(w) Xi on rotations
+  // (a linear element: v_{i+1} = a4 Delta q + predictor on all DOFs, d v / d q = a4 I)
   Vec vel;
   for (int n = 0; n < NN; ++n) {
     const int g = e.nodes[static_cast<std::size_t>(n)];
     vel.template segment<3>(6 * n) = as.trial_velocity(sp, g);
-    vel.template segment<3>(6 * n + 3) = as.trial_angular_velocity(sp, g);
+    vel.template segment<3>(6 * n + 3) = lin != nullptr ? Vector3d(rates.c_v * t.dalpha[n] + rates.w_pred[n])
+                                                        : as.trial_angular_velocity(sp, g);
   }
   const Vec fd = c * vel;
   for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
   r += fd;
   if (kp == nullptr) return;
+  if (lin != nullptr) {
+    *kp += sp.nm.a4 * c;
+    return;
+  }
   for (int n = 0; n < NN; ++n) {
     const Vector3d da = t.dalpha[n];
     const Matrix3d dn = sp.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
@@ -171,7 +188,10 @@ void assemble_element(const Assembler& as, const SolveSpace& sp, std::size_t ind
   Vec r = Vec::Zero();
   Mat k = Mat::Zero();
   Mat* kp = a.with_tangent ? &k : nullptr;
-  a.element_energy[index] = el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
+  const LinearElement* lin = as.state().linear_of(topo, index);
+  a.element_energy[index] = lin != nullptr
+                                ? lin->internal<NN>(linear_displacement<NN>(topo, as.state(), as.trial(), e), r, kp)
+                                : el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
   if (as.trial().dynamic) element_dynamics<NN>(as, sp, index, el, t, eqs, a, r, kp);
   for (int i = 0; i < kDofs; ++i) a.residual[eqs[static_cast<std::size_t>(i)]] += r[i];
   if (kp != nullptr) scatter(sp, index, k, a.k.valuePtr());
@@ -256,6 +276,10 @@ void Assembler::form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>
       continue;
     }
     // C = alpha M0 + beta K_t at the committed state (re-formed every step: note §8 pitfall)
+    if (const LinearElement* lin = state_.linear_of(topo_, i)) {  // constant: alpha M0 + beta K0
+      damping[i] = r.beta * lin->k0 + r.alpha * lin->m0;
+      continue;
+    }
     const RodSection& s = *topo_.section[static_cast<std::size_t>(e.rod)];
     const SectionInertia& m = topo_.inertia[static_cast<std::size_t>(e.rod)];
     state_.with_element(e, [&](const auto& el) {

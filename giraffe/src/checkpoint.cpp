@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace giraffe {
 
@@ -127,6 +128,8 @@ void Model::save_state(StateArrays& out) {
   std::vector<Eigen::Matrix<double, 6, 1>> reactions;
   for (const SupportReaction& r : s.reactions) reactions.push_back(r.values);
   put(out, "reactions", reactions);
+  out.integers["linear_limit_passed"].assign(s.linear_limit_passed.begin(), s.linear_limit_passed.end());
+  out.integers["solved_linear"].assign(s.solved_linear.begin(), s.solved_linear.end());
   out.reals["energy"] = energy_values(l.energy);
   // The caches that cannot be saved go in the saving run too (see model.hpp).
   impl_->spaces = SpaceCache{};
@@ -162,6 +165,14 @@ void Model::restore_state(const StateArrays& in) {
   std::vector<Eigen::Matrix<double, 6, 1>> reactions(s.reactions.size());
   get(in, "reactions", reactions);
   for (std::size_t k = 0; k < reactions.size(); ++k) s.reactions[k].values = reactions[k];
+  // (a checkpoint from before per-rod models has none: every rod is exact there)
+  for (auto [name, flags] : {std::pair{"linear_limit_passed", &s.linear_limit_passed}, std::pair{"solved_linear", &s.solved_linear}}) {
+    const auto saved = in.integers.find(name);
+    if (saved == in.integers.end()) continue;
+    if (saved->second.size() != flags->size())
+      throw std::invalid_argument(std::string("the checkpoint's ") + name + " flags do not match this case's rods");
+    for (std::size_t r = 0; r < flags->size(); ++r) (*flags)[r] = saved->second[r] != 0 ? 1 : 0;
+  }
   const std::vector<double>& e = reals(in, "energy", 8);
   l.energy = {e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7]};
   impl_->spaces = SpaceCache{};

@@ -1,6 +1,7 @@
 // giraffe::Model: the public accessors over the owned parts of Model::Impl (model_impl.hpp).
 #include "model_impl.hpp"
 
+#include "linear_rod.hpp"
 #include "rotation.hpp"
 
 #include <stdexcept>
@@ -19,10 +20,16 @@ NodeRange Model::rod_nodes(int rod) const { return impl_->topo.rod_range.at(stat
 const std::vector<int>& Model::element_nodes(int e) const { return impl_->topo.elements.at(static_cast<std::size_t>(e)).nodes; }
 int Model::element_rod(int e) const { return impl_->topo.elements.at(static_cast<std::size_t>(e)).rod; }
 const Vector3d& Model::position(int node) const { return impl_->state.x.at(static_cast<std::size_t>(node)); }
+std::pair<double, double> Model::linear_measure(int rod) const {
+  const LinearMeasure m = linear_measures(impl_->topo, impl_->state).at(static_cast<std::size_t>(rod));
+  return {m.rotation, m.strain};
+}
+
+bool Model::solved_linear(int rod) const { return impl_->state.solved_linear.at(static_cast<std::size_t>(rod)) != 0; }
+
 Vector3d Model::rotation(int node) const {
-  const Impl& m = *impl_;
-  const std::size_t i = static_cast<std::size_t>(node);
-  return rotation_vector(m.state.triad.at(i) * m.topo.reference_triad.at(i).transpose());
+  if (node < 0 || node >= node_count()) throw std::out_of_range("giraffe::Model::rotation: node out of range");
+  return committed_rotation(impl_->topo, impl_->state, node);
 }
 const Matrix3d& Model::triad(int node) const { return impl_->state.triad.at(static_cast<std::size_t>(node)); }
 const Vector3d& Model::velocity(int node) const { return impl_->state.v.at(static_cast<std::size_t>(node)); }

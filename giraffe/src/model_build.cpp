@@ -45,6 +45,8 @@ void add_rod(Topology& topo, RodState& state, std::size_t r) {
     throw error("rods[" + std::to_string(r) + "] '" + rod.name + "'",
                 "node count " + std::to_string(count) + " does not fit " +
                     (per == 1 ? "linear" : "quadratic (odd count)") + " elements");
+  if (!(rod.linear_limit > 0.0))
+    throw error("rods[" + std::to_string(r) + "] '" + rod.name + "'", "linear_limit must be > 0");
   const SectionDef s = add_section(topo, r);
   const int first = static_cast<int>(state.x.size());
   topo.rod_range.push_back({first, count});
@@ -53,6 +55,7 @@ void add_rod(Topology& topo, RodState& state, std::size_t r) {
     state.x.push_back(rod.nodes[static_cast<std::size_t>(a)]);
     state.triad.push_back(tri[static_cast<std::size_t>(a)]);
     topo.reference_triad.push_back(tri[static_cast<std::size_t>(a)]);
+    topo.reference_x.push_back(rod.nodes[static_cast<std::size_t>(a)]);
     state.v.push_back(rod.initial_velocity);
     topo.radius.push_back(s.radius);
   }
@@ -74,6 +77,15 @@ void add_rod(Topology& topo, RodState& state, std::size_t r) {
       ref.index = static_cast<int>(state.el3.size());
       state.el3.emplace_back(std::array<Vector3d, 3>{x[ref.nodes[0]], x[ref.nodes[1]], x[ref.nodes[2]]},
                              std::array<Matrix3d, 3>{triad[ref.nodes[0]], triad[ref.nodes[1]], triad[ref.nodes[2]]});
+    }
+    topo.linear.emplace_back();
+    if (rod.model != RodModel::exact) {
+      const RodSection& sec = *topo.section.back();
+      const SectionInertia& in = topo.inertia.back();
+      if (per == 1)
+        topo.linear.back() = linearise<2>(state.el2.back(), sec, in, {x[ref.nodes[0]], x[ref.nodes[1]]});
+      else
+        topo.linear.back() = linearise<3>(state.el3.back(), sec, in, {x[ref.nodes[0]], x[ref.nodes[1]], x[ref.nodes[2]]});
     }
     const double length = ref.arc_end - ref.arc_start;
     topo.min_element_length = std::min(topo.min_element_length, std::max(length, 1e-300));
@@ -188,6 +200,8 @@ Model::Impl::Impl(const ModelDef& d) {
   trial.dq = VectorXd::Zero(6 * topo.equation_nodes);
   trial.damping.resize(topo.elements.size());
   state.references.assign(def.rods.size(), RunningReferences{});
+  state.linear_limit_passed.assign(def.rods.size(), 0);
+  for (const RodDef& rod : def.rods) state.solved_linear.push_back(rod.model != RodModel::exact ? 1 : 0);
   ledger.start(topo, state);
 }
 

@@ -39,6 +39,9 @@ struct Model::Impl {
   /// without gravity: nothing in the space changes, so its residual stays at its converged value.
   bool space_at_rest(const SolveSpace& s, double horizon) const;
   void size_predictors();
+  /// After a converged step: the linear_limit watch (watch_linear_limits); a switch to exact drops
+  /// the solve spaces and their factorisations (the Newton matrix changes). Returns the notice.
+  std::string watch_linear_limits();
 
  private:
   /// Newmark predictors of the space's nodes for a step h (sets s.nm).

@@ -85,7 +85,7 @@ bool ConvergenceCheck::passes(const NewtonStatus& st) const {
     return rho < 0.5 && rho / (1.0 - rho) * d <= it;
   };
   const bool increment_ok =
-      !have_increment_ ||
+      !have_increment_ || (linear_ && residual_direct) ||
       ((st.displacement_increment <= it || settled(st.displacement_increment, previous_u_) ||
         (residual_direct && step_increment_u_ <= roundoff_length)) &&
        (st.rotation_increment <= it || settled(st.rotation_increment, previous_a_) ||
@@ -220,6 +220,8 @@ NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* ext
   NewtonStatus st;
   VectorXd rhs(sp.free_equations), delta(sp.free_equations);
   ConvergenceCheck check(nd, topo_, space_references(sp));
+  check.set_linear(std::all_of(sp.elements.begin(), sp.elements.end(),
+                               [&](int e) { return state_.linear_of(topo_, static_cast<std::size_t>(e)) != nullptr; }));
   double energy_prev = 0.0;
   const double a1 = trial_.dynamic ? sp.nm.a1 : 0.0;  // identifies the Newmark / static form of K
   // modified Newton: solve with the last factorisation while it contracts fast; `fresh_needed`

@@ -25,6 +25,10 @@ class ConvergenceCheck {
   /// A correction: squared norms of its parts (ddu2, dda2) and of the step increment (du2, da2).
   void record_correction(double ddu2, double dda2, double du2, double da2, NewtonStatus& st);
   bool has_correction() const { return have_increment_; }
+  /// A space of linear elements only (RodModel::linear): its Newton matrix is the exact
+  /// derivative of a residual linear in the increments up to contact, so a residual that passes
+  /// directly passes the increment test too (one solve and one check per step).
+  void set_linear(bool linear) { linear_ = linear; }
   /// The running references after a converged solve with step increment norms |du|, |da|.
   RunningReferences converged(const Assembly& a, double du, double da);
 
@@ -38,6 +42,7 @@ class ConvergenceCheck {
   double step_increment_u_ = 0.0, step_increment_a_ = 0.0;  ///< norms of the step increment dq [m], [rad]
   double energy0_ = 0.0;
   bool force_roundoff_ = false, moment_roundoff_ = false;
+  bool linear_ = false;
 };
 
 class NewtonSolver {

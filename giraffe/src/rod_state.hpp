@@ -47,6 +47,14 @@ struct RodState {
   std::vector<RunningReferences> references;     ///< per rod
   std::vector<std::array<int, 2>> active_pairs;  ///< rod-rod pairs in contact at the last commit
   std::vector<SupportReaction> reactions;        ///< per support entry, at the last commit
+  std::vector<char> linear_limit_passed;         ///< per rod: a linear rod passed its linear_limit (said once)
+  std::vector<char> solved_linear;               ///< per rod: solved by its linear elements now (RodModel::linear,
+                                                 ///< automatic until it passes its linear_limit)
+
+  /// The linear element of element e while its rod is solved linear, else null.
+  const LinearElement* linear_of(const Topology& topo, std::size_t e) const {
+    return solved_linear[static_cast<std::size_t>(topo.elements[e].rod)] ? &topo.linear[e] : nullptr;
+  }
 
   /// Calls f(el) with the element of `e` (RodElement<2> or <3>).
   template <class F>

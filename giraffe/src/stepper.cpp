@@ -62,6 +62,7 @@ void StepStatus::add(const StepStatus& part) {
   assembly_seconds += part.assembly_seconds;
   factor_seconds += part.factor_seconds;
   newton = part.newton;
+  notice += part.notice;
 }
 
 void Model::Impl::size_predictors() {
@@ -235,6 +236,7 @@ void Model::Impl::commit(SolveSpace& sp, const Assembly& a, double h) {
   ledger.book(topo, sp, a, trial.dq, h);
   for (int ei : sp.elements) {
     const ElementRef& e = topo.elements[static_cast<std::size_t>(ei)];
+    if (state.linear_of(topo, static_cast<std::size_t>(ei)) != nullptr) continue;  // a linear element keeps its reference frames
     state.with_element(e, [&](auto& el) {
       el.commit(element_trial<std::decay_t<decltype(el)>::kNodes>(topo, state, trial, e));
     });
@@ -378,6 +380,7 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
     st.converged = advance(m, sp, t0, target, dt, min_h, extra, st);
     m.merge(sp);
     m.ledger.sum();
+    st.notice = m.watch_linear_limits();
     return st;
   }
   StepStatus st = solve_components(m, parts, dt, min_h, extra);
@@ -386,6 +389,7 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
   m.state.t = target;
   ++m.state.step_count;
   st.converged = true;
+  st.notice = m.watch_linear_limits();
   return st;
 }
 
@@ -418,6 +422,7 @@ StepStatus Model::solve_static_to(double factor, const ExternalContribution* ext
   st.converged = advance(m, sp, m.state.t, factor, h, h / 1024.0, extra, st);
   m.merge(sp);
   m.ledger.sum();
+  st.notice = m.watch_linear_limits();
   return st;
 }
 

@@ -16,6 +16,7 @@
 #include <map>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace giraffe {
@@ -49,6 +50,7 @@ struct StepStatus {
   double factor_seconds = 0.0;    ///< wall time in LU factorisation + solves over all attempts
   NewtonStatus newton;     ///< the last Newton solve
   std::string message;     ///< when !converged: step, time, step size and what diverged
+  std::string notice;      ///< lines the host prints: a linear rod that passed its linear_limit (once per rod)
 
   /// Adds the counters and times of a later solve (`newton` becomes part's; converged and
   /// message stay): the one way to total step statuses, over components, increments or a run.
@@ -140,6 +142,12 @@ class Model {
   /// has no active load or prescribed motion at time() (nor over the next `horizon` seconds),
   /// no gravity, and no rod-rod contact. Such a rod needs no solve while nothing touches it.
   bool rod_at_rest(int rod, double horizon, double tol = 1e-12) const;
+
+  /// Rod r's largest nodal rotation from its reference triad [rad] and largest linearised chord
+  /// strain [-] (what RodDef::linear_limit bounds; linear_rod.hpp).
+  std::pair<double, double> linear_measure(int rod) const;
+  /// Whether rod r is solved by its linear elements now (RodModel::linear, or automatic before its switch).
+  bool solved_linear(int rod) const;
 
   const ModelDef& definition() const;
 

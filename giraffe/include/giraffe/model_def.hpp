@@ -84,6 +84,23 @@ struct RayleighDef {
   double beta = 0.0;  ///< stiffness multiplier [s]
 };
 
+/// How a rod is solved. JSON: rods[].model.
+/// exact: the geometrically exact formulation (Sect. 2, design note §3-§8).
+/// linear: linear Timoshenko elements about the reference configuration, K0 and M0 of the exact
+/// element at the reference (linear_element.hpp): the same section constants, mass and Rayleigh
+/// damping; the Newmark matrix is constant while the step is (one factorisation, one
+/// back-substitution per step). Translations are in K0's null space, so the rigid motion a support
+/// prescribes is exact. A rod whose rotation or strain passes `linear_limit` says so once.
+/// automatic: linear until its rotation or strain passes `linear_limit`, exact from that step on
+/// (the automatic rods of a Model switch together, with one notice); the host's "auto" makes a
+/// rod automatic or exact before the run from a linear static estimate (estimate_linear_response).
+enum class RodModel { exact, linear, automatic };
+
+/// The default RodDef::linear_limit: largest nodal rotation [rad] (and axial/shear strain [-]) a
+/// linear rod is meant for. A cantilever's linear tip deflection errs by ~ theta^2 / 3 relative
+/// (0.3 % at 0.1 rad; cases/README.md "Per-rod model").
+inline constexpr double kDefaultLinearLimit = 0.1;
+
 /// One rod. JSON: rods[].
 struct RodDef {
   std::string name;                     ///< "name"
@@ -99,6 +116,8 @@ struct RodDef {
   std::vector<SupportDef> supports;  ///< "supports"
   RayleighDef rayleigh;              ///< "rayleigh"
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero(); ///< "initial_velocity" [m/s], uniform
+  RodModel model = RodModel::exact;  ///< "model": "exact" | "linear"
+  double linear_limit = kDefaultLinearLimit; ///< "linear_limit": see kDefaultLinearLimit
 };
 
 /// Nodes of a straight rod from `from` to `to` with `elements` elements (mid-nodes included

@@ -1,0 +1,114 @@
+// State of a linear rod (linear_rod.hpp).
+#include "linear_rod.hpp"
+
+#include "model_impl.hpp"
+
+#include "rotation.hpp"
+
+#include <algorithm>
+#include <type_traits>
+#include <sstream>
+
+namespace giraffe {
+
+Vector3d committed_rotation(const Topology& topo, const RodState& state, int node) {
+  const std::size_t i = static_cast<std::size_t>(node);
+  return rotation_vector(state.triad[i] * topo.reference_triad[i].transpose());
+}
+
+template <int NN>
+typename RodElement<NN>::Vec linear_displacement(const Topology& topo, const RodState& state, const StepTrial& trial,
+                                                 const ElementRef& e) {
+  typename RodElement<NN>::Vec d;
+  for (int a = 0; a < NN; ++a) {
+    const int g = e.nodes[static_cast<std::size_t>(a)];
+    const std::size_t i = static_cast<std::size_t>(g);
+    d.template segment<3>(6 * a) = state.x[i] + trial.du(topo, g) - topo.reference_x[i];
+    d.template segment<3>(6 * a + 3) = committed_rotation(topo, state, g) + trial.dalpha(topo, g);
+  }
+  return d;
+}
+
+std::vector<LinearMeasure> linear_measures(const Topology& topo, const RodState& state) {
+  std::vector<LinearMeasure> m(topo.rod_range.size());
+  for (std::size_t e = 0; e < topo.elements.size(); ++e) {
+    const ElementRef& el = topo.elements[e];
+    LinearMeasure& r = m[static_cast<std::size_t>(el.rod)];
+    const int na = el.nodes.front(), nb = el.nodes.back();
+    const std::size_t a = static_cast<std::size_t>(na), b = static_cast<std::size_t>(nb);
+    const Vector3d ta = committed_rotation(topo, state, na), tb = committed_rotation(topo, state, nb);
+    const Vector3d dx = topo.reference_x[b] - topo.reference_x[a];
+    const Vector3d du = (state.x[b] - topo.reference_x[b]) - (state.x[a] - topo.reference_x[a]);
+    r.rotation = std::max({r.rotation, ta.norm(), tb.norm()});
+    r.strain = std::max(r.strain, (du - (0.5 * (ta + tb)).cross(dx)).norm() / dx.norm());
+  }
+  return m;
+}
+
+void switch_to_exact(const Topology& topo, RodState& state) {
+  for (std::size_t i = 0; i < topo.elements.size(); ++i) {
+    const ElementRef& e = topo.elements[i];
+    const std::size_t r = static_cast<std::size_t>(e.rod);
+    if (topo.def.rods[r].model != RodModel::automatic || !state.solved_linear[r]) continue;
+    state.with_element(e, [&](auto& el) {
+      constexpr int kNodes = std::decay_t<decltype(el)>::kNodes;
+      ElementTrial<kNodes> t;
+      for (int a = 0; a < kNodes; ++a) {
+        const std::size_t g = static_cast<std::size_t>(e.nodes[static_cast<std::size_t>(a)]);
+        t.x[a] = topo.reference_x[g];
+        t.du[a] = state.x[g] - topo.reference_x[g];
+        t.dalpha[a] = rodrigues_vector(state.triad[g] * topo.reference_triad[g].transpose());
+      }
+      el.commit(t);
+    });
+  }
+  for (std::size_t r = 0; r < topo.rod_range.size(); ++r)
+    if (topo.def.rods[r].model == RodModel::automatic) state.solved_linear[r] = 0;
+}
+
+std::string watch_linear_limits(const Topology& topo, RodState& state, bool& switched) {
+  switched = false;
+  bool watched = false;  // a linear rod not yet past its limit
+  for (std::size_t r = 0; r < topo.rod_range.size(); ++r)
+    watched = watched || (state.solved_linear[r] && !state.linear_limit_passed[r]);
+  if (!watched) return {};
+  std::ostringstream o;
+  const std::vector<LinearMeasure> m = linear_measures(topo, state);
+  int passed = -1;  // the first automatic rod past its limit
+  for (std::size_t r = 0; r < m.size(); ++r) {
+    const RodDef& rod = topo.def.rods[r];
+    if (!state.solved_linear[r] || state.linear_limit_passed[r]) continue;
+    if (!(m[r].rotation > rod.linear_limit || m[r].strain > rod.linear_limit)) continue;
+    if (rod.model == RodModel::automatic) {
+      if (passed < 0) passed = static_cast<int>(r);
+      continue;
+    }
+    state.linear_limit_passed[r] = 1;
+    o << "giraffe: warning: linear rod \"" << rod.name << "\" passes its linear_limit " << rod.linear_limit
+      << " at t = " << state.t << " (largest rotation " << m[r].rotation << " rad, chord strain " << m[r].strain
+      << "): its results carry the linearisation error from here on (model \"exact\" solves it exactly)\n";
+  }
+  if (passed >= 0) {
+    const std::size_t r = static_cast<std::size_t>(passed);
+    int count = 0;
+    for (std::size_t k = 0; k < m.size(); ++k) count += topo.def.rods[k].model == RodModel::automatic && state.solved_linear[k];
+    o << "giraffe: model \"auto\": rod \"" << topo.def.rods[r].name << "\" passes its linear_limit "
+      << topo.def.rods[r].linear_limit << " at t = " << state.t << " (largest rotation " << m[r].rotation
+      << " rad, chord strain " << m[r].strain << "): " << count << " linear rod(s) solve exact from the next step\n";
+    switch_to_exact(topo, state);
+    switched = true;
+  }
+  return o.str();
+}
+
+template RodElement<2>::Vec linear_displacement<2>(const Topology&, const RodState&, const StepTrial&, const ElementRef&);
+template RodElement<3>::Vec linear_displacement<3>(const Topology&, const RodState&, const StepTrial&, const ElementRef&);
+
+std::string Model::Impl::watch_linear_limits() {
+  bool switched = false;
+  std::string notice = giraffe::watch_linear_limits(topo, state, switched);
+  if (switched) spaces = SpaceCache{};
+  return notice;
+}
+
+}  // namespace giraffe

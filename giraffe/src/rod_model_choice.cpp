@@ -1,0 +1,174 @@
+// RodModel "auto" before the run (rod_model_choice.hpp).
+#include "giraffe/rod_model_choice.hpp"
+
+#include "giraffe/model.hpp"
+#include "giraffe/partition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace giraffe {
+
+namespace {
+
+using Eigen::Vector3d;
+
+/// Lengths of the rods of `def` that each node stands for (half of each adjacent chord), per rod.
+std::vector<std::vector<double>> tributary_lengths(const ModelDef& def, double& total) {
+  std::vector<std::vector<double>> l;
+  total = 0.0;
+  for (const RodDef& rod : def.rods) {
+    std::vector<double> w(rod.nodes.size(), 0.0);
+    for (std::size_t k = 1; k < rod.nodes.size(); ++k) {
+      const double c = (rod.nodes[k] - rod.nodes[k - 1]).norm();
+      w[k - 1] += 0.5 * c;
+      w[k] += 0.5 * c;
+      total += c;
+    }
+    l.push_back(std::move(w));
+  }
+  return l;
+}
+
+/// A linear static copy of `part` with its own loads replaced by `nodal` (per rod and node).
+ModelDef static_case(const ModelDef& part, bool with_gravity_and_loads, const std::vector<std::vector<Vector3d>>& nodal) {
+  ModelDef d = part;
+  for (RodDef& rod : d.rods) rod.model = RodModel::linear;
+  d.solver.analysis = Analysis::static_analysis;
+  d.solver.increments = 1;
+  d.solver.newton.reuse_factorization = ReuseFactorization::never;
+  d.rod_rod.enabled = false;
+  if (!with_gravity_and_loads) {
+    d.gravity.setZero();
+    d.loads.clear();
+    for (RodDef& rod : d.rods)
+      for (SupportDef& s : rod.supports) s.motion.reset();
+  }
+  for (std::size_t r = 0; r < nodal.size(); ++r)
+    for (std::size_t n = 0; n < nodal[r].size(); ++n)
+      if (nodal[r][n].squaredNorm() > 0.0)
+        d.loads.push_back({static_cast<int>(r), static_cast<int>(n), nodal[r][n], Vector3d::Zero(), {}});
+  return d;
+}
+
+struct Solved {
+  bool ok = false;
+  LinearEstimate measure;
+  int rod = 0, node = 0;  ///< the node that moved most
+};
+
+Solved solve(const ModelDef& d) {
+  Solved s;
+  Model m(d);
+  const StepStatus st = m.solve_static(1);
+  if (!st.converged) return s;
+  s.ok = true;
+  double travel = -1.0;
+  for (int r = 0; r < m.rod_count(); ++r) {
+    const auto [rotation, strain] = m.linear_measure(r);
+    s.measure.rotation = std::max(s.measure.rotation, rotation);
+    s.measure.strain = std::max(s.measure.strain, strain);
+    const NodeRange range = m.rod_nodes(r);
+    for (int n = 0; n < range.count; ++n) {
+      const double u = (m.position(range.first + n) - d.rods[static_cast<std::size_t>(r)].nodes[static_cast<std::size_t>(n)]).norm();
+      if (u > travel) {
+        travel = u;
+        s.rod = r;
+        s.node = n;
+      }
+    }
+  }
+  s.ok = std::isfinite(s.measure.rotation) && std::isfinite(s.measure.strain);
+  return s;
+}
+
+std::vector<std::vector<Vector3d>> zero_loads(const ModelDef& part) {
+  std::vector<std::vector<Vector3d>> f;
+  for (const RodDef& rod : part.rods) f.emplace_back(rod.nodes.size(), Vector3d::Zero());
+  return f;
+}
+
+}  // namespace
+
+LinearEstimate estimate_linear_response(const ModelDef& part, const ExpectedContact& contact) {
+  LinearEstimate e;
+  double total = 0.0;
+  const std::vector<std::vector<double>> trib = tributary_lengths(part, total);
+  const Vector3d down = part.gravity.squaredNorm() > 0.0 ? Vector3d(part.gravity.normalized()) : Vector3d(0, 0, -1);
+  // A: gravity, loads, support translations and the grains' weight per length
+  std::vector<std::vector<Vector3d>> f = zero_loads(part);
+  for (std::size_t r = 0; r < f.size(); ++r)
+    for (std::size_t n = 0; n < f[r].size(); ++n) f[r][n] = contact.weight * trib[r][n] / total * down;
+  const Solved a = solve(static_case(part, true, f));
+  if (!a.ok) {
+    e.solved = false;
+    return e;
+  }
+  e.rotation = a.measure.rotation;
+  e.strain = a.measure.strain;
+  if (!(contact.impact_force > 0.0)) return e;
+  // B_k: the impact force at the node a uniform load along axis k moves most
+  LinearEstimate worst;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<std::vector<Vector3d>> u = zero_loads(part);
+    for (std::size_t r = 0; r < u.size(); ++r)
+      for (std::size_t n = 0; n < u[r].size(); ++n) u[r][n] = trib[r][n] * Vector3d::Unit(k);
+    const Solved probe = solve(static_case(part, false, u));
+    if (!probe.ok) {
+      e.solved = false;
+      return e;
+    }
+    std::vector<std::vector<Vector3d>> p = zero_loads(part);
+    p[static_cast<std::size_t>(probe.rod)][static_cast<std::size_t>(probe.node)] = contact.impact_force * Vector3d::Unit(k);
+    const Solved b = solve(static_case(part, false, p));
+    worst.rotation = std::max(worst.rotation, b.measure.rotation);
+    worst.strain = std::max(worst.strain, b.measure.strain);
+  }
+  e.rotation += worst.rotation;
+  e.strain += worst.strain;
+  return e;
+}
+
+std::vector<std::string> choose_rod_models(ModelDef& def, const ExpectedContact& contact) {
+  std::vector<std::string> lines;
+  const RodPartition partition = partition_rods(def);
+  int parts = 0, linear = 0;
+  for (const RodPartition::Part& part : partition.parts) {
+    double limit = 1e300;
+    for (int r : part.rods) {
+      const RodDef& rod = def.rods[static_cast<std::size_t>(r)];
+      if (rod.model == RodModel::automatic) limit = std::min(limit, rod.linear_limit);
+    }
+    if (limit == 1e300) continue;  // no automatic rod
+    const LinearEstimate e = estimate_linear_response(part.definition, contact);
+    const bool small = e.solved && e.rotation < limit && e.strain < limit;
+    for (int r : part.rods) {
+      RodDef& rod = def.rods[static_cast<std::size_t>(r)];
+      if (rod.model == RodModel::automatic && !small) rod.model = RodModel::exact;
+    }
+    ++parts;
+    linear += small ? 1 : 0;
+    if (parts > 10) continue;
+    char buf[400];
+    const std::string who = "\"" + def.rods[static_cast<std::size_t>(part.rods.front())].name + "\"" +
+                            (part.rods.size() > 1 ? " (+" + std::to_string(part.rods.size() - 1) + " welded or touching)" : "");
+    if (!e.solved)
+      std::snprintf(buf, sizeof buf, "rods.model \"auto\": rod %s exact (no static equilibrium to estimate from: a free rod's rotations are not small)",
+                    who.c_str());
+    else
+      std::snprintf(buf, sizeof buf,
+                    "rods.model \"auto\": rod %s %s (linear static estimate: largest rotation %.3g rad, chord strain %.3g %s "
+                    "linear_limit %.3g, under gravity, loads%s)",
+                    who.c_str(), small ? "linear" : "exact", e.rotation, e.strain, small ? "<" : ">=", limit,
+                    contact.source.empty() ? "" : (", " + contact.source).c_str());
+    lines.push_back(buf);
+  }
+  if (parts > 10)
+    lines.push_back("rods.model \"auto\": " + std::to_string(parts) + " parts in all, " + std::to_string(linear) +
+                    " linear and " + std::to_string(parts - linear) + " exact");
+  return lines;
+}
+
+}  // namespace giraffe
