@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace giraffe {
@@ -40,6 +41,7 @@ ModelDef static_case(const ModelDef& part, bool with_gravity_and_loads, const st
   d.solver.increments = 1;
   d.solver.newton.reuse_factorization = ReuseFactorization::never;
   d.rod_rod.enabled = false;
+  d.solver.max_rotation_increment = 1e300;  // a linear solve is one step whatever its size
   if (!with_gravity_and_loads) {
     d.gravity.setZero();
     d.loads.clear();
@@ -123,6 +125,10 @@ LinearEstimate estimate_linear_response(const ModelDef& part, const ExpectedCont
     std::vector<std::vector<Vector3d>> p = zero_loads(part);
     p[static_cast<std::size_t>(probe.rod)][static_cast<std::size_t>(probe.node)] = contact.impact_force * Vector3d::Unit(k);
     const Solved b = solve(static_case(part, false, p));
+    if (!b.ok) {  // no linear equilibrium under the impact: far beyond any limit
+      worst.rotation = worst.strain = std::numeric_limits<double>::infinity();
+      break;
+    }
     worst.rotation = std::max(worst.rotation, b.measure.rotation);
     worst.strain = std::max(worst.strain, b.measure.strain);
   }
