@@ -2,7 +2,7 @@
 # Regenerate the speed-against-accuracy charts (issue 10), each beside its case: NAME.csv (the
 # rows scripts/study.py wrote), NAME_work_precision.png, NAME_convergence.png. Not run in CI.
 #
-# Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3
+# Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3 linear
 #                                            (default: all; about 15 min of CPU)
 # Env:   REPEAT (default 3: costs are the median of 3 runs), BUILD_DIR (default build).
 # Every run is serial (--jobs 1, --threads 1): the cost charted is CPU seconds (user + sys) of
@@ -13,7 +13,7 @@ BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 BIN=$BUILD_DIR/bin
 REPEAT=${REPEAT:-3}
 CHARTS=("$@")
-[ ${#CHARTS[@]} -eq 0 ] && CHARTS=(hertz elastica bend vibration 6.1 6.2 6.3)
+[ ${#CHARTS[@]} -eq 0 ] && CHARTS=(hertz elastica bend vibration 6.1 6.2 6.3 linear)
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 export OMP_WAIT_POLICY=passive
@@ -87,6 +87,16 @@ for chart in "${CHARTS[@]}"; do
         --family "other seeds at dt 1e-3" /time/dt=1e-3 /particles/generate/seed=2,3,4,5 \
         --quantity scripts/sieve_retained.py:retained --quantity scripts/sieve_retained.py:retained@end \
         --quantity energy/total ;;
+    linear)  # where a linear rod stops being good enough (picks the default linear_limit), and the
+      # small sieve's screen linear ("auto" picks it) against exact
+      /usr/bin/python3 "$ROOT/scripts/linear_limit_chart.py" --bin "$BIN"
+      exact=()
+      for r in $(seq 0 $(($(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['rods']))" \
+          "$ROOT/cases/paper/6.3_sieve_small_shaken_sample1/case.json") - 1))); do exact+=("/rods/$r/model=exact"); done
+      study cases/paper/6.3_sieve_small_shaken_sample1 model --repeat 1 \
+        --sweep /time/dt=2e-3,1e-3,5e-4 \
+        --family "linear screen (auto)" --family "exact screen" "${exact[@]}" \
+        --quantity scripts/sieve_retained.py:retained --quantity energy/total ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
   esac
 done

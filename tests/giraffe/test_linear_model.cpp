@@ -179,7 +179,7 @@ TEST_CASE("linear rod past its linear_limit says so once", "[giraffe][linear]") 
   const StepStatus st = m.solve_static(2);
   REQUIRE(st.converged);
   INFO(st.notice);
-  CHECK(st.notice.find("linear rod \"post\" passes its linear_limit 0.1 at t = 0.5") != std::string::npos);
+  CHECK(st.notice.find("linear rod \"post\" passes its linear_limit 0.05 at t = 0.5") != std::string::npos);
   CHECK(st.notice.find('\n') == st.notice.size() - 1);  // one line
   d.rods[0].model = RodModel::exact;
   Model exact(d);
@@ -187,7 +187,7 @@ TEST_CASE("linear rod past its linear_limit says so once", "[giraffe][linear]") 
 }
 
 TEST_CASE("automatic rod: linear until its linear_limit, then exact to the exact solution", "[giraffe][linear]") {
-  // a tip force of P L^2 / EI = 1 in 8 increments: the tip passes 0.1 rad near load factor 1/4
+  // a tip force of P L^2 / EI = 1 in 8 increments: the tip passes 0.05 rad at the first (0.0625 rad)
   ModelDef d = nylon_rod(RodModel::automatic);
   d.solver.analysis = Analysis::static_analysis;
   d.loads.push_back({0, 20, Vector3d(kEI / (kL * kL), 0, 0), Vector3d::Zero(), {}});
@@ -197,10 +197,9 @@ TEST_CASE("automatic rod: linear until its linear_limit, then exact to the exact
     const StepStatus st = m.solve_static_to(k / 8.0);
     REQUIRE(st.converged);
     notices += st.notice;
-    if (k == 1) CHECK(m.solved_linear(0));
   }
   INFO(notices);
-  CHECK(notices.find("model \"auto\": rod \"post\" passes its linear_limit 0.1 at t = 0.25") != std::string::npos);
+  CHECK(notices.find("model \"auto\": rod \"post\" passes its linear_limit 0.05 at t = 0.125") != std::string::npos);
   CHECK(notices.find("1 linear rod(s) solve exact from the next step") != std::string::npos);
   CHECK(std::count(notices.begin(), notices.end(), '\n') == 1);
   CHECK_FALSE(m.solved_linear(0));

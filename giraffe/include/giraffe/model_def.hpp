@@ -96,10 +96,10 @@ struct RayleighDef {
 /// rod automatic or exact before the run from a linear static estimate (estimate_linear_response).
 enum class RodModel { exact, linear, automatic };
 
-/// The default RodDef::linear_limit: largest nodal rotation [rad] (and axial/shear strain [-]) a
-/// linear rod is meant for. A cantilever's linear tip deflection errs by ~ theta^2 / 3 relative
-/// (0.3 % at 0.1 rad; cases/README.md "Per-rod model").
-inline constexpr double kDefaultLinearLimit = 0.1;
+/// The default RodDef::linear_limit: largest nodal rotation [rad] (and chord strain [-]) a linear
+/// rod is meant for. From the chart cases/10_elastica/linear_limit.png: a cantilever's linear tip
+/// position errs by ~ 0.4 theta of its displacement (the shortening it misses), 2 % at 0.05 rad.
+inline constexpr double kDefaultLinearLimit = 0.05;
 
 /// One rod. JSON: rods[].
 struct RodDef {
