@@ -87,16 +87,8 @@ for chart in "${CHARTS[@]}"; do
         --family "other seeds at dt 1e-3" /time/dt=1e-3 /particles/generate/seed=2,3,4,5 \
         --quantity scripts/sieve_retained.py:retained --quantity scripts/sieve_retained.py:retained@end \
         --quantity energy/total ;;
-    linear)  # where a linear rod stops being good enough (picks the default linear_limit), and the
-      # small sieve's screen linear ("auto" picks it) against exact
-      /usr/bin/python3 "$ROOT/scripts/linear_limit_chart.py" --bin "$BIN"
-      exact=()
-      for r in $(seq 0 $(($(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['rods']))" \
-          "$ROOT/cases/paper/6.3_sieve_small_shaken_sample1/case.json") - 1))); do exact+=("/rods/$r/model=exact"); done
-      study cases/paper/6.3_sieve_small_shaken_sample1 model --repeat 1 \
-        --sweep /time/dt=2e-3,1e-3,5e-4 \
-        --family "linear screen (auto)" --family "exact screen" "${exact[@]}" \
-        --quantity scripts/sieve_retained.py:retained --quantity energy/total ;;
+    linear)  # where a linear rod stops being good enough: picks the default linear_limit
+      /usr/bin/python3 "$ROOT/scripts/linear_limit_chart.py" --bin "$BIN" ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
   esac
 done
