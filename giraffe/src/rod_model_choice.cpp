@@ -58,7 +58,6 @@ ModelDef static_case(const ModelDef& part, bool with_gravity_and_loads, const st
 struct Solved {
   bool ok = false;
   LinearEstimate measure;
-  int rod = 0, node = 0;  ///< the node that moved most
 };
 
 Solved solve(const ModelDef& d) {
@@ -66,21 +65,10 @@ Solved solve(const ModelDef& d) {
   Model m(d);
   const StepStatus st = m.solve_static(1);
   if (!st.converged) return s;
-  s.ok = true;
-  double travel = -1.0;
   for (int r = 0; r < m.rod_count(); ++r) {
     const auto [rotation, strain] = m.linear_measure(r);
     s.measure.rotation = std::max(s.measure.rotation, rotation);
     s.measure.strain = std::max(s.measure.strain, strain);
-    const NodeRange range = m.rod_nodes(r);
-    for (int n = 0; n < range.count; ++n) {
-      const double u = (m.position(range.first + n) - d.rods[static_cast<std::size_t>(r)].nodes[static_cast<std::size_t>(n)]).norm();
-      if (u > travel) {
-        travel = u;
-        s.rod = r;
-        s.node = n;
-      }
-    }
   }
   s.ok = std::isfinite(s.measure.rotation) && std::isfinite(s.measure.strain);
   return s;
@@ -96,6 +84,11 @@ std::vector<std::vector<Vector3d>> zero_loads(const ModelDef& part) {
 
 LinearEstimate estimate_linear_response(const ModelDef& part, const ExpectedContact& contact) {
   LinearEstimate e;
+  // without supports K0 is singular (a free part's rigid motions); a round-off pivot may hide it
+  if (std::none_of(part.rods.begin(), part.rods.end(), [](const RodDef& r) { return !r.supports.empty(); })) {
+    e.solved = false;
+    return e;
+  }
   double total = 0.0;
   const std::vector<std::vector<double>> trib = tributary_lengths(part, total);
   const Vector3d down = part.gravity.squaredNorm() > 0.0 ? Vector3d(part.gravity.normalized()) : Vector3d(0, 0, -1);
@@ -111,19 +104,30 @@ LinearEstimate estimate_linear_response(const ModelDef& part, const ExpectedCont
   e.rotation = a.measure.rotation;
   e.strain = a.measure.strain;
   if (!(contact.impact_force > 0.0)) return e;
-  // B_k: the impact force at the node a uniform load along axis k moves most
+  // B_k: the impact force along axis k at the node farthest from every supported node (a
+  // cantilever's tip, a span's middle, a screen's centre)
+  std::size_t hit_rod = 0, hit_node = 0;
+  double farthest = -1.0;
+  for (std::size_t r = 0; r < part.rods.size(); ++r)
+    for (std::size_t n = 0; n < part.rods[r].nodes.size(); ++n) {
+      double nearest = 1e300;
+      for (const RodDef& other : part.rods)
+        for (const SupportDef& sup : other.supports) {
+          const int lo = sup.node == kAllNodes ? 0 : sup.node;
+          const int hi = sup.node == kAllNodes ? static_cast<int>(other.nodes.size()) - 1 : sup.node;
+          for (int k = lo; k <= hi; ++k)
+            nearest = std::min(nearest, (part.rods[r].nodes[n] - other.nodes[static_cast<std::size_t>(k)]).norm());
+        }
+      if (nearest > farthest) {
+        farthest = nearest;
+        hit_rod = r;
+        hit_node = n;
+      }
+    }
   LinearEstimate worst;
   for (int k = 0; k < 3; ++k) {
-    std::vector<std::vector<Vector3d>> u = zero_loads(part);
-    for (std::size_t r = 0; r < u.size(); ++r)
-      for (std::size_t n = 0; n < u[r].size(); ++n) u[r][n] = trib[r][n] * Vector3d::Unit(k);
-    const Solved probe = solve(static_case(part, false, u));
-    if (!probe.ok) {
-      e.solved = false;
-      return e;
-    }
     std::vector<std::vector<Vector3d>> p = zero_loads(part);
-    p[static_cast<std::size_t>(probe.rod)][static_cast<std::size_t>(probe.node)] = contact.impact_force * Vector3d::Unit(k);
+    p[hit_rod][hit_node] = contact.impact_force * Vector3d::Unit(k);
     const Solved b = solve(static_case(part, false, p));
     if (!b.ok) {  // no linear equilibrium under the impact: far beyond any limit
       worst.rotation = worst.strain = std::numeric_limits<double>::infinity();

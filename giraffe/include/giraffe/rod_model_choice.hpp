@@ -15,7 +15,7 @@ namespace giraffe {
 /// What the host expects the grains to add to every part (zero for a rod-only case).
 struct ExpectedContact {
   double weight = 0.0;        ///< [N] grains that can rest on a part: spread along its rods (per length) along gravity (-z without)
-  double impact_force = 0.0;  ///< [N] peak force of one grain impact, at the part's most compliant node, along x, y and z in turn
+  double impact_force = 0.0;  ///< [N] peak force of one grain impact, at the part's node farthest from its supports, along x, y and z in turn
   std::string source;         ///< how the host estimated them (printed)
 };
 
