@@ -42,6 +42,7 @@ ModelDef static_case(const ModelDef& part, bool with_gravity_and_loads, const st
   d.solver.newton.reuse_factorization = ReuseFactorization::never;
   d.rod_rod.enabled = false;
   d.solver.max_rotation_increment = 1e300;  // a linear solve is one step whatever its size
+  d.solver.newton.max_iterations = 2;  // one solve and its check; a singular part fails fast
   if (!with_gravity_and_loads) {
     d.gravity.setZero();
     d.loads.clear();
