@@ -2,7 +2,7 @@
 # Regenerate the speed-against-accuracy charts (issue 10), each beside its case: NAME.csv (the
 # rows scripts/study.py wrote), NAME_work_precision.png, NAME_convergence.png. Not run in CI.
 #
-# Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3
+# Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3 linear
 #                                            tolerance (/time/tolerance on 6.1, 15, 14 and a 6.2 window)
 #                                            (default: all; about 15 min of CPU)
 # Env:   REPEAT (default 3: costs are the median of 3 runs), BUILD_DIR (default build).
@@ -14,7 +14,7 @@ BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 BIN=$BUILD_DIR/bin
 REPEAT=${REPEAT:-3}
 CHARTS=("$@")
-[ ${#CHARTS[@]} -eq 0 ] && CHARTS=(hertz elastica bend vibration 6.1 6.2 6.3 tolerance)
+[ ${#CHARTS[@]} -eq 0 ] && CHARTS=(hertz elastica bend vibration 6.1 6.2 6.3 linear tolerance)
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 export OMP_WAIT_POLICY=passive
@@ -117,6 +117,8 @@ for chart in "${CHARTS[@]}"; do
           --adaptive "$(grep -o 'tolerance, dt <= [0-9e.-]*' "$dir/tolerance.csv" | head -1)" \
           --quantity "$(head -1 "$dir/tolerance.csv" | grep -o 'error:[^,]*' | head -1 | cut -d: -f2-)" || true
       done ;;
+    linear)  # where a linear rod stops being good enough: picks the default linear_limit
+      /usr/bin/python3 "$ROOT/scripts/linear_limit_chart.py" --bin "$BIN" ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
   esac
 done
