@@ -117,8 +117,14 @@ for chart in "${CHARTS[@]}"; do
           --adaptive "$(grep -o 'tolerance, dt <= [0-9e.-]*' "$dir/tolerance.csv" | head -1)" \
           --quantity "$(head -1 "$dir/tolerance.csv" | grep -o 'error:[^,]*' | head -1 | cut -d: -f2-)" || true
       done ;;
-    linear)  # where a linear rod stops being good enough: picks the default linear_limit
-      /usr/bin/python3 "$ROOT/scripts/linear_limit_chart.py" --bin "$BIN" ;;
+    linear)  # where a linear rod stops being good enough: picks the default linear_limit;
+      # then 6.1 (large deflection) solved linear against exact, both against a fine exact run
+      /usr/bin/python3 "$ROOT/scripts/linear_limit_chart.py" --bin "$BIN"
+      reference cases/paper/6.1_elastic ref61_exact /time/dt=2.5e-7 '/rods/0/model="exact"'
+      study cases/paper/6.1_elastic model --reference "$WORK/ref61_exact.h5" \
+        --sweep /time/dt=4e-6,2e-6,1e-6,5e-7 --family exact '/rods/0/model="exact"' \
+        --family linear '/rods/0/model="linear"' \
+        --quantity particles/velocity:0 --quantity rods/position:-1 ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
   esac
 done
