@@ -144,14 +144,20 @@ def test_psy_settling():
 def test_paper_6_1():
     args = [case("paper/6.1_elastic"), "--set", "/output/checkpoint_interval=0.0005"]
     killed_and_continued("giraffe", args, "paper_6_1")
-    # A completed shorter run continued further: the same bits as the longer run.
-    short = os.path.join(WORK, "paper_6_1_short.h5")
+    continued_further(args, "paper_6_1")
+
+
+def continued_further(args, name):
+    """A completed run to 2 ms continued to 4 ms: the same bits as the run to 4 ms
+    (killed_and_continued wrote NAME_reference.h5); returns the continued file."""
+    short = os.path.join(WORK, name + "_short.h5")
     rc, err = run("giraffe", *args, "--set", "/time/end=0.002", "-o", short)
     expect(rc == 0, "short run: exit %d, %s" % (rc, err))
     rc, err = run("giraffe", "--restart", short, "--set", "/time/end=0.004")
     expect(rc == 0, "continued further: exit %d, %s" % (rc, err))
-    expect_same_bits(os.path.join(WORK, "paper_6_1_reference.h5"), short)
-    print("paper_6_1: a completed run to 2 ms continued to 4 ms: bit-identical")
+    expect_same_bits(os.path.join(WORK, name + "_reference.h5"), short)
+    print("%s: a completed run to 2 ms continued to 4 ms: bit-identical" % name)
+    return short
 
 
 def test_adaptive():
@@ -160,15 +166,9 @@ def test_adaptive():
     args = [case("paper/6.1_elastic"), "--set", "/time/dt=2e-5", "--set", "/coupling={\"dem_substeps\": \"auto\"}",
             "--set", "/time/tolerance=1e-6", "--set", "/output/checkpoint_interval=0.0005"]
     killed_and_continued("giraffe", args, "adaptive")
-    short = os.path.join(WORK, "adaptive_short.h5")
-    rc, err = run("giraffe", *args, "--set", "/time/end=0.002", "-o", short)
-    expect(rc == 0, "short run: exit %d, %s" % (rc, err))
-    rc, err = run("giraffe", "--restart", short, "--set", "/time/end=0.004")
-    expect(rc == 0, "continued further: exit %d, %s" % (rc, err))
-    expect_same_bits(os.path.join(WORK, "adaptive_reference.h5"), short)
+    short = continued_further(args, "adaptive")
     with h5py.File(short, "r") as f:
         expect(f["stats/steps_rejected"][-1] > 0, "rejected steps in the run")
-    print("adaptive: a completed run to 2 ms continued to 4 ms: bit-identical")
 
 
 def test_sieve():
