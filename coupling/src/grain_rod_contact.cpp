@@ -15,14 +15,18 @@ Mat3 skew(const Vec3& a) {
 }  // namespace
 
 GrainRodResponse grain_rod_contact(const GrainRodPair& p, const GrainRodLaw& law,
-                                   double velocity_factor) {
+                                   double velocity_factor, DampingOnset onset) {
   GrainRodResponse out;
   const Vec3 d = p.node_position - p.grain_position;  // x1 - x2
   const double dist = d.norm();
   const double reach = p.node_radius + p.grain_radius;
   out.gap = dist - reach;  // Eq. (23)
-  if (!(out.gap < 0.0) || !(dist > 0.0)) return out;
+  const bool touching = out.gap < 0.0;
+  out.damped = onset == DampingOnset::by_gap ? touching : onset == DampingOnset::held_on;
+  if (!(touching || out.damped) || !(dist > 0.0)) return out;
   out.active = true;
+  const double penalty = touching ? law.penalty : 0.0;
+  const double damping = out.damped ? law.damping : 0.0;
 
   const double a = velocity_factor;  // d v1 / d x1 [1/s]
   const Vec3 n = d / dist;           // Eq. (27)
@@ -33,15 +37,15 @@ GrainRodResponse grain_rod_contact(const GrainRodPair& p, const GrainRodLaw& law
   // Normal force, Eq. (25)-(28) with the damping of Eq. (34)-(36): r_n = F n [N].
   const Vec3 v = p.node_velocity - p.grain_velocity;
   const double vn = v.dot(n);
-  const double F = law.penalty * out.gap + law.damping * vn;
+  const double F = penalty * out.gap + damping * vn;
   // dF/dx1 = eps n^T (Eq. 30) + c (a n^T + v^T dn) (damping, Eq. 36) [N/m]
   const Eigen::RowVector3d dF =
-      law.penalty * n.transpose() + law.damping * (a * n.transpose() + v.transpose() * dn);
+      penalty * n.transpose() + damping * (a * n.transpose() + v.transpose() * dn);
   out.force = F * n;
   // Eq. (33) is n (eps n^T) + eps g dn = eps [f I + (1 - f) n n^T]; damping adds its part.
   out.stiffness = n * dF + F * dn;
-  out.energy = 0.5 * law.penalty * out.gap * out.gap;   // Eq. (24) [J]
-  out.dissipated_power = law.damping * vn * vn;          // Eq. (34) dissipation [W]
+  out.energy = 0.5 * penalty * out.gap * out.gap;   // Eq. (24) [J]
+  out.dissipated_power = damping * vn * vn;          // Eq. (34) dissipation [W]
 
   // Regularised continuous sliding (Eq. 13-16 applied to the node sphere).
   const double N = -F;  // compressive normal force magnitude [N]

@@ -8,7 +8,12 @@ GrainRodContribution::GrainRodContribution(GrainRodLaw law, GrainMotion grains,
                                            std::span<const CandidatePair> pairs,
                                            std::span<const Vec3> node_angular_velocity)
     : law_(law), grains_(grains), pairs_(pairs), node_omega_(node_angular_velocity),
-      converged_(pairs.size()) {}
+      converged_(pairs.size()), damped_(pairs.size(), 0) {}
+
+DampingOnset GrainRodContribution::onset(const giraffe::TrialState& s, std::size_t pair) const {
+  if (s.iteration < kDampingHeldFrom) return DampingOnset::by_gap;
+  return damped_[pair] != 0 ? DampingOnset::held_on : DampingOnset::held_off;
+}
 
 GrainRodPair GrainRodContribution::pair_state(const giraffe::TrialState& s,
                                               const CandidatePair& c) const {
@@ -31,9 +36,11 @@ GrainRodPair GrainRodContribution::pair_state(const giraffe::TrialState& s,
 
 void GrainRodContribution::assemble(const giraffe::TrialState& s,
                                     giraffe::ContributionSink& sink) const {
-  for (const CandidatePair& c : pairs_) {
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const CandidatePair& c = pairs_[k];
     if (!s.solves(c.node)) continue;
-    const GrainRodResponse r = grain_rod_contact(pair_state(s, c), law_, s.velocity_factor);
+    const GrainRodResponse r = grain_rod_contact(pair_state(s, c), law_, s.velocity_factor, onset(s, k));
+    damped_[k] = r.damped ? 1 : 0;
     if (!r.active) continue;
     sink.add_force(c.node, r.force);
     // Internal-like: minus the physical friction moment on the rod, (-r_node n) x (-r_t).
@@ -46,7 +53,9 @@ void GrainRodContribution::assemble(const giraffe::TrialState& s,
 
 void GrainRodContribution::converged(const giraffe::TrialState& s) const {
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (s.solves(pairs_[k].node)) converged_[k] = grain_rod_contact(pair_state(s, pairs_[k]), law_, s.velocity_factor);
+    if (s.solves(pairs_[k].node))
+      converged_[k] = grain_rod_contact(pair_state(s, pairs_[k]), law_, s.velocity_factor,
+                                        damped_[k] != 0 ? DampingOnset::held_on : DampingOnset::held_off);
 }
 
 }  // namespace coupling

@@ -1,6 +1,8 @@
-// KLU and UMFPACK backends of SparseLu (giraffe/README.md, "Speed": the measured choice).
+// KLU and UMFPACK backends of SparseLu (giraffe/README.md, "Speed": the measured choice), and
+// CHOLMOD's LDL' of the symmetric part (linear_solver.hpp).
 #include "linear_solver.hpp"
 
+#include <suitesparse/cholmod.h>
 #include <suitesparse/klu.h>
 #include <suitesparse/umfpack.h>
 
@@ -107,36 +109,124 @@ class UmfpackBackend final : public SparseLu::Backend {
   const SparseMatrix* a_ = nullptr;  // the factorised matrix (solve needs its arrays)
 };
 
+/// Simplicial LDL' of (A + A^T) / 2 (CHOLMOD reads the upper triangle of the symmetric matrix
+/// it is given; the ordering is CHOLMOD's default choice, AMD or METIS by fill).
+class CholmodLdltBackend final : public SparseLu::Backend {
+ public:
+  CholmodLdltBackend() {
+    cholmod_start(&common_);
+    common_.supernodal = CHOLMOD_SIMPLICIAL;
+    common_.final_ll = 0;  // keep LDL'
+    common_.print = 0;
+  }
+  ~CholmodLdltBackend() override {
+    release();
+    for (cholmod_dense** d : {&x_, &y_, &e_}) cholmod_free_dense(d, &common_);
+    cholmod_finish(&common_);
+  }
+  CholmodLdltBackend(const CholmodLdltBackend&) = delete;
+  CholmodLdltBackend& operator=(const CholmodLdltBackend&) = delete;
+  void analyze(const SparseMatrix& a) override {
+    release();
+    symmetrize(a);
+    cholmod_sparse v = view();
+    factor_ = cholmod_analyze(&v, &common_);
+    if (factor_ == nullptr) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
+  }
+  bool factor(const SparseMatrix& a) override {
+    symmetrize(a);
+    cholmod_sparse v = view();
+    const int ok = cholmod_factorize(&v, factor_, &common_);
+    return ok == 1 && common_.status == CHOLMOD_OK && factor_->minor == factor_->n;
+  }
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    cholmod_dense rhs{};
+    rhs.nrow = static_cast<std::size_t>(b.size());
+    rhs.ncol = 1;
+    rhs.nzmax = rhs.nrow;
+    rhs.d = rhs.nrow;
+    rhs.x = const_cast<double*>(b.data());
+    rhs.xtype = CHOLMOD_REAL;
+    rhs.dtype = CHOLMOD_DOUBLE;
+    cholmod_solve2(CHOLMOD_A, factor_, &rhs, nullptr, &x_, nullptr, &y_, &e_, &common_);  // x_, y_, e_ reused
+    x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x_->x), b.size());
+  }
+
+ private:
+  void symmetrize(const SparseMatrix& a) {
+    transpose_ = a.transpose();
+    symmetric_ = 0.5 * (a + transpose_);
+    symmetric_.makeCompressed();
+  }
+  cholmod_sparse view() {
+    cholmod_sparse v{};
+    v.nrow = v.ncol = static_cast<std::size_t>(symmetric_.rows());
+    v.nzmax = static_cast<std::size_t>(symmetric_.nonZeros());
+    v.p = symmetric_.outerIndexPtr();
+    v.i = symmetric_.innerIndexPtr();
+    v.x = symmetric_.valuePtr();
+    v.stype = 1;
+    v.itype = CHOLMOD_INT;
+    v.xtype = CHOLMOD_REAL;
+    v.dtype = CHOLMOD_DOUBLE;
+    v.sorted = 1;
+    v.packed = 1;
+    return v;
+  }
+  void release() {
+    if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
+  }
+  cholmod_common common_{};
+  cholmod_factor* factor_ = nullptr;
+  cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;  // solve workspace
+  SparseMatrix transpose_, symmetric_;
+};
+
 }  // namespace
 
 SparseLu::SparseLu(LinearSolverType type) {
   if (type == LinearSolverType::klu)
-    backend_ = std::make_unique<KluBackend>();
+    lu_.backend = std::make_unique<KluBackend>();
   else
-    backend_ = std::make_unique<UmfpackBackend>();
+    lu_.backend = std::make_unique<UmfpackBackend>();
 }
 SparseLu::~SparseLu() = default;
 SparseLu::SparseLu(SparseLu&&) noexcept = default;
 SparseLu& SparseLu::operator=(SparseLu&&) noexcept = default;
 
-bool SparseLu::factorize(const SparseMatrix& a) {
-  if (!a.isCompressed() || a.rows() != a.cols()) throw std::invalid_argument("SparseLu: needs a compressed square matrix");
+bool SparseLu::factorize_with(Analysed& f, const SparseMatrix& a) {
   const int n = static_cast<int>(a.cols());
   const int nnz = static_cast<int>(a.nonZeros());
-  const bool same = static_cast<int>(outer_.size()) == n + 1 && static_cast<int>(inner_.size()) == nnz &&
-                    std::equal(outer_.begin(), outer_.end(), a.outerIndexPtr()) &&
-                    std::equal(inner_.begin(), inner_.end(), a.innerIndexPtr());
+  const bool same = static_cast<int>(f.outer.size()) == n + 1 && static_cast<int>(f.inner.size()) == nnz &&
+                    std::equal(f.outer.begin(), f.outer.end(), a.outerIndexPtr()) &&
+                    std::equal(f.inner.begin(), f.inner.end(), a.innerIndexPtr());
   if (!same) {
-    backend_->analyze(a);
-    outer_.assign(a.outerIndexPtr(), a.outerIndexPtr() + n + 1);
-    inner_.assign(a.innerIndexPtr(), a.innerIndexPtr() + nnz);
+    f.outer.clear();  // (a failed analysis leaves no pattern behind)
+    f.backend->analyze(a);
+    f.outer.assign(a.outerIndexPtr(), a.outerIndexPtr() + n + 1);
+    f.inner.assign(a.innerIndexPtr(), a.innerIndexPtr() + nnz);
     ++analyses_;
-    return backend_->factor(a);
+    return f.backend->factor(a);
   }
-  return backend_->refactor(a);
+  return f.backend->refactor(a);
 }
 
-void SparseLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const { backend_->solve(b, x); }
+bool SparseLu::factorize(const SparseMatrix& a, Part part) {
+  if (!a.isCompressed() || a.rows() != a.cols()) throw std::invalid_argument("SparseLu: needs a compressed square matrix");
+  last_ = nullptr;
+  if (part == Part::symmetric) {
+    if (!ldlt_.backend) ldlt_.backend = std::make_unique<CholmodLdltBackend>();
+    if (factorize_with(ldlt_, a)) {
+      last_ = ldlt_.backend.get();
+      return true;
+    }
+  }
+  if (!factorize_with(lu_, a)) return false;
+  last_ = lu_.backend.get();
+  return true;
+}
+
+void SparseLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const { last_->solve(b, x); }
 
 int SparseLu::analyses() const { return analyses_; }
 

@@ -152,12 +152,13 @@ void NewtonSolver::right_hand_side(const SolveSpace& sp, const Assembly& a, Vect
     }
 }
 
-bool NewtonSolver::factorize(SolveSpace& sp, Assembly& a, double a1, NewtonStatus& st) {
+bool NewtonSolver::factorize(SolveSpace& sp, Assembly& a, double a1, bool linear, NewtonStatus& st) {
   auto t0 = Clock::now();
   const SparseMatrix& k = assembler_.newton_matrix(sp, a, sp.factor_key);
   st.assembly_seconds += seconds_since(t0);
   t0 = Clock::now();
-  sp.factor_valid = sp.lu.factorize(k);
+  // an all-linear space: the LDL' of the symmetric part (linear_solver.hpp)
+  sp.factor_valid = sp.lu.factorize(k, linear ? SparseLu::Part::symmetric : SparseLu::Part::whole);
   sp.factor_a1 = a1;
   st.factor_seconds += seconds_since(t0);
   if (!sp.factor_valid) {
@@ -256,7 +257,7 @@ NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* ext
       return st;
     }
     if (!reuse) {
-      if (!factorize(sp, a, a1, st)) return st;
+      if (!factorize(sp, a, a1, check.linear(), st)) return st;
       since_factor = 0;
     }
     ++since_factor;

@@ -29,6 +29,7 @@ class ConvergenceCheck {
   /// derivative of a residual linear in the increments up to contact, so a residual that passes
   /// directly passes the increment test too (one solve and one check per step).
   void set_linear(bool linear) { linear_ = linear; }
+  bool linear() const { return linear_; }
   /// The running references after a converged solve with step increment norms |du|, |da|.
   RunningReferences converged(const Assembly& a, double du, double da);
 
@@ -60,7 +61,7 @@ class NewtonSolver {
   bool assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse) const;
   /// -R on the free equations into rhs; squared force and moment parts.
   void right_hand_side(const SolveSpace& sp, const Assembly& a, VectorXd& rhs, double& rf2, double& rm2) const;
-  bool factorize(SolveSpace& sp, Assembly& a, double a1, NewtonStatus& st);
+  bool factorize(SolveSpace& sp, Assembly& a, double a1, bool linear, NewtonStatus& st);
   /// dq += delta on the space's equations; norms into the check; false (st.diverged) on a guard.
   bool apply_correction(const SolveSpace& sp, const VectorXd& delta, ConvergenceCheck& check, NewtonStatus& st);
   void accept(SolveSpace& sp, const Assembly& a, ConvergenceCheck& check, int since_factor, NewtonStatus& st);

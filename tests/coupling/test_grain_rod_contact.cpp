@@ -118,3 +118,29 @@ TEST_CASE("grain-rod contact: friction force, moments and dissipation", "[coupli
   CHECK(r.dissipated_power == Approx(rt.dot(w)).epsilon(1e-12));
   CHECK(r.dissipated_power > 0.0);
 }
+
+TEST_CASE("grain-rod contact: a held damping onset keeps the force continuous in the gap", "[coupling]") {
+  GrainRodPair p = penetrating_pair();
+  const GrainRodLaw law{1.46e6, 5.45, 0.0};
+  using coupling::DampingOnset;
+  const auto by_gap = coupling::grain_rod_contact(p, law, 0.0);
+  const Vec3 n = by_gap.normal;
+  const double vn = (p.node_velocity - p.grain_velocity).dot(n);
+  // touching, damping held off: the penalty force alone
+  const auto off = coupling::grain_rod_contact(p, law, 0.0, DampingOnset::held_off);
+  REQUIRE(off.active);
+  CHECK_FALSE(off.damped);
+  CHECK((off.force - 1.46e6 * off.gap * n).norm() < 1e-12 * off.force.norm());
+  CHECK(off.dissipated_power == 0.0);
+  CHECK((coupling::grain_rod_contact(p, law, 0.0, DampingOnset::held_on).force - by_gap.force).norm() == 0.0);
+  // 0.1 mm apart, damping held on: the damping force alone, no penalty force, energy or stiffness
+  p.node_position = p.grain_position + (0.0125 + 1e-4) * n;
+  const auto on = coupling::grain_rod_contact(p, law, 0.0, DampingOnset::held_on);
+  REQUIRE(on.active);
+  CHECK(on.gap == Approx(1e-4).epsilon(1e-9));
+  CHECK((on.force - 5.45 * vn * n).norm() < 1e-12 * std::abs(5.45 * vn));
+  CHECK(on.energy == 0.0);
+  CHECK(on.dissipated_power == Approx(5.45 * vn * vn).epsilon(1e-12));
+  CHECK_FALSE(coupling::grain_rod_contact(p, law, 0.0).active);
+  CHECK_FALSE(coupling::grain_rod_contact(p, law, 0.0, DampingOnset::held_off).active);
+}

@@ -252,3 +252,30 @@ TEST_CASE("reuse_factorization auto: modified Newton in dynamics, full Newton in
   CHECK(retries_auto > 0);
   CHECK(cuts_auto < cuts_always);
 }
+
+#include "linear_solver.hpp"
+
+TEST_CASE("SparseLu: the symmetric part's LDL' solves (A + A^T)/2, a singular one falls back to the LU", "[giraffe]") {
+  // a 3x3 matrix with a symmetric pattern, symmetric part [[4,1,0],[1,5,2],[0,2,6]]
+  const Eigen::Matrix3d dense = (Eigen::Matrix3d() << 4, 1.5, 0, 0.5, 5, 2.25, 0, 1.75, 6).finished();
+  SparseMatrix a = dense.sparseView();
+  a.makeCompressed();
+  const Eigen::VectorXd b = Eigen::Vector3d(1.0, -2.0, 3.0);
+  Eigen::VectorXd x;
+  SparseLu lu(LinearSolverType::klu);
+  REQUIRE(lu.factorize(a, SparseLu::Part::symmetric));
+  lu.solve(b, x);
+  const Eigen::Matrix3d sym = 0.5 * (dense + dense.transpose());
+  CHECK((sym * x - b).norm() < 1e-14 * b.norm());
+  REQUIRE(lu.factorize(a));  // the whole matrix, same object
+  lu.solve(b, x);
+  CHECK((dense * x - b).norm() < 1e-14 * b.norm());
+  // antisymmetric off-diagonal part only: (A + A^T)/2 = diag(0, 1) is singular, A is not
+  const Eigen::Matrix2d skewish = (Eigen::Matrix2d() << 0, 1, -1, 1).finished();
+  SparseMatrix s = skewish.sparseView();
+  s.makeCompressed();
+  REQUIRE(lu.factorize(s, SparseLu::Part::symmetric));
+  const Eigen::VectorXd c = Eigen::Vector2d(1.0, 2.0);
+  lu.solve(c, x);
+  CHECK((skewish * x - c).norm() < 1e-14 * c.norm());
+}

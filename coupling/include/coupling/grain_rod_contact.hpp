@@ -51,7 +51,8 @@ struct GrainRodPair {
 };
 
 struct GrainRodResponse {
-  bool active = false;               // g < 0
+  bool active = false;               // g < 0, or damped while held on (DampingOnset)
+  bool damped = false;               // the damping term acts
   double gap = 0.0;                  // g [m], Eq. (23)
   Vec3 normal = Vec3::UnitZ();       // n, Eq. (27)
   Vec3 force = Vec3::Zero();         // r: on the grain; minus the physical force on the rod [N]
@@ -62,9 +63,17 @@ struct GrainRodResponse {
   double dissipated_power = 0.0;     // c_n v_n^2 + r_t . w >= 0 [W]
 };
 
+// Whether the damping term c_n v_n of Eq. (34)-(36) acts: where the gap is negative (the law),
+// or held on or off whatever the gap (GrainRodContribution holds it within a Newton solve: at
+// the onset of a contact the force jumps by c_n v_n, and a node whose gap sits at zero flips
+// that jump at every iteration and stalls the solve). The penalty term eps_n g acts for g < 0
+// only in every case, so the force stays continuous in the node's position.
+enum class DampingOnset { by_gap, held_on, held_off };
+
 // Evaluates Eq. (23)-(36) (and the friction option) for one pair. `velocity_factor` is
 // d v1 / d x1 [1/s] (gamma / (beta dt) for Newmark, 0 in statics).
 GrainRodResponse grain_rod_contact(const GrainRodPair& pair, const GrainRodLaw& law,
-                                   double velocity_factor);
+                                   double velocity_factor,
+                                   DampingOnset onset = DampingOnset::by_gap);
 
 }  // namespace coupling

@@ -10,6 +10,11 @@
 // velocity uses the rods' angular velocities at t0, not TrialState::angular_velocity: the trial
 // omega depends on the rotation increment through 1/dt, a term the tangent leaves out, so Newton
 // stalls and giraffe's cut-backs make it worse (example 6.2 failed at t = 1.3 ms with it).
+// From the Newton iteration kDampingHeldFrom of a solve on, each pair's damping term keeps the
+// state it had at the iteration before (DampingOnset): its onset is a jump, and a node whose
+// gap sits at zero flipped it at every iteration (the 6.3 screen stalled at 20 iterations and
+// cut the step in 4 of 300 steps, a third of the run's cost). The converged forces are those
+// of the last evaluation, with the same held states.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -45,12 +50,16 @@ class GrainRodContribution final : public giraffe::ExternalContribution {
 
  private:
   GrainRodPair pair_state(const giraffe::TrialState& s, const CandidatePair& c) const;
+  DampingOnset onset(const giraffe::TrialState& s, std::size_t pair) const;
+
+  static constexpr int kDampingHeldFrom = 2;
 
   GrainRodLaw law_;
   GrainMotion grains_;
   std::span<const CandidatePair> pairs_;
   std::span<const Vec3> node_omega_;
   mutable std::vector<GrainRodResponse> converged_;  // written by converged()
+  mutable std::vector<char> damped_;  // per pair: the damping term acted at the last evaluation
 };
 
 }  // namespace coupling
