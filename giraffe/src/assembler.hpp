@@ -23,6 +23,13 @@ class Assembler {
       : topo_(topo), state_(state), trial_(trial) {}
 
   void assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) const;
+  /// The linear shortcut of an all-linear space (LinearShortcut): `form` its element Newton
+  /// matrix for the current step size, `start` it at the full assembly `a` of q_0, and `shortcut`
+  /// R at the current trial into the space's equations of a.residual (a.extra_force and
+  /// a.extra_blocks likewise; the references stay those of q_0).
+  void form_linear_shortcut(SolveSpace& sp, double a1) const;
+  void start_linear_shortcut(SolveSpace& sp, const Assembly& a, const ExternalContribution* extra, int iteration) const;
+  void linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration) const;
   /// The Newton matrix of `a` (element pattern, or the extended pattern when a has extra blocks);
   /// `key` receives the extra-block key.
   const SparseMatrix& newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) const;
@@ -44,6 +51,7 @@ class Assembler {
 
  private:
   void clear(const SolveSpace& sp, Assembly& a, bool with_tangent) const;
+  void assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const;
   void add_elements(const SolveSpace& sp, Assembly& a) const;
   void add_loads(const SolveSpace& sp, Assembly& a) const;
   void add_gravity(const SolveSpace& sp, Assembly& a) const;

@@ -155,7 +155,7 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
     vel.template segment<3>(6 * n + 3) = lin != nullptr ? Vector3d(rates.c_v * t.dalpha[n] + rates.w_pred[n])
                                                         : as.trial_angular_velocity(sp, g);
   }
-  const Vec fd = c * vel;
+  const Vec fd = c.lazyProduct(vel);
   for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
   r += fd;
   if (kp == nullptr) return;
@@ -487,6 +487,69 @@ void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution
     extra->assemble(s, sink);
   }
   set_references(sp, a, std::sqrt(internal_force), std::sqrt(internal_moment));
+}
+
+}  // namespace giraffe
+
+namespace giraffe {
+
+void Assembler::assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const {
+  clear(sp, e, false);
+  if (extra == nullptr) return;
+  const TrialState s = trial_state(sp, iteration);
+  Sink sink(topo_, trial_, sp, e);
+  extra->assemble(s, sink);
+}
+
+void Assembler::form_linear_shortcut(SolveSpace& sp, double a1) const {
+  Assembly elements;
+  assemble(sp, elements, nullptr, 0, true);
+  sp.shortcut.matrix = elements.k;
+  sp.shortcut.a1 = a1;
+}
+
+void Assembler::start_linear_shortcut(SolveSpace& sp, const Assembly& a, const ExternalContribution* extra,
+                                      int iteration) const {
+  LinearShortcut& c = sp.shortcut;
+  assemble_extra(sp, c.extra, extra, iteration);
+  c.base.resize(sp.free_equations);
+  c.q0.resize(sp.free_equations);
+  for (int en : sp.equation_nodes)
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Index e = 6 * en + k;
+      const int f = sp.equation[static_cast<std::size_t>(e)];
+      if (f < 0) continue;
+      c.base[f] = a.residual[e] - c.extra.residual[e];
+      c.q0[f] = trial_.dq[e];
+    }
+}
+
+void Assembler::linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration) const {
+  LinearShortcut& c = sp.shortcut;
+  c.step.resize(sp.free_equations);
+  for (int en : sp.equation_nodes)
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Index e = 6 * en + k;
+      const int f = sp.equation[static_cast<std::size_t>(e)];
+      if (f >= 0) c.step[f] = trial_.dq[e] - c.q0[f];
+    }
+  c.product.noalias() = c.matrix * c.step;
+  assemble_extra(sp, c.extra, extra, iteration);
+  for (int en : sp.equation_nodes) {
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Index e = 6 * en + k;
+      const int f = sp.equation[static_cast<std::size_t>(e)];
+      if (f >= 0) a.residual[e] = c.base[f] + c.product[f] + c.extra.residual[e];
+    }
+    a.extra_force.segment<6>(6 * en) = c.extra.extra_force.segment<6>(6 * en);
+  }
+  for (int i : sp.nodes) {
+    const std::size_t n = static_cast<std::size_t>(i);
+    a.node_extra_energy[n] = c.extra.node_extra_energy[n];
+    a.node_extra_power[n] = c.extra.node_extra_power[n];
+  }
+  a.extra_blocks = c.extra.extra_blocks;
+  a.with_tangent = false;
 }
 
 }  // namespace giraffe

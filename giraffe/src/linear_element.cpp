@@ -8,7 +8,7 @@ double LinearElement::internal(const typename RodElement<NN>::Vec& d, typename R
                                typename RodElement<NN>::Mat* k) const {
   constexpr int kDofs = 6 * NN;
   const Eigen::Map<const typename RodElement<NN>::Mat> kk(k0.data(), kDofs, kDofs);
-  const typename RodElement<NN>::Vec f = kk * d;
+  const typename RodElement<NN>::Vec f = kk.lazyProduct(d);  // unrolled: fixed 6 NN (GEMV costs 2x here)
   r += f;
   if (k != nullptr) *k += kk;
   return 0.5 * d.dot(f);
@@ -19,7 +19,7 @@ void LinearElement::inertia(const typename RodElement<NN>::Vec& acc, double c_a,
                             typename RodElement<NN>::Mat* k) const {
   constexpr int kDofs = 6 * NN;
   const Eigen::Map<const typename RodElement<NN>::Mat> mm(m0.data(), kDofs, kDofs);
-  r += mm * acc;
+  r += mm.lazyProduct(acc);
   if (k != nullptr) *k += c_a * mm;
 }
 

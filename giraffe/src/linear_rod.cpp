@@ -16,6 +16,15 @@ Vector3d committed_rotation(const Topology& topo, const RodState& state, int nod
   return rotation_vector(state.triad[i] * topo.reference_triad[i].transpose());
 }
 
+void linear_rotations(const Topology& topo, const RodState& state, const std::vector<int>& elements, StepTrial& trial) {
+  trial.committed_theta.resize(state.x.size());
+  for (int ei : elements) {
+    const std::size_t e = static_cast<std::size_t>(ei);
+    if (state.linear_of(topo, e) == nullptr) continue;
+    for (int g : topo.elements[e].nodes) trial.committed_theta[static_cast<std::size_t>(g)] = committed_rotation(topo, state, g);
+  }
+}
+
 template <int NN>
 typename RodElement<NN>::Vec linear_displacement(const Topology& topo, const RodState& state, const StepTrial& trial,
                                                  const ElementRef& e) {
@@ -24,7 +33,7 @@ typename RodElement<NN>::Vec linear_displacement(const Topology& topo, const Rod
     const int g = e.nodes[static_cast<std::size_t>(a)];
     const std::size_t i = static_cast<std::size_t>(g);
     d.template segment<3>(6 * a) = state.x[i] + trial.du(topo, g) - topo.reference_x[i];
-    d.template segment<3>(6 * a + 3) = committed_rotation(topo, state, g) + trial.dalpha(topo, g);
+    d.template segment<3>(6 * a + 3) = trial.committed_theta[i] + trial.dalpha(topo, g);
   }
   return d;
 }

@@ -17,7 +17,11 @@ namespace giraffe {
 /// Total rotation vector of node i's committed triad from its reference triad [rad].
 Vector3d committed_rotation(const Topology& topo, const RodState& state, int node);
 
-/// d of element e at the trial state (see the file comment).
+/// trial.committed_theta at the nodes of the linear ones among `elements` (committed_rotation:
+/// once per attempt, not per element and iteration).
+void linear_rotations(const Topology& topo, const RodState& state, const std::vector<int>& elements, StepTrial& trial);
+
+/// d of element e at the trial state (see the file comment; theta_a from trial.committed_theta).
 template <int NN>
 typename RodElement<NN>::Vec linear_displacement(const Topology& topo, const RodState& state, const StepTrial& trial,
                                                  const ElementRef& e);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace giraffe {
 
@@ -128,13 +129,14 @@ class CholmodLdltBackend final : public SparseLu::Backend {
   CholmodLdltBackend& operator=(const CholmodLdltBackend&) = delete;
   void analyze(const SparseMatrix& a) override {
     release();
-    symmetrize(a);
+    mirror_.clear();  // a new pattern
+    if (!symmetrize(a)) return;
     cholmod_sparse v = view();
     factor_ = cholmod_analyze(&v, &common_);
     if (factor_ == nullptr) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
   }
   bool factor(const SparseMatrix& a) override {
-    symmetrize(a);
+    if (factor_ == nullptr || !symmetrize(a)) return false;
     cholmod_sparse v = view();
     const int ok = cholmod_factorize(&v, factor_, &common_);
     return ok == 1 && common_.status == CHOLMOD_OK && factor_->minor == factor_->n;
@@ -153,10 +155,31 @@ class CholmodLdltBackend final : public SparseLu::Backend {
   }
 
  private:
-  void symmetrize(const SparseMatrix& a) {
-    transpose_ = a.transpose();
-    symmetric_ = 0.5 * (a + transpose_);
-    symmetric_.makeCompressed();
+  // false: the pattern is not symmetric (factor then fails, SparseLu falls back to the LU)
+  bool symmetrize(const SparseMatrix& a) {
+    // with the pattern of the analysis: each value's mirror (j, i) by its slot, found once
+    if (symmetric_.nonZeros() != a.nonZeros() || mirror_.size() != static_cast<std::size_t>(a.nonZeros())) {
+      symmetric_ = a;
+      mirror_.assign(static_cast<std::size_t>(a.nonZeros()), -1);
+      const int* outer = a.outerIndexPtr();
+      const int* inner = a.innerIndexPtr();
+      for (int j = 0; j < a.cols(); ++j)
+        for (int k = outer[j]; k < outer[j + 1]; ++k) {
+          const int i = inner[k];
+          const int* first = inner + outer[i];
+          const int* last = inner + outer[i + 1];
+          const int* at = std::lower_bound(first, last, j);
+          if (at == last || *at != j) {
+            mirror_.clear();
+            return false;
+          }
+          mirror_[static_cast<std::size_t>(k)] = static_cast<int>(at - inner);
+        }
+    }
+    const double* v = a.valuePtr();
+    double* s = symmetric_.valuePtr();
+    for (std::size_t k = 0; k < mirror_.size(); ++k) s[k] = 0.5 * (v[k] + v[mirror_[k]]);
+    return true;
   }
   cholmod_sparse view() {
     cholmod_sparse v{};
@@ -179,7 +202,8 @@ class CholmodLdltBackend final : public SparseLu::Backend {
   cholmod_common common_{};
   cholmod_factor* factor_ = nullptr;
   cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;  // solve workspace
-  SparseMatrix transpose_, symmetric_;
+  SparseMatrix symmetric_;
+  std::vector<int> mirror_;  // per value slot: the slot of its transposed entry
 };
 
 }  // namespace

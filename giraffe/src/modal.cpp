@@ -2,6 +2,7 @@
 #include "model_impl.hpp"
 
 #include "assembler.hpp"
+#include "linear_rod.hpp"
 
 #include <Eigen/Dense>
 
@@ -23,6 +24,7 @@ std::vector<double> Model::natural_frequencies(int count) const {
   space.load_scale = m.state.t;
   space.contact_pairs = m.state.active_pairs;
   space.pair_ownership.assign(space.contact_pairs.size(), -1);
+  linear_rotations(m.topo, m.state, space.elements, trial);
   const Assembler assembler(m.topo, m.state, trial);
   Assembly a;
   assembler.assemble(space, a, nullptr, 0, true);

@@ -35,6 +35,10 @@ constexpr double kSameStepSize = 1e-9;
 /// on the sieve screen, 30k equations: tangent 30-40 ms + LU 65 ms against 2 ms + 3 ms per
 /// iteration, ~20; smaller and chain-like models factorise relatively cheaper, hence 10).
 constexpr int kRefreshIterations = 10;
+/// The same for a space on the linear shortcut (LinearShortcut), whose iterations cost a sparse
+/// product, the contributions and a solve (28k-equation sieve screen: ~1.5 ms) against a
+/// tangent pass and an LDL' of ~40 ms.
+constexpr int kRefreshIterationsShortcut = 30;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point a0) { return std::chrono::duration<double>(Clock::now() - a0).count(); }
@@ -131,7 +135,19 @@ RunningReferences NewtonSolver::space_references(const SolveSpace& sp) const {
   return run;
 }
 
-bool NewtonSolver::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse) const {
+bool NewtonSolver::shortcut_applies(const SolveSpace& sp, const ConvergenceCheck& check, bool modified) const {
+  if (!modified || !trial_.dynamic || !check.linear() || !sp.contact_pairs.empty()) return false;
+  return std::none_of(sp.loads.begin(), sp.loads.end(), [&](int l) {
+    return topo_.def.loads[static_cast<std::size_t>(l)].moment.squaredNorm() > 0.0;  // Xi^T m: not linear
+  });
+}
+
+bool NewtonSolver::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
+                            bool shortcut) const {
+  if (shortcut && reuse) {
+    assembler_.linear_shortcut(sp, a, extra, iteration);
+    if (extra_block_key(a.extra_blocks) == sp.factor_key) return true;
+  }
   assembler_.assemble(sp, a, extra, iteration, !reuse);
   // a reused factorisation must have the same pattern (same extra blocks)
   if (reuse && extra_block_key(a.extra_blocks) != sp.factor_key) {
@@ -227,21 +243,38 @@ NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* ext
   const double a1 = trial_.dynamic ? sp.nm.a1 : 0.0;  // identifies the Newmark / static form of K
   // modified Newton: solve with the last factorisation while it contracts fast; `fresh_needed`
   // asks for a new tangent at the next iteration
-  bool fresh_needed = !modified || sp.reuse_excess >= kRefreshIterations;
+  bool fresh_needed = !modified;
   int since_factor = 0;  // solves with the newest factorisation of this Newton solve
   int redos = 0, it_base = 0;  // re-solves for changed node-rule decisions, iteration where the last began
+  const bool shortcut = shortcut_applies(sp, check, modified);
+  fresh_needed = fresh_needed || sp.reuse_excess >= (shortcut ? kRefreshIterationsShortcut : kRefreshIterations);
+  if (shortcut && std::abs(sp.shortcut.a1 - a1) > kSameStepSize * std::abs(a1)) {
+    const auto t0 = Clock::now();
+    assembler_.form_linear_shortcut(sp, a1);
+    st.assembly_seconds += seconds_since(t0);
+  }
+  double rf2 = 0.0, rm2 = 0.0;
   for (int it = 0;; ++it) {
     const auto t0 = Clock::now();
-    const bool reuse = assemble(sp, a, extra, it,
-                                !fresh_needed && sp.factor_valid && std::abs(sp.factor_a1 - a1) <= kSameStepSize * std::abs(a1));
+    const bool may_reuse = !fresh_needed && sp.factor_valid && std::abs(sp.factor_a1 - a1) <= kSameStepSize * std::abs(a1);
+    const bool cheap = shortcut && it > 0;
+    const bool reuse = assemble(sp, a, extra, it, may_reuse, cheap);
+    if (shortcut && it == 0) assembler_.start_linear_shortcut(sp, a, extra, it);
     st.assembly_seconds += seconds_since(t0);
-    double rf2 = 0.0, rm2 = 0.0;
     right_hand_side(sp, a, rhs, rf2, rm2);
     if (!check.measure_residual(a, rf2, rm2, st)) {
       st.diverged = "residual is not finite";
       return st;
     }
-    const bool ok = check.passes(st);
+    bool ok = check.passes(st);
+    if (ok && cheap && reuse) {
+      // the shortcut's state is accepted on a full assembly (reactions, ledger, references)
+      const auto t1 = Clock::now();
+      assemble(sp, a, extra, it, true);
+      st.assembly_seconds += seconds_since(t1);
+      right_hand_side(sp, a, rhs, rf2, rm2);
+      ok = check.measure_residual(a, rf2, rm2, st) && check.passes(st);
+    }
     if (ok && topo_.def.rod_rod.enabled && redos < kOwnershipRedos && assembler_.recheck_contact_ownership(sp) > 0) {
       ++redos;  // continue from this state with the decisions that hold here
       it_base = it;

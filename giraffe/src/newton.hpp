@@ -57,8 +57,12 @@ class NewtonSolver {
 
  private:
   RunningReferences space_references(const SolveSpace& sp) const;
-  /// Assembles R (and K unless the factorisation is reused); returns whether it is.
-  bool assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse) const;
+  /// Assembles R (and K unless the factorisation is reused); returns whether it is. `shortcut`:
+  /// R by the linear shortcut where the factorisation is reused (LinearShortcut).
+  bool assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
+                bool shortcut = false) const;
+  /// Whether the space may take the linear shortcut (LinearShortcut's conditions, dynamics).
+  bool shortcut_applies(const SolveSpace& sp, const ConvergenceCheck& check, bool modified) const;
   /// -R on the free equations into rhs; squared force and moment parts.
   void right_hand_side(const SolveSpace& sp, const Assembly& a, VectorXd& rhs, double& rf2, double& rm2) const;
   bool factorize(SolveSpace& sp, Assembly& a, double a1, bool linear, NewtonStatus& st);

@@ -52,6 +52,18 @@ struct Assembly {
   int contacts = 0;                    ///< active rod-rod pairs
 };
 
+/// The Newton shortcut of a linear space (newton.cpp, Assembler::linear_shortcut): with linear
+/// elements only, and no moment loads or rod-rod pairs, the residual is
+/// R(q) = R(q_0) - E(q_0) + A (q - q_0) + E(q), A the constant element Newton matrix and E the
+/// ExternalContribution (grain-rod contact), so an iteration needs E and one sparse product,
+/// not an element pass; the converged state is confirmed by a full assembly.
+struct LinearShortcut {
+  SparseMatrix matrix;          ///< A on the free equations (element pattern)
+  double a1 = -1.0;             ///< Newmark a1 of `matrix` (-1: not formed)
+  VectorXd base, q0, step, product;  ///< R(q_0) - E(q_0), q_0, q - q_0, A (q - q_0): free equations
+  Assembly extra;               ///< E alone at the trial
+};
+
 /// Pattern with extra blocks, cached by the set of extra blocks (rod-rod contact pairs, coupling)
 struct ExtendedPattern {
   std::vector<std::pair<int, int>> key;  ///< sorted (row, col) equation-node pairs outside the element pattern
@@ -93,6 +105,7 @@ struct SolveSpace {
   /// (-1 undecided, 0 left to the neighbouring pair, 1 owned), see rod_pair_contact
   std::vector<signed char> pair_ownership;
   Assembly work;                    ///< reused by every Newton solve (keeps its CSC arrays between steps)
+  LinearShortcut shortcut;          ///< of an all-linear space
   std::vector<Vector3d> trial_position, trial_velocity, trial_omega;  ///< TrialState buffers (its nodes valid)
   // --- the attempt in progress (set by the stepper, stepper.cpp)
   double dt = 0.0;          ///< step size of the attempt

@@ -4,6 +4,7 @@
 #include "model_impl.hpp"
 
 #include "history.hpp"
+#include "linear_rod.hpp"
 #include "newton.hpp"
 #include "rotation.hpp"
 
@@ -114,6 +115,7 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
   trial.wdot_pred.assign(state.x.size(), Vector3d::Zero());
   const Assembler assembler(topo, state, trial);
   assembler.form_rayleigh(sp, trial.damping);
+  linear_rotations(topo, state, sp.elements, trial);
   spaces.find_contact_pairs(topo, state);
   spaces.assign_pairs(topo, sp);
   Assembly a;
@@ -195,6 +197,7 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
   spaces.assign_pairs(topo, sp);
   if (trial.dynamic) extrapolate(sp, h);
   set_prescribed(sp, t_old, t_new);
+  linear_rotations(topo, state, sp.elements, trial);
   Assembly& a = sp.work;
   const ReuseFactorization reuse = topo.def.solver.newton.reuse_factorization;
   const bool modified = !full_newton && (reuse == ReuseFactorization::always ||
