@@ -24,12 +24,15 @@ class Assembler {
 
   void assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) const;
   /// The linear shortcut of an all-linear space (LinearShortcut): `form` its element Newton
-  /// matrix for the current step size, `start` it at the full assembly `a` of q_0, and `shortcut`
-  /// R at the current trial into the space's equations of a.residual (a.extra_force and
-  /// a.extra_blocks likewise; the references stay those of q_0).
+  /// matrix A for the current step size; `factorised` sets D = F - A after a factorisation of F;
+  /// `start` it at a full assembly (E there); `shortcut` R after the solve `delta` into the
+  /// space's free equations of a.residual (a.extra_force, a.extra_blocks and the contribution's
+  /// energies likewise; the references stay those of the last full assembly).
   void form_linear_shortcut(SolveSpace& sp, double a1) const;
-  void start_linear_shortcut(SolveSpace& sp, const Assembly& a, const ExternalContribution* extra, int iteration) const;
-  void linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration) const;
+  void linear_shortcut_factorised(SolveSpace& sp, const SparseMatrix& f) const;
+  void start_linear_shortcut(SolveSpace& sp, const ExternalContribution* extra, int iteration) const;
+  void linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
+                       const VectorXd& delta) const;
   /// The Newton matrix of `a` (element pattern, or the extended pattern when a has extra blocks);
   /// `key` receives the extra-block key.
   const SparseMatrix& newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) const;
@@ -38,7 +41,7 @@ class Assembler {
   /// Rayleigh C_e = alpha M0 + beta K_t per element of the space at the committed state (note §8).
   void form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>& damping) const;
   /// The state handed to an ExternalContribution, filled for the nodes of `sp` (its buffers).
-  TrialState trial_state(SolveSpace& sp, int iteration) const;
+  TrialState trial_state(SolveSpace& sp, int iteration, bool angular_velocity = true) const;
   Vector3d trial_velocity(const SolveSpace& sp, int node) const;
   Vector3d trial_angular_velocity(const SolveSpace& sp, int node) const;
   /// Re-evaluates the node rules of the decided pairs at the trial state, stores the new decisions

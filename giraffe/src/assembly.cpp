@@ -304,7 +304,7 @@ Vector3d Assembler::trial_angular_velocity(const SolveSpace& sp, int node) const
   return rotation_matrix(da) * (sp.nm.a4 * da + trial_.w_pred[static_cast<std::size_t>(node)]);
 }
 
-TrialState Assembler::trial_state(SolveSpace& sp, int iteration) const {
+TrialState Assembler::trial_state(SolveSpace& sp, int iteration, bool angular_velocity) const {
   const std::size_t n = state_.x.size();
   sp.trial_position.resize(n, Vector3d::Zero());
   sp.trial_velocity.resize(n, Vector3d::Zero());
@@ -313,7 +313,7 @@ TrialState Assembler::trial_state(SolveSpace& sp, int iteration) const {
     const std::size_t k = static_cast<std::size_t>(i);
     sp.trial_position[k] = state_.x[k] + trial_.du(topo_, i);
     sp.trial_velocity[k] = trial_velocity(sp, i);
-    sp.trial_omega[k] = trial_angular_velocity(sp, i);
+    if (angular_velocity) sp.trial_omega[k] = trial_angular_velocity(sp, i);
   }
   TrialState s;
   s.time = sp.t_trial;
@@ -322,7 +322,7 @@ TrialState Assembler::trial_state(SolveSpace& sp, int iteration) const {
   s.iteration = iteration;
   s.position = &sp.trial_position;
   s.velocity = &sp.trial_velocity;
-  s.angular_velocity = &sp.trial_omega;
+  s.angular_velocity = angular_velocity ? &sp.trial_omega : nullptr;
   s.contact_radius = &topo_.radius;
   s.solving = sp.whole ? nullptr : &sp.solves;
   return s;
@@ -482,7 +482,7 @@ void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution
   add_gravity(sp, a);
   add_rod_contact(sp, a);
   if (extra != nullptr) {
-    const TrialState s = trial_state(sp, iteration);
+    const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
     Sink sink(topo_, trial_, sp, a);
     extra->assemble(s, sink);
   }
@@ -496,7 +496,7 @@ namespace giraffe {
 void Assembler::assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const {
   clear(sp, e, false);
   if (extra == nullptr) return;
-  const TrialState s = trial_state(sp, iteration);
+  const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
   Sink sink(topo_, trial_, sp, e);
   extra->assemble(s, sink);
 }
@@ -508,38 +508,34 @@ void Assembler::form_linear_shortcut(SolveSpace& sp, double a1) const {
   sp.shortcut.a1 = a1;
 }
 
-void Assembler::start_linear_shortcut(SolveSpace& sp, const Assembly& a, const ExternalContribution* extra,
-                                      int iteration) const {
+void Assembler::linear_shortcut_factorised(SolveSpace& sp, const SparseMatrix& f) const {
   LinearShortcut& c = sp.shortcut;
-  assemble_extra(sp, c.extra, extra, iteration);
-  c.base.resize(sp.free_equations);
-  c.q0.resize(sp.free_equations);
-  for (int en : sp.equation_nodes)
-    for (int k = 0; k < 6; ++k) {
-      const Eigen::Index e = 6 * en + k;
-      const int f = sp.equation[static_cast<std::size_t>(e)];
-      if (f < 0) continue;
-      c.base[f] = a.residual[e] - c.extra.residual[e];
-      c.q0[f] = trial_.dq[e];
-    }
+  c.d = f - c.matrix;
+  // what is left where F and A agree is the round-off of their (symmetrised) element sums
+  const double floor = 1e-13 * c.matrix.coeffs().cwiseAbs().maxCoeff();
+  c.d.prune([floor](Eigen::Index, Eigen::Index, double v) { return std::abs(v) > floor; });
 }
 
-void Assembler::linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration) const {
+void Assembler::start_linear_shortcut(SolveSpace& sp, const ExternalContribution* extra, int iteration) const {
+  assemble_extra(sp, sp.shortcut.extra, extra, iteration);
+}
+
+void Assembler::linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
+                                const VectorXd& delta) const {
   LinearShortcut& c = sp.shortcut;
-  c.step.resize(sp.free_equations);
+  c.extra_before.resize(sp.free_equations);
   for (int en : sp.equation_nodes)
     for (int k = 0; k < 6; ++k) {
-      const Eigen::Index e = 6 * en + k;
-      const int f = sp.equation[static_cast<std::size_t>(e)];
-      if (f >= 0) c.step[f] = trial_.dq[e] - c.q0[f];
+      const int f = sp.equation[static_cast<std::size_t>(6 * en + k)];
+      if (f >= 0) c.extra_before[f] = c.extra.residual[6 * en + k];
     }
-  c.product.noalias() = c.matrix * c.step;
+  c.d_delta.noalias() = c.d * delta;
   assemble_extra(sp, c.extra, extra, iteration);
   for (int en : sp.equation_nodes) {
     for (int k = 0; k < 6; ++k) {
       const Eigen::Index e = 6 * en + k;
       const int f = sp.equation[static_cast<std::size_t>(e)];
-      if (f >= 0) a.residual[e] = c.base[f] + c.product[f] + c.extra.residual[e];
+      if (f >= 0) a.residual[e] = c.extra.residual[e] - c.extra_before[f] - c.d_delta[f];
     }
     a.extra_force.segment<6>(6 * en) = c.extra.extra_force.segment<6>(6 * en);
   }

@@ -252,6 +252,15 @@ bool SparseLu::factorize(const SparseMatrix& a, Part part) {
 
 void SparseLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const { last_->solve(b, x); }
 
+bool SparseLu::factorised_symmetric_part() const { return last_ != nullptr && last_ == ldlt_.backend.get(); }
+
+SparseMatrix symmetric_part(const SparseMatrix& a) {
+  const SparseMatrix t = a.transpose();
+  SparseMatrix s = 0.5 * (a + t);
+  s.makeCompressed();
+  return s;
+}
+
 int SparseLu::analyses() const { return analyses_; }
 
 }  // namespace giraffe

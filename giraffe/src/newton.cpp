@@ -143,9 +143,9 @@ bool NewtonSolver::shortcut_applies(const SolveSpace& sp, const ConvergenceCheck
 }
 
 bool NewtonSolver::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
-                            bool shortcut) const {
-  if (shortcut && reuse) {
-    assembler_.linear_shortcut(sp, a, extra, iteration);
+                            const VectorXd* shortcut_delta) const {
+  if (shortcut_delta != nullptr && reuse) {
+    assembler_.linear_shortcut(sp, a, extra, iteration, *shortcut_delta);
     if (extra_block_key(a.extra_blocks) == sp.factor_key) return true;
   }
   assembler_.assemble(sp, a, extra, iteration, !reuse);
@@ -168,7 +168,7 @@ void NewtonSolver::right_hand_side(const SolveSpace& sp, const Assembly& a, Vect
     }
 }
 
-bool NewtonSolver::factorize(SolveSpace& sp, Assembly& a, double a1, bool linear, NewtonStatus& st) {
+bool NewtonSolver::factorize(SolveSpace& sp, Assembly& a, double a1, bool linear, bool shortcut, NewtonStatus& st) {
   auto t0 = Clock::now();
   const SparseMatrix& k = assembler_.newton_matrix(sp, a, sp.factor_key);
   st.assembly_seconds += seconds_since(t0);
@@ -177,6 +177,8 @@ bool NewtonSolver::factorize(SolveSpace& sp, Assembly& a, double a1, bool linear
   sp.factor_valid = sp.lu.factorize(k, linear ? SparseLu::Part::symmetric : SparseLu::Part::whole);
   sp.factor_a1 = a1;
   st.factor_seconds += seconds_since(t0);
+  if (sp.factor_valid && shortcut)
+    assembler_.linear_shortcut_factorised(sp, sp.lu.factorised_symmetric_part() ? symmetric_part(k) : k);
   if (!sp.factor_valid) {
     st.diverged = "singular tangent matrix";
     return false;
@@ -257,9 +259,10 @@ NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* ext
   for (int it = 0;; ++it) {
     const auto t0 = Clock::now();
     const bool may_reuse = !fresh_needed && sp.factor_valid && std::abs(sp.factor_a1 - a1) <= kSameStepSize * std::abs(a1);
+    // the shortcut continues from the last iteration's solve (D is that of its factorisation)
     const bool cheap = shortcut && it > 0;
-    const bool reuse = assemble(sp, a, extra, it, may_reuse, cheap);
-    if (shortcut && it == 0) assembler_.start_linear_shortcut(sp, a, extra, it);
+    const bool reuse = assemble(sp, a, extra, it, may_reuse, cheap ? &delta : nullptr);
+    if (shortcut && !(cheap && reuse)) assembler_.start_linear_shortcut(sp, extra, it);
     st.assembly_seconds += seconds_since(t0);
     right_hand_side(sp, a, rhs, rf2, rm2);
     if (!check.measure_residual(a, rf2, rm2, st)) {
@@ -290,7 +293,7 @@ NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* ext
       return st;
     }
     if (!reuse) {
-      if (!factorize(sp, a, a1, check.linear(), st)) return st;
+      if (!factorize(sp, a, a1, check.linear(), shortcut, st)) return st;
       since_factor = 0;
     }
     ++since_factor;

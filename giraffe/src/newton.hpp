@@ -58,14 +58,15 @@ class NewtonSolver {
  private:
   RunningReferences space_references(const SolveSpace& sp) const;
   /// Assembles R (and K unless the factorisation is reused); returns whether it is. `shortcut`:
-  /// R by the linear shortcut where the factorisation is reused (LinearShortcut).
+  /// R by the linear shortcut after the solve *shortcut_delta where the factorisation is reused
+  /// (LinearShortcut).
   bool assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
-                bool shortcut = false) const;
+                const VectorXd* shortcut_delta = nullptr) const;
   /// Whether the space may take the linear shortcut (LinearShortcut's conditions, dynamics).
   bool shortcut_applies(const SolveSpace& sp, const ConvergenceCheck& check, bool modified) const;
   /// -R on the free equations into rhs; squared force and moment parts.
   void right_hand_side(const SolveSpace& sp, const Assembly& a, VectorXd& rhs, double& rf2, double& rm2) const;
-  bool factorize(SolveSpace& sp, Assembly& a, double a1, bool linear, NewtonStatus& st);
+  bool factorize(SolveSpace& sp, Assembly& a, double a1, bool linear, bool shortcut, NewtonStatus& st);
   /// dq += delta on the space's equations; norms into the check; false (st.diverged) on a guard.
   bool apply_correction(const SolveSpace& sp, const VectorXd& delta, ConvergenceCheck& check, NewtonStatus& st);
   void accept(SolveSpace& sp, const Assembly& a, ConvergenceCheck& check, int since_factor, NewtonStatus& st);

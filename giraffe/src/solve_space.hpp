@@ -53,15 +53,19 @@ struct Assembly {
 };
 
 /// The Newton shortcut of a linear space (newton.cpp, Assembler::linear_shortcut): with linear
-/// elements only, and no moment loads or rod-rod pairs, the residual is
-/// R(q) = R(q_0) - E(q_0) + A (q - q_0) + E(q), A the constant element Newton matrix and E the
-/// ExternalContribution (grain-rod contact), so an iteration needs E and one sparse product,
+/// elements only, and no moment loads or rod-rod pairs, R(q) = R_el(q) + E(q), R_el affine in q
+/// with the constant element Newton matrix A, E the ExternalContribution (grain-rod contact).
+/// A solve with the factorised matrix F gives F delta = -R(q); so at q + delta
+///   R = R(q) + A delta + E(q + delta) - E(q) = -D delta + E(q + delta) - E(q),  D = F - A,
+/// and an iteration costs E and a product with D (the contact blocks of the factorised tangent),
 /// not an element pass; the converged state is confirmed by a full assembly.
 struct LinearShortcut {
-  SparseMatrix matrix;          ///< A on the free equations (element pattern)
-  double a1 = -1.0;             ///< Newmark a1 of `matrix` (-1: not formed)
-  VectorXd base, q0, step, product;  ///< R(q_0) - E(q_0), q_0, q - q_0, A (q - q_0): free equations
-  Assembly extra;               ///< E alone at the trial
+  SparseMatrix matrix;     ///< A on the free equations (element pattern)
+  double a1 = -1.0;        ///< Newmark a1 of `matrix` (-1: not formed)
+  SparseMatrix d;          ///< D = F - A of the current factorisation F (entries above round-off)
+  VectorXd d_delta;        ///< D delta
+  Assembly extra;          ///< E alone at the last evaluation
+  VectorXd extra_before;   ///< E of the evaluation before, on the free equations
 };
 
 /// Pattern with extra blocks, cached by the set of extra blocks (rod-rod contact pairs, coupling)

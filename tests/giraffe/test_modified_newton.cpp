@@ -135,3 +135,35 @@ TEST_CASE("modified Newton on a welded screen: full-Newton solution with few fac
   CHECK(disp > 1e-4);  // the sphere has pressed the screen
   CHECK(err <= 1e-5 * disp);  // both converged to the same state within the Newton tolerances
 }
+
+TEST_CASE("linear screen: the Newton shortcut and the symmetric-part LDL' reach the full-Newton solution",
+          "[giraffe][solver][modified_newton][linear]") {
+  // LinearShortcut: iterations from the contact alone (R = -D delta + E(q + delta) - E(q)), each
+  // accepted state confirmed by a full assembly; the factorisation is the LDL' of the symmetric
+  // part. Full Newton (reuse "never") takes neither path.
+  ModelDef d = screen();
+  for (RodDef& r : d.rods) r.model = RodModel::linear;
+  d.solver.newton.force_tolerance = d.solver.newton.moment_tolerance = 1e-8;
+  d.solver.newton.increment_tolerance = 1e-6;
+  const int steps = 120;
+  const double dt = 1e-3;
+  d.solver.newton.reuse_factorization = giraffe::ReuseFactorization::never;
+  const Run full = run(d, steps, dt);
+  d.solver.newton.reuse_factorization = giraffe::ReuseFactorization::automatic;
+  const Run cut = run(d, steps, dt);
+  INFO("full Newton: " << full.iterations << " iterations, " << full.factorizations << " LUs; shortcut: "
+                       << cut.iterations << " iterations, " << cut.factorizations << " factorisations");
+  CHECK(cut.factorizations <= steps / 10);
+  CHECK(cut.iterations <= 3 * full.iterations);
+  double err = 0.0, disp = 0.0;
+  std::size_t i = 0;
+  for (const RodDef& r : d.rods)
+    for (const Vector3d& x0 : r.nodes) {
+      err = std::max(err, (full.x[i] - cut.x[i]).norm());
+      disp = std::max(disp, (full.x[i] - x0).norm());
+      ++i;
+    }
+  INFO("max difference " << err << " m, max displacement " << disp << " m");
+  CHECK(disp > 1e-4);
+  CHECK(err <= 1e-5 * disp);
+}

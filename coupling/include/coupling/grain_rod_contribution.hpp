@@ -43,6 +43,7 @@ class GrainRodContribution final : public giraffe::ExternalContribution {
 
   void assemble(const giraffe::TrialState& s, giraffe::ContributionSink& sink) const override;
   void converged(const giraffe::TrialState& s) const override;
+  bool uses_angular_velocity() const override { return false; }  // omega at t0 (see above)
 
   // Results of the last converged (sub)step, one per candidate pair (inactive ones are zero).
   std::span<const GrainRodResponse> responses() const { return converged_; }

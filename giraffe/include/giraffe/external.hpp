@@ -45,7 +45,8 @@ struct TrialState {
   const std::vector<Eigen::Vector3d>* position = nullptr; ///< [m] x_{i+1} of every global node
   const std::vector<Eigen::Vector3d>* velocity = nullptr; ///< [m/s] v_{i+1} of every global node
   const std::vector<Eigen::Vector3d>* angular_velocity = nullptr; ///< [rad/s] spatial omega_{i+1} of
-                                                                   ///< every global node (0 in static)
+                                                                   ///< every global node (0 in static;
+                                                                   ///< null if not used, see below)
   const std::vector<double>* contact_radius = nullptr;    ///< [m] per global node
   /// Per global node: non-zero where this evaluation solves the node; null: every node.
   const std::vector<char>* solving = nullptr;
@@ -77,7 +78,8 @@ class ContributionSink {
 
 /// A force contribution evaluated at every Newton iteration (once per assembly).
 /// `assemble` must be a pure function of the trial state (and the contribution's own data that
-/// is frozen during the step), so a cut-back step can be retried.
+/// is frozen during the step, or decided at the first iterations of each solve), so a cut-back
+/// step can be retried.
 class ExternalContribution {
  public:
   virtual ~ExternalContribution() = default;
@@ -85,6 +87,9 @@ class ExternalContribution {
   /// Called once when a (sub)step of a component has converged, with the converged trial state
   /// (valid for the nodes it solves), before giraffe commits it. Default: nothing.
   virtual void converged(const TrialState& /*s*/) const {}
+  /// Whether it reads TrialState::angular_velocity (a rotation per node and evaluation to form);
+  /// without it that pointer is null. Default: it does.
+  virtual bool uses_angular_velocity() const { return true; }
 };
 
 }  // namespace giraffe
