@@ -57,7 +57,7 @@ class Assembler {
   void assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const;
   void add_elements(const SolveSpace& sp, Assembly& a) const;
   void add_loads(const SolveSpace& sp, Assembly& a) const;
-  void add_gravity(const SolveSpace& sp, Assembly& a) const;
+  void add_gravity(SolveSpace& sp, Assembly& a) const;
   void add_rod_contact(SolveSpace& sp, Assembly& a) const;
   void set_references(const SolveSpace& sp, Assembly& a, double internal_force, double internal_moment) const;
   const Topology& topo_;

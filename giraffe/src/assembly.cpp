@@ -186,7 +186,8 @@ void assemble_element(const Assembler& as, const SolveSpace& sp, std::size_t ind
   const ElementTrial<NN> t = element_trial<NN>(topo, as.state(), as.trial(), e);
   const auto eqs = element_equations<NN>(topo, e);
   Vec r = Vec::Zero();
-  Mat k = Mat::Zero();
+  Mat k;  // zeroed only when a tangent is formed (2.6 kB per quadratic element and pass)
+  if (a.with_tangent) k.setZero();
   Mat* kp = a.with_tangent ? &k : nullptr;
   const LinearElement* lin = as.state().linear_of(topo, index);
   a.element_energy[index] = lin != nullptr
@@ -406,22 +407,28 @@ void Assembler::add_loads(const SolveSpace& sp, Assembly& a) const {
   }
 }
 
-void Assembler::add_gravity(const SolveSpace& sp, Assembly& a) const {
-  // consistent loads of rhoA g
+void Assembler::add_gravity(SolveSpace& sp, Assembly& a) const {
+  // consistent loads of rhoA g on the reference mass points: the same in every assembly of the
+  // space, so summed once (times the load factor in statics)
   if (topo_.def.gravity.squaredNorm() == 0.0) return;
+  VectorXd& g = sp.gravity_load;
+  if (g.size() != trial_.dq.size()) {
+    g.setZero(trial_.dq.size());
+    for (int i : sp.elements) {
+      const ElementRef& e = topo_.elements[static_cast<std::size_t>(i)];
+      const Vector3d f = topo_.inertia[static_cast<std::size_t>(e.rod)].rhoA * topo_.def.gravity;
+      state_.with_element(e, [&](const auto& el) {
+        constexpr int kNodes = std::decay_t<decltype(el)>::kNodes;
+        const auto r = el.distributed_load(f);
+        const auto eqs = element_equations<kNodes>(topo_, e);
+        for (int k = 0; k < 6 * kNodes; ++k) g[eqs[static_cast<std::size_t>(k)]] += r[k];
+      });
+    }
+  }
   const double h = trial_.dynamic ? 1.0 : sp.load_scale;
-  for (int i : sp.elements) {
-    const ElementRef& e = topo_.elements[static_cast<std::size_t>(i)];
-    const Vector3d f = h * topo_.inertia[static_cast<std::size_t>(e.rod)].rhoA * topo_.def.gravity;
-    state_.with_element(e, [&](const auto& el) {
-      constexpr int kNodes = std::decay_t<decltype(el)>::kNodes;
-      const auto r = el.distributed_load(f);
-      const auto eqs = element_equations<kNodes>(topo_, e);
-      for (int k = 0; k < 6 * kNodes; ++k) {
-        a.load[eqs[static_cast<std::size_t>(k)]] += r[k];
-        a.residual[eqs[static_cast<std::size_t>(k)]] -= r[k];
-      }
-    });
+  for (int en : sp.equation_nodes) {
+    a.load.segment<6>(6 * en) += h * g.segment<6>(6 * en);
+    a.residual.segment<6>(6 * en) -= h * g.segment<6>(6 * en);
   }
 }
 

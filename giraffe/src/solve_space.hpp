@@ -110,6 +110,7 @@ struct SolveSpace {
   std::vector<signed char> pair_ownership;
   Assembly work;                    ///< reused by every Newton solve (keeps its CSC arrays between steps)
   LinearShortcut shortcut;          ///< of an all-linear space
+  VectorXd gravity_load;            ///< consistent gravity loads at unit load factor (assembly.cpp; empty: not formed)
   std::vector<Vector3d> trial_position, trial_velocity, trial_omega;  ///< TrialState buffers (its nodes valid)
   // --- the attempt in progress (set by the stepper, stepper.cpp)
   double dt = 0.0;          ///< step size of the attempt
