@@ -386,19 +386,38 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   for (std::size_t n = 0; n < nodes; ++n)
     g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());
   if (with_grains) {
-    // A node that moved farther than its share of the margin may have met an unlisted grain.
+    // A node that moved farther than its share of the margin may have met a grain the broad
+    // phase did not list: only such a grain, within reach of where the node ended, counts.
     const double budget = margin - half_travel_;
-    for (std::size_t n = 0; n < nodes; ++n)
-      if ((model.position(static_cast<int>(n)) - g.scratch[n]).norm() > budget) {
-        ++stats_.missed_contact_risk;
-        if (!warned_margin_ && !quiet_)
-          std::cerr << "coupling: warning: at t = " << t1 << " s a rod node moved farther than the "
-                    << "grain search margin (" << budget << " m): a contact may start a step late; "
-                    << "decrease time.dt\n";
-        warned_margin_ = true;
-        break;
-      }
+    for (std::size_t n = 0; n < nodes; ++n) {
+      const Eigen::Vector3d x = model.position(static_cast<int>(n));
+      if ((x - g.scratch[n]).norm() <= budget || !unlisted_grain_near(g, static_cast<int>(n), x)) continue;
+      ++stats_.missed_contact_risk;
+      if (!warned_margin_ && !quiet_)
+        std::cerr << "coupling: warning: at t = " << t1 << " s a rod node moved farther than the "
+                  << "grain search margin (" << budget << " m) towards a grain it was not checked against: "
+                  << "that contact may start a step late; decrease time.dt\n";
+      warned_margin_ = true;
+      break;
+    }
   }
+}
+
+bool CoupledSimulation::unlisted_grain_near(const Group& g, int node, const Eigen::Vector3d& x) const {
+  // grains within touch + their half travel of the node's end position (the bins are at the
+  // grains' mid-step positions), against the step's candidates of that node (sorted by node, grain)
+  std::vector<CandidatePair> near;
+  broad_.query(std::span<const Eigen::Vector3d>(&x, 1),
+               std::span<const double>(&g.radius[static_cast<std::size_t>(node)], 1), x_mid_,
+               world_->particles().radius, half_travel_, near);
+  for (const CandidatePair& c : near) {
+    const CandidatePair listed{node, c.grain};
+    const auto at = std::lower_bound(g.pairs.begin(), g.pairs.end(), listed, [](const CandidatePair& p, const CandidatePair& q) {
+      return p.node != q.node ? p.node < q.node : p.grain < q.grain;
+    });
+    if (at == g.pairs.end() || at->node != node || at->grain != c.grain) return true;
+  }
+  return false;
 }
 
 psy::io::ThreadChoice CoupledSimulation::threads_that_pay(int available) const {

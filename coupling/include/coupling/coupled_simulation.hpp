@@ -78,7 +78,7 @@ struct CouplingStats {
   long factorizations = 0;   // numeric LU factorisations of the rod Newton matrices
   long candidate_pairs = 0;  // summed over steps
   long active_contacts = 0;  // grain-rod pairs in contact at the end of a step, summed
-  long missed_contact_risk = 0;  // steps in which a node moved farther than the search margin
+  long missed_contact_risk = 0;  // steps in which a node outran the search margin towards an unlisted grain
   long pass_through = 0;         // grains whose centre crossed a touching rod's axis (contact_watch.hpp)
   long deep_first_contact = 0;   // grain-rod pairs first seen deeper than the smaller radius
   long components_solved = 0;    // independent rod components solved inside the group solves
@@ -185,6 +185,9 @@ class CoupledSimulation final : public psy::io::Simulation {
   }
   void solve_rods(double t0, double t1, bool with_grains);
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
+  // A grain within reach of rod node `node` at x (its position after the step) that the step's
+  // broad phase did not pair with it (the node outran the search margin).
+  bool unlisted_grain_near(const Group& g, int node, const Eigen::Vector3d& x) const;
   void check_grains() const;
   void count_rod_step(const giraffe::StepStatus& st);  // adds a Model::step result to stats_
   void note_contacts(const ContactFindings& found, double t);  // stats_ and one warning each
