@@ -38,7 +38,8 @@ class Assembler {
   const SparseMatrix& newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) const;
   /// The consistent mass M0 on the space's free equations, in its element pattern's matrix.
   const SparseMatrix& mass(SolveSpace& sp) const;
-  /// Rayleigh C_e = alpha M0 + beta K_t per element of the space at the committed state (note §8).
+  /// Rayleigh C_e = alpha M0 + beta K_t per exact element of the space at the committed state
+  /// (note §8); a linear element's constant alpha M0 + beta K0 is applied in its assembly.
   void form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>& damping) const;
   /// The state handed to an ExternalContribution, filled for the nodes of `sp` (its buffers).
   TrialState trial_state(SolveSpace& sp, int iteration, bool angular_velocity = true) const;

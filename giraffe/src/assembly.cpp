@@ -106,7 +106,7 @@ void scatter(const SolveSpace& sp, std::size_t index, const M& k, double* values
     }
 }
 
-// Inertia and Rayleigh damping of one element (note §8) into r (and k), with the parts into
+// Inertia and Rayleigh damping of one exact element (note §8) into r (and k), with the parts into
 // a.inertial and a.damping_force.
 template <int NN>
 void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t index, const RodElement<NN>& el,
@@ -129,17 +129,7 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
     rates.wdot_pred[n] = trial.wdot_pred[g];
   }
   Vec ri = Vec::Zero();
-  const LinearElement* lin = as.state().linear_of(topo, index);
-  if (lin != nullptr) {  // M0 [a; omega dot], both linear in the increments
-    Vec acc;
-    for (int n = 0; n < NN; ++n) {
-      acc.template segment<3>(6 * n) = rates.c_a * t.du[n] + rates.a_pred[n];
-      acc.template segment<3>(6 * n + 3) = rates.c_a * t.dalpha[n] + rates.wdot_pred[n];
-    }
-    lin->inertia<NN>(acc, rates.c_a, ri, kp);
-  } else {
-    el.inertia(topo.inertia[static_cast<std::size_t>(e.rod)], t, rates, ri, kp);
-  }
+  el.inertia(topo.inertia[static_cast<std::size_t>(e.rod)], t, rates, ri, kp);
   for (int i = 0; i < kDofs; ++i) a.inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
   r += ri;
   const Eigen::MatrixXd& cd = trial.damping[index];
@@ -147,28 +137,69 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
   const Eigen::Map<const Mat> c(cd.data());
   // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8);
   // d v / d q is block diagonal: a4 I on translations, D_n = a4 Q - skew(w) Xi on rotations
-  // (a linear element: v_{i+1} = a4 Delta q + predictor on all DOFs, d v / d q = a4 I)
   Vec vel;
   for (int n = 0; n < NN; ++n) {
     const int g = e.nodes[static_cast<std::size_t>(n)];
     vel.template segment<3>(6 * n) = as.trial_velocity(sp, g);
-    vel.template segment<3>(6 * n + 3) = lin != nullptr ? Vector3d(rates.c_v * t.dalpha[n] + rates.w_pred[n])
-                                                        : as.trial_angular_velocity(sp, g);
+    vel.template segment<3>(6 * n + 3) = as.trial_angular_velocity(sp, g);
   }
-  const Vec fd = c.lazyProduct(vel);
+  const Vec fd = c * vel;
   for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
   r += fd;
   if (kp == nullptr) return;
-  if (lin != nullptr) {
-    *kp += sp.nm.a4 * c;
-    return;
-  }
   for (int n = 0; n < NN; ++n) {
     const Vector3d da = t.dalpha[n];
     const Matrix3d dn = sp.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
     kp->template middleCols<3>(6 * n) += sp.nm.a4 * c.template middleCols<3>(6 * n);
     kp->template middleCols<3>(6 * n + 3).noalias() += c.template middleCols<3>(6 * n + 3) * dn;
   }
+}
+
+// A linear element (linear_element.hpp): K0 d, and in dynamics M0 [a; omega dot] and the Rayleigh
+// force (alpha M0 + beta K0) v with v_{i+1} = a4 Delta q + predictor on all DOFs, a = c_a Delta q +
+// predictor; its tangent K0 + c_a M0 + a4 C.
+template <int NN>
+double linear_element(const Assembler& as, const SolveSpace& sp, std::size_t index, const LinearElement& lin,
+                      const ElementTrial<NN>& t, const std::array<int, 6 * NN>& eqs, Assembly& a,
+                      typename RodElement<NN>::Vec& r, typename RodElement<NN>::Mat* kp) {
+  using Vec = typename RodElement<NN>::Vec;
+  using Mat = typename RodElement<NN>::Mat;
+  constexpr int kDofs = 6 * NN;
+  const Topology& topo = as.topology();
+  const StepTrial& trial = as.trial();
+  const ElementRef& e = topo.elements[index];
+  const Vec d = linear_displacement<NN>(topo, as.state(), trial, e);
+  const Eigen::Map<const Mat> k0(lin.k0.data());
+  if (!trial.dynamic) {
+    r.noalias() += k0 * d;
+    if (kp != nullptr) *kp += k0;
+    return 0.5 * d.dot(r);
+  }
+  const RayleighDef& ray = topo.def.rods[static_cast<std::size_t>(e.rod)].rayleigh;
+  const double c_a = sp.nm.c1 * sp.nm.a1, c_v = sp.nm.a4;
+  Vec acc, vel;
+  for (int n = 0; n < NN; ++n) {
+    const int g = e.nodes[static_cast<std::size_t>(n)];
+    const std::size_t i = static_cast<std::size_t>(g);
+    acc.template segment<3>(6 * n) = c_a * t.du[n] + trial.a_pred[i];
+    acc.template segment<3>(6 * n + 3) = c_a * t.dalpha[n] + trial.wdot_pred[i];
+    vel.template segment<3>(6 * n) = as.trial_velocity(sp, g);
+    vel.template segment<3>(6 * n + 3) = c_v * t.dalpha[n] + trial.w_pred[i];
+  }
+  typename LinearElement::Forces<NN> f;
+  lin.forces<NN>(d, acc, vel, ray.alpha, ray.beta, f);
+  for (int i = 0; i < kDofs; ++i) {
+    a.inertial[eqs[static_cast<std::size_t>(i)]] += f.inertial[i];
+    a.damping_force[eqs[static_cast<std::size_t>(i)]] += f.damping[i];
+  }
+  r += f.internal;
+  r += f.inertial;
+  r += f.damping;
+  if (kp != nullptr) {
+    const Eigen::Map<const Mat> m0(lin.m0.data());
+    *kp += (1.0 + c_v * ray.beta) * k0 + (c_a + c_v * ray.alpha) * m0;
+  }
+  return 0.5 * d.dot(f.internal);
 }
 
 // One element: residual into a.residual (inertia also into `inertial`, Rayleigh into
@@ -189,11 +220,12 @@ void assemble_element(const Assembler& as, const SolveSpace& sp, std::size_t ind
   Mat k;  // zeroed only when a tangent is formed (2.6 kB per quadratic element and pass)
   if (a.with_tangent) k.setZero();
   Mat* kp = a.with_tangent ? &k : nullptr;
-  const LinearElement* lin = as.state().linear_of(topo, index);
-  a.element_energy[index] = lin != nullptr
-                                ? lin->internal<NN>(linear_displacement<NN>(topo, as.state(), as.trial(), e), r, kp)
-                                : el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
-  if (as.trial().dynamic) element_dynamics<NN>(as, sp, index, el, t, eqs, a, r, kp);
+  if (const LinearElement* lin = as.state().linear_of(topo, index)) {
+    a.element_energy[index] = linear_element<NN>(as, sp, index, *lin, t, eqs, a, r, kp);
+  } else {
+    a.element_energy[index] = el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
+    if (as.trial().dynamic) element_dynamics<NN>(as, sp, index, el, t, eqs, a, r, kp);
+  }
   for (int i = 0; i < kDofs; ++i) a.residual[eqs[static_cast<std::size_t>(i)]] += r[i];
   if (kp != nullptr) scatter(sp, index, k, a.k.valuePtr());
 }
@@ -277,8 +309,8 @@ void Assembler::form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>
       continue;
     }
     // C = alpha M0 + beta K_t at the committed state (re-formed every step: note §8 pitfall)
-    if (const LinearElement* lin = state_.linear_of(topo_, i)) {  // constant: alpha M0 + beta K0
-      damping[i] = r.beta * lin->k0 + r.alpha * lin->m0;
+    if (state_.linear_of(topo_, i) != nullptr) {  // alpha M0 + beta K0, applied by linear_element
+      damping[i].resize(0, 0);
       continue;
     }
     const RodSection& s = *topo_.section[static_cast<std::size_t>(e.rod)];

@@ -4,23 +4,29 @@
 namespace giraffe {
 
 template <int NN>
-double LinearElement::internal(const typename RodElement<NN>::Vec& d, typename RodElement<NN>::Vec& r,
-                               typename RodElement<NN>::Mat* k) const {
+void LinearElement::forces(const typename RodElement<NN>::Vec& d, const typename RodElement<NN>::Vec& acc,
+                           const typename RodElement<NN>::Vec& vel, double alpha, double beta, Forces<NN>& out) const {
   constexpr int kDofs = 6 * NN;
+  using Vec = typename RodElement<NN>::Vec;
   const Eigen::Map<const typename RodElement<NN>::Mat> kk(k0.data(), kDofs, kDofs);
-  const typename RodElement<NN>::Vec f = kk.lazyProduct(d);  // unrolled: fixed 6 NN (GEMV costs 2x here)
-  r += f;
-  if (k != nullptr) *k += kk;
-  return 0.5 * d.dot(f);
-}
-
-template <int NN>
-void LinearElement::inertia(const typename RodElement<NN>::Vec& acc, double c_a, typename RodElement<NN>::Vec& r,
-                            typename RodElement<NN>::Mat* k) const {
-  constexpr int kDofs = 6 * NN;
-  const Eigen::Map<const typename RodElement<NN>::Mat> mm(m0.data(), kDofs, kDofs);
-  r += mm.lazyProduct(acc);
-  if (k != nullptr) *k += c_a * mm;
+  Vec kv = Vec::Zero();
+  out.internal.setZero();
+  for (int j = 0; j < kDofs; ++j) {
+    out.internal.noalias() += kk.col(j) * d[j];
+    kv.noalias() += kk.col(j) * vel[j];
+  }
+  Vec mv = Vec::Zero();
+  out.inertial.setZero();
+  for (int a = 0; a < NN; ++a)
+    for (int b = 0; b < NN; ++b) {
+      const double m = mass_translation[static_cast<std::size_t>(a * NN + b)];
+      const Eigen::Matrix3d& j = mass_rotation[static_cast<std::size_t>(a * NN + b)];
+      out.inertial.template segment<3>(6 * a) += m * acc.template segment<3>(6 * b);
+      out.inertial.template segment<3>(6 * a + 3) += j * acc.template segment<3>(6 * b + 3);
+      mv.template segment<3>(6 * a) += m * vel.template segment<3>(6 * b);
+      mv.template segment<3>(6 * a + 3) += j * vel.template segment<3>(6 * b + 3);
+    }
+  out.damping = alpha * mv + beta * kv;
 }
 
 template <int NN>
@@ -36,13 +42,19 @@ LinearElement linearise(const RodElement<NN>& el, const RodSection& section, con
   typename RodElement<NN>::Mat k = RodElement<NN>::Mat::Zero();
   el.internal(section, t, r, &k);
   // K0 is symmetric at zero stress; symmetrised against round-off of the Psi products
-  return {0.5 * (k + k.transpose()), el.mass_matrix(inertia)};
+  LinearElement lin{0.5 * (k + k.transpose()), el.mass_matrix(inertia), {}, {}};
+  for (int a = 0; a < NN; ++a)
+    for (int b = 0; b < NN; ++b) {
+      lin.mass_translation[static_cast<std::size_t>(a * NN + b)] = lin.m0(6 * a, 6 * b);
+      lin.mass_rotation[static_cast<std::size_t>(a * NN + b)] = lin.m0.block<3, 3>(6 * a + 3, 6 * b + 3);
+    }
+  return lin;
 }
 
-template double LinearElement::internal<2>(const RodElement<2>::Vec&, RodElement<2>::Vec&, RodElement<2>::Mat*) const;
-template double LinearElement::internal<3>(const RodElement<3>::Vec&, RodElement<3>::Vec&, RodElement<3>::Mat*) const;
-template void LinearElement::inertia<2>(const RodElement<2>::Vec&, double, RodElement<2>::Vec&, RodElement<2>::Mat*) const;
-template void LinearElement::inertia<3>(const RodElement<3>::Vec&, double, RodElement<3>::Vec&, RodElement<3>::Mat*) const;
+template void LinearElement::forces<2>(const RodElement<2>::Vec&, const RodElement<2>::Vec&, const RodElement<2>::Vec&,
+                                       double, double, Forces<2>&) const;
+template void LinearElement::forces<3>(const RodElement<3>::Vec&, const RodElement<3>::Vec&, const RodElement<3>::Vec&,
+                                       double, double, Forces<3>&) const;
 template LinearElement linearise<2>(const RodElement<2>&, const RodSection&, const SectionInertia&,
                                     const std::array<Eigen::Vector3d, 2>&);
 template LinearElement linearise<3>(const RodElement<3>&, const RodSection&, const SectionInertia&,

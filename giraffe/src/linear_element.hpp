@@ -2,7 +2,7 @@
 // Linear rod element (RodModel::linear): the exact element (element.hpp) linearised about its
 // reference configuration. K0 is the exact tangent at zero increments with the reference frames
 // (the geometric part vanishes with the stresses), M0 the plain mass matrix there; a linear
-// element's internal force is K0 d and its inertia M0 [a; omega dot], with
+// element's internal force is K0 d and its inertia M0 [a; omega dot] (assembly.cpp), with
 // d_a = [x_a + Delta u_a - X_a; theta_a + Delta alpha_a] (linear_rod.hpp). Rigid translations are in
 // K0's null space.
 
@@ -16,15 +16,22 @@ namespace giraffe {
 
 struct LinearElement {
   Eigen::MatrixXd k0, m0;  ///< 6 NN x 6 NN, element DOF order of RodElement
+  /// M0 in its block form (RodElement::mass_matrix): node pair (a, b) holds m_ab I on the
+  /// translations and J_ab on the rotations, nothing between them; index a NN + b.
+  std::array<double, 9> mass_translation{};
+  std::array<Eigen::Matrix3d, 9> mass_rotation{};
 
-  /// r += K0 d, *k += K0; returns the strain energy d.K0 d / 2 [J].
+  /// The forces at d, acc, vel (one Newton assembly): internal K0 d, inertial M0 acc, Rayleigh
+  /// alpha M0 vel + beta K0 vel (the element's C = alpha M0 + beta K0), K0 read once for d and
+  /// vel and M0 applied by blocks: about a third of the memory traffic of three 6 NN x 6 NN
+  /// products, the cost of a sieve screen's assembly.
   template <int NN>
-  double internal(const typename RodElement<NN>::Vec& d, typename RodElement<NN>::Vec& r,
-                  typename RodElement<NN>::Mat* k) const;
-  /// r += M0 acc, *k += c_a M0 (no gyroscopic term: it is second order).
+  struct Forces {
+    typename RodElement<NN>::Vec internal, inertial, damping;
+  };
   template <int NN>
-  void inertia(const typename RodElement<NN>::Vec& acc, double c_a, typename RodElement<NN>::Vec& r,
-               typename RodElement<NN>::Mat* k) const;
+  void forces(const typename RodElement<NN>::Vec& d, const typename RodElement<NN>::Vec& acc,
+              const typename RodElement<NN>::Vec& vel, double alpha, double beta, Forces<NN>& out) const;
 };
 
 /// K0 and M0 of an element that is still in its reference state (reference node positions xr).
