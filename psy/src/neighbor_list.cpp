@@ -43,13 +43,22 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
       for (int cz = std::max(c[2] - 1, 0); cz <= std::min(c[2] + 1, nz - 1); ++cz)
         for (int cy = std::max(c[1] - 1, 0); cy <= std::min(c[1] + 1, ny - 1); ++cy) {
           // The (up to) three cells of a row along x are contiguous in the grid's point list.
-          const std::uint32_t* cand = grid_.cell_points(std::max(c[0] - 1, 0), cy, cz).data();
+          const std::span<const std::uint32_t> head =
+              grid_.cell_points(std::max(c[0] - 1, 0), cy, cz);
+          const std::span<const std::uint32_t> mid = grid_.cell_points(c[0], cy, cz);
           const std::span<const std::uint32_t> last =
               grid_.cell_points(std::min(c[0] + 1, nx - 1), cy, cz);
+          // Only partners j > i are listed, and each cell lists its points ascending: a row
+          // whose cells end at or below i holds none (with slots in spatial order, about half
+          // the rows: those below and behind i), and is skipped without a distance test.
+          std::uint32_t top = 0;
+          for (const std::span<const std::uint32_t> cell : {head, mid, last})
+            if (!cell.empty()) top = std::max(top, cell.back());
+          if (top <= i) continue;
+          const std::uint32_t* cand = head.data();
           const std::size_t count = static_cast<std::size_t>(last.data() + last.size() - cand);
           if (len + count > tj.size()) tj.resize(2 * (len + count));
-          // Branch-free: every candidate is written, kept when j > i and within reach
-          // (about a quarter are: a branch would be mispredicted often).
+          // Branch-free: every candidate is written, kept when j > i and within reach.
           std::uint32_t* out = tj.data();
           for (std::size_t q = 0; q < count; ++q) {
             const std::uint32_t j = cand[q];

@@ -28,6 +28,8 @@ constexpr long rebuilds_per_sort = 20;
 // Mean distance between consecutive slots, in neighbour reaches, past which the order is lost
 // (a lattice stored row by row: about 2; grains in random order: about the box size).
 constexpr double lost_order_reaches = 4.0;
+// Pair-stage data per L2 cache above which the pair loop prefetches (see choose_spatial_order).
+constexpr double prefetch_l2_factor = 4.0;
 
 double l2_cache_bytes() {
   const long l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
@@ -97,8 +99,9 @@ void World::choose_spatial_order() {
   switch (def_.spatial_order) {
     case SpatialOrder::off:
       spatial_order_ = false;
-      spatial_order_reason_ = "grains stored in id order (spatial order off in the definition)";
-      return;
+      std::snprintf(line, sizeof line,
+                    "grains stored in id order (spatial order off in the definition)");
+      break;
     case SpatialOrder::on:
       spatial_order_ = n > 1;
       std::snprintf(line, sizeof line,
@@ -121,6 +124,16 @@ void World::choose_spatial_order() {
       break;
   }
   spatial_order_reason_ = line;
+  // Prefetching the second grains' data in the pair loop pays once the grains' data are well
+  // beyond the L2 cache (50k grains, 7.6 MB: 8 % less CPU time) and costs about 1 % where they
+  // nearly fit (10k, 1.5 MB).
+  pair_prefetch_ = bytes > prefetch_l2_factor * l2;
+  std::snprintf(line, sizeof line,
+                "; the pair loop %s the second grains' data (pair-stage data %s %g x the L2 cache)",
+                pair_prefetch_ ? "prefetches" : "does not prefetch",
+                pair_prefetch_ ? "exceed" : "within", prefetch_l2_factor);
+  prefetch_reason_ = line;
+  spatial_order_reason_ += prefetch_reason_;
 }
 
 // External loads are set by index every step by their owner (the coupling), which reads the
@@ -133,6 +146,7 @@ void World::stop_spatial_order() {
                               ? "grains stored in id order: external loads are set by index"
                               : "grains kept in their last spatial order: external loads are "
                                 "set by index";
+  spatial_order_reason_ += prefetch_reason_;
 }
 
 // Checked at the first rebuild of a run and every rebuilds_per_sort-th after it. Automatic:

@@ -148,12 +148,17 @@ void World::build_wall_candidates() {
   wall_history_.clear();
   wall_touching_.clear();
   wall_particles_.clear();
+  // plane_distance's offsets, once per plane (not per grain and plane).
+  std::vector<Vec3>& offset = wall_offset_;
+  offset.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) offset[w] = wall_offset(walls_[w].motion, position_time_);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t old = carry ? old_wall_row_[i] : 0;
     const std::uint32_t old_end = carry ? old_wall_row_[i + 1] : 0;
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (walls_[w].motion.type != MotionDef::Type::none ||
-          plane_distance(walls_[w], p.position[i], position_time_) < p.radius[i] + skin_) {
+          (p.position[i] - walls_[w].point - offset[w]).dot(walls_[w].normal) <
+              p.radius[i] + skin_) {
         while (old < old_end && old_wall_candidates_[old] < w) ++old;
         const bool kept = old < old_end && old_wall_candidates_[old] == w;
         wall_candidates_.push_back(static_cast<std::uint16_t>(w));
@@ -312,6 +317,9 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
   const double* x = particles_.position.data()->data();
   const double* r = particles_.radius.data();
   const double touch = uniform_pairs_ ? 2.0 * particles_.radius[0] : 0.0;
+  const Vec3* v = particles_.velocity.data();
+  const Vec3* w = particles_.angular_velocity.data();
+  const bool prefetch = pair_prefetch_;
   unsigned char now[group];
   detail::PairSeparation sep;
   std::uint32_t listed_first[group], listed_second[group];
@@ -326,6 +334,7 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
       gf = listed_first, gs = listed_second;
     }
     detail::pair_states(gf, gs, x, r, touch, near2, g, now, sep);
+    const int c_group = c;
     // Every pair is written to the next free slot, which is kept only when the pair interacts
     // (about half do: a branch would be mispredicted about every other pair). The state
     // changes seldom, so it is compared, not stored, for every pair. A halo pair is the halo
@@ -344,6 +353,13 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
       b.dx[c] = sep.dx[t], b.dy[c] = sep.dy[t], b.dz[c] = sep.dz[t], b.gap[c] = sep.dist2[t];
       c += (now[t] & detail::pair_interacting) & mine;
     }
+    // The velocities of this group's second particles, gathered once the batch is full: in a
+    // bed larger than the cache they come from memory at random.
+    if (prefetch)
+      for (int q = c_group; q < c; ++q) {
+        const std::uint32_t j = second[b.pair[q]];
+        __builtin_prefetch(v + j), __builtin_prefetch(w + j);
+      }
   }
   b.count = c;
   return k;
@@ -405,9 +421,16 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
   const Vec3* w = particles_.angular_velocity.data();
   const double* r = particles_.radius.data();
   const bool near_field = near_field_cutoff_ > 0.0;
+  Vec3* f = particles_.force.data();
+  Vec3* m = particles_.moment.data();
+  Vec3* fd = dissipative_force_.data();
+  const bool prefetch = pair_prefetch_;
   for (int q = 0; q < b.count; ++q) {
     const std::uint32_t k = b.pair[q], i = first[k], j = second[k];
     b.i[q] = i, b.j[q] = j;
+    if (prefetch) {  // the loads of j, added to after the kernel (see fill_pair_batch)
+      __builtin_prefetch(f + j, 1), __builtin_prefetch(m + j, 1), __builtin_prefetch(fd + j, 1);
+    }
     const Vec3 dv = v[j] - v[i];
     const Vec3 spin = r[j] * w[j] + r[i] * w[i];
     b.vx[q] = dv.x(), b.vy[q] = dv.y(), b.vz[q] = dv.z();

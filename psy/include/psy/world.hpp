@@ -85,7 +85,8 @@ class World {
   // stable_ids() is empty). For sums and scans that do not care about the order.
   const ParticleStore& particles_as_stored() const { return particles_; }
   std::span<const std::uint32_t> stable_ids() const { return stable_id_; }
-  // The line saying whether and why the grains are kept along a space-filling curve.
+  // The line saying whether and why the grains are kept along a space-filling curve, and
+  // whether the pair loop prefetches their data.
   const std::string& spatial_order_reason() const { return spatial_order_reason_; }
   // The definition as run: generated particles are in its particle list, and dt is set.
   const SceneDef& definition() const { return def_; }
@@ -195,6 +196,7 @@ class World {
   std::vector<Vec3> dissipative_force_;
   std::vector<double> wall_dissipative_power_, wall_power_;
   std::vector<Vec3> wall_velocity_, wall_point_;  // per plane at position_time_
+  std::vector<Vec3> wall_offset_;  // per plane, wall_offset at the last rebuild (scratch)
   std::vector<std::uint32_t> wall_candidate_row_;  // CSR per particle into wall_candidates_
   std::vector<std::uint16_t> wall_candidates_;     // planes it may touch before the next rebuild
   std::vector<std::uint32_t> wall_particles_;      // particles with at least one candidate
@@ -209,8 +211,10 @@ class World {
   // particles_ and of every per-particle array here; empty while slot k holds id k.
   std::vector<std::uint32_t> stable_id_;
   bool spatial_order_ = false;       // re-sort the slots at rebuilds (choose_spatial_order)
+  bool pair_prefetch_ = false;       // the pair loop prefetches second grains (likewise)
   long rebuilds_since_order_ = 0;    // neighbour-list rebuilds since the last check
   std::string spatial_order_reason_;
+  std::string prefetch_reason_;      // its part on the prefetch
   mutable ParticleStore id_view_;    // particles() while stable_id_ is not empty
   mutable long id_view_version_ = -1;
   long state_version_ = 0;           // bumped by every step
