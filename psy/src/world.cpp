@@ -332,6 +332,9 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
       for (int t = 0; t < g; ++t)
         listed_first[t] = first[halo[k + t]], listed_second[t] = second[halo[k + t]];
       gf = listed_first, gs = listed_second;
+    } else if (prefetch) {  // the next group's second positions, for its pair_states call
+      const std::size_t ahead = std::min<std::size_t>(end, k + 2 * group);
+      for (std::size_t a = k + group; a < ahead; ++a) __builtin_prefetch(x + 3 * second[a]);
     }
     detail::pair_states(gf, gs, x, r, touch, near2, g, now, sep);
     const int c_group = c;
