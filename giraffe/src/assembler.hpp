@@ -25,6 +25,9 @@ class Assembler {
   void assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) const;
   /// The Newton matrix of `a` (element pattern, or the extended pattern when a has extra blocks);
   /// `key` receives the extra-block key.
+  /// A space of rigid parts (rigid_step.cpp): loads, gravity and `extra` at the state `s` (no
+  /// elements, no tangent).
+  void assemble_rigid(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, const TrialState& s) const;
   const SparseMatrix& newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) const;
   /// The consistent mass M0 on the space's free equations, in its element pattern's matrix.
   const SparseMatrix& mass(SolveSpace& sp) const;

@@ -40,6 +40,7 @@ std::array<int, 6 * NN> element_equations(const Topology& topo, const ElementRef
 // the extra-block key of the iteration is known even without a tangent).
 void add_block(const Topology& topo, const SolveSpace& sp, Assembly& a, int row_node, int ki0, int col_node, int kj0,
                const Matrix3d& k) {
+  if (sp.rigid) return;  // a space of rigid parts has no tangent (and no pattern)
   const int rn = topo.dof_node[static_cast<std::size_t>(row_node)], cn = topo.dof_node[static_cast<std::size_t>(col_node)];
   if (!sp.element_pattern.has_block(rn, cn)) {
     a.extra_blocks.push_back({rn, cn, ki0, kj0, k});
@@ -260,6 +261,7 @@ const SparseMatrix& Assembler::mass(SolveSpace& sp) const {
   std::fill(values, values + mass.nonZeros(), 0.0);
   for (int i : sp.elements) {
     const ElementRef& e = topo_.elements[static_cast<std::size_t>(i)];
+    if (topo_.rigid_of_rod[static_cast<std::size_t>(e.rod)] >= 0) continue;  // no free equation
     const SectionInertia& in = topo_.inertia[static_cast<std::size_t>(e.rod)];
     state_.with_element(e, [&](const auto& el) { scatter(sp, static_cast<std::size_t>(i), el.mass_matrix(in), values); });
   }
@@ -271,7 +273,7 @@ void Assembler::form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>
     const std::size_t i = static_cast<std::size_t>(ei);
     const ElementRef& e = topo_.elements[i];
     const RayleighDef& r = topo_.def.rods[static_cast<std::size_t>(e.rod)].rayleigh;
-    if (!trial_.dynamic || (r.alpha == 0.0 && r.beta == 0.0)) {
+    if (!trial_.dynamic || (r.alpha == 0.0 && r.beta == 0.0) || topo_.rigid_of_rod[static_cast<std::size_t>(e.rod)] >= 0) {
       damping[i].resize(0, 0);
       continue;
     }
@@ -375,6 +377,7 @@ void Assembler::add_elements(const SolveSpace& sp, Assembly& a) const {
   // colours in sequence, the elements of one colour in parallel (disjoint writes)
   const auto element = [&](int e) {
     const std::size_t i = static_cast<std::size_t>(e);
+    if (topo_.rigid_of_rod[static_cast<std::size_t>(topo_.elements[i].rod)] >= 0) return;  // rigid: no strain, no unknowns
     state_.with_element(topo_.elements[i], [&](const auto& el) { assemble_element(*this, sp, i, el, a); });
   };
   const bool threads = omp_get_max_threads() > 1 && !omp_in_parallel();
@@ -466,6 +469,15 @@ void Assembler::set_references(const SolveSpace& sp, Assembly& a, double interna
     a.ref_force = std::max(a.ref_force, std::sqrt(f));
     a.ref_moment = std::max(a.ref_moment, std::sqrt(mo));
   }
+}
+
+void Assembler::assemble_rigid(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, const TrialState& s) const {
+  clear(sp, a, false);
+  add_loads(sp, a);
+  add_gravity(sp, a);
+  if (extra == nullptr) return;
+  Sink sink(topo_, trial_, sp, a);
+  extra->assemble(s, sink);
 }
 
 void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,

@@ -130,6 +130,9 @@ void Model::save_state(StateArrays& out) {
   put(out, "reactions", reactions);
   out.integers["linear_limit_passed"].assign(s.linear_limit_passed.begin(), s.linear_limit_passed.end());
   out.integers["solved_linear"].assign(s.solved_linear.begin(), s.solved_linear.end());
+  std::vector<std::int64_t>& rigid = out.integers["rigid"];
+  rigid.clear();
+  for (int p : impl_->topo.rigid_of_rod) rigid.push_back(p >= 0 ? 1 : 0);
   out.reals["energy"] = energy_values(l.energy);
   // The caches that cannot be saved go in the saving run too (see model.hpp).
   impl_->spaces = SpaceCache{};
@@ -172,6 +175,16 @@ void Model::restore_state(const StateArrays& in) {
     if (saved->second.size() != flags->size())
       throw std::invalid_argument(std::string("the checkpoint's ") + name + " flags do not match this case's rods");
     for (std::size_t r = 0; r < flags->size(); ++r) (*flags)[r] = saved->second[r] != 0 ? 1 : 0;
+  }
+  // RodModel::rigid changes what the state means: the rods must be rigid where they were (a
+  // checkpoint from before rigid rods has none)
+  const auto rigid = in.integers.find("rigid");
+  for (std::size_t r = 0; r < impl_->topo.rigid_of_rod.size(); ++r) {
+    const bool was = rigid != in.integers.end() && r < rigid->second.size() && rigid->second[r] != 0;
+    if (was == (impl_->topo.rigid_of_rod[r] >= 0)) continue;
+    throw std::invalid_argument("the checkpoint's rod \"" + impl_->topo.def.rods[r].name + "\" was " +
+                                (was ? "rigid and this case's is not" : "not rigid and this case's is") +
+                                " (restart with the case it was run with)");
   }
   const std::vector<double>& e = reals(in, "energy", 8);
   l.energy = {e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7]};

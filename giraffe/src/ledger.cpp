@@ -90,6 +90,36 @@ void EnergyLedger::book(const Topology& topo, SolveSpace& sp, const Assembly& a,
   }
 }
 
+void EnergyLedger::book_rigid(SolveSpace& sp, const Assembly& a, const VectorXd& dq, double h, double kinetic_change) {
+  Energies& delta = sp.energy_delta;
+  double loads = 0.0, damping = 0.0, contribution = 0.0;  // trapezoidal works over the translation [J]
+  for (int n : sp.equation_nodes) {
+    const Eigen::Index e = 6 * n;
+    const Vector3d d_u = dq.segment<3>(e);  // (no rotation)
+    loads += 0.5 * (last_load.segment<3>(e) + a.load.segment<3>(e)).dot(d_u);
+    damping += 0.5 * (last_damping_force.segment<3>(e) + a.damping_force.segment<3>(e)).dot(d_u);
+    contribution -= 0.5 * (last_extra_force.segment<3>(e) + a.extra_force.segment<3>(e)).dot(d_u);
+    last_reaction_force.segment<6>(e) = a.residual.segment<6>(e);
+    last_damping_force.segment<6>(e) = a.damping_force.segment<6>(e);
+    last_load.segment<6>(e) = a.load.segment<6>(e);
+    last_extra_force.segment<6>(e) = a.extra_force.segment<6>(e);
+  }
+  // Delta T = loads + supports + contribution - damping (a rigid body: no strain)
+  delta.external_work += kinetic_change - contribution + damping;  // loads and supports
+  delta.external_contribution_work += contribution;
+  delta.dissipated += damping;
+  for (int ei : sp.elements) {
+    const std::size_t i = static_cast<std::size_t>(ei);
+    element_strain[i] = element_contact[i] = element_contact_power[i] = 0.0;
+  }
+  for (int n : sp.nodes) {
+    const std::size_t i = static_cast<std::size_t>(n);
+    delta.external_contribution_dissipated += 0.5 * (node_extra_power[i] + a.node_extra_power[i]) * h;
+    node_extra_power[i] = a.node_extra_power[i];
+    node_extra_energy[i] = a.node_extra_energy[i];
+  }
+}
+
 void EnergyLedger::merge(SolveSpace& sp) {
   energy.external_work += sp.energy_delta.external_work;
   energy.dissipated += sp.energy_delta.dissipated;

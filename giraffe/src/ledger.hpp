@@ -28,6 +28,10 @@ struct EnergyLedger {
   /// Books the converged step of space `sp` (assembly `a`, increments `dq`, step size h, 0 in
   /// statics) into sp.energy_delta and keeps the forces of the new state.
   void book(const Topology& topo, SolveSpace& sp, const Assembly& a, const VectorXd& dq, double h);
+  /// Books the step of a space of rigid parts (rigid_step.cpp): loads, Rayleigh and contribution
+  /// trapezoidal as in book(), the supports' work what the motion needs (`kinetic_change` of
+  /// the space's elements minus the other works plus the dissipation).
+  void book_rigid(SolveSpace& sp, const Assembly& a, const VectorXd& dq, double h, double kinetic_change);
   /// Kinetic energies of the given elements at the committed state.
   void update_kinetic(const Topology& topo, const RodState& state, const std::vector<int>& elements);
   void update_kinetic(const Topology& topo, const RodState& state);

@@ -79,7 +79,7 @@ void add_rod(Topology& topo, RodState& state, std::size_t r) {
                              std::array<Matrix3d, 3>{triad[ref.nodes[0]], triad[ref.nodes[1]], triad[ref.nodes[2]]});
     }
     topo.linear.emplace_back();
-    if (rod.model != RodModel::exact) {
+    if (rod.model == RodModel::linear || rod.model == RodModel::automatic) {
       const RodSection& sec = *topo.section.back();
       const SectionInertia& in = topo.inertia.back();
       if (per == 1)
@@ -89,7 +89,7 @@ void add_rod(Topology& topo, RodState& state, std::size_t r) {
     }
     const double length = ref.arc_end - ref.arc_start;
     topo.min_element_length = std::min(topo.min_element_length, std::max(length, 1e-300));
-    if (s.rhoA > 0.0) topo.axial_transit_time = std::min(topo.axial_transit_time, length / per * std::sqrt(s.rhoA / s.EA));
+    if (s.rhoA > 0.0 && rod.model != RodModel::rigid) topo.axial_transit_time = std::min(topo.axial_transit_time, length / per * std::sqrt(s.rhoA / s.EA));
     topo.elements.push_back(std::move(ref));
   }
 }
@@ -148,11 +148,56 @@ void add_supports(Topology& topo, std::size_t r, std::vector<bool>& fixed) {
   }
 }
 
+// The rigid parts (checked by rigid_parts) with their nodes, before the equations are numbered.
+void find_rigid_parts(Topology& topo) {
+  std::vector<RigidPart> parts;
+  try {
+    parts = rigid_parts(topo.def);
+  } catch (const RigidInputError& e) {
+    throw error(e.pointer(), e.what());
+  }
+  topo.rigid_of_rod.assign(topo.def.rods.size(), -1);
+  topo.rigid_node.assign(topo.node_count(), 0);
+  for (RigidPart& part : parts) {
+    RigidRuntime rt;
+    const int index = static_cast<int>(topo.rigid.size());
+    std::vector<char> seen(static_cast<std::size_t>(topo.equation_nodes), 0);
+    for (int r : part.rods) {
+      topo.rigid_of_rod[static_cast<std::size_t>(r)] = index;
+      const NodeRange range = topo.rod_range[static_cast<std::size_t>(r)];
+      for (int i = range.first; i < range.first + range.count; ++i) {
+        rt.nodes.push_back(i);
+        topo.rigid_node[static_cast<std::size_t>(i)] = 1;
+        const int en = topo.dof_node[static_cast<std::size_t>(i)];
+        if (seen[static_cast<std::size_t>(en)]) continue;
+        seen[static_cast<std::size_t>(en)] = 1;
+        rt.equation_nodes.push_back(en);
+        rt.representative.push_back(i);
+      }
+    }
+    rt.split = part_split(topo.def, part.rods, rt.center);
+    rt.part = std::move(part);
+    topo.rigid.push_back(std::move(rt));
+  }
+}
+
+// Support entries of each rigid part, in the order of its RigidSplit (rod, support, node).
+void assign_rigid_supports(Topology& topo) {
+  for (std::size_t k = 0; k < topo.supports.size(); ++k) {
+    const int p = topo.rigid_of_rod[static_cast<std::size_t>(topo.supports[k].rod)];
+    if (p >= 0) topo.rigid[static_cast<std::size_t>(p)].supports.push_back(static_cast<int>(k));
+  }
+}
+
 // Free equations in (equation node, component) order.
 void number_equations(Topology& topo) {
   std::vector<bool> fixed(static_cast<std::size_t>(6 * topo.equation_nodes), false);
   topo.prescribed_motion.assign(static_cast<std::size_t>(topo.equation_nodes), {-1, -1, -1, -1, -1, -1});
   for (std::size_t r = 0; r < topo.def.rods.size(); ++r) add_supports(topo, r, fixed);
+  // a rigid rod has no free equation: its motion is prescribed (rigid_step.cpp)
+  for (std::size_t i = 0; i < topo.node_count(); ++i)
+    if (topo.rigid_node[i])
+      for (int k = 0; k < 6; ++k) fixed[static_cast<std::size_t>(topo.eq(static_cast<int>(i), k))] = true;
   topo.equation.assign(fixed.size(), -1);
   for (std::size_t k = 0; k < fixed.size(); ++k)
     if (!fixed[k]) topo.equation[k] = topo.free_equations++;
@@ -192,7 +237,9 @@ Model::Impl::Impl(const ModelDef& d) {
   topo.model_size = std::max((hi - lo).norm(), 1e-300);
   for (auto* field : {&state.acc, &state.acc_hat, &state.w, &state.wdot, &state.wdot_hat}) field->assign(n, Vector3d::Zero());
   number_welds(topo, state);
+  find_rigid_parts(topo);
   number_equations(topo);
+  assign_rigid_supports(topo);
   state.reactions.resize(topo.supports.size());
   for (std::size_t s = 0; s < topo.supports.size(); ++s)
     state.reactions[s] = {topo.supports[s].rod, topo.supports[s].node, Eigen::Matrix<double, 6, 1>::Zero()};
@@ -201,7 +248,18 @@ Model::Impl::Impl(const ModelDef& d) {
   trial.damping.resize(topo.elements.size());
   state.references.assign(def.rods.size(), RunningReferences{});
   state.linear_limit_passed.assign(def.rods.size(), 0);
-  for (const RodDef& rod : def.rods) state.solved_linear.push_back(rod.model != RodModel::exact ? 1 : 0);
+  for (const RodDef& rod : def.rods)
+    state.solved_linear.push_back(rod.model == RodModel::linear || rod.model == RodModel::automatic ? 1 : 0);
+  // a rigid part starts with the velocity and acceleration of its prescribed motion
+  const bool dynamic = def.solver.analysis == Analysis::dynamic;
+  for (const RigidRuntime& rt : topo.rigid) {
+    const RigidMotion mo = rt.motion(0.0, dynamic);
+    for (int i : rt.nodes) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      state.v[k] = mo.v;
+      state.acc[k] = state.acc_hat[k] = mo.a;
+    }
+  }
   ledger.start(topo, state);
 }
 

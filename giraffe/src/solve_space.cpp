@@ -57,6 +57,8 @@ SolveSpace::SolveSpace(const Topology& topo, const std::vector<int>& rod_set)
     for (int k = 0; k < 6; ++k)
       if (topo.equation[static_cast<std::size_t>(6 * n + k)] >= 0)
         equation[static_cast<std::size_t>(6 * n + k)] = free_equations++;
+  rigid = std::all_of(rods.begin(), rods.end(), [&](int r) { return topo.rigid_of_rod[static_cast<std::size_t>(r)] >= 0; });
+  if (rigid) return;  // moved to its prescribed state (rigid_step.cpp), never solved
   build_pattern(topo);
   color_elements(topo);
 }

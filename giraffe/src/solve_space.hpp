@@ -68,6 +68,7 @@ struct SolveSpace {
   SolveSpace(const Topology& topo, const std::vector<int>& rods);
   std::vector<int> rods;            ///< sorted
   bool whole = false;               ///< all rods of the model
+  bool rigid = false;               ///< rigid rods only (RodModel::rigid): no equations, pattern or factorisation
   std::vector<int> elements;        ///< model element indices (ascending)
   std::vector<int> nodes;           ///< global nodes (ascending)
   std::vector<int> equation_nodes;  ///< equation nodes (ascending, unique)

@@ -42,6 +42,7 @@ StepError Model::step_error(const StateCopy& before) const {
   const double beta = newmark_coefficients(impl_->topo.def.solver.newmark, h).beta;
   const double c = std::abs(beta - 1.0 / 6.0) * h * h;
   for (std::size_t i = 0; i < now.x.size(); ++i) {
+    if (impl_->topo.rigid_node[i]) continue;  // a rigid part follows its prescribed motion exactly
     const double u = c * (now.acc[i] - was.acc[i]).norm(), theta = c * (now.wdot[i] - was.wdot[i]).norm();
     e.displacement = std::max(e.displacement, u);
     e.rotation = std::max(e.rotation, theta);

@@ -59,6 +59,7 @@ void StepStatus::add(const StepStatus& part) {
   solved_components += part.solved_components;
   skipped_components += part.skipped_components;
   factorizations += part.factorizations;
+  rigid_steps += part.rigid_steps;
   assembly_seconds += part.assembly_seconds;
   factor_seconds += part.factor_seconds;
   newton = part.newton;
@@ -101,8 +102,13 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
   // Newmark needs the accelerations of the starting state (note §8): M a0 = F_ext(t0) - R(t0),
   // R = internal + Rayleigh C v0 + gyroscopic (w x J w) forces at q = 0, M = M0 on the free
   // DOFs. Assembled as a dynamic residual whose predictors give v = v0, w~ = w0, a = a~ = 0.
+  // Rigid rods have no free DOF: their forces come from their prescribed state (no assembly).
   SolveSpace& sp = spaces.space_of(topo, topo.all_rods());
   trial.dynamic = true;
+  if (sp.rigid) {
+    rigid_initial_forces(h, extra);
+    return;
+  }
   sp.dt = h;
   sp.t_trial = state.t;
   sp.load_scale = 1.0;
@@ -124,6 +130,7 @@ void Model::Impl::initial_acceleration(double h, const ExternalContribution* ext
   ledger.last_load = a.load;
   ledger.last_extra_force = a.extra_force;
   ledger.last_damping_force = a.damping_force;
+  rigid_initial_forces(h, extra);
   if (!sp.lu.factorize(mass)) return;  // singular mass (massless DOFs): keep a0 = 0
   VectorXd rhs(topo.free_equations), a0(topo.free_equations);
   // a node whose out-of-balance is round-off (a rod at rest) starts without acceleration: its
@@ -261,6 +268,15 @@ namespace {
 // down to min_h; the whole model carries the model clock along.
 bool advance(Model::Impl& m, SolveSpace& sp, double t0, double target, double h0, double min_h,
              const ExternalContribution* extra, StepStatus& st) {
+  if (sp.rigid) {  // RodModel::rigid: its prescribed state at the target, one evaluation whatever h0
+    m.rigid_step(sp, t0, target, extra, st);
+    ++st.substeps;
+    if (sp.whole) {
+      m.state.t = target;
+      ++m.state.step_count;
+    }
+    return true;
+  }
   double h = h0, tc = t0;
   while (target - tc > 1e-12 * std::max(1.0, std::abs(target))) {
     h = std::min(h, target - tc);
@@ -419,8 +435,27 @@ StepStatus Model::solve_static_to(double factor, const ExternalContribution* ext
   m.size_predictors();
   m.state.active_pairs.clear();
   SolveSpace& sp = m.spaces.space_of(m.topo, m.topo.all_rods());
-  st.converged = advance(m, sp, m.state.t, factor, h, h / 1024.0, extra, st);
-  m.merge(sp);
+  if (m.topo.rigid.empty() || sp.rigid) {
+    st.converged = advance(m, sp, m.state.t, factor, h, h / 1024.0, extra, st);
+    m.merge(sp);
+  } else {  // rigid and deformable rods: the rigid parts move, then the others are solved
+    std::vector<int> deformable;
+    for (std::size_t r = 0; r < m.topo.def.rods.size(); ++r)
+      if (m.topo.rigid_of_rod[r] < 0) deformable.push_back(static_cast<int>(r));
+    for (const RigidRuntime& rt : m.topo.rigid) {
+      SolveSpace& rs = m.spaces.space_of(m.topo, rt.part.rods);
+      advance(m, rs, m.state.t, factor, h, h, extra, st);
+      m.merge(rs);
+    }
+    SolveSpace& ds = m.spaces.space_of(m.topo, deformable);
+    m.spaces.find_contact_pairs(m.topo, m.state);
+    st.converged = advance(m, ds, m.state.t, factor, h, h / 1024.0, extra, st);
+    m.merge(ds);
+    if (st.converged) {
+      m.state.t = factor;
+      ++m.state.step_count;
+    }
+  }
   m.ledger.sum();
   st.notice = m.watch_linear_limits();
   return st;

@@ -5,12 +5,15 @@
 // a run; the state that does lives in RodState (rod_state.hpp).
 
 #include "giraffe/model.hpp"
+#include "giraffe/rigid_part.hpp"
 #include "giraffe/section.hpp"
 #include "linear_element.hpp"
+#include "rigid_split.hpp"
 
 #include <Eigen/Core>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -38,6 +41,25 @@ struct SupportEntry {
   const MotionDef* motion = nullptr;  ///< into Topology::def (the Topology is never moved: Model holds it by pointer)
 };
 
+/// The prescribed state of a rigid part at one time: its translation u(t) - u(0) [m] (static
+/// analysis: u at the load factor), velocity and acceleration (zero in statics).
+struct RigidMotion {
+  Vector3d u = Vector3d::Zero(), v = Vector3d::Zero(), a = Vector3d::Zero();
+};
+
+/// A rigid part of the model (RodModel::rigid, rigid_part.hpp), fixed for the run.
+struct RigidRuntime {
+  RigidPart part;                   ///< its rods and the motions that drive it (into Topology::def)
+  std::vector<int> nodes;           ///< global nodes (ascending)
+  std::vector<int> equation_nodes;  ///< its equation nodes (ascending, unique) ...
+  std::vector<int> representative;  ///< ... and one global node of each
+  std::vector<int> supports;        ///< its support entries, in RigidSplit's order
+  Vector3d center = Vector3d::Zero();  ///< c of RigidSplit in the reference configuration [m]
+  RigidSplit split;
+  /// u, v, a at time (static: load factor) t (rigid_step.cpp).
+  RigidMotion motion(double t, bool dynamic) const;
+};
+
 struct Topology {
   ModelDef def;
   // --- rods, sections
@@ -49,7 +71,8 @@ struct Topology {
   double max_axial_stiffness = 0.0;    ///< [N] largest EA (or GA) of the rods (round-off floor of R_u)
   double max_bending_stiffness = 0.0;  ///< [N m^2] largest EI (or GJ) of the rods (round-off floor of R_alpha)
   double min_element_length = 1e300;   ///< [m] shortest reference element chord length
-  double axial_transit_time = 1e300;   ///< [s] shortest node spacing over the axial wave speed sqrt(E / rho)
+  double axial_transit_time = std::numeric_limits<double>::infinity();  ///< [s] shortest node spacing over the axial
+                                       ///< wave speed sqrt(E / rho) (infinite: no mass, or rigid rods only)
   // --- elements and nodes (global) with their equations
   std::vector<ElementRef> elements;
   std::vector<Matrix3d> reference_triad;  ///< per node
@@ -63,6 +86,9 @@ struct Topology {
   std::vector<std::array<int, 6>> prescribed_motion;  ///< per equation node: support index or -1
   std::vector<SupportEntry> supports;
   std::vector<int> load_node;  ///< LoadDef -> global node
+  std::vector<RigidRuntime> rigid;  ///< the rigid parts
+  std::vector<int> rigid_of_rod;    ///< per rod: its rigid part, or -1
+  std::vector<char> rigid_node;     ///< per global node: 1 on a rigid rod (all six DOFs fixed, no free equation)
 
   int eq(int node, int k) const { return 6 * dof_node[static_cast<std::size_t>(node)] + k; }
   std::size_t node_count() const { return radius.size(); }

@@ -46,6 +46,7 @@ struct StepStatus {
   int solved_components = 0;   ///< independent components solved (Model::step; 0: one solve of the whole model)
   int skipped_components = 0;  ///< components at rest that nothing touched (not solved)
   int factorizations = 0;  ///< numeric LU factorisations over all attempts
+  int rigid_steps = 0;     ///< rigid parts moved to their prescribed state (RodModel::rigid: no assembly, no solve)
   double assembly_seconds = 0.0;  ///< wall time in assembly over all attempts
   double factor_seconds = 0.0;    ///< wall time in LU factorisation + solves over all attempts
   NewtonStatus newton;     ///< the last Newton solve

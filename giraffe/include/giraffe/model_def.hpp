@@ -94,7 +94,10 @@ struct RayleighDef {
 /// automatic: linear until its rotation or strain passes `linear_limit`, exact from that step on
 /// (the automatic rods of a Model switch together, with one notice); the host's "auto" makes a
 /// rod automatic or exact before the run from a linear static estimate (estimate_linear_response).
-enum class RodModel { exact, linear, automatic };
+/// rigid: only on request (it changes the physics): the rod translates with the motion its
+/// supports prescribe, x = X + u(t) - u(0), v = u'(t), a = u''(t), its triads held, with no FEM
+/// solve; its support reactions are what that motion needs (rigid_part.hpp for the rules).
+enum class RodModel { exact, linear, automatic, rigid };
 
 /// The default RodDef::linear_limit: largest nodal rotation [rad] (and chord strain [-]) a linear
 /// rod is meant for. From the chart cases/10_elastica/linear_limit.png: a cantilever's linear tip
@@ -116,7 +119,7 @@ struct RodDef {
   std::vector<SupportDef> supports;  ///< "supports"
   RayleighDef rayleigh;              ///< "rayleigh"
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero(); ///< "initial_velocity" [m/s], uniform
-  RodModel model = RodModel::exact;  ///< "model": "exact" | "linear"
+  RodModel model = RodModel::exact;  ///< "model": "exact" | "linear" | "rigid" ("auto": automatic)
   double linear_limit = kDefaultLinearLimit; ///< "linear_limit": see kDefaultLinearLimit
 };
 
