@@ -5,9 +5,12 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
+#include <variant>
 #include <sstream>
 
 #include "giraffe/reference_geometry.hpp"
+#include "giraffe/rigid_part.hpp"
 #include "giraffe/section.hpp"
 #include "psy/io/run_limits.hpp"
 
@@ -223,9 +226,11 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
   rod.initial_velocity = node.vec3_or("initial_velocity", psy::Vec3::Zero());
   // "auto" (the default): automatic, made exact before the run where the linear estimate passes
   // the limit (coupling::choose_rod_models)
-  const std::string model = node.has("model") ? node.at("model").one_of({"exact", "linear", "auto"}) : "auto";
-  rod.model = model == "exact" ? giraffe::RodModel::exact
+  // (checked with its supports and welds by check_rigid_rods)
+  const std::string model = node.has("model") ? node.at("model").one_of({"exact", "linear", "rigid", "auto"}) : "auto";
+  rod.model = model == "exact"    ? giraffe::RodModel::exact
               : model == "linear" ? giraffe::RodModel::linear
+              : model == "rigid"  ? giraffe::RodModel::rigid
                                   : giraffe::RodModel::automatic;
   rod.linear_limit = node.positive_or("linear_limit", giraffe::kDefaultLinearLimit);
   return rod;
@@ -345,6 +350,19 @@ GrainRodContactDef read_grain_rod(const JsonNode& node) {
   return c;
 }
 
+// RodModel::rigid's rules (giraffe/rigid_part.hpp), reported at the value they concern.
+void check_rigid_rods(const JsonNode& root, const giraffe::ModelDef& m) {
+  try {
+    giraffe::rigid_parts(m);
+  } catch (const giraffe::RigidInputError& e) {
+    std::optional<JsonNode> node = root;
+    for (const auto& step : e.path)
+      node = std::holds_alternative<int>(step) ? node->items()[static_cast<std::size_t>(std::get<int>(step))]
+                                               : node->at(std::get<std::string>(step));
+    node->fail(e.what());
+  }
+}
+
 }  // namespace
 
 giraffe::ModelDef read_rod_model(const JsonNode& root, const std::vector<psy::MaterialDef>& materials) {
@@ -374,6 +392,7 @@ giraffe::ModelDef read_rod_model(const JsonNode& root, const std::vector<psy::Ma
     }
   }
   if (auto solver = root.find("solver")) m.solver = read_solver(*solver);
+  check_rigid_rods(root, m);
   return m;
 }
 

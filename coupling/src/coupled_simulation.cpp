@@ -54,6 +54,7 @@ void CoupledSimulation::count_rod_step(const giraffe::StepStatus& st) {
   ++stats_.group_solves;
   stats_.newton_iterations += st.iterations;
   stats_.factorizations += st.factorizations;
+  stats_.rigid_steps += st.rigid_steps;
   stats_.rod_assembly_seconds += st.assembly_seconds;
   stats_.rod_linear_seconds += st.factor_seconds;
   stats_.components_solved += st.solved_components;
@@ -415,6 +416,7 @@ std::string CoupledSimulation::cost_summary() const {
   if (c.components_solved + c.components_skipped > 0)
     o << ", " << c.components_solved << " independent components solved, " << c.components_skipped << " skipped";
   o << ", " << c.factorizations << " LU factorisations, " << c.cuts << " step cuts";
+  if (c.rigid_steps > 0) o << ", " << c.rigid_steps << " rigid-part steps (prescribed, no FEM solve)";
   if (c.full_newton_retries > 0) o << ", " << c.full_newton_retries << " modified-Newton solves redone with full Newton";
   if (stats_.active_contacts > 0) o << "; first grain-rod contact at t = " << stats_.first_contact_time << " s";
   if (control_) o << "; " << control_->summary();

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "coupling/spacing_check.hpp"
+#include "giraffe/rigid_part.hpp"
 #include "giraffe/rod_model_choice.hpp"
 
 namespace coupling {
@@ -168,6 +169,8 @@ ResolvedCase resolve_case(const CaseDef& def) {
   if (rods) {
     const std::vector<std::string> models = giraffe::choose_rod_models(r.def.rods, expected_contact(r));
     r.lines.insert(r.lines.end(), models.begin(), models.end());
+    const std::vector<std::string> rigid = giraffe::describe_rigid_parts(r.def.rods);
+    r.lines.insert(r.lines.end(), rigid.begin(), rigid.end());
   }
   if (rods && def.rods.solver.newton.reuse_factorization == giraffe::ReuseFactorization::automatic)
     r.lines.push_back(

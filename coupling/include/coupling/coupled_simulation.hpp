@@ -76,6 +76,7 @@ struct CouplingStats {
   long group_skips = 0;      // group-steps skipped (at rest, no grain nearby)
   long newton_iterations = 0;
   long factorizations = 0;   // numeric LU factorisations of the rod Newton matrices
+  long rigid_steps = 0;      // rigid parts moved to their prescribed state (RodModel::rigid: no FEM solve)
   long candidate_pairs = 0;  // summed over steps
   long active_contacts = 0;  // grain-rod pairs in contact at the end of a step, summed
   long missed_contact_risk = 0;  // steps in which a node moved farther than the search margin
