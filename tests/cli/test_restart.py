@@ -176,6 +176,11 @@ def test_sieve():
                                      "--set", "/time/output_interval=0.01",
                                      "--set", "/output/checkpoint_interval=0.1"], "sieve")
     late_kill("giraffe", "sieve")
+    # the same window with a rigid screen (RodModel::rigid: its state is the prescribed one)
+    rigid = [a for i in range(14) for a in ("--set", '/rods/%d/model="rigid"' % i)]
+    killed_and_continued("giraffe", [case("paper/6.3_sieve_small_shaken_sample1"), "--set", "/time/end=1.0",
+                                     "--set", "/time/output_interval=0.01",
+                                     "--set", "/output/checkpoint_interval=0.25"] + rigid, "sieve_rigid")
 
 
 def test_refusals():
