@@ -125,13 +125,15 @@ for chart in "${CHARTS[@]}"; do
         --sweep /time/dt=4e-6,2e-6,1e-6,5e-7 --family exact '/rods/0/model="exact"' \
         --family linear '/rods/0/model="linear"' \
         --quantity particles/velocity:0 --quantity rods/position:-1
-      # the small sieve: retained fraction and cost with every rod of the screen linear or exact
-      local_exact=() local_linear=()
+      # the small sieve: retained fraction and cost with every rod of the screen exact, linear or rigid
+      local_exact=() local_linear=() local_rigid=()
       for i in $(seq 0 13); do
         local_exact+=("/rods/$i/model=\"exact\""); local_linear+=("/rods/$i/model=\"linear\"")
+        local_rigid+=("/rods/$i/model=\"rigid\"")
       done
       study cases/paper/6.3_sieve_small_shaken_sample1 model --repeat 1 --sweep /time/dt=2e-3,1e-3,5e-4 \
         --family "exact screen" "${local_exact[@]}" --family "linear screen" "${local_linear[@]}" \
+        --family "rigid screen" "${local_rigid[@]}" \
         --quantity scripts/sieve_retained.py:retained --quantity energy/total ;;
     *) echo "unknown chart $chart" >&2; exit 2 ;;
   esac
