@@ -107,7 +107,7 @@ void scatter(const SolveSpace& sp, std::size_t index, const M& k, double* values
     }
 }
 
-// Inertia and Rayleigh damping of one element (note §8) into r (and k), with the parts into
+// Inertia and Rayleigh damping of one exact element (note §8) into r (and k), with the parts into
 // a.inertial and a.damping_force.
 template <int NN>
 void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t index, const RodElement<NN>& el,
@@ -130,17 +130,7 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
     rates.wdot_pred[n] = trial.wdot_pred[g];
   }
   Vec ri = Vec::Zero();
-  const LinearElement* lin = as.state().linear_of(topo, index);
-  if (lin != nullptr) {  // M0 [a; omega dot], both linear in the increments
-    Vec acc;
-    for (int n = 0; n < NN; ++n) {
-      acc.template segment<3>(6 * n) = rates.c_a * t.du[n] + rates.a_pred[n];
-      acc.template segment<3>(6 * n + 3) = rates.c_a * t.dalpha[n] + rates.wdot_pred[n];
-    }
-    lin->inertia<NN>(acc, rates.c_a, ri, kp);
-  } else {
-    el.inertia(topo.inertia[static_cast<std::size_t>(e.rod)], t, rates, ri, kp);
-  }
+  el.inertia(topo.inertia[static_cast<std::size_t>(e.rod)], t, rates, ri, kp);
   for (int i = 0; i < kDofs; ++i) a.inertial[eqs[static_cast<std::size_t>(i)]] += ri[i];
   r += ri;
   const Eigen::MatrixXd& cd = trial.damping[index];
@@ -148,28 +138,69 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
   const Eigen::Map<const Mat> c(cd.data());
   // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8);
   // d v / d q is block diagonal: a4 I on translations, D_n = a4 Q - skew(w) Xi on rotations
-  // (a linear element: v_{i+1} = a4 Delta q + predictor on all DOFs, d v / d q = a4 I)
   Vec vel;
   for (int n = 0; n < NN; ++n) {
     const int g = e.nodes[static_cast<std::size_t>(n)];
     vel.template segment<3>(6 * n) = as.trial_velocity(sp, g);
-    vel.template segment<3>(6 * n + 3) = lin != nullptr ? Vector3d(rates.c_v * t.dalpha[n] + rates.w_pred[n])
-                                                        : as.trial_angular_velocity(sp, g);
+    vel.template segment<3>(6 * n + 3) = as.trial_angular_velocity(sp, g);
   }
-  const Vec fd = c.lazyProduct(vel);
+  const Vec fd = c * vel;
   for (int i = 0; i < kDofs; ++i) a.damping_force[eqs[static_cast<std::size_t>(i)]] += fd[i];
   r += fd;
   if (kp == nullptr) return;
-  if (lin != nullptr) {
-    *kp += sp.nm.a4 * c;
-    return;
-  }
   for (int n = 0; n < NN; ++n) {
     const Vector3d da = t.dalpha[n];
     const Matrix3d dn = sp.nm.a4 * rotation_matrix(da) - skew(vel.template segment<3>(6 * n + 3)) * xi_matrix(da);
     kp->template middleCols<3>(6 * n) += sp.nm.a4 * c.template middleCols<3>(6 * n);
     kp->template middleCols<3>(6 * n + 3).noalias() += c.template middleCols<3>(6 * n + 3) * dn;
   }
+}
+
+// A linear element (linear_element.hpp): K0 d, and in dynamics M0 [a; omega dot] and the Rayleigh
+// force (alpha M0 + beta K0) v with v_{i+1} = a4 Delta q + predictor on all DOFs, a = c_a Delta q +
+// predictor; its tangent K0 + c_a M0 + a4 C.
+template <int NN>
+double linear_element(const Assembler& as, const SolveSpace& sp, std::size_t index, const LinearElement& lin,
+                      const ElementTrial<NN>& t, const std::array<int, 6 * NN>& eqs, Assembly& a,
+                      typename RodElement<NN>::Vec& r, typename RodElement<NN>::Mat* kp) {
+  using Vec = typename RodElement<NN>::Vec;
+  using Mat = typename RodElement<NN>::Mat;
+  constexpr int kDofs = 6 * NN;
+  const Topology& topo = as.topology();
+  const StepTrial& trial = as.trial();
+  const ElementRef& e = topo.elements[index];
+  const Vec d = linear_displacement<NN>(topo, as.state(), trial, e);
+  const Eigen::Map<const Mat> k0(lin.k0.data());
+  if (!trial.dynamic) {
+    r.noalias() += k0 * d;
+    if (kp != nullptr) *kp += k0;
+    return 0.5 * d.dot(r);
+  }
+  const RayleighDef& ray = topo.def.rods[static_cast<std::size_t>(e.rod)].rayleigh;
+  const double c_a = sp.nm.c1 * sp.nm.a1, c_v = sp.nm.a4;
+  Vec acc, vel;
+  for (int n = 0; n < NN; ++n) {
+    const int g = e.nodes[static_cast<std::size_t>(n)];
+    const std::size_t i = static_cast<std::size_t>(g);
+    acc.template segment<3>(6 * n) = c_a * t.du[n] + trial.a_pred[i];
+    acc.template segment<3>(6 * n + 3) = c_a * t.dalpha[n] + trial.wdot_pred[i];
+    vel.template segment<3>(6 * n) = as.trial_velocity(sp, g);
+    vel.template segment<3>(6 * n + 3) = c_v * t.dalpha[n] + trial.w_pred[i];
+  }
+  typename LinearElement::Forces<NN> f;
+  lin.forces<NN>(d, acc, vel, ray.alpha, ray.beta, f);
+  for (int i = 0; i < kDofs; ++i) {
+    a.inertial[eqs[static_cast<std::size_t>(i)]] += f.inertial[i];
+    a.damping_force[eqs[static_cast<std::size_t>(i)]] += f.damping[i];
+  }
+  r += f.internal;
+  r += f.inertial;
+  r += f.damping;
+  if (kp != nullptr) {
+    const Eigen::Map<const Mat> m0(lin.m0.data());
+    *kp += (1.0 + c_v * ray.beta) * k0 + (c_a + c_v * ray.alpha) * m0;
+  }
+  return 0.5 * d.dot(f.internal);
 }
 
 // One element: residual into a.residual (inertia also into `inertial`, Rayleigh into
@@ -187,13 +218,15 @@ void assemble_element(const Assembler& as, const SolveSpace& sp, std::size_t ind
   const ElementTrial<NN> t = element_trial<NN>(topo, as.state(), as.trial(), e);
   const auto eqs = element_equations<NN>(topo, e);
   Vec r = Vec::Zero();
-  Mat k = Mat::Zero();
+  Mat k;  // zeroed only when a tangent is formed (2.6 kB per quadratic element and pass)
+  if (a.with_tangent) k.setZero();
   Mat* kp = a.with_tangent ? &k : nullptr;
-  const LinearElement* lin = as.state().linear_of(topo, index);
-  a.element_energy[index] = lin != nullptr
-                                ? lin->internal<NN>(linear_displacement<NN>(topo, as.state(), as.trial(), e), r, kp)
-                                : el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
-  if (as.trial().dynamic) element_dynamics<NN>(as, sp, index, el, t, eqs, a, r, kp);
+  if (const LinearElement* lin = as.state().linear_of(topo, index)) {
+    a.element_energy[index] = linear_element<NN>(as, sp, index, *lin, t, eqs, a, r, kp);
+  } else {
+    a.element_energy[index] = el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
+    if (as.trial().dynamic) element_dynamics<NN>(as, sp, index, el, t, eqs, a, r, kp);
+  }
   for (int i = 0; i < kDofs; ++i) a.residual[eqs[static_cast<std::size_t>(i)]] += r[i];
   if (kp != nullptr) scatter(sp, index, k, a.k.valuePtr());
 }
@@ -278,8 +311,8 @@ void Assembler::form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>
       continue;
     }
     // C = alpha M0 + beta K_t at the committed state (re-formed every step: note §8 pitfall)
-    if (const LinearElement* lin = state_.linear_of(topo_, i)) {  // constant: alpha M0 + beta K0
-      damping[i] = r.beta * lin->k0 + r.alpha * lin->m0;
+    if (state_.linear_of(topo_, i) != nullptr) {  // alpha M0 + beta K0, applied by linear_element
+      damping[i].resize(0, 0);
       continue;
     }
     const RodSection& s = *topo_.section[static_cast<std::size_t>(e.rod)];
@@ -306,7 +339,7 @@ Vector3d Assembler::trial_angular_velocity(const SolveSpace& sp, int node) const
   return rotation_matrix(da) * (sp.nm.a4 * da + trial_.w_pred[static_cast<std::size_t>(node)]);
 }
 
-TrialState Assembler::trial_state(SolveSpace& sp, int iteration) const {
+TrialState Assembler::trial_state(SolveSpace& sp, int iteration, bool angular_velocity) const {
   const std::size_t n = state_.x.size();
   sp.trial_position.resize(n, Vector3d::Zero());
   sp.trial_velocity.resize(n, Vector3d::Zero());
@@ -315,7 +348,7 @@ TrialState Assembler::trial_state(SolveSpace& sp, int iteration) const {
     const std::size_t k = static_cast<std::size_t>(i);
     sp.trial_position[k] = state_.x[k] + trial_.du(topo_, i);
     sp.trial_velocity[k] = trial_velocity(sp, i);
-    sp.trial_omega[k] = trial_angular_velocity(sp, i);
+    if (angular_velocity) sp.trial_omega[k] = trial_angular_velocity(sp, i);
   }
   TrialState s;
   s.time = sp.t_trial;
@@ -324,7 +357,7 @@ TrialState Assembler::trial_state(SolveSpace& sp, int iteration) const {
   s.iteration = iteration;
   s.position = &sp.trial_position;
   s.velocity = &sp.trial_velocity;
-  s.angular_velocity = &sp.trial_omega;
+  s.angular_velocity = angular_velocity ? &sp.trial_omega : nullptr;
   s.contact_radius = &topo_.radius;
   s.solving = sp.whole ? nullptr : &sp.solves;
   return s;
@@ -409,22 +442,28 @@ void Assembler::add_loads(const SolveSpace& sp, Assembly& a) const {
   }
 }
 
-void Assembler::add_gravity(const SolveSpace& sp, Assembly& a) const {
-  // consistent loads of rhoA g
+void Assembler::add_gravity(SolveSpace& sp, Assembly& a) const {
+  // consistent loads of rhoA g on the reference mass points: the same in every assembly of the
+  // space, so summed once (times the load factor in statics)
   if (topo_.def.gravity.squaredNorm() == 0.0) return;
+  VectorXd& g = sp.gravity_load;
+  if (g.size() != trial_.dq.size()) {
+    g.setZero(trial_.dq.size());
+    for (int i : sp.elements) {
+      const ElementRef& e = topo_.elements[static_cast<std::size_t>(i)];
+      const Vector3d f = topo_.inertia[static_cast<std::size_t>(e.rod)].rhoA * topo_.def.gravity;
+      state_.with_element(e, [&](const auto& el) {
+        constexpr int kNodes = std::decay_t<decltype(el)>::kNodes;
+        const auto r = el.distributed_load(f);
+        const auto eqs = element_equations<kNodes>(topo_, e);
+        for (int k = 0; k < 6 * kNodes; ++k) g[eqs[static_cast<std::size_t>(k)]] += r[k];
+      });
+    }
+  }
   const double h = trial_.dynamic ? 1.0 : sp.load_scale;
-  for (int i : sp.elements) {
-    const ElementRef& e = topo_.elements[static_cast<std::size_t>(i)];
-    const Vector3d f = h * topo_.inertia[static_cast<std::size_t>(e.rod)].rhoA * topo_.def.gravity;
-    state_.with_element(e, [&](const auto& el) {
-      constexpr int kNodes = std::decay_t<decltype(el)>::kNodes;
-      const auto r = el.distributed_load(f);
-      const auto eqs = element_equations<kNodes>(topo_, e);
-      for (int k = 0; k < 6 * kNodes; ++k) {
-        a.load[eqs[static_cast<std::size_t>(k)]] += r[k];
-        a.residual[eqs[static_cast<std::size_t>(k)]] -= r[k];
-      }
-    });
+  for (int en : sp.equation_nodes) {
+    a.load.segment<6>(6 * en) += h * g.segment<6>(6 * en);
+    a.residual.segment<6>(6 * en) -= h * g.segment<6>(6 * en);
   }
 }
 
@@ -494,7 +533,7 @@ void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution
   add_gravity(sp, a);
   add_rod_contact(sp, a);
   if (extra != nullptr) {
-    const TrialState s = trial_state(sp, iteration);
+    const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
     Sink sink(topo_, trial_, sp, a);
     extra->assemble(s, sink);
   }
@@ -508,7 +547,7 @@ namespace giraffe {
 void Assembler::assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const {
   clear(sp, e, false);
   if (extra == nullptr) return;
-  const TrialState s = trial_state(sp, iteration);
+  const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
   Sink sink(topo_, trial_, sp, e);
   extra->assemble(s, sink);
 }
@@ -520,38 +559,34 @@ void Assembler::form_linear_shortcut(SolveSpace& sp, double a1) const {
   sp.shortcut.a1 = a1;
 }
 
-void Assembler::start_linear_shortcut(SolveSpace& sp, const Assembly& a, const ExternalContribution* extra,
-                                      int iteration) const {
+void Assembler::linear_shortcut_factorised(SolveSpace& sp, const SparseMatrix& f) const {
   LinearShortcut& c = sp.shortcut;
-  assemble_extra(sp, c.extra, extra, iteration);
-  c.base.resize(sp.free_equations);
-  c.q0.resize(sp.free_equations);
-  for (int en : sp.equation_nodes)
-    for (int k = 0; k < 6; ++k) {
-      const Eigen::Index e = 6 * en + k;
-      const int f = sp.equation[static_cast<std::size_t>(e)];
-      if (f < 0) continue;
-      c.base[f] = a.residual[e] - c.extra.residual[e];
-      c.q0[f] = trial_.dq[e];
-    }
+  c.d = f - c.matrix;
+  // what is left where F and A agree is the round-off of their (symmetrised) element sums
+  const double floor = 1e-13 * c.matrix.coeffs().cwiseAbs().maxCoeff();
+  c.d.prune([floor](Eigen::Index, Eigen::Index, double v) { return std::abs(v) > floor; });
 }
 
-void Assembler::linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration) const {
+void Assembler::start_linear_shortcut(SolveSpace& sp, const ExternalContribution* extra, int iteration) const {
+  assemble_extra(sp, sp.shortcut.extra, extra, iteration);
+}
+
+void Assembler::linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
+                                const VectorXd& delta) const {
   LinearShortcut& c = sp.shortcut;
-  c.step.resize(sp.free_equations);
+  c.extra_before.resize(sp.free_equations);
   for (int en : sp.equation_nodes)
     for (int k = 0; k < 6; ++k) {
-      const Eigen::Index e = 6 * en + k;
-      const int f = sp.equation[static_cast<std::size_t>(e)];
-      if (f >= 0) c.step[f] = trial_.dq[e] - c.q0[f];
+      const int f = sp.equation[static_cast<std::size_t>(6 * en + k)];
+      if (f >= 0) c.extra_before[f] = c.extra.residual[6 * en + k];
     }
-  c.product.noalias() = c.matrix * c.step;
+  c.d_delta.noalias() = c.d * delta;
   assemble_extra(sp, c.extra, extra, iteration);
   for (int en : sp.equation_nodes) {
     for (int k = 0; k < 6; ++k) {
       const Eigen::Index e = 6 * en + k;
       const int f = sp.equation[static_cast<std::size_t>(e)];
-      if (f >= 0) a.residual[e] = c.base[f] + c.product[f] + c.extra.residual[e];
+      if (f >= 0) a.residual[e] = c.extra.residual[e] - c.extra_before[f] - c.d_delta[f];
     }
     a.extra_force.segment<6>(6 * en) = c.extra.extra_force.segment<6>(6 * en);
   }
