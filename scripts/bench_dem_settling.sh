@@ -3,7 +3,8 @@
 # initial states, in the same invocation, serial (or THREADS: psy on THREADS OpenMP threads,
 # LIGGGHTS on THREADS MPI ranks through Debian's openmpi mpirun). Prints particle-steps/s of both, their ratio
 # and the peak memory of each process (/usr/bin/time -v), in MB and in bytes per grain.
-# Each size runs REPEAT times, psy and LIGGGHTS alternated; the table gives the medians.
+# Each size runs REPEAT times, psy and LIGGGHTS alternated; the table gives the medians, and
+# the line under each row the CPU ratio of each alternated pair with its median.
 # Not a CI gate.
 #
 # Usage: scripts/bench_dem_settling.sh [SIZES...]    SIZES from 1k 10k 50k 200k 1M
@@ -105,5 +106,10 @@ for size in "${SIZES[@]}"; do
   load=$(cut -d' ' -f1 /proc/loadavg)
   [ -n "$CSV" ] && (IFS=,; echo "${row[*]:0:2},$THREADS,${row[*]:2},$load") >>"$CSV"
   echo "    load average $load"
+  # each psy run and the LIGGGHTS run right after it share the machine's state of that moment:
+  # the ratio per pair, less sensitive to the machine's drift than the ratio of the medians
+  pairs=(); for r in $(seq 0 $((REPEAT - 1))); do
+    pairs+=("$(awk -v a="${lc[$r]}" -v b="${pc[$r]}" 'BEGIN {printf "%.3f", a / b}')"); done
+  echo "    CPU ratio psy/LIGGGHTS of each alternated pair: ${pairs[*]} (median $(median "${pairs[@]}"))"
   sed 's/^/    /' "$WORK/psy$size.out"
 done
