@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 using namespace giraffe;
 using Eigen::Matrix3d;
@@ -101,6 +102,19 @@ Run run(const ModelDef& d, int steps, double dt) {
   return r;
 }
 
+// The largest node distance between two runs and the largest displacement of the first [m].
+std::pair<double, double> compare(const ModelDef& d, const Run& a, const Run& b) {
+  double err = 0.0, disp = 0.0;
+  std::size_t i = 0;
+  for (const RodDef& r : d.rods)
+    for (const Vector3d& x0 : r.nodes) {
+      err = std::max(err, (a.x[i] - b.x[i]).norm());
+      disp = std::max(disp, (a.x[i] - x0).norm());
+      ++i;
+    }
+  return {err, disp};
+}
+
 }  // namespace
 
 TEST_CASE("modified Newton on a welded screen: full-Newton solution with few factorisations",
@@ -121,16 +135,7 @@ TEST_CASE("modified Newton on a welded screen: full-Newton solution with few fac
   // a few refreshes of the aged tangent
   CHECK(mod.factorizations <= steps / 6);  // measured 15 (zero predictor), 12 (extrapolated); full Newton 240
   CHECK(mod.iterations <= 3 * full.iterations);
-  double err = 0.0, disp = 0.0;
-  const std::vector<Vector3d> x0 = [&] {
-    std::vector<Vector3d> x;
-    for (const RodDef& r : d.rods) x.insert(x.end(), r.nodes.begin(), r.nodes.end());
-    return x;
-  }();
-  for (std::size_t i = 0; i < full.x.size(); ++i) {
-    err = std::max(err, (full.x[i] - mod.x[i]).norm());
-    disp = std::max(disp, (full.x[i] - x0[i]).norm());
-  }
+  const auto [err, disp] = compare(d, full, mod);
   INFO("max difference " << err << " m, max displacement " << disp << " m");
   CHECK(disp > 1e-4);  // the sphere has pressed the screen
   CHECK(err <= 1e-5 * disp);  // both converged to the same state within the Newton tolerances
@@ -155,14 +160,7 @@ TEST_CASE("linear screen: the Newton shortcut and the symmetric-part LDL' reach 
                        << cut.iterations << " iterations, " << cut.factorizations << " factorisations");
   CHECK(cut.factorizations <= steps / 10);
   CHECK(cut.iterations <= 3 * full.iterations);
-  double err = 0.0, disp = 0.0;
-  std::size_t i = 0;
-  for (const RodDef& r : d.rods)
-    for (const Vector3d& x0 : r.nodes) {
-      err = std::max(err, (full.x[i] - cut.x[i]).norm());
-      disp = std::max(disp, (full.x[i] - x0).norm());
-      ++i;
-    }
+  const auto [err, disp] = compare(d, full, cut);
   INFO("max difference " << err << " m, max displacement " << disp << " m");
   CHECK(disp > 1e-4);
   CHECK(err <= 1e-5 * disp);
