@@ -55,7 +55,7 @@ void EnergyLedger::book(const Topology& topo, SolveSpace& sp, const Assembly& a,
   for (int n : sp.equation_nodes) {
     const Eigen::Index e = 6 * n;
     const Vector3d d_u = dq.segment<3>(e);
-    const Vector3d d_th = rotation_vector(rotation_matrix(dq.segment<3>(e + 3)));
+    const Vector3d d_th = rotation_vector_of_rodrigues(dq.segment<3>(e + 3));
     delta.external_work += 0.5 * (last_load.segment<3>(e) + a.load.segment<3>(e)).dot(d_u) +
                            0.5 * (last_load.segment<3>(e + 3) + a.load.segment<3>(e + 3)).dot(d_th);
     // Rayleigh: trapezoidal work of C v, exact discrete balance of linear trapezoidal Newmark

@@ -1,6 +1,9 @@
 // Linear rod element (linear_element.hpp).
 #include "linear_element.hpp"
 
+#include <cmath>
+#include <functional>
+
 namespace giraffe {
 
 template <int NN>
@@ -27,6 +30,41 @@ void LinearElement::forces(const typename RodElement<NN>::Vec& d, const typename
       mv.template segment<3>(6 * a + 3) += j * vel.template segment<3>(6 * b + 3);
     }
   out.damping = alpha * mv + beta * kv;
+}
+
+namespace {
+
+// Entries rounded to 1e-9 of the largest: forms of the same geometry hash alike (their round-off
+// differences sit far below a rounding step), so a form is compared only with its likely twins.
+std::size_t form_hash(const Eigen::MatrixXd& m, std::size_t seed) {
+  const double step = 1e-9 * m.cwiseAbs().maxCoeff();
+  if (!(step > 0.0)) return seed;
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+    seed ^= std::hash<long long>{}(std::llround(m.data()[i] / step)) + 0x9e3779b97f4a7c15ULL + (seed << 6) + (seed >> 2);
+  return seed;
+}
+
+bool same_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a - b).cwiseAbs().maxCoeff() <= 1e-12 * a.cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+void add_linear_form(LinearForms& forms, LinearElement&& lin) {
+  const std::size_t h = form_hash(lin.m0, form_hash(lin.k0, static_cast<std::size_t>(lin.k0.rows())));
+  const auto [first, last] = forms.by_hash.equal_range(h);
+  for (auto it = first; it != last; ++it) {
+    const LinearElement& f = forms.forms[static_cast<std::size_t>(it->second)];
+    if (same_matrix(f.k0, lin.k0) && same_matrix(f.m0, lin.m0)) {
+      forms.of_element.push_back(it->second);
+      return;
+    }
+  }
+  const int index = static_cast<int>(forms.forms.size());
+  forms.forms.push_back(std::move(lin));
+  forms.by_hash.emplace(h, index);
+  forms.of_element.push_back(index);
 }
 
 template <int NN>

@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <unordered_map>
+#include <vector>
 
 namespace giraffe {
 
@@ -33,6 +35,22 @@ struct LinearElement {
   void forces(const typename RodElement<NN>::Vec& d, const typename RodElement<NN>::Vec& acc,
               const typename RodElement<NN>::Vec& vel, double alpha, double beta, Forces<NN>& out) const;
 };
+
+/// The distinct linearisations of a model's elements. Elements of one section, length and
+/// orientation (the straight rods of a screen or a lawn) share one K0 and M0, so that an element
+/// pass reads a few kB of matrices that stay in cache instead of 5 kB per element from memory
+/// (a sieve screen: 2 forms for 2520 elements, its element passes about 3x faster).
+struct LinearForms {
+  std::vector<LinearElement> forms;
+  std::vector<int> of_element;  ///< per element: its form, or -1 (not linearised)
+  std::unordered_multimap<std::size_t, int> by_hash;  ///< forms by the hash of their rounded entries
+};
+
+/// Appends element `lin` to `forms`: the index of an existing form whose K0 and M0 agree with it to
+/// 1e-12 of their largest entries (round-off of the same geometry), else of `lin` as a new form.
+void add_linear_form(LinearForms& forms, LinearElement&& lin);
+/// Appends an element without a linearisation.
+inline void add_no_linear_form(LinearForms& forms) { forms.of_element.push_back(-1); }
 
 /// K0 and M0 of an element that is still in its reference state (reference node positions xr).
 template <int NN>

@@ -78,14 +78,16 @@ void add_rod(Topology& topo, RodState& state, std::size_t r) {
       state.el3.emplace_back(std::array<Vector3d, 3>{x[ref.nodes[0]], x[ref.nodes[1]], x[ref.nodes[2]]},
                              std::array<Matrix3d, 3>{triad[ref.nodes[0]], triad[ref.nodes[1]], triad[ref.nodes[2]]});
     }
-    topo.linear.emplace_back();
     if (rod.model == RodModel::linear || rod.model == RodModel::automatic) {
       const RodSection& sec = *topo.section.back();
       const SectionInertia& in = topo.inertia.back();
       if (per == 1)
-        topo.linear.back() = linearise<2>(state.el2.back(), sec, in, {x[ref.nodes[0]], x[ref.nodes[1]]});
+        add_linear_form(topo.linear, linearise<2>(state.el2.back(), sec, in, {x[ref.nodes[0]], x[ref.nodes[1]]}));
       else
-        topo.linear.back() = linearise<3>(state.el3.back(), sec, in, {x[ref.nodes[0]], x[ref.nodes[1]], x[ref.nodes[2]]});
+        add_linear_form(topo.linear,
+                        linearise<3>(state.el3.back(), sec, in, {x[ref.nodes[0]], x[ref.nodes[1]], x[ref.nodes[2]]}));
+    } else {
+      add_no_linear_form(topo.linear);
     }
     const double length = ref.arc_end - ref.arc_start;
     topo.min_element_length = std::min(topo.min_element_length, std::max(length, 1e-300));

@@ -56,7 +56,9 @@ struct RodState {
 
   /// The linear element of element e while its rod is solved linear, else null.
   const LinearElement* linear_of(const Topology& topo, std::size_t e) const {
-    return solved_linear[static_cast<std::size_t>(topo.elements[e].rod)] ? &topo.linear[e] : nullptr;
+    return solved_linear[static_cast<std::size_t>(topo.elements[e].rod)]
+               ? &topo.linear.forms[static_cast<std::size_t>(topo.linear.of_element[e])]
+               : nullptr;
   }
 
   /// Calls f(el) with the element of `e` (RodElement<2> or <3>).

@@ -2,6 +2,8 @@
 // Rodrigues rotation utilities (design note §2). alpha = 2 tan(theta/2) e, A = skew(alpha),
 // g = 4 / (4 + alpha.alpha) (paper Eq. 17 with the erratum applied).
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -65,6 +67,14 @@ inline Matrix3d v_prime_matrix(const Vector3d& alpha, const Vector3d& dalpha, co
 /// Rodrigues vector of a rotation matrix, 2 axial(Q - Q^T) / (1 + tr Q); rotations below pi.
 inline Vector3d rodrigues_vector(const Matrix3d& q) {
   return 4.0 * axial(q) / (1.0 + q.trace());
+}
+
+/// Rotation vector theta e of the Rodrigues vector alpha = 2 tan(theta / 2) e, without forming
+/// Q(alpha): the same as rotation_vector(rotation_matrix(alpha)) to round-off.
+inline Vector3d rotation_vector_of_rodrigues(const Vector3d& alpha) {
+  const double a = alpha.norm();
+  if (a < 1e-4) return alpha * (1.0 - a * a / 12.0);  // 2 atan(a/2) / a = 1 - a^2/12 + a^4/80 - ...
+  return alpha * (2.0 * std::atan(0.5 * a) / a);
 }
 
 /// Rotation vector theta e of a rotation matrix (log map), valid up to and including pi.

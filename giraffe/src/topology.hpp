@@ -77,7 +77,7 @@ struct Topology {
   std::vector<ElementRef> elements;
   std::vector<Matrix3d> reference_triad;  ///< per node
   std::vector<Vector3d> reference_x;      ///< per node: reference position X [m]
-  std::vector<LinearElement> linear;      ///< per element: K0, M0 where its rod is RodModel::linear or automatic (else empty)
+  LinearForms linear;                     ///< per element: K0, M0 where its rod is RodModel::linear or automatic
   std::vector<double> radius;             ///< contact radius per node
   std::vector<int> dof_node;   ///< node -> equation node (welded nodes share one)
   int equation_nodes = 0;
