@@ -22,7 +22,13 @@ class Assembler {
   Assembler(const Topology& topo, const RodState& state, const StepTrial& trial)
       : topo_(topo), state_(state), trial_(trial) {}
 
-  void assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent) const;
+  /// How assemble() takes the ExternalContribution `extra` (the linear shortcut keeps E alone in
+  /// sp.shortcut.extra, LinearShortcut): evaluated into `a`; evaluated into sp.shortcut.extra and
+  /// added from there (one evaluation for both); or added from sp.shortcut.extra, which holds E at
+  /// this very state and iteration (the shortcut's last step). The last two without a tangent.
+  enum class Extra { evaluate, evaluate_alone, reuse_alone };
+  void assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent,
+                Extra how = Extra::evaluate) const;
   /// The linear shortcut of an all-linear space (LinearShortcut): `form` its element Newton
   /// matrix A for the current step size; `factorised` sets D = F - A after a factorisation of F;
   /// `start` it at a full assembly (E there); `shortcut` R after the solve `delta` into the
@@ -58,6 +64,8 @@ class Assembler {
 
  private:
   void clear(const SolveSpace& sp, Assembly& a, bool with_tangent) const;
+  /// E alone (`e`, an assemble_extra without tangent) into `a` on the space's nodes.
+  void add_extra_alone(const SolveSpace& sp, const Assembly& e, Assembly& a) const;
   void assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const;
   void add_elements(const SolveSpace& sp, Assembly& a) const;
   void add_loads(const SolveSpace& sp, Assembly& a) const;

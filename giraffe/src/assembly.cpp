@@ -520,7 +520,7 @@ void Assembler::assemble_rigid(SolveSpace& sp, Assembly& a, const ExternalContri
 }
 
 void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
-                         bool with_tangent) const {
+                         bool with_tangent, Extra how) const {
   clear(sp, a, with_tangent);
   add_elements(sp, a);
   // the internal (and Rayleigh) part of R, for the references
@@ -532,12 +532,28 @@ void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution
   add_loads(sp, a);
   add_gravity(sp, a);
   add_rod_contact(sp, a);
-  if (extra != nullptr) {
+  if (extra != nullptr && how == Extra::evaluate) {
     const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
     Sink sink(topo_, trial_, sp, a);
     extra->assemble(s, sink);
+  } else if (extra != nullptr) {
+    if (how == Extra::evaluate_alone) assemble_extra(sp, sp.shortcut.extra, extra, iteration);
+    add_extra_alone(sp, sp.shortcut.extra, a);
   }
   set_references(sp, a, std::sqrt(internal_force), std::sqrt(internal_moment));
+}
+
+void Assembler::add_extra_alone(const SolveSpace& sp, const Assembly& e, Assembly& a) const {
+  for (int en : sp.equation_nodes) {
+    a.residual.segment<6>(6 * en) += e.residual.segment<6>(6 * en);
+    a.extra_force.segment<6>(6 * en) += e.extra_force.segment<6>(6 * en);
+  }
+  for (int i : sp.nodes) {
+    const std::size_t n = static_cast<std::size_t>(i);
+    a.node_extra_energy[n] += e.node_extra_energy[n];
+    a.node_extra_power[n] += e.node_extra_power[n];
+  }
+  a.extra_blocks.insert(a.extra_blocks.end(), e.extra_blocks.begin(), e.extra_blocks.end());
 }
 
 }  // namespace giraffe

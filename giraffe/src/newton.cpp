@@ -143,12 +143,12 @@ bool NewtonSolver::shortcut_applies(const SolveSpace& sp, const ConvergenceCheck
 }
 
 bool NewtonSolver::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
-                            const VectorXd* shortcut_delta) const {
+                            const VectorXd* shortcut_delta, Assembler::Extra how) const {
   if (shortcut_delta != nullptr && reuse) {
     assembler_.linear_shortcut(sp, a, extra, iteration, *shortcut_delta);
     if (extra_block_key(a.extra_blocks) == sp.factor_key) return true;
   }
-  assembler_.assemble(sp, a, extra, iteration, !reuse);
+  assembler_.assemble(sp, a, extra, iteration, !reuse, reuse ? how : Assembler::Extra::evaluate);
   // a reused factorisation must have the same pattern (same extra blocks)
   if (reuse && extra_block_key(a.extra_blocks) != sp.factor_key) {
     assembler_.assemble(sp, a, extra, iteration, true);
@@ -261,8 +261,11 @@ NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* ext
     const bool may_reuse = !fresh_needed && sp.factor_valid && std::abs(sp.factor_a1 - a1) <= kSameStepSize * std::abs(a1);
     // the shortcut continues from the last iteration's solve (D is that of its factorisation)
     const bool cheap = shortcut && it > 0;
-    const bool reuse = assemble(sp, a, extra, it, may_reuse, cheap ? &delta : nullptr);
-    if (shortcut && !(cheap && reuse)) assembler_.start_linear_shortcut(sp, extra, it);
+    // a shortcut space keeps E alone (LinearShortcut::extra) from the same evaluation where it
+    // reuses the factorisation, else from one of its own
+    const Assembler::Extra how = shortcut && !cheap ? Assembler::Extra::evaluate_alone : Assembler::Extra::evaluate;
+    const bool reuse = assemble(sp, a, extra, it, may_reuse, cheap ? &delta : nullptr, how);
+    if (shortcut && !reuse) assembler_.start_linear_shortcut(sp, extra, it);
     st.assembly_seconds += seconds_since(t0);
     right_hand_side(sp, a, rhs, rf2, rm2);
     if (!check.measure_residual(a, rf2, rm2, st)) {
@@ -271,9 +274,10 @@ NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* ext
     }
     bool ok = check.passes(st);
     if (ok && cheap && reuse) {
-      // the shortcut's state is accepted on a full assembly (reactions, ledger, references)
+      // the shortcut's state is accepted on a full assembly (reactions, ledger, references), with
+      // E as the shortcut just evaluated it there
       const auto t1 = Clock::now();
-      assemble(sp, a, extra, it, true);
+      assemble(sp, a, extra, it, true, nullptr, Assembler::Extra::reuse_alone);
       st.assembly_seconds += seconds_since(t1);
       right_hand_side(sp, a, rhs, rf2, rm2);
       ok = check.measure_residual(a, rf2, rm2, st) && check.passes(st);

@@ -59,9 +59,9 @@ class NewtonSolver {
   RunningReferences space_references(const SolveSpace& sp) const;
   /// Assembles R (and K unless the factorisation is reused); returns whether it is. `shortcut`:
   /// R by the linear shortcut after the solve *shortcut_delta where the factorisation is reused
-  /// (LinearShortcut).
+  /// (LinearShortcut); `how`: the contribution's evaluation where no tangent is formed.
   bool assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
-                const VectorXd* shortcut_delta = nullptr) const;
+                const VectorXd* shortcut_delta = nullptr, Assembler::Extra how = Assembler::Extra::evaluate) const;
   /// Whether the space may take the linear shortcut (LinearShortcut's conditions, dynamics).
   bool shortcut_applies(const SolveSpace& sp, const ConvergenceCheck& check, bool modified) const;
   /// -R on the free equations into rhs; squared force and moment parts.
