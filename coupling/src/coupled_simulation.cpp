@@ -292,7 +292,10 @@ void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
     }
     margin = half_travel_ + node_travel + kRestMargin * node_radius_max_;
     const ScopedSeconds timer(stats_.broad_phase_seconds);
-    broad_.bin(x_mid_, grain_radius_max_ + node_radius_max_ + margin);
+    Eigen::AlignedBox3d nodes;  // where the groups' nodes ask from (solve_group)
+    for (const Group& g : groups_)
+      for (int n = 0; n < g.model->node_count(); ++n) nodes.extend(g.model->position(n));
+    broad_.bin(x_mid_, grain_radius_max_ + node_radius_max_ + margin, nodes);
   }
   for (Group& g : groups_) solve_group(g, t0, t1, with_grains, margin);
 }

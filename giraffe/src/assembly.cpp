@@ -42,7 +42,8 @@ void add_block(const Topology& topo, const SolveSpace& sp, Assembly& a, int row_
                const Matrix3d& k) {
   if (sp.rigid) return;  // a space of rigid parts has no tangent (and no pattern)
   const int rn = topo.dof_node[static_cast<std::size_t>(row_node)], cn = topo.dof_node[static_cast<std::size_t>(col_node)];
-  if (!sp.element_pattern.has_block(rn, cn)) {
+  // a node's own block is in the element pattern (every node is a node of an element)
+  if (rn != cn && !sp.element_pattern.has_block(rn, cn)) {
     a.extra_blocks.push_back({rn, cn, ki0, kj0, k});
     return;
   }
@@ -561,7 +562,18 @@ void Assembler::add_extra_alone(const SolveSpace& sp, const Assembly& e, Assembl
 namespace giraffe {
 
 void Assembler::assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const {
-  clear(sp, e, false);
+  // what a Sink writes, zeroed (clear on first use)
+  if (e.residual.size() != trial_.dq.size()) {
+    clear(sp, e, false);
+  } else {
+    for (int en : sp.equation_nodes) {
+      e.residual.segment<6>(6 * en).setZero();
+      e.extra_force.segment<6>(6 * en).setZero();
+    }
+    for (int i : sp.nodes) e.node_extra_energy[static_cast<std::size_t>(i)] = e.node_extra_power[static_cast<std::size_t>(i)] = 0.0;
+    e.with_tangent = false;
+    e.extra_blocks.clear();
+  }
   if (extra == nullptr) return;
   const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
   Sink sink(topo_, trial_, sp, e);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "psy/cell_grid.hpp"
 
@@ -21,21 +22,28 @@ struct CandidatePair {
 
 class GrainRodBroadPhase {
  public:
-  // Bins the grain centres; `reach` >= max grain radius + max node radius + margin [m].
-  void bin(std::span<const Eigen::Vector3d> grains, double reach);
+  // Bins the grain centres within `reach` of `nodes` (the box of the rod nodes that will ask:
+  // only those grains can be candidates, and the grid's cells, bounded in number by the grains
+  // binned, stay as small as `reach` around a screen or a lawn); `reach` >= max grain radius +
+  // max node radius + margin [m].
+  void bin(std::span<const Eigen::Vector3d> grains, double reach, const Eigen::AlignedBox3d& nodes);
 
   // Appends to `out` every (node, grain) whose centres are closer than r_node + r_grain + margin.
-  // `grains`/`grain_radius` must be the arrays given to bin(). Nodes in ascending order, grains
-  // ascending per node (deterministic).
+  // `grains`/`grain_radius` must be the arrays given to bin(); a node outside the binned box
+  // (grown by the reach less the margin) is checked against every grain. Nodes in ascending
+  // order, grains ascending per node (deterministic).
   void query(std::span<const Eigen::Vector3d> nodes, std::span<const double> node_radius,
              std::span<const Eigen::Vector3d> grains, std::span<const double> grain_radius,
              double margin, std::vector<CandidatePair>& out) const;
 
-  bool empty() const { return grid_.size() == 0; }
+  bool empty() const { return binned_.empty(); }
 
  private:
   psy::CellGrid grid_;
   double reach_ = 0.0;
+  Eigen::AlignedBox3d box_;            // the nodes' box given to bin()
+  std::vector<std::uint32_t> binned_;  // grain of each binned point (ascending)
+  std::vector<Eigen::Vector3d> binned_x_;
 };
 
 }  // namespace coupling
