@@ -25,22 +25,35 @@ void GrainRodBroadPhase::query(std::span<const Eigen::Vector3d> nodes,
                                std::span<const double> grain_radius, double margin,
                                std::vector<CandidatePair>& out) const {
   if (grains.empty()) return;
-  for (std::size_t a = 0; a < nodes.size(); ++a) {
-    const Eigen::Vector3d& x = nodes[a];
-    const std::size_t row = out.size();
-    const auto test = [&](std::uint32_t j) {
-      const double touch = node_radius[a] + grain_radius[j] + margin;
-      if ((grains[j] - x).squaredNorm() < touch * touch) out.push_back({static_cast<int>(a), j});
-    };
-    // every grain within reach_ - (reach_ - touch) of a node inside the box is binned
-    if (!box_.isEmpty() && box_.contains(x)) {
-      if (!binned_.empty()) grid_.for_each_candidate(x, [&](std::uint32_t k) { test(binned_[k]); });
-    } else {
-      for (std::size_t j = 0; j < grains.size(); ++j) test(static_cast<std::uint32_t>(j));
+  const std::size_t first = out.size();
+  const auto test = [&](std::size_t a, std::uint32_t j) {
+    const double touch = node_radius[a] + grain_radius[j] + margin;
+    if ((grains[j] - nodes[a]).squaredNorm() < touch * touch) out.push_back({static_cast<int>(a), j});
+  };
+  // every grain within reach_ of a node inside the box is binned; a node outside asks them all
+  const auto inside = [&](std::size_t a) { return !box_.isEmpty() && box_.contains(nodes[a]); };
+  if (nodes.size() > binned_.size()) {
+    // more nodes than binned grains (a screen under a few grains): the nodes binned, each binned
+    // grain asks for its nodes
+    node_grid_.build(nodes, reach_);
+    for (std::size_t k = 0; k < binned_.size(); ++k)
+      node_grid_.for_each_candidate(binned_x_[k], [&](std::uint32_t a) {
+        if (inside(a)) test(a, binned_[k]);
+      });
+    for (std::size_t a = 0; a < nodes.size(); ++a)
+      if (!inside(a))
+        for (std::size_t j = 0; j < grains.size(); ++j) test(a, static_cast<std::uint32_t>(j));
+  } else {
+    for (std::size_t a = 0; a < nodes.size(); ++a) {
+      if (inside(a)) {
+        if (!binned_.empty()) grid_.for_each_candidate(nodes[a], [&](std::uint32_t k) { test(a, binned_[k]); });
+      } else {
+        for (std::size_t j = 0; j < grains.size(); ++j) test(a, static_cast<std::uint32_t>(j));
+      }
     }
-    std::sort(out.begin() + static_cast<std::ptrdiff_t>(row), out.end(),
-              [](const CandidatePair& p, const CandidatePair& q) { return p.grain < q.grain; });
   }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+            [](const CandidatePair& p, const CandidatePair& q) { return p.node != q.node ? p.node < q.node : p.grain < q.grain; });
 }
 
 }  // namespace coupling

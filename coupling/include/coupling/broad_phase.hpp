@@ -44,6 +44,7 @@ class GrainRodBroadPhase {
   Eigen::AlignedBox3d box_;            // the nodes' box given to bin()
   std::vector<std::uint32_t> binned_;  // grain of each binned point (ascending)
   std::vector<Eigen::Vector3d> binned_x_;
+  mutable psy::CellGrid node_grid_;  // query's scratch: the asking nodes, where they outnumber the grains
 };
 
 }  // namespace coupling
