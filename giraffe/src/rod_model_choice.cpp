@@ -179,6 +179,16 @@ std::vector<std::string> choose_rod_models(ModelDef& def, const ExpectedContact&
   if (parts > 10)
     lines.push_back("rods.model \"auto\": " + std::to_string(parts) + " parts in all, " + std::to_string(linear) +
                     " linear and " + std::to_string(parts - linear) + " exact");
+  // how the linear rods are solved (newton.cpp, linear_solver.cpp, solve_space.hpp LinearShortcut)
+  int linear_rods = 0;
+  for (const RodDef& rod : def.rods) linear_rods += rod.model == RodModel::linear || rod.model == RodModel::automatic;
+  if (linear_rods > 0)
+    lines.push_back(std::to_string(linear_rods) +
+                    " linear rod(s): the Newmark matrix of a component of linear rods only is constant while dt is; "
+                    "with reuse_factorization its factorisation (CHOLMOD LDL' of the symmetric part, KLU where "
+                    "that fails) is kept across steps, and in dynamics without rod-rod contact or moment loads "
+                    "the contact iterations take the linear shortcut (a product with the contact part, no element "
+                    "pass); straight elements of one section and length share one K0 and M0");
   return lines;
 }
 
