@@ -9,7 +9,21 @@ namespace giraffe {
 
 namespace {
 
-double kinetic_energy(const Topology& topo, const RodState& state, const ElementRef& el) {
+double kinetic_energy(const Topology& topo, const RodState& state, std::size_t index) {
+  const ElementRef& el = topo.elements[index];
+  if (const LinearElement* lin = state.linear_of(topo, index)) {
+    // 1/2 [v; w]^T M0 [v; w] by M0's blocks (a linear element's mass points keep their
+    // reference frames: the exact element's sum below gives the same)
+    const std::size_t nn = el.nodes.size();
+    double e = 0.0;
+    for (std::size_t a = 0; a < nn; ++a)
+      for (std::size_t b = 0; b < nn; ++b) {
+        const std::size_t ia = static_cast<std::size_t>(el.nodes[a]), ib = static_cast<std::size_t>(el.nodes[b]);
+        e += lin->mass_translation[a * nn + b] * state.v[ia].dot(state.v[ib]) +
+             state.w[ia].dot(lin->mass_rotation[a * nn + b] * state.w[ib]);
+      }
+    return 0.5 * e;
+  }
   const SectionInertia& m = topo.inertia[static_cast<std::size_t>(el.rod)];
   return state.with_element(el, [&](const auto& e) {
     constexpr int kNodes = std::decay_t<decltype(e)>::kNodes;
@@ -42,11 +56,11 @@ void EnergyLedger::start(const Topology& topo, const RodState& state) {
 
 void EnergyLedger::update_kinetic(const Topology& topo, const RodState& state, const std::vector<int>& elements) {
   for (int e : elements)
-    element_kinetic[static_cast<std::size_t>(e)] = kinetic_energy(topo, state, topo.elements[static_cast<std::size_t>(e)]);
+    element_kinetic[static_cast<std::size_t>(e)] = kinetic_energy(topo, state, static_cast<std::size_t>(e));
 }
 
 void EnergyLedger::update_kinetic(const Topology& topo, const RodState& state) {
-  for (std::size_t e = 0; e < topo.elements.size(); ++e) element_kinetic[e] = kinetic_energy(topo, state, topo.elements[e]);
+  for (std::size_t e = 0; e < topo.elements.size(); ++e) element_kinetic[e] = kinetic_energy(topo, state, e);
 }
 
 void EnergyLedger::book(const Topology& topo, SolveSpace& sp, const Assembly& a, const VectorXd& dq, double h) {
