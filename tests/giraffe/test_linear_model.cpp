@@ -217,10 +217,11 @@ TEST_CASE("auto choice: linear under small loads, exact under a large impact or 
   ExpectedContact small;
   small.impact_force = 0.01;  // N: tip rotation ~ F L^2 / 2 EI = 4e-4 rad
   std::vector<std::string> lines = choose_rod_models(d, small);
-  REQUIRE(lines.size() == 1);
+  REQUIRE(lines.size() == 2);  // the choice, and how linear rods are solved
   INFO(lines[0]);
   CHECK(d.rods[0].model == RodModel::automatic);
   CHECK(lines[0].find("rod \"post\" linear (linear static estimate: largest rotation") != std::string::npos);
+  CHECK(lines[1].find("1 linear rod(s): the Newmark matrix") != std::string::npos);
   const LinearEstimate e = estimate_linear_response(d, small);
   CHECK(e.rotation == Approx(0.01 * kL * kL / (2.0 * kEI)).epsilon(0.02));  // gravity acts along the axis
   ExpectedContact hard = small;
@@ -228,6 +229,7 @@ TEST_CASE("auto choice: linear under small loads, exact under a large impact or 
   d.rods[0].linear_limit = 0.02;
   lines = choose_rod_models(d, hard);
   INFO(lines[0]);
+  CHECK(lines.size() == 1);  // no linear rod left
   CHECK(d.rods[0].model == RodModel::exact);
   CHECK(lines[0].find(">= linear_limit 0.02") != std::string::npos);
   ModelDef free_rod = nylon_rod(RodModel::automatic, 2);
