@@ -6,7 +6,9 @@ minus one grain radius (it has not passed through). Prints a table (every --ever
 the final value, optionally writes a PNG of the curve(s). Several result files (e.g. shaken and
 gravity-only) go on one plot.
 
-Usage: /usr/bin/python3 scripts/sieve_retained.py RESULT.h5 [RESULT2.h5 ...] [--png out.png]"""
+Usage: /usr/bin/python3 scripts/sieve_retained.py RESULT.h5 [RESULT2.h5 ...] [--png out.png]
+       [--label NAME ...] (one per result: the legend, default the paths)
+       [--csv out.csv] (the retained fraction of each result every --every seconds)"""
 import argparse
 
 import h5py
@@ -32,7 +34,11 @@ def main():
     ap.add_argument("results", nargs="+")
     ap.add_argument("--every", type=float, default=0.5)
     ap.add_argument("--png")
+    ap.add_argument("--label", action="append", default=[])
+    ap.add_argument("--csv")
     a = ap.parse_args()
+    if a.label and len(a.label) != len(a.results):
+        ap.error("give one --label per result file")
     curves = []
     for path in a.results:
         t, frac, n = retained(path)
@@ -45,13 +51,24 @@ def main():
                 print(f"{ti:8.3f} {100 * fi:8.2f}%")
                 next_t += a.every
         print(f"final: t = {t[-1]:.3f} s, retained {100 * frac[-1]:.2f} % of {n} grains")
+    labels = a.label or a.results
+    if a.csv:
+        with open(a.csv, "w") as out:
+            out.write("result,t_s,retained_percent\n")
+            for label, (path, t, frac) in zip(labels, curves):
+                next_t = 0.0
+                for ti, fi in zip(t, frac):
+                    if ti >= next_t - 1e-9:
+                        out.write(f"{label},{ti:.3f},{100 * fi:.2f}\n")
+                        next_t += a.every
+        print("wrote", a.csv)
     if a.png:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(7, 4))
-        for path, t, frac in curves:
-            ax.plot(t, 100 * frac, label=path)
+        for label, (path, t, frac) in zip(labels, curves):
+            ax.plot(t, 100 * frac, label=label)
         ax.set_xlabel("t [s]")
         ax.set_ylabel("retained on the screen [%]")
         ax.grid(True, lw=0.3)
