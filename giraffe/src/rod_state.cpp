@@ -20,7 +20,8 @@ bool RodState::motionless(const Topology& topo, const std::vector<char>& in_rod,
 void RodState::commit_node(std::size_t i, const Vector3d& d_u, const Vector3d& d_a, const StepTrial& trial,
                            const NewmarkCoefficients& nm) {
   x[i] += d_u;
-  triad[i] = retract(triad[i], d_a);
+  const Matrix3d q = rotation_matrix(d_a);
+  triad[i] = retract_by(triad[i], q);
   if (!trial.dynamic) return;
   // note §8: translations, then rotations transported by Q(Delta alpha)
   const Vector3d v_new = nm.a4 * d_u + trial.v_pred[i];
@@ -28,7 +29,6 @@ void RodState::commit_node(std::size_t i, const Vector3d& d_u, const Vector3d& d
   acc[i] = nm.c1 * nm.a1 * d_u + trial.a_pred[i];
   v[i] = v_new;
   acc_hat[i] = ah_new;
-  const Matrix3d q = rotation_matrix(d_a);
   const Vector3d wt = nm.a4 * d_a + trial.w_pred[i];
   const Vector3d wh = nm.a1 * d_a - nm.a2 * w[i] - nm.a3 * wdot_hat[i];
   const Vector3d wa = nm.c1 * nm.a1 * d_a + trial.wdot_pred[i];

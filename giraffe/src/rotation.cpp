@@ -24,8 +24,10 @@ Vector3d rotation_vector(const Matrix3d& q) {
   return theta * e;
 }
 
-Matrix3d retract(const Matrix3d& lambda, const Vector3d& dalpha) {
-  const Matrix3d l = rotation_matrix(dalpha) * lambda;
+Matrix3d retract(const Matrix3d& lambda, const Vector3d& dalpha) { return retract_by(lambda, rotation_matrix(dalpha)); }
+
+Matrix3d retract_by(const Matrix3d& lambda, const Matrix3d& q) {
+  const Matrix3d l = q * lambda;
   return 0.5 * l * (3.0 * Matrix3d::Identity() - l.transpose() * l);
 }
 

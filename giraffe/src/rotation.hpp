@@ -85,5 +85,7 @@ Vector3d rotation_vector(const Matrix3d& q);
 /// orthonormal to round-off over any number of steps. Used for the Gauss-point, mass-point and
 /// nodal triads alike.
 Matrix3d retract(const Matrix3d& lambda, const Vector3d& dalpha);
+/// The same with Q(Delta alpha) already formed.
+Matrix3d retract_by(const Matrix3d& lambda, const Matrix3d& q);
 
 }  // namespace giraffe
