@@ -4,11 +4,40 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 
 #include "parallel.hpp"
 
 namespace psy {
 
+namespace {
+
+// f(t, nt) on `threads` threads, or f(0, 1) without a parallel region (see parallel.hpp).
+template <class F>
+void on_threads(int threads, F&& f) {
+  if (threads == 1) {
+    f(0, 1);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  f(omp_get_thread_num(), omp_get_num_threads());
+}
+
+// ++counter, atomically where several threads add to the same array.
+inline std::uint32_t fetch_increment(std::uint32_t& counter, bool shared) {
+  if (!shared) return counter++;
+  return std::atomic_ref<std::uint32_t>(counter).fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+// Three passes. (1) Every point against its half stencil: the later points of its own cell and
+// the 13 neighbouring cells that come after it in the grid's order (an unordered pair of
+// neighbouring cells is visited from exactly one side), read as 5 contiguous runs of the
+// points in cell order; each pair within reach is kept as (min id, max id). (2) A counting sort
+// of the kept pairs by first particle into the CSR rows. (3) Each row ascending, and the history
+// of every pair that was listed before (old and new rows are both ascending: one merge per
+// row). The list does not depend on the order the pairs were found in, hence not on threads.
 void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius, double skin,
                          double near_field_cutoff) {
   const std::size_t n = x.size();
@@ -16,6 +45,12 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
   for (double r : radius) r_max = std::max(r_max, r);
   const double reach = std::max(2.0 * r_max, near_field_cutoff) + skin;
   grid_.build(x, reach);
+  const std::span<const std::uint32_t> id = grid_.points_by_cell();
+  binned_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = id[k];
+    binned_[k] = {x[i].x(), x[i].y(), x[i].z(), radius[i]};
+  }
 
   // Keep the old list for the history carry-over.
   std::swap(old_j_, j_);
@@ -23,79 +58,104 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
   std::swap(old_history_, history_);
   const bool had_rows = old_row_.size() == n + 1;
 
-  row_.assign(n + 1, 0);
-  const std::array<int, 3> grid_dims = grid_.dims();
+  const std::array<int, 3> dims = grid_.dims();
+  const int nx = dims[0], ny = dims[1], nz = dims[2];
   const int threads = n > detail::min_parallel_items ? omp_get_max_threads() : 1;
-  thread_j_.resize(threads);
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  thread_pairs_.resize(threads);
+  thread_found_.assign(threads, 0);
+  thread_candidates_.assign(threads, 0);
+  on_threads(threads, [&](int t, int nt) {
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
-    // This thread's rows go to tj[0, len); tj keeps its length across builds as capacity.
-    std::vector<std::uint32_t>& tj = thread_j_[t];
-    std::size_t len = 0;
-    const int nx = grid_dims[0], ny = grid_dims[1], nz = grid_dims[2];
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t row_start = len;
-      const Vec3 xi = x[i];
-      const double ri = radius[i];
-      const std::array<int, 3> c = grid_.cell_of(xi);
-      for (int cz = std::max(c[2] - 1, 0); cz <= std::min(c[2] + 1, nz - 1); ++cz)
-        for (int cy = std::max(c[1] - 1, 0); cy <= std::min(c[1] + 1, ny - 1); ++cy) {
-          // The (up to) three cells of a row along x are contiguous in the grid's point list.
-          const std::span<const std::uint32_t> head =
-              grid_.cell_points(std::max(c[0] - 1, 0), cy, cz);
-          const std::span<const std::uint32_t> mid = grid_.cell_points(c[0], cy, cz);
-          const std::span<const std::uint32_t> last =
-              grid_.cell_points(std::min(c[0] + 1, nx - 1), cy, cz);
-          // Only partners j > i are listed, and each cell lists its points ascending: a row
-          // whose cells end at or below i holds none (with slots in spatial order, about half
-          // the rows: those below and behind i), and is skipped without a distance test.
-          std::uint32_t top = 0;
-          for (const std::span<const std::uint32_t> cell : {head, mid, last})
-            if (!cell.empty()) top = std::max(top, cell.back());
-          if (top <= i) continue;
-          const std::uint32_t* cand = head.data();
-          const std::size_t count = static_cast<std::size_t>(last.data() + last.size() - cand);
-          if (len + count > tj.size()) tj.resize(2 * (len + count));
-          // Branch-free: every candidate is written, kept when j > i and within reach.
-          std::uint32_t* out = tj.data();
-          for (std::size_t q = 0; q < count; ++q) {
-            const std::uint32_t j = cand[q];
-            const double cut = std::max(ri + radius[j], near_field_cutoff) + skin;
-            out[len] = j;
-            len += (j > i) & ((x[j] - xi).squaredNorm() < cut * cut);
+    // pairs found go to out[0, len); out keeps its length across builds as capacity
+    std::vector<std::uint64_t>& out = thread_pairs_[t];
+    std::size_t len = 0, candidates = 0;
+    // the first cell holding slot `begin`
+    std::size_t lo = 0, hi = static_cast<std::size_t>(nx) * ny * nz;
+    while (lo + 1 < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (grid_.slot_begin(mid) <= begin) lo = mid; else hi = mid;
+    }
+    const Binned* pts = binned_.data();
+    for (std::size_t c = lo; grid_.slot_begin(c) < end; ++c) {
+      const int cx = static_cast<int>(c % nx), cy = static_cast<int>(c / nx % ny),
+                cz = static_cast<int>(c / nx / ny);
+      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx - 1);
+      auto run_of = [&](int y, int z) {
+        return std::array<std::uint32_t, 2>{grid_.slot_begin(grid_.cell_index(x0, y, z)),
+                                            grid_.slot_begin(grid_.cell_index(x1, y, z) + 1)};
+      };
+      // Run 0 is the rest of this row of cells (its start depends on the point); then the
+      // row above in y and the three rows above in z.
+      std::array<std::array<std::uint32_t, 2>, 5> runs;
+      runs[0] = {0, grid_.slot_begin(grid_.cell_index(x1, cy, cz) + 1)};
+      int nruns = 1;
+      if (cy + 1 < ny) runs[nruns++] = run_of(cy + 1, cz);
+      if (cz + 1 < nz)
+        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y)
+          runs[nruns++] = run_of(y, cz + 1);
+      std::size_t stencil = 0;
+      for (int q = 1; q < nruns; ++q) stencil += runs[q][1] - runs[q][0];
+      const std::size_t a_end = std::min<std::size_t>(grid_.slot_begin(c + 1), end);
+      for (std::size_t a = std::max<std::size_t>(grid_.slot_begin(c), begin); a < a_end; ++a) {
+        runs[0][0] = static_cast<std::uint32_t>(a + 1);
+        const std::size_t count = stencil + (runs[0][1] - runs[0][0]);
+        candidates += count;
+        if (len + count > out.size()) out.resize(2 * (len + count));
+        std::uint64_t* o = out.data();
+        const Binned p = pts[a];
+        const std::uint64_t ia = id[a];
+        for (int q = 0; q < nruns; ++q)
+          for (std::uint32_t b = runs[q][0]; b < runs[q][1]; ++b) {
+            // Branch-free: every candidate is written, kept when within reach.
+            const double dx = pts[b].x - p.x, dy = pts[b].y - p.y, dz = pts[b].z - p.z;
+            const double cut = std::max(p.r + pts[b].r, near_field_cutoff) + skin;
+            const std::uint64_t ib = id[b];
+            o[len] = ia < ib ? ia << 32 | ib : ib << 32 | ia;
+            len += dx * dx + dy * dy + dz * dz < cut * cut;
           }
-        }
-      // Ascending within the row (rows are short: insertion sort).
-      std::uint32_t* row = tj.data() + row_start;
-      for (std::size_t a = 1; a < len - row_start; ++a)
-        for (std::size_t b = a; b > 0 && row[b - 1] > row[b]; --b) std::swap(row[b - 1], row[b]);
-      row_[i + 1] = static_cast<std::uint32_t>(len - row_start);
+      }
     }
-#pragma omp barrier
-#pragma omp single
-    {
-      for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
-      i_.resize(row_[n]);
-      j_.resize(row_[n]);
-      history_.resize(row_[n]);
-    }
-    // Each thread's rows into place, with the history of every pair that was listed before
-    // (old and new rows are both ascending: one merge per row).
-    const std::uint32_t first_pair = begin < end ? row_[begin] : 0;
-    for (std::size_t i = begin; i < end; ++i) {
+    thread_found_[t] = len;
+    thread_candidates_[t] = candidates;
+  });
+  candidates_ = 0;
+  for (std::size_t c : thread_candidates_) candidates_ += c;
+
+  row_.assign(n + 1, 0);
+  const bool shared = threads > 1;
+  on_threads(threads, [&](int t, int nt) {  // (2) row lengths
+    for (int b = t; b < threads; b += nt)
+      for (std::size_t q = 0; q < thread_found_[b]; ++q)
+        fetch_increment(row_[(thread_pairs_[b][q] >> 32) + 1], shared);
+  });
+  for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
+  i_.resize(row_[n]);
+  j_.resize(row_[n]);
+  history_.resize(row_[n]);
+  cursor_.assign(row_.begin(), row_.end() - 1);
+  on_threads(threads, [&](int t, int nt) {  // (2) pairs into their rows
+    for (int b = t; b < threads; b += nt)
+      for (std::size_t q = 0; q < thread_found_[b]; ++q) {
+        const std::uint64_t key = thread_pairs_[b][q];
+        j_[fetch_increment(cursor_[key >> 32], shared)] = static_cast<std::uint32_t>(key);
+      }
+  });
+  on_threads(threads, [&](int t, int nt) {  // (3)
+    for (std::size_t i = n * t / nt, end = n * (t + 1) / nt; i < end; ++i) {
+      std::uint32_t* row = j_.data() + row_[i];
+      const std::uint32_t len = row_[i + 1] - row_[i];
+      for (std::uint32_t a = 1; a < len; ++a)  // rows are short: insertion sort
+        for (std::uint32_t b = a; b > 0 && row[b - 1] > row[b]; --b) std::swap(row[b - 1], row[b]);
       std::uint32_t o = had_rows ? old_row_[i] : 0;
       const std::uint32_t o_end = had_rows ? old_row_[i + 1] : 0;
       for (std::uint32_t p = row_[i]; p < row_[i + 1]; ++p) {
-        const std::uint32_t j = tj[p - first_pair];
+        const std::uint32_t j = j_[p];
         i_[p] = static_cast<std::uint32_t>(i);
-        j_[p] = j;
         while (o < o_end && old_j_[o] < j) ++o;
         history_[p] = o < o_end && old_j_[o] == j ? old_history_[o] : Vec3::Zero();
       }
     }
-  }
+  });
 
   x_at_build_.assign(x.begin(), x.end());
   skin_ = skin;

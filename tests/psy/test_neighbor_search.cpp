@@ -1,5 +1,6 @@
 // Cell grid and Verlet list against brute force on random polydisperse packings.
 #include <catch2/catch.hpp>
+#include <omp.h>
 #include <random>
 #include <set>
 #include <utility>
@@ -52,6 +53,27 @@ TEST_CASE("Verlet list equals brute force on polydisperse clouds", "[psy][neighb
     }
   CHECK(found.size() == list.size());  // no duplicates
   CHECK(found == expected);
+}
+
+TEST_CASE("Verlet list is the same on 1, 2 and 3 threads", "[psy][neighbours]") {
+  const Cloud c = random_cloud(5000, 0.004, 0.03, 13);  // above the serial threshold
+  const int saved = omp_get_max_threads();
+  std::vector<NeighborList> lists(3);
+  for (int t = 1; t <= 3; ++t) {
+    omp_set_num_threads(t);
+    lists[t - 1].build(c.x, c.r, 0.003, 0.0);
+  }
+  omp_set_num_threads(saved);
+  REQUIRE(lists[0].size() > 5000);
+  for (int t = 1; t < 3; ++t) {
+    REQUIRE(lists[t].size() == lists[0].size());
+    CHECK(lists[t].candidates() == lists[0].candidates());
+    bool same = true;
+    for (std::size_t p = 0; p < lists[0].size(); ++p)
+      same = same && lists[t].first(p) == lists[0].first(p) &&
+             lists[t].second(p) == lists[0].second(p);
+    CHECK(same);
+  }
 }
 
 TEST_CASE("Verlet list rebuild criterion is half the skin", "[psy][neighbours]") {

@@ -39,9 +39,17 @@ class CellGrid {
 
   // Indices of the points binned in cell (cx, cy, cz), ascending.
   std::span<const std::uint32_t> cell_points(int cx, int cy, int cz) const {
-    const std::size_t c = (static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx;
+    const std::size_t c = cell_index(cx, cy, cz);
     return {sorted_.data() + cell_start_[c], sorted_.data() + cell_start_[c + 1]};
   }
+
+  // Every point index grouped by cell, the cells in index order (x fastest, then y, then z):
+  // cell c holds the slots [slot_begin(c), slot_begin(c + 1)) of points_by_cell().
+  std::span<const std::uint32_t> points_by_cell() const { return sorted_; }
+  std::size_t cell_index(int cx, int cy, int cz) const {
+    return (static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx;
+  }
+  std::uint32_t slot_begin(std::size_t c) const { return cell_start_[c]; }
 
   // Calls f(index) for every point in the 3x3x3 block of cells around x's cell.
   template <class F>

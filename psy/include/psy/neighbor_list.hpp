@@ -41,6 +41,8 @@ class NeighborList {
 
   std::size_t size() const { return j_.size(); }
   long builds() const { return builds_; }
+  // Distance tests of the last build: the points of its half stencil (see build).
+  std::size_t candidates() const { return candidates_; }
 
   // Pair p joins first(p) < second(p).
   std::uint32_t first(std::size_t p) const { return i_[p]; }
@@ -68,8 +70,14 @@ class NeighborList {
   std::vector<Vec3> x_at_build_;
   double skin_ = 0.0;
   long builds_ = 0;
+  std::size_t candidates_ = 0;
   // scratch reused across builds (no allocation once warm)
-  std::vector<std::vector<std::uint32_t>> thread_j_;
+  struct Binned {
+    double x, y, z, r;
+  };
+  std::vector<Binned> binned_;  // the points in the grid's cell order, with their radii
+  std::vector<std::vector<std::uint64_t>> thread_pairs_;  // (first << 32 | second) as found
+  std::vector<std::size_t> thread_found_, thread_candidates_;
   std::vector<std::uint32_t> old_j_, old_row_, cursor_;
   std::vector<Vec3> old_history_;
 };
