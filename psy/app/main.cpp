@@ -20,7 +20,8 @@ class GranularSimulation final : public Simulation {
   GranularSimulation(const SceneDef& scene, bool quiet) : world_(scene) {
     if (!quiet)
       std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason()
-                << "\npsy: " << world_.spatial_order_reason() << "\n";
+                << "\npsy: " << world_.spatial_order_reason() << "\npsy: " << world_.skin_reason()
+                << "\n";
     if (!quiet && world_.spin_free())
       std::cerr << "psy: no friction anywhere: no moment acts, the angular velocities stay as given and "
                    "their update is skipped\n";
@@ -30,6 +31,7 @@ class GranularSimulation final : public Simulation {
     world_.step();
     check_state();
   }
+  std::string cost_summary() const override { return world_.neighbor_summary(); }
   double time() const override { return world_.time(); }
   long steps() const override { return world_.steps(); }
   double dt() const override { return world_.dt(); }

@@ -1,5 +1,6 @@
 // Restart checkpoints of psy (world.hpp, neighbor_list.hpp): the state a step reads that the
 // definition does not give, written into and read back from a psy::StateArchive.
+#include <algorithm>
 #include <stdexcept>
 
 #include "psy/neighbor_list.hpp"
@@ -24,6 +25,7 @@ void NeighborList::save_state(psy::StateArchive& out, const std::string& prefix)
   out.put_all(prefix + "build_positions", x_at_build_);
   out.put(prefix + "skin", skin_);
   out.put_integer(prefix + "builds", builds_);
+  out.put_integer(prefix + "candidates", static_cast<std::int64_t>(candidates_));
 }
 
 void NeighborList::restore_state(const psy::StateArchive& in, const std::string& prefix,
@@ -41,6 +43,10 @@ void NeighborList::restore_state(const psy::StateArchive& in, const std::string&
     if (i_[p] >= particles || j_[p] >= particles) throw mismatch("a listed pair names no particle");
   skin_ = in.real(prefix + "skin");
   builds_ = static_cast<long>(in.integer(prefix + "builds"));
+  // absent from checkpoints written before the automatic skin: its first choice then
+  // counts no distance tests of the build
+  const bool counted = in.integers.count(prefix + "candidates") != 0;
+  candidates_ = counted ? static_cast<std::size_t>(in.integer(prefix + "candidates")) : 0;
 }
 
 void World::save_state(psy::StateArchive& out) const {
@@ -61,6 +67,8 @@ void World::save_state(psy::StateArchive& out) const {
   out.put_integer("external_loads", external_loads_ ? 1 : 0);
   out.put_integer("spin_free", spin_free_ ? 1 : 0);
   neighbors_.save_state(out, "neighbors/");
+  out.put_integer("neighbors/built_at_step", built_at_step_);
+  out.put_all("neighbors/skin_stats", std::vector<double>(skin_stats_.begin(), skin_stats_.end()));
   out.put_integers("pair_state", pair_active_);
   out.put_integers("wall/candidate_row", wall_candidate_row_);
   out.put_integers("wall/candidates", wall_candidates_);
@@ -98,6 +106,20 @@ void World::restore_state(const psy::StateArchive& in) {
   external_loads_ = in.integer("external_loads") != 0;
   spin_free_ = in.integer("spin_free") != 0;
   neighbors_.restore_state(in, "neighbors/", p.size());
+  if (neighbors_.builds() > 0) skin_ = neighbors_.skin();  // the automatic one may differ from the first
+  steps_ = static_cast<long>(in.integer("steps"));
+  // Absent from checkpoints written before the automatic skin: the list's life then counts
+  // from the restart, and the skin statistics start from the list's skin.
+  built_at_step_ = in.integers.count("neighbors/built_at_step") != 0
+                       ? static_cast<long>(in.integer("neighbors/built_at_step"))
+                       : steps_;
+  if (in.reals.count("neighbors/skin_stats") != 0) {
+    std::vector<double> stats;
+    in.get_all("neighbors/skin_stats", stats, static_cast<long>(skin_stats_.size()));
+    std::copy(stats.begin(), stats.end(), skin_stats_.begin());
+  } else {
+    skin_stats_ = {1.0, skin_, skin_, skin_};
+  }
   pair_blocks_->clear();
   in.get_integers("pair_state", pair_active_, static_cast<long>(neighbors_.size()));
   in.get_integers("wall/candidate_row", wall_candidate_row_, n + 1);

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -13,6 +14,8 @@
 #include "contact_batch.hpp"
 #include "pair_blocks.hpp"
 #include "parallel.hpp"
+#include "psy/step_limits.hpp"
+#include "skin_choice.hpp"
 
 namespace psy {
 
@@ -42,11 +45,14 @@ World::World(ResolvedScene scene)
     particles_.add(p.position, p.velocity, p.angular_velocity, p.radius,
                    def_.materials.at(p.material).density, p.material);
     r_sum += p.radius;
+    r_max_ = std::max(r_max_, p.radius);
   }
   const std::size_t n = particles_.size();
+  r_mean_ = n > 0 ? r_sum / static_cast<double>(n) : 0.0;
   choose_spatial_order();
-  skin_ = def_.neighbor_skin > 0.0 ? def_.neighbor_skin
-                                   : (n > 0 ? 0.2 * r_sum / static_cast<double>(n) : 0.0);
+  // Automatic: the first list is built with the smallest skin, whose counts then choose it.
+  auto_skin_ = !(def_.neighbor_skin > 0.0) && n > 0;
+  skin_ = auto_skin_ ? detail::skin_min_radii * r_mean_ : def_.neighbor_skin;
   near_field_cutoff_ = def_.grain_grain.near_field.cutoff;
   walls_ = expand_walls(def_.walls);
   if (walls_.size() > 65535) throw std::invalid_argument("psy::World: more than 65535 wall planes");
@@ -81,6 +87,25 @@ World::World(ResolvedScene scene)
   wall_power_.assign(n, 0.0);
 
   run_stage(Stage::neighbours);
+  if (auto_skin_) {
+    const double first = skin_;
+    skin_ = next_skin();
+    if (skin_ != first) rebuild_lists();
+    skin_stats_ = {1.0, skin_, skin_, skin_};
+    skin_reason_ = format_text(
+        "Verlet skin automatic (no /neighbor/skin): %.3g mm = %.2f r_mean now, re-chosen at "
+        "every rebuild within %.2g-%.2g r_mean (%.3g-%.3g mm) as the minimiser of the modelled "
+        "pair tests plus rebuilds per step (psy/src/skin_choice.hpp) from the list's counts "
+        "(%zu pairs listed now) and the fastest grain's displacement per step (%.3g mm now)",
+        1e3 * skin_, skin_ / r_mean_, detail::skin_min_radii, detail::skin_max_radii,
+        1e3 * detail::skin_min_radii * r_mean_, 1e3 * detail::skin_max_radii * r_mean_,
+        neighbors_.size(), 1e3 * std::sqrt(max_velocity2()) * dt_);
+  } else {
+    skin_stats_ = {1.0, skin_, skin_, skin_};
+    skin_reason_ = n > 0 ? format_text("Verlet skin %.3g mm (%.2f r_mean) given in the case "
+                                       "(/neighbor/skin)", 1e3 * skin_, skin_ / r_mean_)
+                         : "no particles: no Verlet list";
+  }
   run_stage(Stage::body_loads);
   run_stage(Stage::pair_forces);
   run_stage(Stage::wall_loads);
@@ -242,17 +267,13 @@ void World::run_stage(Stage s) {
       break;
     case Stage::neighbours:
       if (neighbors_.needs_rebuild(max_displacement2_, n)) {
+        if (auto_skin_ && neighbors_.builds() > 0) {
+          skin_ = next_skin();
+          skin_stats_[0] += 1.0, skin_stats_[1] += skin_;
+          skin_stats_[2] = std::min(skin_stats_[2], skin_), skin_stats_[3] = std::max(skin_stats_[3], skin_);
+        }
         if (spatial_order_due()) apply_spatial_order();
-        neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
-        pair_blocks_->clear();
-        // A carried-over history marks a pair that touched last step: it must be cleared
-        // if the pair has separated since.
-        pair_active_.resize(neighbors_.size());
-        for (std::size_t k = 0; k < neighbors_.size(); ++k)
-          pair_active_[k] = neighbors_.history()[k].isZero(0.0)
-                              ? 0
-                              : detail::pair_touching | detail::pair_interacting;
-        build_wall_candidates();
+        rebuild_lists();
       }
       break;
     case Stage::body_loads: compute_body_loads(); break;
@@ -270,6 +291,57 @@ void World::run_stage(Stage s) {
       break;
   }
   stage_seconds_[static_cast<int>(s)] += omp_get_wtime() - t0;
+}
+
+void World::rebuild_lists() {
+  neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
+  built_at_step_ = steps_;
+  pair_blocks_->clear();
+  // A carried-over history marks a pair that touched last step: it must be cleared
+  // if the pair has separated since.
+  pair_active_.resize(neighbors_.size());
+  for (std::size_t k = 0; k < neighbors_.size(); ++k)
+    pair_active_[k] = neighbors_.history()[k].isZero(0.0)
+                          ? 0
+                          : detail::pair_touching | detail::pair_interacting;
+  build_wall_candidates();
+}
+
+double World::max_velocity2() const {
+  const Vec3* v = particles_.velocity.data();
+  return detail::parallel_ranges_max(0, particles_.size(), [&](std::size_t b, std::size_t e) {
+    double m = 0.0;
+    for (std::size_t i = b; i < e; ++i) m = std::max(m, v[i].squaredNorm());
+    return m;
+  });
+}
+
+double World::next_skin() const {
+  detail::SkinCounts c;
+  c.grains = particles_.size();
+  c.planes = walls_.size();
+  c.r_mean = r_mean_, c.r_max = r_max_, c.near_field_cutoff = near_field_cutoff_;
+  c.skin = neighbors_.skin();
+  c.pairs = neighbors_.size();
+  c.candidates = neighbors_.candidates();
+  // over the list's life (its largest displacement, reached now) and at the current velocities
+  const long life = steps_ - built_at_step_;
+  const double lived = life > 0 ? std::sqrt(max_displacement2_) / static_cast<double>(life) : 0.0;
+  c.displacement = std::max(lived, std::sqrt(max_velocity2()) * dt_);
+  return detail::choose_skin(c);
+}
+
+std::string World::neighbor_summary() const {
+  const long builds = neighbors_.builds();
+  std::string line = format_text("neighbour list: %ld builds in %ld steps (one per %.3g steps)",
+                                 builds, steps_, builds > 0 ? static_cast<double>(steps_) / builds : 0.0);
+  if (auto_skin_)
+    line += format_text(", automatic skin %.3g-%.3g mm (%.2f-%.2f r_mean), mean %.3g mm over %.0f choices",
+                        1e3 * skin_stats_[2], 1e3 * skin_stats_[3], skin_stats_[2] / r_mean_,
+                        skin_stats_[3] / r_mean_, 1e3 * skin_stats_[1] / skin_stats_[0], skin_stats_[0]);
+  else
+    line += format_text(", skin %.3g mm", 1e3 * skin_);
+  return line;
 }
 
 void World::compute_body_loads() {

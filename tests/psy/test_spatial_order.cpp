@@ -38,6 +38,7 @@ SceneDef settling_bed(SpatialOrder order) {
     law->tangential = TangentialLaw::stick_slip;
   }
   def.spatial_order = order;
+  def.neighbor_skin = 0.0004;  // 0.2 r_mean: rebuilt often enough to sort several times
   return def;
 }
 

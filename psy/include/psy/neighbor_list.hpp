@@ -40,6 +40,7 @@ class NeighborList {
   std::span<const Vec3> build_positions() const { return x_at_build_; }
 
   std::size_t size() const { return j_.size(); }
+  double skin() const { return skin_; }  // of the last build [m]
   long builds() const { return builds_; }
   // Distance tests of the last build: the points of its half stencil (see build).
   std::size_t candidates() const { return candidates_; }

@@ -100,7 +100,7 @@ struct SceneDef {
   std::vector<WallDef> walls;
   double dt = 0.0;                    // time step [s]; 0 -> derive from Eq. (37)
   double impact_velocity = 0.0;       // v_rel of Eq. (37) for dt "auto" [m/s]; 0 -> estimated
-  double neighbor_skin = 0.0;         // Verlet skin [m]; 0 -> 0.2 times the mean radius
+  double neighbor_skin = 0.0;         // Verlet skin [m]; 0 -> automatic (World::skin_reason)
   // Integrate ParticleStore::orientation (~7 % of a settling run when on; no law, output or
   // coupling reads it: spheres' loads do not depend on their orientation).
   bool track_orientation = false;

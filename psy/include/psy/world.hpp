@@ -88,6 +88,11 @@ class World {
   // The line saying whether and why the grains are kept along a space-filling curve, and
   // whether the pair loop prefetches their data.
   const std::string& spatial_order_reason() const { return spatial_order_reason_; }
+  // The line saying which Verlet skin the neighbour list uses and why: the case's, or the
+  // automatic one (psy/src/skin_choice.hpp), re-chosen at every rebuild.
+  const std::string& skin_reason() const { return skin_reason_; }
+  // One line on the neighbour list so far: its builds, one per how many steps, and the skins.
+  std::string neighbor_summary() const;
   // The definition as run: generated particles are in its particle list, and dt is set.
   const SceneDef& definition() const { return def_; }
   // The line saying how dt was chosen (Eq. 37 pair and v_rel, or "given in the case").
@@ -143,6 +148,12 @@ class World {
   // Puts the slots in the order `ids` of a checkpoint (empty: id order), static data included.
   void restore_slot_order(const std::vector<std::uint32_t>& ids);
   void run_stage(Stage s);
+  // The Verlet list and the wall candidates around the current positions, with skin_.
+  void rebuild_lists();
+  // The automatic skin for the next build, from the current list's counts and the largest
+  // displacement per step: over the list's life and at the current velocities.
+  double next_skin() const;
+  double max_velocity2() const;  // max |v|^2 over the grains [m^2/s^2]
   void finish_stages();  // neighbours to closing_kick, then the clock
   void compute_body_loads();
   void compute_pair_forces();
@@ -222,6 +233,12 @@ class World {
   std::vector<PairMaterial> wall_materials_;   // [w * M + a]
   std::array<double, step_stages.size()> stage_seconds_{};
   double skin_ = 0.0;
+  bool auto_skin_ = false;       // no skin in the case: next_skin() at every rebuild
+  std::string skin_reason_;
+  long built_at_step_ = 0;       // steps() at the list's build
+  double r_mean_ = 0.0, r_max_ = 0.0;  // [m]
+  // The skins of the builds so far: count, sum, smallest and largest [m].
+  std::array<double, 4> skin_stats_{};
   double near_field_cutoff_ = 0.0;
   std::string dt_reason_;
   ImpactSpeed impact_;
