@@ -3,7 +3,8 @@
 // file, run for NSTEPS steps. Prints one line: N, steps, wall seconds of the stepping loop,
 // particle-steps/s, listed pairs and contacts at the end, the centre of mass height, the kinetic
 // energy, and the time per stage.
-// Usage: bench_dem_driver LATTICE.txt LX LY NSTEPS   (env SPATIAL_ORDER: on, off, automatic)
+// Usage: bench_dem_driver LATTICE.txt LX LY NSTEPS   (env SPATIAL_ORDER: on, off, automatic;
+//        NEIGHBOR_SKIN: auto or a skin in m, default the deck's 0.002)
 #include <omp.h>
 
 #include <cstdio>
@@ -36,7 +37,9 @@ int main(int argc, char** argv) {
   }
   def.gravity = psy::Vec3(0, 0, -9.81);
   def.dt = 5e-5;
-  def.neighbor_skin = 0.002;
+  def.neighbor_skin = 0.002;  // the deck's (and LIGGGHTS') skin; NEIGHBOR_SKIN=auto: psy's own
+  if (const char* skin = std::getenv("NEIGHBOR_SKIN"))
+    def.neighbor_skin = std::string(skin) == "auto" ? 0.0 : std::atof(skin);
   for (psy::ContactLawDef* law : {&def.grain_grain, &def.grain_wall}) {
     law->damping_ratio = psy::damping_ratio_for_restitution(0.5);
     law->friction = 0.3;
@@ -56,7 +59,7 @@ int main(int argc, char** argv) {
                         : std::string(order) == "off" ? psy::SpatialOrder::off
                                                       : psy::SpatialOrder::automatic;
   psy::World world(def);
-  std::printf("psy %s\n", world.spatial_order_reason().c_str());
+  std::printf("psy %s\npsy %s\n", world.spatial_order_reason().c_str(), world.skin_reason().c_str());
   const double t0 = omp_get_wtime();
   for (long s = 0; s < nsteps; ++s) world.step();
   const double wall = omp_get_wtime() - t0;
@@ -74,6 +77,6 @@ int main(int argc, char** argv) {
   std::printf("psy stages:");
   for (psy::Stage s : psy::step_stages)
     std::printf(" %s=%.3f", psy::stage_name(s), world.stage_seconds(s));
-  std::printf("\n");
+  std::printf("\npsy %s\n", world.neighbor_summary().c_str());
   return 0;
 }

@@ -14,7 +14,9 @@
 #        the floor, so they have fewer contacts per grain; the line under each row says how
 #        many), REPEAT (default 3), BUILD_DIR (default build-psy), LIGGGHTS (default liggghts),
 #        THREADS (default 1), CSV (also write the table to this file), SPATIAL_ORDER (on, off:
-#        psy's grain order in memory; default automatic, see psy/src/reorder.cpp).
+#        psy's grain order in memory; default automatic, see psy/src/reorder.cpp),
+#        NEIGHBOR_SKIN (auto: psy's automatic Verlet skin, or a skin in m; default the deck's
+#        2 mm, LIGGGHTS' skin).
 # With THREADS > 1 the CPU time is that of all threads or ranks together (busy waits included):
 # its rate is per core-second; the wall-time rate is what a user waits, on a loaded machine
 # mostly a measure of the other jobs.
