@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <type_traits>
 
 #include "parallel.hpp"
 
@@ -41,16 +42,22 @@ inline std::uint32_t fetch_increment(std::uint32_t& counter, bool shared) {
 void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius, double skin,
                          double near_field_cutoff) {
   const std::size_t n = x.size();
-  double r_max = 0.0;
-  for (double r : radius) r_max = std::max(r_max, r);
+  double r_max = 0.0, r_min = n > 0 ? radius[0] : 0.0;
+  for (double r : radius) r_max = std::max(r_max, r), r_min = std::min(r_min, r);
   const double reach = std::max(2.0 * r_max, near_field_cutoff) + skin;
   grid_.build(x, reach);
+  // One radius (r + r is 2 r exactly): every pair has the cut-off `reach`, no radii are read.
+  const bool uniform = r_min == r_max;
+  // The points and radii in cell order. The positions go where the build positions are kept:
+  // those of the last build are not needed again, and this build's are copied there at the end
+  // (at 1M grains the separate copy made psy's peak memory per grain exceed LIGGGHTS').
   const std::span<const std::uint32_t> id = grid_.points_by_cell();
-  binned_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t i = id[k];
-    binned_[k] = {x[i].x(), x[i].y(), x[i].z(), radius[i]};
-  }
+  std::vector<Vec3>& binned_x = x_at_build_;
+  binned_x.resize(n);
+  binned_r_.resize(uniform ? 0 : n);
+  for (std::size_t k = 0; k < n; ++k) binned_x[k] = x[id[k]];
+  if (!uniform)
+    for (std::size_t k = 0; k < n; ++k) binned_r_[k] = radius[id[k]];
 
   // Keep the old list for the history carry-over.
   std::swap(old_j_, j_);
@@ -75,7 +82,8 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
       const std::size_t mid = (lo + hi) / 2;
       if (grid_.slot_begin(mid) <= begin) lo = mid; else hi = mid;
     }
-    const Binned* pts = binned_.data();
+    const Vec3* px = binned_x.data();
+    const double* pr = binned_r_.data();
     for (std::size_t c = lo; grid_.slot_begin(c) < end; ++c) {
       const int cx = static_cast<int>(c % nx), cy = static_cast<int>(c / nx % ny),
                 cz = static_cast<int>(c / nx / ny);
@@ -100,19 +108,24 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
         runs[0][0] = static_cast<std::uint32_t>(a + 1);
         const std::size_t count = stencil + (runs[0][1] - runs[0][0]);
         candidates += count;
-        if (len + count > out.size()) out.resize(2 * (len + count));
+        if (len + count > out.size()) out.resize((len + count) * 5 / 4);  // kept across builds
         std::uint64_t* o = out.data();
-        const Binned p = pts[a];
+        const double ax = px[a].x(), ay = px[a].y(), az = px[a].z();
         const std::uint64_t ia = id[a];
-        for (int q = 0; q < nruns; ++q)
-          for (std::uint32_t b = runs[q][0]; b < runs[q][1]; ++b) {
-            // Branch-free: every candidate is written, kept when within reach.
-            const double dx = pts[b].x - p.x, dy = pts[b].y - p.y, dz = pts[b].z - p.z;
-            const double cut = std::max(p.r + pts[b].r, near_field_cutoff) + skin;
-            const std::uint64_t ib = id[b];
-            o[len] = ia < ib ? ia << 32 | ib : ib << 32 | ia;
-            len += dx * dx + dy * dy + dz * dz < cut * cut;
-          }
+        // Branch-free: every candidate is written, kept when within reach.
+        auto scan = [&](auto one_radius) {
+          const double ar = one_radius ? r_max : pr[a];
+          for (int q = 0; q < nruns; ++q)
+            for (std::uint32_t b = runs[q][0]; b < runs[q][1]; ++b) {
+              const double dx = px[b].x() - ax, dy = px[b].y() - ay, dz = px[b].z() - az;
+              const double cut =
+                  one_radius ? reach : std::max(ar + pr[b], near_field_cutoff) + skin;
+              const std::uint64_t ib = id[b];
+              o[len] = ia < ib ? ia << 32 | ib : ib << 32 | ia;
+              len += dx * dx + dy * dy + dz * dz < cut * cut;
+            }
+        };
+        if (uniform) scan(std::true_type{}); else scan(std::false_type{});
       }
     }
     thread_found_[t] = len;

@@ -73,10 +73,7 @@ class NeighborList {
   long builds_ = 0;
   std::size_t candidates_ = 0;
   // scratch reused across builds (no allocation once warm)
-  struct Binned {
-    double x, y, z, r;
-  };
-  std::vector<Binned> binned_;  // the points in the grid's cell order, with their radii
+  std::vector<double> binned_r_;  // the radii in the grid's cell order (see build)
   std::vector<std::vector<std::uint64_t>> thread_pairs_;  // (first << 32 | second) as found
   std::vector<std::size_t> thread_found_, thread_candidates_;
   std::vector<std::uint32_t> old_j_, old_row_, cursor_;
