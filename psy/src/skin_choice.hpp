@@ -14,12 +14,13 @@
 // lists more than half again the pairs of contact), so the choice depends on counts and
 // displacements only: the same on every machine and for every thread count.
 //
-// The constants are the measured costs of psy's stages (this machine, serial, 10k settled
-// bed in stored and in random order, skins 0.5-5 mm; scratch/calibration in the commit that
-// added this file): a listed pair's test in the pair stage 5-6 ns; per build, a grain 55-60 ns
-// (grid, binning, its half stencil's loop set-up, row, positions kept), a grain-plane 3 ns
-// (wall candidates), a distance test 1.4-2 ns, a listed pair 14-20 ns (counting sort, row
-// order, history carried over, pair state).
+// The constants are measured costs of psy's stages on the project's machine (serial; the
+// bench's 10k bed settled, in stored and in random order, NeighborList::build timed over 40
+// builds and the pair stage over 400 steps at skins 0.5-5 mm, and the build's passes timed on
+// the falling lattice): a listed pair's test in the pair stage 5-6 ns; per build, a grain
+// 55-60 ns (grid, binning, its half stencil's loop set-up, row, positions kept), a grain-plane
+// 3 ns (wall candidates), a distance test 1.4-2 ns, a listed pair 14-20 ns (counting sort, row
+// order, history carried over, pair state). Only their ratios matter.
 #include <cstddef>
 #include <string>
 

@@ -4,7 +4,8 @@
 //   opening_kick   v += dt/2 f/m, omega += dt/2 m/j (loads of the previous step)
 //   drift          x += dt v (and the largest displacement since the Verlet list's build);
 //                  orientation composed with the increment dt omega if tracked
-//   neighbours     rebuild the Verlet list if a particle moved more than skin/2
+//   neighbours     rebuild the Verlet list if a particle moved more than skin/2 (the
+//                  automatic skin is re-chosen first, see skin_reason)
 //   body_loads     f = m g + f_str, m = m_str (Eq. 2-3)
 //   pair_forces    per pair: near field (Eq. 5), Hertz normal (Eq. 7-11), friction (13-16 or
 //                  stick-slip), added to both particles in ascending pair order (several
