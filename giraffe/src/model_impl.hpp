@@ -53,8 +53,13 @@ struct Model::Impl {
   void predict(SolveSpace& s, double h);
   /// Starts Newton from the Taylor prediction where Predictor asks for it (after form_rayleigh:
   /// C is formed at the committed state).
-  void extrapolate(const SolveSpace& s, double h);
+  /// Returns whether it did.
+  bool extrapolate(const SolveSpace& s, double h);
   void set_prescribed(const SolveSpace& s, double t_old, double t_new);
+  /// Predictor::automatic where the Taylor start is not taken: the free translations start at
+  /// the translation that every prescribed translation of the space shares, per axis (after
+  /// set_prescribed).
+  void translate_with_supports(const SolveSpace& s);
   void commit(SolveSpace& s, const Assembly& a, double h);
   void compute_reactions(const SolveSpace& s, const Assembly& a);
   // rigid_step.cpp: the prescribed state of the space's rigid parts at t (trial buffers, dq) and

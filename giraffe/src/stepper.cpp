@@ -169,11 +169,11 @@ void Model::Impl::predict(SolveSpace& sp, double h) {
   }
 }
 
-void Model::Impl::extrapolate(const SolveSpace& sp, double h) {
+bool Model::Impl::extrapolate(const SolveSpace& sp, double h) {
   const Predictor predictor = topo.def.solver.predictor;
   if (!(predictor == Predictor::extrapolated ||
         (predictor == Predictor::automatic && h < kExtrapolationTransits * topo.axial_transit_time)))
-    return;
+    return false;
   // start Newton from the Taylor prediction u + h v + h^2/2 a (rotations likewise; see Predictor
   // for when it pays)
   for (int g : sp.nodes) {
@@ -186,6 +186,36 @@ void Model::Impl::extrapolate(const SolveSpace& sp, double h) {
         trial.dq[6 * en + 3 + k] = h * state.w[i][k] + 0.5 * h * h * state.wdot[i][k];
     }
   }
+  return true;
+}
+
+void Model::Impl::translate_with_supports(const SolveSpace& sp) {
+  // A shaken screen moves with its frame: started there, the step's rigid part (in K0's null
+  // space, exact for an exact rod too) costs no Newton iteration, and the grain-rod forces of
+  // the first iteration are those near the solution (shaken sieve sample 2 at t = 10 s: 2.98 ->
+  // 2.30 solves per step).
+  std::array<double, 3> common{};
+  std::array<int, 3> seen{};  // per axis: 0 no prescribed translation, 1 all alike, 2 they differ
+  for (int n : sp.equation_nodes)
+    for (int k = 0; k < 3; ++k) {
+      const int e = 6 * n + k;
+      if (topo.equation[static_cast<std::size_t>(e)] >= 0) continue;
+      const std::size_t a = static_cast<std::size_t>(k);
+      if (seen[a] == 0) {
+        common[a] = trial.dq[e];
+        seen[a] = 1;
+      } else if (trial.dq[e] != common[a]) {
+        seen[a] = 2;
+      }
+    }
+  for (std::size_t a = 0; a < 3; ++a)
+    if (seen[a] != 1) common[a] = 0.0;
+  if (common[0] == 0.0 && common[1] == 0.0 && common[2] == 0.0) return;
+  for (int n : sp.equation_nodes)
+    for (int k = 0; k < 3; ++k) {
+      const int e = 6 * n + k;
+      if (topo.equation[static_cast<std::size_t>(e)] >= 0) trial.dq[e] = common[static_cast<std::size_t>(k)];
+    }
 }
 
 bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, const ExternalContribution* extra,
@@ -202,8 +232,9 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
   if (sp.whole && !(spaces.step_pairs_state == state.step_count && spaces.step_pairs_time == t_old))
     spaces.find_contact_pairs(topo, state);
   spaces.assign_pairs(topo, sp);
-  if (trial.dynamic) extrapolate(sp, h);
+  const bool extrapolated = trial.dynamic && extrapolate(sp, h);
   set_prescribed(sp, t_old, t_new);
+  if (trial.dynamic && !extrapolated && topo.def.solver.predictor == Predictor::automatic) translate_with_supports(sp);
   linear_rotations(topo, state, sp.elements, trial);
   Assembly& a = sp.work;
   const ReuseFactorization reuse = topo.def.solver.newton.reuse_factorization;

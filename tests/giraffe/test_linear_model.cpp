@@ -171,6 +171,41 @@ TEST_CASE("linear rod shaken by its support as the sieve screen: the exact rod's
   CHECK(strain_difference < 1e-2 * strain_max);
 }
 
+TEST_CASE("predictor auto: a shaken rod starts Newton at its support's translation, same motion in fewer iterations", "[giraffe][linear]") {
+  // the shaken cantilever above at 21 axial transits per step (the automatic predictor does not
+  // extrapolate there): started at the clamp's translation the free nodes miss only the small
+  // bending, so Newton needs fewer solves for the same converged motion (the exact rod; the
+  // linear one, with contact, as the sieve screen)
+  const double omega = 2.0 * std::numbers::pi * 5.0, dt = 1e-4;
+  for (RodModel model : {RodModel::linear, RodModel::exact}) {
+    std::vector<Vector3d> x[2];
+    int iterations[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      ModelDef d = nylon_rod(model, 6);
+      d.rods[0].nodes = straight_nodes(Vector3d::Zero(), Vector3d(0, kL, 0), 6, ElementType::quadratic);
+      d.rods[0].initial_velocity = Vector3d(0.025 * omega, 0, 0);
+      d.rods[0].supports[0].motion = MotionDef{Vector3d(0.025, 0, 0), {HistoryType::sine, 0, 0, 0, 5.0, 0.0, {}, {}}};
+      d.solver.predictor = k == 0 ? Predictor::zero : Predictor::automatic;
+      Model m(d);
+      for (int s = 0; s < 200; ++s) {
+        const StepStatus st = m.step(dt);
+        REQUIRE(st.converged);
+        iterations[k] += st.iterations;
+      }
+      for (int n = 0; n < m.node_count(); ++n) x[k].push_back(m.position(n));
+    }
+    double difference = 0.0;
+    for (std::size_t n = 0; n < x[0].size(); ++n) difference = std::max(difference, (x[0][n] - x[1][n]).norm());
+    INFO((model == RodModel::linear ? "linear" : "exact") << ": iterations zero " << iterations[0] << ", auto "
+                                                          << iterations[1] << "; |difference| " << difference << " m");
+    if (model == RodModel::exact)
+      CHECK(2 * iterations[1] <= iterations[0] + 8);  // measured 796 -> 400
+    else
+      CHECK(iterations[1] == iterations[0]);  // without contact a linear step is one solve from any start
+    CHECK(difference < 1e-9);  // both converged to the Newton tolerances: the same motion
+  }
+}
+
 TEST_CASE("linear rod past its linear_limit says so once", "[giraffe][linear]") {
   ModelDef d = nylon_rod(RodModel::linear);
   d.solver.analysis = Analysis::static_analysis;

@@ -218,7 +218,8 @@ struct NewtonDef {
 /// automatic: extrapolated while h is below three transit times of the axial wave over the
 /// shortest node spacing, 3 l sqrt(rho / E) (6.1: 2.45 -> 2 iterations per step at 2 transits,
 /// 6.1 damped 3 -> 2, 6.2 9.2 -> 6.1 per solve; a nylon rod at 3.5 transits 2 -> 4; the steel
-/// sieve screen at 400: cut-backs).
+/// sieve screen at 400: cut-backs); above that, the free translations start at the translation
+/// every prescribed translation of the solve shares, per axis (Model::Impl::translate_with_supports).
 enum class Predictor { automatic, zero, extrapolated };
 
 struct SolverDef {
