@@ -38,7 +38,7 @@ struct LinearElement {
 
 /// The distinct linearisations of a model's elements. Elements of one section, length and
 /// orientation (the straight rods of a screen or a lawn) share one K0 and M0, so that an element
-/// pass reads a few kB of matrices that stay in cache instead of 5 kB per element from memory
+/// pass reads a few kB of matrices that stay in cache instead of 3.3 kB per element from memory
 /// (a sieve screen: 2 forms for 2520 elements, its element passes about 3x faster).
 struct LinearForms {
   std::vector<LinearElement> forms;
