@@ -99,9 +99,16 @@ std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const
                    : std::string("trapezoidal Newmark (no numerical damping: unresolved high "
                                  "frequencies of a nonlinear rod may gain energy, Simo, Tarnow & "
                                  "Doblare 1995)");
+    // the automatic predictor's choice (giraffe stepper.cpp: extrapolate below 3 transits)
+    const double step = sim.dt() / def.stepping.fem_substeps;
+    const std::string start =
+        def.rods.solver.predictor != giraffe::Predictor::automatic ? std::string()
+        : step < 3.0 * transit ? std::string("; predictor \"auto\": Newton starts from u + h v + h^2 a/2 (dt below 3 transits)")
+                               : std::string("; predictor \"auto\": Newton starts from the translation the supports share "
+                                             "(dt at or above 3 transits: extrapolated high modes would cut steps back)");
     out.push_back({.key = "rod_axial_transit",
                    .name = "rod axial transit time",
-                   .formula = psy::format_text("l sqrt(rho/E) over the shortest node spacing; %s", scheme.c_str()),
+                   .formula = psy::format_text("l sqrt(rho/E) over the shortest node spacing; %s%s", scheme.c_str(), start.c_str()),
                    .limit = transit,
                    .unit = "s",
                    .value = sim.dt() / def.stepping.fem_substeps,
