@@ -99,19 +99,22 @@ std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const
                    : std::string("trapezoidal Newmark (no numerical damping: unresolved high "
                                  "frequencies of a nonlinear rod may gain energy, Simo, Tarnow & "
                                  "Doblare 1995)");
-    // the automatic predictor's choice (giraffe stepper.cpp: extrapolate below 3 transits)
+    // the automatic predictor's choice (giraffe stepper.cpp, Model::Impl::extrapolate)
     const double step = sim.dt() / def.stepping.fem_substeps;
     const std::string start =
         def.rods.solver.predictor != giraffe::Predictor::automatic ? std::string()
-        : step < 3.0 * transit ? std::string("; predictor \"auto\": Newton starts from u + h v + h^2 a/2 (dt below 3 transits)")
-                               : std::string("; predictor \"auto\": Newton starts from the translation the supports share "
-                                             "(dt at or above 3 transits: extrapolated high modes would cut steps back)");
+        : step < giraffe::kExtrapolationTransits * transit
+            ? psy::format_text("; predictor \"auto\": Newton starts from u + h v + h^2 a/2 (dt below %g transits)",
+                               giraffe::kExtrapolationTransits)
+            : psy::format_text("; predictor \"auto\": Newton starts from the translation the supports share, zero "
+                               "where they only hold (dt at or above %g transits: extrapolated high modes would "
+                               "cut steps back)", giraffe::kExtrapolationTransits);
     out.push_back({.key = "rod_axial_transit",
                    .name = "rod axial transit time",
                    .formula = psy::format_text("l sqrt(rho/E) over the shortest node spacing; %s%s", scheme.c_str(), start.c_str()),
                    .limit = transit,
                    .unit = "s",
-                   .value = sim.dt() / def.stepping.fem_substeps,
+                   .value = step,
                    .stability = false,
                    .consequence = nm.rho_inf ? std::string()
                                              : std::string("without numerical damping the "

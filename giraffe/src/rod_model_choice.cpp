@@ -188,7 +188,7 @@ std::vector<std::string> choose_rod_models(ModelDef& def, const ExpectedContact&
                     "with reuse_factorization its factorisation (CHOLMOD LDL' of the symmetric part, KLU where "
                     "that fails) is kept across steps, and in dynamics without rod-rod contact or moment loads "
                     "the contact iterations take the linear shortcut (a product with the contact part, no element "
-                    "pass); straight elements of one section and length share one K0 and M0");
+                    "pass); elements of one section, length and orientation share one K0 and M0");
   return lines;
 }
 

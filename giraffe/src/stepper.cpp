@@ -19,10 +19,6 @@ namespace giraffe {
 
 namespace {
 
-/// Predictor::automatic extrapolates while the step is below this many axial transit times over
-/// a node spacing (measured: a steel rod at 2 transits saves 0.45 iterations per step, a nylon
-/// rod at 3.5 transits costs 2).
-constexpr double kExtrapolationTransits = 3.0;
 
 std::string describe(const NewtonStatus& s) {
   std::ostringstream o;

@@ -91,7 +91,6 @@ World::World(ResolvedScene scene)
     const double first = skin_;
     skin_ = next_skin();
     if (skin_ != first) rebuild_lists();
-    skin_stats_ = {1.0, skin_, skin_, skin_};
     skin_reason_ = format_text(
         "Verlet skin automatic (no /neighbor/skin): %.3g mm = %.2f r_mean now, re-chosen at "
         "every rebuild within %.2g-%.2g r_mean (%.3g-%.3g mm) as the minimiser of the modelled "
@@ -101,11 +100,11 @@ World::World(ResolvedScene scene)
         1e3 * detail::skin_min_radii * r_mean_, 1e3 * detail::skin_max_radii * r_mean_,
         neighbors_.size(), 1e3 * std::sqrt(max_velocity2()) * dt_);
   } else {
-    skin_stats_ = {1.0, skin_, skin_, skin_};
     skin_reason_ = n > 0 ? format_text("Verlet skin %.3g mm (%.2f r_mean) given in the case "
                                        "(/neighbor/skin)", 1e3 * skin_, skin_ / r_mean_)
                          : "no particles: no Verlet list";
   }
+  skin_stats_ = {1.0, skin_, skin_, skin_};
   run_stage(Stage::body_loads);
   run_stage(Stage::pair_forces);
   run_stage(Stage::wall_loads);

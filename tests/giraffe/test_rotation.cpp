@@ -48,3 +48,14 @@ TEST_CASE("rotation_vector inverts the rotation of retract up to pi", "[giraffe]
     CHECK((rotation_vector(retract(Matrix3d::Identity(), alpha)) - theta * e).norm() < 1e-9 * std::max(1.0, theta));
   }
 }
+
+TEST_CASE("rotation_vector_of_rodrigues is the log map of Q(alpha), 2 atan(|alpha|/2) e", "[giraffe][rotation]") {
+  const Vector3d e = Vector3d(-2, 1, 0.5).normalized();
+  for (double theta : {0.0, 1e-9, 5e-5, 1e-3, 0.3, 2.0, 3.1}) {
+    const Vector3d alpha = 2.0 * std::tan(0.5 * theta) * e;
+    // against the closed form and against the matrix path it replaces (the ledger's increments)
+    CHECK((rotation_vector_of_rodrigues(alpha) - theta * e).norm() <= 1e-14 * std::max(1.0, theta));
+    CHECK((rotation_vector_of_rodrigues(alpha) - rotation_vector(rotation_matrix(alpha))).norm() <=
+          1e-12 * std::max(1.0, theta));
+  }
+}

@@ -221,6 +221,10 @@ struct NewtonDef {
 /// sieve screen at 400: cut-backs); above that, the free translations start at the translation
 /// every prescribed translation of the solve shares, per axis (Model::Impl::translate_with_supports).
 enum class Predictor { automatic, zero, extrapolated };
+/// Predictor::automatic extrapolates while the step is below this many axial transit times over
+/// a node spacing (measured: a steel rod at 2 transits saves 0.45 iterations per step, a nylon
+/// rod at 3.5 transits costs 2).
+inline constexpr double kExtrapolationTransits = 3.0;
 
 struct SolverDef {
   Analysis analysis = Analysis::dynamic;
