@@ -43,17 +43,20 @@ void GrainRodBroadPhase::query(std::span<const Eigen::Vector3d> nodes,
     for (std::size_t a = 0; a < nodes.size(); ++a)
       if (!inside(a))
         for (std::size_t j = 0; j < grains.size(); ++j) test(a, static_cast<std::uint32_t>(j));
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+              [](const CandidatePair& p, const CandidatePair& q) { return p.node != q.node ? p.node < q.node : p.grain < q.grain; });
   } else {
+    // nodes in ascending order, each appending its own few candidates: sorted node by node
     for (std::size_t a = 0; a < nodes.size(); ++a) {
+      const auto from = static_cast<std::ptrdiff_t>(out.size());
       if (inside(a)) {
         if (!binned_.empty()) grid_.for_each_candidate(nodes[a], [&](std::uint32_t k) { test(a, binned_[k]); });
+        std::sort(out.begin() + from, out.end(), [](const CandidatePair& p, const CandidatePair& q) { return p.grain < q.grain; });
       } else {
         for (std::size_t j = 0; j < grains.size(); ++j) test(a, static_cast<std::uint32_t>(j));
       }
     }
   }
-  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
-            [](const CandidatePair& p, const CandidatePair& q) { return p.node != q.node ? p.node < q.node : p.grain < q.grain; });
 }
 
 }  // namespace coupling

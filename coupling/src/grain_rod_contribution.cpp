@@ -15,6 +15,18 @@ DampingOnset GrainRodContribution::onset(const giraffe::TrialState& s, std::size
   return damped_[pair] != 0 ? DampingOnset::held_on : DampingOnset::held_off;
 }
 
+bool GrainRodContribution::clearly_apart(const giraffe::TrialState& s, const CandidatePair& c,
+                                         DampingOnset onset) const {
+  if (onset == DampingOnset::held_on) return false;
+  const double span = grains_.t1 - grains_.t0;
+  const double theta = span > 0.0 ? std::clamp((s.time - grains_.t0) / span, 0.0, 1.0) : 1.0;
+  const Vec3& a = grains_.start[c.grain];
+  const Vec3 x = a + theta * (grains_.end[c.grain] - a);
+  const double reach = (*s.contact_radius)[static_cast<std::size_t>(c.node)] + grains_.radius[c.grain];
+  // a relative margin far above the round-off of |d| against d.d: the full test decides the rest
+  return ((*s.position)[static_cast<std::size_t>(c.node)] - x).squaredNorm() > (1.0 + 1e-9) * reach * reach;
+}
+
 GrainRodPair GrainRodContribution::pair_state(const giraffe::TrialState& s,
                                               const CandidatePair& c) const {
   // Prescribed grain motion: linear in time over the FEM step [t0, t1].
@@ -39,7 +51,12 @@ void GrainRodContribution::assemble(const giraffe::TrialState& s,
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const CandidatePair& c = pairs_[k];
     if (!s.solves(c.node)) continue;
-    const GrainRodResponse r = grain_rod_contact(pair_state(s, c), law_, s.velocity_factor, onset(s, k));
+    const DampingOnset how = onset(s, k);
+    if (clearly_apart(s, c, how)) {
+      damped_[k] = 0;
+      continue;
+    }
+    const GrainRodResponse r = grain_rod_contact(pair_state(s, c), law_, s.velocity_factor, how);
     damped_[k] = r.damped ? 1 : 0;
     if (!r.active) continue;
     sink.add_force(c.node, r.force);
@@ -52,10 +69,15 @@ void GrainRodContribution::assemble(const giraffe::TrialState& s,
 }
 
 void GrainRodContribution::converged(const giraffe::TrialState& s) const {
-  for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (s.solves(pairs_[k].node))
-      converged_[k] = grain_rod_contact(pair_state(s, pairs_[k]), law_, s.velocity_factor,
-                                        damped_[k] != 0 ? DampingOnset::held_on : DampingOnset::held_off);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    if (!s.solves(pairs_[k].node)) continue;
+    const DampingOnset how = damped_[k] != 0 ? DampingOnset::held_on : DampingOnset::held_off;
+    if (clearly_apart(s, pairs_[k], how)) {
+      converged_[k] = GrainRodResponse{};
+      continue;
+    }
+    converged_[k] = grain_rod_contact(pair_state(s, pairs_[k]), law_, s.velocity_factor, how);
+  }
 }
 
 }  // namespace coupling

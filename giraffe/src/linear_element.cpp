@@ -6,18 +6,56 @@
 
 namespace giraffe {
 
+namespace {
+
+// kd = K0 d and kv = K0 v over the padded columns of K0 (LinearElement::k0_padded), each row's
+// sum in column order as a plain matrix-vector product; the sums stay in vector registers.
+template <int kRows, int kCols>
+__attribute__((always_inline)) inline void apply_padded(const double* __restrict k, const double* __restrict d,
+                                                        const double* __restrict v, double* __restrict kd,
+                                                        double* __restrict kv) {
+  double sd[kRows] = {}, sv[kRows] = {};
+  for (int j = 0; j < kCols; ++j) {
+    const double dj = d[j], vj = v[j];
+    const double* col = k + kRows * j;
+    for (int i = 0; i < kRows; ++i) {
+      sd[i] += col[i] * dj;
+      sv[i] += col[i] * vj;
+    }
+  }
+  for (int i = 0; i < kCols; ++i) {
+    kd[i] = sd[i];
+    kv[i] = sv[i];
+  }
+}
+
+// One entry point per element size, each cloned for the instruction sets below (as psy's
+// contact kernels, psy/src/contact_batch.cpp): one portable binary uses the machine's width.
+#define GIRAFFE_APPLY_K0(name, nodes)                                                                         \
+  __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void name(                   \
+      const double* k, const double* d, const double* v, double* kd, double* kv) {                            \
+    apply_padded<LinearElement::padded_rows(nodes), 6 * (nodes)>(k, d, v, kd, kv);                           \
+  }
+GIRAFFE_APPLY_K0(apply_k0_2, 2)
+GIRAFFE_APPLY_K0(apply_k0_3, 3)
+#undef GIRAFFE_APPLY_K0
+
+template <int NN>
+void apply_k0(const double* k, const double* d, const double* v, double* kd, double* kv) {
+  if constexpr (NN == 2)
+    apply_k0_2(k, d, v, kd, kv);
+  else
+    apply_k0_3(k, d, v, kd, kv);
+}
+
+}  // namespace
+
 template <int NN>
 void LinearElement::forces(const typename RodElement<NN>::Vec& d, const typename RodElement<NN>::Vec& acc,
                            const typename RodElement<NN>::Vec& vel, double alpha, double beta, Forces<NN>& out) const {
-  constexpr int kDofs = 6 * NN;
   using Vec = typename RodElement<NN>::Vec;
-  const Eigen::Map<const typename RodElement<NN>::Mat> kk(k0.data(), kDofs, kDofs);
-  Vec kv = Vec::Zero();
-  out.internal.setZero();
-  for (int j = 0; j < kDofs; ++j) {
-    out.internal.noalias() += kk.col(j) * d[j];
-    kv.noalias() += kk.col(j) * vel[j];
-  }
+  Vec kv;
+  apply_k0<NN>(k0_padded.data(), d.data(), vel.data(), out.internal.data(), kv.data());
   Vec mv = Vec::Zero();
   out.inertial.setZero();
   for (int a = 0; a < NN; ++a)
@@ -80,7 +118,11 @@ LinearElement linearise(const RodElement<NN>& el, const RodSection& section, con
   typename RodElement<NN>::Mat k = RodElement<NN>::Mat::Zero();
   el.internal(section, t, r, &k);
   // K0 is symmetric at zero stress; symmetrised against round-off of the Psi products
-  LinearElement lin{0.5 * (k + k.transpose()), el.mass_matrix(inertia), {}, {}};
+  LinearElement lin{0.5 * (k + k.transpose()), el.mass_matrix(inertia), {}, {}, {}};
+  constexpr int kRows = LinearElement::padded_rows(NN);
+  lin.k0_padded.assign(static_cast<std::size_t>(kRows * 6 * NN), 0.0);
+  for (int j = 0; j < 6 * NN; ++j)
+    for (int i = 0; i < 6 * NN; ++i) lin.k0_padded[static_cast<std::size_t>(kRows * j + i)] = lin.k0(i, j);
   for (int a = 0; a < NN; ++a)
     for (int b = 0; b < NN; ++b) {
       lin.mass_translation[static_cast<std::size_t>(a * NN + b)] = lin.m0(6 * a, 6 * b);

@@ -18,6 +18,10 @@ namespace giraffe {
 
 struct LinearElement {
   Eigen::MatrixXd k0, m0;  ///< 6 NN x 6 NN, element DOF order of RodElement
+  /// K0 by columns, each padded with zeros to padded_rows(NN) rows (apply_k0 in
+  /// linear_element.cpp: whole vector registers, the sums kept in them).
+  std::vector<double> k0_padded;
+  static constexpr int padded_rows(int nodes) { return (6 * nodes + 3) / 4 * 4; }
   /// M0 in its block form (RodElement::mass_matrix): node pair (a, b) holds m_ab I on the
   /// translations and J_ab on the rotations, nothing between them; index a NN + b.
   std::array<double, 9> mass_translation{};
@@ -25,8 +29,8 @@ struct LinearElement {
 
   /// The forces at d, acc, vel (one Newton assembly): internal K0 d, inertial M0 acc, Rayleigh
   /// alpha M0 vel + beta K0 vel (the element's C = alpha M0 + beta K0), K0 read once for d and
-  /// vel and M0 applied by blocks: about a third of the memory traffic of three 6 NN x 6 NN
-  /// products, the cost of a sieve screen's assembly.
+  /// vel (padded columns, the sums in registers, cloned for the machine's vector width) and M0
+  /// applied by blocks: the cost of a sieve screen's assembly.
   template <int NN>
   struct Forces {
     typename RodElement<NN>::Vec internal, inertial, damping;

@@ -13,7 +13,11 @@ namespace giraffe {
 
 Vector3d committed_rotation(const Topology& topo, const RodState& state, int node) {
   const std::size_t i = static_cast<std::size_t>(node);
-  return rotation_vector(state.triad[i] * topo.reference_triad[i].transpose());
+  if (!state.theta_known[i]) {
+    state.theta[i] = rotation_vector(state.triad[i] * topo.reference_triad[i].transpose());
+    state.theta_known[i] = 1;
+  }
+  return state.theta[i];
 }
 
 void linear_rotations(const Topology& topo, const RodState& state, const std::vector<int>& elements, StepTrial& trial) {

@@ -14,7 +14,8 @@
 
 namespace giraffe {
 
-/// Total rotation vector of node i's committed triad from its reference triad [rad].
+/// Total rotation vector of node i's committed triad from its reference triad [rad] (formed once
+/// per committed triad, RodState::theta).
 Vector3d committed_rotation(const Topology& topo, const RodState& state, int node);
 
 /// trial.committed_theta at the nodes of the linear ones among `elements` (committed_rotation:

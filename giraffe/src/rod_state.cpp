@@ -22,6 +22,7 @@ void RodState::commit_node(std::size_t i, const Vector3d& d_u, const Vector3d& d
   x[i] += d_u;
   const Matrix3d q = rotation_matrix(d_a);
   triad[i] = retract_by(triad[i], q);
+  theta_known[i] = 0;
   if (!trial.dynamic) return;
   // note §8: translations, then rotations transported by Q(Delta alpha)
   const Vector3d v_new = nm.a4 * d_u + trial.v_pred[i];

@@ -53,6 +53,12 @@ struct RodState {
   std::vector<char> linear_limit_passed;         ///< per rod: a linear rod passed its linear_limit (said once)
   std::vector<char> solved_linear;               ///< per rod: solved by its linear elements now (RodModel::linear,
                                                  ///< automatic until it passes its linear_limit)
+  /// Per node: the rotation vector of its triad from its reference triad (committed_rotation),
+  /// formed on first use after the triad changed: a linear rod's step start and its
+  /// linear_limit watch read it at the same committed state. Whoever writes triads other than
+  /// commit_node clears theta_known (model build, restore).
+  mutable std::vector<Vector3d> theta;
+  mutable std::vector<char> theta_known;
 
   /// The linear element of element e while its rod is solved linear, else null.
   const LinearElement* linear_of(const Topology& topo, std::size_t e) const {

@@ -52,6 +52,9 @@ class GrainRodContribution final : public giraffe::ExternalContribution {
  private:
   GrainRodPair pair_state(const giraffe::TrialState& s, const CandidatePair& c) const;
   DampingOnset onset(const giraffe::TrialState& s, std::size_t pair) const;
+  /// True where the pair is clearly apart at `s` and no damping is held on: grain_rod_contact
+  /// would answer inactive and undamped (the pair costs a distance, not a GrainRodPair).
+  bool clearly_apart(const giraffe::TrialState& s, const CandidatePair& c, DampingOnset onset) const;
 
   static constexpr int kDampingHeldFrom = 2;
 
