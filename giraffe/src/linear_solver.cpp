@@ -20,6 +20,8 @@ struct SparseLu::Backend {
   /// that call's pivot sequence. Default: a full factorisation.
   virtual bool refactor(const SparseMatrix& a) { return factor(a); }
   virtual void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+  /// The matrix factorised when it is not the one given (null: the one given).
+  virtual const SparseMatrix* factorised() const { return nullptr; }
 };
 
 namespace {
@@ -153,6 +155,7 @@ class CholmodLdltBackend final : public SparseLu::Backend {
     cholmod_solve2(CHOLMOD_A, factor_, &rhs, nullptr, &x_, nullptr, &y_, &e_, &common_);  // x_, y_, e_ reused
     x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x_->x), b.size());
   }
+  const SparseMatrix* factorised() const override { return &symmetric_; }
 
  private:
   // false: the pattern is not symmetric (factor then fails, SparseLu falls back to the LU)
@@ -252,13 +255,9 @@ bool SparseLu::factorize(const SparseMatrix& a, Part part) {
 
 void SparseLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const { last_->solve(b, x); }
 
-bool SparseLu::factorised_symmetric_part() const { return last_ != nullptr && last_ == ldlt_.backend.get(); }
-
-SparseMatrix symmetric_part(const SparseMatrix& a) {
-  const SparseMatrix t = a.transpose();
-  SparseMatrix s = 0.5 * (a + t);
-  s.makeCompressed();
-  return s;
+const SparseMatrix& SparseLu::factorised(const SparseMatrix& a) const {
+  const SparseMatrix* f = last_ != nullptr ? last_->factorised() : nullptr;
+  return f != nullptr ? *f : a;
 }
 
 int SparseLu::analyses() const { return analyses_; }

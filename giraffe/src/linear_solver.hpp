@@ -20,9 +20,6 @@ namespace giraffe {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
-/// (A + A^T) / 2.
-SparseMatrix symmetric_part(const SparseMatrix& a);
-
 class SparseLu {
  public:
   explicit SparseLu(LinearSolverType type);
@@ -38,8 +35,9 @@ class SparseLu {
   /// last one of that part (then with a full pivoted factorisation). Returns false if the matrix
   /// is singular (Part::symmetric: or its LDL' meets a zero pivot; then it falls back to the LU).
   [[nodiscard]] bool factorize(const SparseMatrix& a, Part part = Part::whole);
-  /// Whether the last successful factorisation is that of the symmetric part.
-  bool factorised_symmetric_part() const;
+  /// The matrix the last successful factorisation holds: the symmetric part (A + A^T) / 2 that
+  /// an LDL' factorised (the backend's own copy, formed for it), or `a` itself for an LU.
+  const SparseMatrix& factorised(const SparseMatrix& a) const;
   /// x = A^{-1} b with the last successful factorisation (of either part).
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
   /// Number of symbolic analyses performed so far.

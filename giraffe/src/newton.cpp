@@ -178,7 +178,7 @@ bool NewtonSolver::factorize(SolveSpace& sp, Assembly& a, double a1, bool linear
   sp.factor_a1 = a1;
   st.factor_seconds += seconds_since(t0);
   if (sp.factor_valid && shortcut)
-    assembler_.linear_shortcut_factorised(sp, sp.lu.factorised_symmetric_part() ? symmetric_part(k) : k);
+    assembler_.linear_shortcut_factorised(sp, sp.lu.factorised(k));
   if (!sp.factor_valid) {
     st.diverged = "singular tangent matrix";
     return false;
