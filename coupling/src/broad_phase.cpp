@@ -1,8 +1,32 @@
 #include "coupling/broad_phase.hpp"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 
 namespace coupling {
+
+namespace {
+
+// f(index) for every point of `grid` in the cells that the box [x - reach, x + reach] touches:
+// at most 2 x 2 x 2 cells, as the cells are at least `reach` wide (for_each_candidate visits 27).
+template <class F>
+void for_each_within(const psy::CellGrid& grid, const Eigen::Vector3d& x, double reach, F&& f) {
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(reach);
+  const std::array<int, 3> lo = grid.cell_of(x - r), hi = grid.cell_of(x + r);
+  for (int z = lo[2]; z <= hi[2]; ++z)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int c = lo[0]; c <= hi[0]; ++c)
+        for (std::uint32_t j : grid.cell_points(c, y, z)) f(j);
+}
+
+// Sorts a node's few candidates by grain (insertion: most nodes have none or one).
+void sort_by_grain(CandidatePair* first, CandidatePair* last) {
+  for (CandidatePair* i = first + 1; i < last; ++i)
+    for (CandidatePair* j = i; j > first && j->grain < (j - 1)->grain; --j) std::swap(*j, *(j - 1));
+}
+
+}  // namespace
 
 void GrainRodBroadPhase::bin(std::span<const Eigen::Vector3d> grains, double reach,
                              const Eigen::AlignedBox3d& nodes) {
@@ -37,7 +61,7 @@ void GrainRodBroadPhase::query(std::span<const Eigen::Vector3d> nodes,
     // grain asks for its nodes
     node_grid_.build(nodes, reach_);
     for (std::size_t k = 0; k < binned_.size(); ++k)
-      node_grid_.for_each_candidate(binned_x_[k], [&](std::uint32_t a) {
+      for_each_within(node_grid_, binned_x_[k], reach_, [&](std::uint32_t a) {
         if (inside(a)) test(a, binned_[k]);
       });
     for (std::size_t a = 0; a < nodes.size(); ++a)
@@ -48,10 +72,10 @@ void GrainRodBroadPhase::query(std::span<const Eigen::Vector3d> nodes,
   } else {
     // nodes in ascending order, each appending its own few candidates: sorted node by node
     for (std::size_t a = 0; a < nodes.size(); ++a) {
-      const auto from = static_cast<std::ptrdiff_t>(out.size());
+      const std::size_t from = out.size();
       if (inside(a)) {
-        if (!binned_.empty()) grid_.for_each_candidate(nodes[a], [&](std::uint32_t k) { test(a, binned_[k]); });
-        std::sort(out.begin() + from, out.end(), [](const CandidatePair& p, const CandidatePair& q) { return p.grain < q.grain; });
+        if (!binned_.empty()) for_each_within(grid_, nodes[a], reach_, [&](std::uint32_t k) { test(a, binned_[k]); });
+        sort_by_grain(out.data() + from, out.data() + out.size());
       } else {
         for (std::size_t j = 0; j < grains.size(); ++j) test(a, static_cast<std::uint32_t>(j));
       }
