@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <functional>
+#include <stdexcept>
+#include <utility>
 
 namespace giraffe {
 
@@ -118,15 +120,22 @@ LinearElement linearise(const RodElement<NN>& el, const RodSection& section, con
   typename RodElement<NN>::Mat k = RodElement<NN>::Mat::Zero();
   el.internal(section, t, r, &k);
   // K0 is symmetric at zero stress; symmetrised against round-off of the Psi products
-  LinearElement lin{0.5 * (k + k.transpose()), el.mass_matrix(inertia), {}, {}, {}};
-  constexpr int kRows = LinearElement::padded_rows(NN);
-  lin.k0_padded.assign(static_cast<std::size_t>(kRows * 6 * NN), 0.0);
-  for (int j = 0; j < 6 * NN; ++j)
-    for (int i = 0; i < 6 * NN; ++i) lin.k0_padded[static_cast<std::size_t>(kRows * j + i)] = lin.k0(i, j);
-  for (int a = 0; a < NN; ++a)
-    for (int b = 0; b < NN; ++b) {
-      lin.mass_translation[static_cast<std::size_t>(a * NN + b)] = lin.m0(6 * a, 6 * b);
-      lin.mass_rotation[static_cast<std::size_t>(a * NN + b)] = lin.m0.block<3, 3>(6 * a + 3, 6 * b + 3);
+  return make_linear_element(0.5 * (k + k.transpose()), el.mass_matrix(inertia));
+}
+
+LinearElement make_linear_element(Eigen::MatrixXd k0, Eigen::MatrixXd m0) {
+  const int dofs = static_cast<int>(k0.rows()), nodes = dofs / 6;
+  if (!(nodes == 2 || nodes == 3) || k0.cols() != dofs || m0.rows() != dofs || m0.cols() != dofs)
+    throw std::invalid_argument("make_linear_element: K0 and M0 must be 12 x 12 or 18 x 18");
+  LinearElement lin{std::move(k0), std::move(m0), {}, {}, {}};
+  const int rows = LinearElement::padded_rows(nodes);
+  lin.k0_padded.assign(static_cast<std::size_t>(rows * dofs), 0.0);
+  for (int j = 0; j < dofs; ++j)
+    for (int i = 0; i < dofs; ++i) lin.k0_padded[static_cast<std::size_t>(rows * j + i)] = lin.k0(i, j);
+  for (int a = 0; a < nodes; ++a)
+    for (int b = 0; b < nodes; ++b) {
+      lin.mass_translation[static_cast<std::size_t>(a * nodes + b)] = lin.m0(6 * a, 6 * b);
+      lin.mass_rotation[static_cast<std::size_t>(a * nodes + b)] = lin.m0.block<3, 3>(6 * a + 3, 6 * b + 3);
     }
   return lin;
 }

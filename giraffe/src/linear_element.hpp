@@ -56,6 +56,10 @@ void add_linear_form(LinearForms& forms, LinearElement&& lin);
 /// Appends an element without a linearisation.
 inline void add_no_linear_form(LinearForms& forms) { forms.of_element.push_back(-1); }
 
+/// The linear element of K0 and M0 (12 x 12 or 18 x 18, RodElement's DOF order), with the padded
+/// K0 and M0's blocks that LinearElement::forces reads.
+LinearElement make_linear_element(Eigen::MatrixXd k0, Eigen::MatrixXd m0);
+
 /// K0 and M0 of an element that is still in its reference state (reference node positions xr).
 template <int NN>
 LinearElement linearise(const RodElement<NN>& el, const RodSection& section, const SectionInertia& inertia,
