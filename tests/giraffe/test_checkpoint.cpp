@@ -86,3 +86,30 @@ TEST_CASE("giraffe checkpoint: an archive of another mesh is refused", "[checkpo
   Model b(touching_cantilevers(6));
   CHECK_THROWS_AS(b.restore_state(state), std::invalid_argument);
 }
+
+TEST_CASE("giraffe checkpoint: a linear model restored over one that has stepped takes the same steps", "[checkpoint]") {
+  // The committed rotations of linear nodes are formed once per committed triad (RodState::theta):
+  // a restore must not keep those of the model's own earlier state.
+  ModelDef def = touching_cantilevers(8);
+  for (RodDef& rod : def.rods) rod.model = RodModel::linear;
+  def.rod_rod.enabled = false;
+  const double dt = 1e-4;
+  Model a(def), b(def);
+  for (int k = 0; k < 30; ++k) REQUIRE(a.step(dt).converged);
+  for (int k = 0; k < 7; ++k) REQUIRE(b.step(dt).converged);  // b's own rotations, then a's state
+  giraffe::StateArrays state;
+  a.save_state(state);
+  b.restore_state(state);
+  for (int k = 0; k < 40; ++k) {
+    REQUIRE(a.step(dt).converged);
+    REQUIRE(b.step(dt).converged);
+  }
+  double rotation = 0.0;
+  for (int n = 0; n < a.node_count(); ++n) {
+    CHECK(same_bits(a.position(n), b.position(n)));
+    CHECK(same_bits(a.angular_velocity(n), b.angular_velocity(n)));
+    CHECK(std::memcmp(a.triad(n).data(), b.triad(n).data(), sizeof(double) * 9) == 0);
+    rotation = std::max(rotation, a.rotation(n).norm());
+  }
+  CHECK(rotation > 1e-3);  // the rod turned: its rotations enter the linear elements
+}
