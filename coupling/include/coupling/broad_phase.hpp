@@ -45,6 +45,8 @@ class GrainRodBroadPhase {
   std::vector<std::uint32_t> binned_;  // grain of each binned point (ascending)
   std::vector<Eigen::Vector3d> binned_x_;
   mutable psy::CellGrid node_grid_;  // query's scratch: the asking nodes, where they outnumber the grains
+  mutable std::vector<std::uint32_t> node_slot_;     // query's scratch: the counting sort by node
+  mutable std::vector<CandidatePair> pair_scratch_;  // and its output
 };
 
 }  // namespace coupling
