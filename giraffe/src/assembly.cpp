@@ -162,15 +162,15 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
 // predictor; its tangent K0 + c_a M0 + a4 C.
 template <int NN>
 double linear_element(const Assembler& as, const SolveSpace& sp, std::size_t index, const LinearElement& lin,
-                      const ElementTrial<NN>& t, const std::array<int, 6 * NN>& eqs, Assembly& a,
-                      typename RodElement<NN>::Vec& r, typename RodElement<NN>::Mat* kp) {
-  using Vec = typename RodElement<NN>::Vec;
+                      const std::array<int, 6 * NN>& eqs, Assembly& a, typename RodElement<NN>::Vec& r,
+                      typename RodElement<NN>::Mat* kp) {
   using Mat = typename RodElement<NN>::Mat;
   constexpr int kDofs = 6 * NN;
   const Topology& topo = as.topology();
   const StepTrial& trial = as.trial();
   const ElementRef& e = topo.elements[index];
-  const Vec d = linear_displacement<NN>(topo, as.state(), trial, e);
+  const LinearKinematics<NN> q = linear_kinematics<NN>(topo, as.state(), trial, trial.dynamic ? &sp.nm : nullptr, e);
+  const auto& d = q.d;
   const Eigen::Map<const Mat> k0(lin.k0.data());
   if (!trial.dynamic) {
     r.noalias() += k0 * d;
@@ -179,17 +179,8 @@ double linear_element(const Assembler& as, const SolveSpace& sp, std::size_t ind
   }
   const RayleighDef& ray = topo.def.rods[static_cast<std::size_t>(e.rod)].rayleigh;
   const double c_a = sp.nm.c1 * sp.nm.a1, c_v = sp.nm.a4;
-  Vec acc, vel;
-  for (int n = 0; n < NN; ++n) {
-    const int g = e.nodes[static_cast<std::size_t>(n)];
-    const std::size_t i = static_cast<std::size_t>(g);
-    acc.template segment<3>(6 * n) = c_a * t.du[n] + trial.a_pred[i];
-    acc.template segment<3>(6 * n + 3) = c_a * t.dalpha[n] + trial.wdot_pred[i];
-    vel.template segment<3>(6 * n) = as.trial_velocity(sp, g);
-    vel.template segment<3>(6 * n + 3) = c_v * t.dalpha[n] + trial.w_pred[i];
-  }
   typename LinearElement::Forces<NN> f;
-  lin.forces<NN>(d, acc, vel, ray.alpha, ray.beta, f);
+  lin.forces<NN>(d, q.acc, q.vel, ray.alpha, ray.beta, f);
   for (int i = 0; i < kDofs; ++i) {
     a.inertial[eqs[static_cast<std::size_t>(i)]] += f.inertial[i];
     a.damping_force[eqs[static_cast<std::size_t>(i)]] += f.damping[i];
@@ -216,15 +207,15 @@ void assemble_element(const Assembler& as, const SolveSpace& sp, std::size_t ind
   constexpr int kDofs = 6 * NN;
   const Topology& topo = as.topology();
   const ElementRef& e = topo.elements[index];
-  const ElementTrial<NN> t = element_trial<NN>(topo, as.state(), as.trial(), e);
   const auto eqs = element_equations<NN>(topo, e);
   Vec r = Vec::Zero();
   Mat k;  // zeroed only when a tangent is formed (2.6 kB per quadratic element and pass)
   if (a.with_tangent) k.setZero();
   Mat* kp = a.with_tangent ? &k : nullptr;
   if (const LinearElement* lin = as.state().linear_of(topo, index)) {
-    a.element_energy[index] = linear_element<NN>(as, sp, index, *lin, t, eqs, a, r, kp);
+    a.element_energy[index] = linear_element<NN>(as, sp, index, *lin, eqs, a, r, kp);
   } else {
+    const ElementTrial<NN> t = element_trial<NN>(topo, as.state(), as.trial(), e);
     a.element_energy[index] = el.internal(*topo.section[static_cast<std::size_t>(e.rod)], t, r, kp);
     if (as.trial().dynamic) element_dynamics<NN>(as, sp, index, el, t, eqs, a, r, kp);
   }

@@ -33,16 +33,23 @@ void linear_rotations(const Topology& topo, const RodState& state, const std::ve
 }
 
 template <int NN>
-typename RodElement<NN>::Vec linear_displacement(const Topology& topo, const RodState& state, const StepTrial& trial,
-                                                 const ElementRef& e) {
-  typename RodElement<NN>::Vec d;
+LinearKinematics<NN> linear_kinematics(const Topology& topo, const RodState& state, const StepTrial& trial,
+                                       const NewmarkCoefficients* nm, const ElementRef& e) {
+  LinearKinematics<NN> k;
   for (int a = 0; a < NN; ++a) {
     const int g = e.nodes[static_cast<std::size_t>(a)];
     const std::size_t i = static_cast<std::size_t>(g);
-    d.template segment<3>(6 * a) = state.x[i] + trial.du(topo, g) - topo.reference_x[i];
-    d.template segment<3>(6 * a + 3) = trial.committed_theta[i] + trial.dalpha(topo, g);
+    const Vector3d du = trial.du(topo, g), da = trial.dalpha(topo, g);
+    k.d.template segment<3>(6 * a) = state.x[i] + du - topo.reference_x[i];
+    k.d.template segment<3>(6 * a + 3) = trial.committed_theta[i] + da;
+    if (nm == nullptr) continue;
+    const double c_a = nm->c1 * nm->a1;
+    k.acc.template segment<3>(6 * a) = c_a * du + trial.a_pred[i];
+    k.acc.template segment<3>(6 * a + 3) = c_a * da + trial.wdot_pred[i];
+    k.vel.template segment<3>(6 * a) = nm->a4 * du + trial.v_pred[i];
+    k.vel.template segment<3>(6 * a + 3) = nm->a4 * da + trial.w_pred[i];
   }
-  return d;
+  return k;
 }
 
 std::vector<LinearMeasure> linear_measures(const Topology& topo, const RodState& state) {
@@ -121,8 +128,10 @@ std::string watch_linear_limits(const Topology& topo, RodState& state, bool& swi
   return o.str();
 }
 
-template RodElement<2>::Vec linear_displacement<2>(const Topology&, const RodState&, const StepTrial&, const ElementRef&);
-template RodElement<3>::Vec linear_displacement<3>(const Topology&, const RodState&, const StepTrial&, const ElementRef&);
+template LinearKinematics<2> linear_kinematics<2>(const Topology&, const RodState&, const StepTrial&,
+                                                  const NewmarkCoefficients*, const ElementRef&);
+template LinearKinematics<3> linear_kinematics<3>(const Topology&, const RodState&, const StepTrial&,
+                                                  const NewmarkCoefficients*, const ElementRef&);
 
 std::string Model::Impl::watch_linear_limits() {
   bool switched = false;

@@ -22,10 +22,16 @@ Vector3d committed_rotation(const Topology& topo, const RodState& state, int nod
 /// once per attempt, not per element and iteration).
 void linear_rotations(const Topology& topo, const RodState& state, const std::vector<int>& elements, StepTrial& trial);
 
-/// d of element e at the trial state (see the file comment; theta_a from trial.committed_theta).
+/// Element e at the trial state, each node read once: d (see the file comment; theta_a from
+/// trial.committed_theta) and, in dynamics (nm not null), the Newmark acceleration
+/// c1 a1 Delta q + predictor and velocity a4 Delta q + predictor on all its DOFs.
 template <int NN>
-typename RodElement<NN>::Vec linear_displacement(const Topology& topo, const RodState& state, const StepTrial& trial,
-                                                 const ElementRef& e);
+struct LinearKinematics {
+  typename RodElement<NN>::Vec d, acc, vel;
+};
+template <int NN>
+LinearKinematics<NN> linear_kinematics(const Topology& topo, const RodState& state, const StepTrial& trial,
+                                       const NewmarkCoefficients* nm, const ElementRef& e);
 
 /// Per rod: the largest nodal rotation [rad] and the largest linearised chord strain
 /// |Delta d_u - theta_mid x Delta X| / |Delta X| over its elements [-] at the committed state (the

@@ -30,7 +30,7 @@ struct StepTrial {
   std::vector<Vector3d> v_pred, a_pred, w_pred, wdot_pred;  ///< Newmark predictors of the step, per node
   std::vector<Eigen::MatrixXd> damping;  ///< Rayleigh C_e per element, formed each attempt (empty if none)
   /// Per node of a linear element: the rotation vector of its committed triad from its reference
-  /// triad (committed_rotation), formed at the start of each attempt (linear_displacement).
+  /// triad (committed_rotation), formed at the start of each attempt (linear_kinematics).
   std::vector<Vector3d> committed_theta;
 
   Vector3d du(const Topology& topo, int node) const { return dq.segment<3>(topo.eq(node, 0)); }
