@@ -137,21 +137,12 @@ void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
 }
 
 void CoupledSimulation::check_grains() const {
-  // The same health check as psy's own run, then the (psy-independent) finiteness below.
+  // The same health check as psy's own run (finite state, no grain past its radius in a step).
   if (auto problem = psy::find_runaway_particle(world_->particles(), world_->dt())) {
     std::ostringstream msg;
     msg << "diverged at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: " << *problem;
     throw psy::io::RunFailure(msg.str());
   }
-  const psy::ParticleStore& p = world_->particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!p.position[i].allFinite() || !p.velocity[i].allFinite()) {
-      std::ostringstream msg;
-      msg << "diverged at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: grain " << i
-          << " has a non-finite position or velocity (psy dt = " << world_->dt()
-          << " s too large for the stiffest contact?)";
-      throw psy::io::RunFailure(msg.str());
-    }
 }
 
 void CoupledSimulation::dem_substep(double theta) {
