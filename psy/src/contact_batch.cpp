@@ -1,5 +1,7 @@
 #include "contact_batch.hpp"
 
+#include <immintrin.h>
+
 #include "psy/contact_laws.hpp"
 
 namespace psy::detail {
@@ -55,7 +57,12 @@ template <ContactKind Kind, TangentialLaw Tangential, SlidingVelocity Sliding>
       h = select(touching, h, Vec3::Zero());
     }
     b.fx[q] = force.x(), b.fy[q] = force.y(), b.fz[q] = force.z();
-    b.tx[q] = torque.x(), b.ty[q] = torque.y(), b.tz[q] = torque.z();
+    const Vec3 moment_i = b.radius_i[q] * torque;
+    b.tx[q] = moment_i.x(), b.ty[q] = moment_i.y(), b.tz[q] = moment_i.z();
+    if constexpr (Kind == ContactKind::grain_pair) {
+      const Vec3 moment_j = b.radius_j[q] * torque;
+      b.ux[q] = moment_j.x(), b.uy[q] = moment_j.y(), b.uz[q] = moment_j.z();
+    }
     b.ex[q] = nonelastic.x(), b.ey[q] = nonelastic.y(), b.ez[q] = nonelastic.z();
     b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
   }
@@ -89,37 +96,150 @@ PSY_CONTACT_VARIANT(plane_slide_centers, ContactKind::plane, TangentialLaw::slid
 
 namespace {
 
-template <bool OneRadius>
-[[gnu::always_inline]] inline void states(const std::uint32_t* __restrict first,
-                                          const std::uint32_t* __restrict second,
-                                          const double* __restrict x,
-                                          const double* __restrict r, double one_touch,
-                                          double near2, int count,
-                                          unsigned char* __restrict state,
-                                          PairSeparation& __restrict out) {
-  for (int k = 0; k < count; ++k) {
-    // 32-bit offsets (the vectoriser gathers with them): fine below 1.4e9 particles.
-    const std::uint32_t i = 3 * first[k], j = 3 * second[k];
-    const double dx = x[j] - x[i], dy = x[j + 1] - x[i + 1], dz = x[j + 2] - x[i + 2];
-    const double dist2 = dx * dx + dy * dy + dz * dz;
-    out.dx[k] = dx, out.dy[k] = dy, out.dz[k] = dz, out.dist2[k] = dist2;
-    const double touch = OneRadius ? one_touch : r[first[k]] + r[second[k]];
-    const bool apart = !(dist2 > 0.0);
-    const bool contact = (dist2 < touch * touch) & !apart;
-    const bool near = (dist2 < near2) & !apart;
-    state[k] = static_cast<unsigned char>((contact ? pair_touching : 0) |
-                                          ((contact | near) ? pair_interacting : 0));
-  }
+// The contact state of one pair from x_j - x_i (d) and r_i + r_j (touch).
+[[gnu::always_inline]] inline unsigned char pair_state(double dist2, double touch, double near2) {
+  const bool apart = !(dist2 > 0.0);
+  const bool contact = (dist2 < touch * touch) & !apart;
+  const bool near = (dist2 < near2) & !apart;
+  return static_cast<unsigned char>((contact ? pair_touching : 0) |
+                                    ((contact | near) ? pair_interacting : 0));
 }
+
+// A pair's new state: a pair that separated since the last step drops its stick-slip history.
+[[gnu::always_inline]] inline void set_state(unsigned char now, std::size_t p,
+                                             unsigned char* __restrict state,
+                                             Vec3* __restrict history) {
+  if ((state[p] & pair_touching) && !(now & pair_touching)) history[p] = Vec3::Zero();
+  state[p] = now;
+}
+
+// Separations of a group as structure of arrays (the loop vectorises), then the interacting
+// pairs into their slots. Every pair is written to the next free slot, which is kept only when
+// the pair interacts (about half do: a branch would be mispredicted about every other pair).
+// The state changes seldom, so it is compared, not stored, for every pair.
+template <bool OneRadius>
+[[gnu::always_inline]] inline int collect(const PairGroup& g, const double* __restrict x,
+                                          const double* __restrict r, double one_touch,
+                                          double near2, unsigned char* __restrict state,
+                                          Vec3* __restrict history, ContactBatch& __restrict b,
+                                          int c) {
+  alignas(64) double dx[pair_state_group], dy[pair_state_group], dz[pair_state_group];
+  alignas(64) double dist2[pair_state_group];
+  unsigned char now[pair_state_group];
+  const std::uint32_t* __restrict first = g.first;
+  const std::uint32_t* __restrict second = g.second;
+  for (int t = 0; t < g.count; ++t) {
+    // 32-bit offsets (the vectoriser gathers with them): fine below 1.4e9 particles.
+    const std::uint32_t i = 3 * first[t], j = 3 * second[t];
+    dx[t] = x[j] - x[i], dy[t] = x[j + 1] - x[i + 1], dz[t] = x[j + 2] - x[i + 2];
+    dist2[t] = dx[t] * dx[t] + dy[t] * dy[t] + dz[t] * dz[t];
+    now[t] = pair_state(dist2[t], OneRadius ? one_touch : r[first[t]] + r[second[t]], near2);
+  }
+  for (int t = 0; t < g.count; ++t) {
+    const std::size_t k = g.k0 + t, p = g.halo ? g.halo[k] : k;
+    const bool mine = second[t] < g.second_end;
+    if (now[t] != state[p] && mine) [[unlikely]] set_state(now[t], p, state, history);
+    b.pair[c] = static_cast<std::uint32_t>(p);
+    b.item[c] = static_cast<std::uint32_t>(k);
+    b.i[c] = first[t], b.j[c] = second[t];
+    b.dx[c] = dx[t], b.dy[c] = dy[t], b.dz[c] = dz[t], b.gap[c] = dist2[t];
+    c += (now[t] & pair_interacting) & mine;
+  }
+  return c;
+}
+
+// The generic code, cloned for AVX2.
+__attribute__((target_clones("default", "arch=x86-64-v3"))) int collect_generic(
+    const PairGroup& g, const double* __restrict x, const double* __restrict r, double touch,
+    double near2, unsigned char* __restrict state, Vec3* __restrict history,
+    ContactBatch& __restrict b, int c) {
+  if (touch > 0.0) return collect<true>(g, x, r, touch, near2, state, history, b, c);
+  return collect<false>(g, x, r, touch, near2, state, history, b, c);
+}
+
+// AVX-512, eight pairs at a time: the positions gathered, the states compared as bit masks,
+// and the interacting pairs packed into the batch with compress (into a register, then a
+// plain store: the slots past the last kept pair are overwritten by the next pairs). The
+// same operations in the same order as collect(), so the same bits. The tail (g.count not a
+// multiple of 8) and halo groups go to the generic code.
+#define PSY_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,popcnt")))
+// base[index] of 8 lanes (the masked form: the plain one starts from an undefined register,
+// which GCC 12 warns about).
+PSY_AVX512 inline __m512d gather(__m256i index, const double* base) {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
+}
+
+PSY_AVX512 int collect_avx512(
+    const PairGroup& g, const double* __restrict x, const double* __restrict r, double touch,
+    double near2, unsigned char* __restrict state, Vec3* __restrict history,
+    ContactBatch& __restrict b, int c) {
+  const int whole = g.halo ? 0 : g.count & ~7;
+  const __m512d zero = _mm512_setzero_pd(), near2v = _mm512_set1_pd(near2);
+  const __m512d touch2 = _mm512_set1_pd(touch * touch);
+  const __m256i end = _mm256_set1_epi32(static_cast<int>(g.second_end));
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m128i touching_bit = _mm_set1_epi8(pair_touching);
+  const __m128i interacting_bit = _mm_set1_epi8(pair_interacting);
+  for (int t = 0; t < whole; t += 8) {
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(g.first + t));
+    const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(g.second + t));
+    const __m256i i3 = _mm256_add_epi32(_mm256_slli_epi32(vi, 1), vi);
+    const __m256i j3 = _mm256_add_epi32(_mm256_slli_epi32(vj, 1), vj);
+    const __m512d dx = _mm512_sub_pd(gather(j3, x), gather(i3, x));
+    const __m512d dy = _mm512_sub_pd(gather(j3, x + 1), gather(i3, x + 1));
+    const __m512d dz = _mm512_sub_pd(gather(j3, x + 2), gather(i3, x + 2));
+    const __m512d dist2 = _mm512_add_pd(
+        _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    __m512d t2 = touch2;
+    if (!(touch > 0.0)) {
+      const __m512d sum = _mm512_add_pd(gather(vi, r), gather(vj, r));
+      t2 = _mm512_mul_pd(sum, sum);
+    }
+    const __mmask8 together = _mm512_cmp_pd_mask(dist2, zero, _CMP_GT_OQ);
+    const __mmask8 contact = _mm512_cmp_pd_mask(dist2, t2, _CMP_LT_OQ) & together;
+    const __mmask8 near = _mm512_cmp_pd_mask(dist2, near2v, _CMP_LT_OQ) & together;
+    const __mmask8 interacting = contact | near;
+    const __mmask8 mine = _mm256_cmplt_epu32_mask(vj, end);
+    const std::size_t k = g.k0 + t;
+    const __m128i old = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(state + k));
+    const __mmask8 changed = static_cast<__mmask8>(
+        ((_mm_test_epi8_mask(old, touching_bit) ^ contact) |
+         (_mm_test_epi8_mask(old, interacting_bit) ^ interacting)) & mine);
+    if (changed) [[unlikely]]
+      for (int l = 0; l < 8; ++l)
+        if (changed >> l & 1)
+          set_state(static_cast<unsigned char>((contact >> l & 1 ? pair_touching : 0) |
+                                               (interacting >> l & 1 ? pair_interacting : 0)),
+                    k + l, state, history);
+    const __mmask8 keep = interacting & mine;
+    _mm512_storeu_pd(b.dx + c, _mm512_maskz_compress_pd(keep, dx));
+    _mm512_storeu_pd(b.dy + c, _mm512_maskz_compress_pd(keep, dy));
+    _mm512_storeu_pd(b.dz + c, _mm512_maskz_compress_pd(keep, dz));
+    _mm512_storeu_pd(b.gap + c, _mm512_maskz_compress_pd(keep, dist2));
+    const __m256i pair = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
+    const __m256i packed_pair = _mm256_maskz_compress_epi32(keep, pair);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + c), packed_pair);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.item + c), packed_pair);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + c), _mm256_maskz_compress_epi32(keep, vi));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + c), _mm256_maskz_compress_epi32(keep, vj));
+    c += _mm_popcnt_u32(keep);
+  }
+  if (whole == g.count) return c;
+  const PairGroup tail{g.first + whole, g.second + whole, g.halo, g.k0 + whole, g.count - whole,
+                       g.second_end};
+  return collect_generic(tail, x, r, touch, near2, state, history, b, c);
+}
+
+const bool has_avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
 
 }  // namespace
 
-__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void pair_states(
-    const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
-    const double* __restrict x, const double* __restrict r, double touch, double near2,
-    int count, unsigned char* __restrict state, PairSeparation& __restrict out) {
-  if (touch > 0.0) return states<true>(first, second, x, r, touch, near2, count, state, out);
-  states<false>(first, second, x, r, touch, near2, count, state, out);
+int collect_pairs(const PairGroup& g, const double* __restrict x, const double* __restrict r,
+                  double touch, double near2, unsigned char* __restrict state,
+                  Vec3* __restrict history, ContactBatch& __restrict b, int c) {
+  return has_avx512 ? collect_avx512(g, x, r, touch, near2, state, history, b, c)
+                    : collect_generic(g, x, r, touch, near2, state, history, b, c);
 }
 
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt) {

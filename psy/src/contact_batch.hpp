@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "psy/scene_def.hpp"
+#include "psy/vec.hpp"
 
 namespace psy::detail {
 
@@ -26,7 +27,7 @@ struct ContactBatch {
   int count = 0;
   // Filled by the caller, per contact q < count.
   std::uint32_t pair[N], i[N], j[N];  // the caller's own indices (pair or candidate, particles)
-  std::uint32_t item[N];  // and where the contact stands in the caller's own list
+  std::uint32_t item[N];  // and where the contact stands in the caller's own list (halo)
   // Grain pair: dx = x_j - x_i, gap = |dx|^2 (from pair_states), touch = r_i + r_j (the
   // kernel forms n and the overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
   alignas(64) double dx[N], dy[N], dz[N], gap[N], touch[N];
@@ -38,27 +39,38 @@ struct ContactBatch {
   alignas(64) double modulus[N], shear_modulus[N], damping_ratio[N], friction[N];
   alignas(64) double touching[N];  // grain pair: 1 when in contact (else near field only)
   alignas(64) double hx[N], hy[N], hz[N];  // stick-slip history h: in, and out for the next step
-  // Results: force on i, n x f_t (moment on i is r_i times it, on j r_j times it), and the
-  // non-elastic part of the force (all but the Hertz spring). Zero for a pair not touching.
-  alignas(64) double fx[N], fy[N], fz[N], tx[N], ty[N], tz[N], ex[N], ey[N], ez[N];
+  // Results: force on i, the moments on i and on j, r_i (n x f_t) and r_j (n x f_t) (Eq. 16;
+  // the plane's unused), and the non-elastic part of the force (all but the Hertz spring).
+  // Zero for a pair not touching.
+  alignas(64) double fx[N], fy[N], fz[N], ex[N], ey[N], ez[N];
+  alignas(64) double tx[N], ty[N], tz[N], ux[N], uy[N], uz[N];  // moment on i, on j
 };
 
 enum class ContactKind { grain_pair, plane };
 
-// Contact state of listed pairs k in [0, count) from positions x and radii r: touching
-// (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2),
-// and their separations x_j - x_i and its square (the batch's dx, gap: not gathered twice).
-// touch > 0: every r_i + r_j equals it (one radius), r is not read.
+// Contact state of listed pairs from positions x and radii r: touching
+// (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2).
 inline constexpr unsigned char pair_interacting = 1, pair_touching = 2;
-inline constexpr int pair_state_group = 32;  // pairs at most per call
-struct PairSeparation {
-  alignas(64) double dx[pair_state_group], dy[pair_state_group], dz[pair_state_group];
-  alignas(64) double dist2[pair_state_group];
+inline constexpr int pair_state_group = 32;  // pairs at most per collect_pairs call
+
+// The pairs of one group, tested by collect_pairs.
+struct PairGroup {
+  const std::uint32_t* first;   // first and second particle of pair t < count
+  const std::uint32_t* second;
+  const std::uint32_t* halo;    // null: the group is pairs k0 + t of the list; else halo[k0 + t]
+  std::size_t k0;
+  int count;                    // at most pair_state_group
+  std::uint32_t second_end;     // pairs with second particle >= this are another pass's (the
+                                // halo's): neither kept nor their state touched
 };
-void pair_states(const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
-                 const double* __restrict x, const double* __restrict r, double touch,
-                 double near2, int count, unsigned char* __restrict state,
-                 PairSeparation& __restrict out);
+// Tests the pairs of g: updates their state byte in `state` (by pair index; a pair that stopped
+// touching gets a zero `history`) and writes every interacting pair (pair and position in the
+// group's list, particles, x_j - x_i and its square) to b from slot c on; returns the next free
+// slot. touch > 0: every r_i + r_j equals it (one radius), r is not read. c + g.count <= the
+// batch size.
+int collect_pairs(const PairGroup& g, const double* __restrict x, const double* __restrict r,
+                  double touch, double near2, unsigned char* __restrict state,
+                  Vec3* __restrict history, ContactBatch& __restrict b, int c);
 
 // Runs the law over contacts [0, b.count) of b (see ContactBatch).
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt);

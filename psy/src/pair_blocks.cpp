@@ -42,7 +42,8 @@ void PairBlocks::build(const NeighborList& list, std::size_t particles, int nt) 
                              [&](std::uint32_t s) { return second[halo[s]] < block_begin[t]; }) -
         incoming.begin());
   force.resize(halo.size());
-  torque.resize(halo.size());
+  moment_first.resize(halo.size());
+  moment_second.resize(halo.size());
   nonelastic.resize(halo.size());
 }
 

@@ -29,8 +29,9 @@ struct PairBlocks {
   std::vector<std::uint32_t> halo_begin;  // threads + 1: halo slots of pairs with first in block t
   std::vector<std::uint32_t> incoming;  // halo slots by second particle, ascending within each
   std::vector<std::uint32_t> incoming_begin;  // threads + 1: slots with second in block t
-  // Loads of the halo pairs, per slot: force on first [N], n x f_t, non-elastic part [N].
-  std::vector<Vec3> force, torque, nonelastic;
+  // Loads of the halo pairs, per slot: force on first [N], moments on first and on second
+  // [N m], non-elastic part of the force [N].
+  std::vector<Vec3> force, moment_first, moment_second, nonelastic;
 
   void build(const NeighborList& list, std::size_t particles, int threads);
   void clear() { threads = 0; }

@@ -391,47 +391,27 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
   const Vec3* v = particles_.velocity.data();
   const Vec3* w = particles_.angular_velocity.data();
   const bool prefetch = pair_prefetch_;
-  unsigned char now[group];
-  detail::PairSeparation sep;
   std::uint32_t listed_first[group], listed_second[group];
   int c = 0;
   while (k < end && c <= detail::contact_batch_size - group) {
     const int g = static_cast<int>(std::min<std::size_t>(group, end - k));
-    const std::uint32_t* gf = first + k;
-    const std::uint32_t* gs = second + k;
+    detail::PairGroup pairs{first + k, second + k, nullptr, k, g, second_end};
     if constexpr (Halo) {
       for (int t = 0; t < g; ++t)
         listed_first[t] = first[halo[k + t]], listed_second[t] = second[halo[k + t]];
-      gf = listed_first, gs = listed_second;
-    } else if (prefetch) {  // the next group's second positions, for its pair_states call
+      pairs = {listed_first, listed_second, halo, k, g, ~std::uint32_t{0}};
+    } else if (prefetch) {  // the next group's second positions, for its test
       const std::size_t ahead = std::min<std::size_t>(end, k + 2 * group);
       for (std::size_t a = k + group; a < ahead; ++a) __builtin_prefetch(x + 3 * second[a]);
     }
-    detail::pair_states(gf, gs, x, r, touch, near2, g, now, sep);
     const int c_group = c;
-    // Every pair is written to the next free slot, which is kept only when the pair interacts
-    // (about half do: a branch would be mispredicted about every other pair). The state
-    // changes seldom, so it is compared, not stored, for every pair. A halo pair is the halo
-    // pass's (it has set its state already).
-    for (int t = 0; t < g; ++t, ++k) {
-      const std::size_t p = Halo ? halo[k] : k;
-      const bool mine = Halo || gs[t] < second_end;
-      if (now[t] != state[p] && mine) [[unlikely]] {
-        // A pair that separated since the last step drops its stick-slip history.
-        if ((state[p] & detail::pair_touching) && !(now[t] & detail::pair_touching))
-          history[p] = Vec3::Zero();
-        state[p] = now[t];
-      }
-      b.pair[c] = static_cast<std::uint32_t>(p);
-      b.item[c] = static_cast<std::uint32_t>(k);
-      b.dx[c] = sep.dx[t], b.dy[c] = sep.dy[t], b.dz[c] = sep.dz[t], b.gap[c] = sep.dist2[t];
-      c += (now[t] & detail::pair_interacting) & mine;
-    }
+    c = detail::collect_pairs(pairs, x, r, touch, near2, state, history, b, c);
+    k += g;
     // The velocities of this group's second particles, gathered once the batch is full: in a
     // bed larger than the cache they come from memory at random.
     if (prefetch)
       for (int q = c_group; q < c; ++q) {
-        const std::uint32_t j = second[b.pair[q]];
+        const std::uint32_t j = b.j[q];
         __builtin_prefetch(v + j), __builtin_prefetch(w + j);
       }
   }
@@ -488,8 +468,6 @@ void World::prepare_batches() {
 void World::evaluate_pair_batch(detail::ContactBatch& b) {
   const ContactLawDef& law = def_.grain_grain;
   const Vec3* history = neighbors_.history().data();
-  const std::uint32_t* first = neighbors_.firsts().data();
-  const std::uint32_t* second = neighbors_.seconds().data();
   const unsigned char* state = pair_active_.data();
   const Vec3* v = particles_.velocity.data();
   const Vec3* w = particles_.angular_velocity.data();
@@ -500,8 +478,7 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
   Vec3* fd = dissipative_force_.data();
   const bool prefetch = pair_prefetch_;
   for (int q = 0; q < b.count; ++q) {
-    const std::uint32_t k = b.pair[q], i = first[k], j = second[k];
-    b.i[q] = i, b.j[q] = j;
+    const std::uint32_t k = b.pair[q], i = b.i[q], j = b.j[q];
     if (prefetch) {  // the loads of j, added to after the kernel (see fill_pair_batch)
       __builtin_prefetch(f + j, 1), __builtin_prefetch(m + j, 1), __builtin_prefetch(fd + j, 1);
     }
@@ -533,17 +510,15 @@ void World::apply_pair_batch(const detail::ContactBatch& b) {
   Vec3* m = p.moment.data();
   Vec3* fd = dissipative_force_.data();
   Vec3* history = neighbors_.history().data();
-  const double* r = p.radius.data();
   const bool stick_slip = def_.grain_grain.tangential == TangentialLaw::stick_slip;
   for (int q = 0; q < b.count; ++q) {
     const std::uint32_t i = b.i[q], j = b.j[q];
-    const Vec3 force(b.fx[q], b.fy[q], b.fz[q]), torque(b.tx[q], b.ty[q], b.tz[q]);
-    const Vec3 nonelastic(b.ex[q], b.ey[q], b.ez[q]);
+    const Vec3 force(b.fx[q], b.fy[q], b.fz[q]), nonelastic(b.ex[q], b.ey[q], b.ez[q]);
     f[i] += force;
-    m[i] += r[i] * torque;
+    m[i] += Vec3(b.tx[q], b.ty[q], b.tz[q]);
     fd[i] += nonelastic;
     f[j] -= force;
-    m[j] += r[j] * torque;
+    m[j] += Vec3(b.ux[q], b.uy[q], b.uz[q]);
     fd[j] -= nonelastic;
     if (stick_slip) history[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
   }
@@ -556,7 +531,8 @@ void World::store_halo_batch(const detail::ContactBatch& b) {
   for (int q = 0; q < b.count; ++q) {
     const std::uint32_t s = b.item[q];
     blocks.force[s] = Vec3(b.fx[q], b.fy[q], b.fz[q]);
-    blocks.torque[s] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    blocks.moment_first[s] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    blocks.moment_second[s] = Vec3(b.ux[q], b.uy[q], b.uz[q]);
     blocks.nonelastic[s] = Vec3(b.ex[q], b.ey[q], b.ez[q]);
     if (stick_slip) history[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
   }
@@ -572,7 +548,7 @@ void World::apply_halo_loads(int block) {
     const std::uint32_t s = blocks.incoming[c], k = blocks.halo[s], j = second[k];
     if (!(pair_active_[k] & detail::pair_interacting)) continue;
     p.force[j] -= blocks.force[s];
-    p.moment[j] += p.radius[j] * blocks.torque[s];
+    p.moment[j] += blocks.moment_second[s];
     dissipative_force_[j] -= blocks.nonelastic[s];
   }
 }
@@ -587,7 +563,7 @@ void World::apply_outgoing_halo_loads(int block) {
     const std::uint32_t k = blocks.halo[s], i = first[k];
     if (!(pair_active_[k] & detail::pair_interacting)) continue;
     p.force[i] += blocks.force[s];
-    p.moment[i] += p.radius[i] * blocks.torque[s];
+    p.moment[i] += blocks.moment_first[s];
     dissipative_force_[i] += blocks.nonelastic[s];
   }
 }
@@ -670,7 +646,7 @@ void World::apply_wall_batch(const detail::ContactBatch& b) {
     const Vec3& vw = wall_velocity_[b.j[q]];
     const Vec3 load(b.fx[q], b.fy[q], b.fz[q]), nonelastic(b.ex[q], b.ey[q], b.ez[q]);
     p.force[i] += load;
-    p.moment[i] += p.radius[i] * Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    p.moment[i] += Vec3(b.tx[q], b.ty[q], b.tz[q]);
     dissipative_force_[i] += nonelastic;
     wall_dissipative_power_[i] += nonelastic.dot(vw);  // powers at the walls' velocities [W]
     wall_power_[i] += load.dot(vw);
