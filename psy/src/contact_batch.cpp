@@ -157,25 +157,18 @@ __attribute__((target_clones("default", "arch=x86-64-v3"))) int collect_generic(
   return collect<false>(g, x, r, touch, near2, state, history, b, c);
 }
 
-// AVX-512, eight pairs at a time: the positions gathered, the states compared as bit masks,
+// AVX-512, eight pairs at a time: the states compared as bit masks,
 // and the interacting pairs packed into the batch with compress (into a register, then a
 // plain store: the slots past the last kept pair are overwritten by the next pairs). The
 // same operations in the same order as collect(), so the same bits. The tail (g.count not a
 // multiple of 8) and halo groups go to the generic code.
 #define PSY_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,popcnt")))
-// base[index] of 8 lanes (the masked form: the plain one starts from an undefined register,
-// which GCC 12 warns about).
-PSY_AVX512 inline __m512d gather(__m256i index, const double* base) {
-  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
-}
-
 PSY_AVX512 int collect_avx512(
     const PairGroup& g, const double* __restrict x, const double* __restrict r, double touch,
     double near2, unsigned char* __restrict state, Vec3* __restrict history,
     ContactBatch& __restrict b, int c) {
   const int whole = g.halo ? 0 : g.count & ~7;
   const __m512d zero = _mm512_setzero_pd(), near2v = _mm512_set1_pd(near2);
-  const __m512d touch2 = _mm512_set1_pd(touch * touch);
   const __m256i end = _mm256_set1_epi32(static_cast<int>(g.second_end));
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i touching_bit = _mm_set1_epi8(pair_touching);
@@ -183,18 +176,17 @@ PSY_AVX512 int collect_avx512(
   for (int t = 0; t < whole; t += 8) {
     const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(g.first + t));
     const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(g.second + t));
-    const __m256i i3 = _mm256_add_epi32(_mm256_slli_epi32(vi, 1), vi);
-    const __m256i j3 = _mm256_add_epi32(_mm256_slli_epi32(vj, 1), vj);
-    const __m512d dx = _mm512_sub_pd(gather(j3, x), gather(i3, x));
-    const __m512d dy = _mm512_sub_pd(gather(j3, x + 1), gather(i3, x + 1));
-    const __m512d dz = _mm512_sub_pd(gather(j3, x + 2), gather(i3, x + 2));
+    // Scalar loads (faster than gathers here), the rest in vectors.
+    alignas(64) double sx[8], sy[8], sz[8], st[8];
+    for (int l = 0; l < 8; ++l) {
+      const std::uint32_t i = 3 * g.first[t + l], j = 3 * g.second[t + l];
+      sx[l] = x[j] - x[i], sy[l] = x[j + 1] - x[i + 1], sz[l] = x[j + 2] - x[i + 2];
+      st[l] = touch > 0.0 ? touch : r[g.first[t + l]] + r[g.second[t + l]];
+    }
+    const __m512d dx = _mm512_load_pd(sx), dy = _mm512_load_pd(sy), dz = _mm512_load_pd(sz);
     const __m512d dist2 = _mm512_add_pd(
         _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-    __m512d t2 = touch2;
-    if (!(touch > 0.0)) {
-      const __m512d sum = _mm512_add_pd(gather(vi, r), gather(vj, r));
-      t2 = _mm512_mul_pd(sum, sum);
-    }
+    const __m512d sum = _mm512_load_pd(st), t2 = _mm512_mul_pd(sum, sum);
     const __mmask8 together = _mm512_cmp_pd_mask(dist2, zero, _CMP_GT_OQ);
     const __mmask8 contact = _mm512_cmp_pd_mask(dist2, t2, _CMP_LT_OQ) & together;
     const __mmask8 near = _mm512_cmp_pd_mask(dist2, near2v, _CMP_LT_OQ) & together;
