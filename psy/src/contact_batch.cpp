@@ -16,23 +16,16 @@ template <ContactKind Kind, TangentialLaw Tangential, SlidingVelocity Sliding>
   for (int q = 0; q < count; ++q) {
     const Vec3 d(b.dx[q], b.dy[q], b.dz[q]);
     Vec3 n;
-    double overlap, r_eff, m_eff;
+    double overlap;
     if constexpr (Kind == ContactKind::grain_pair) {
       const double dist = std::sqrt(b.gap[q]);
       n = d * (1.0 / dist);  // n_ij, Eq. (6)
       overlap = b.touch[q] - dist;
-      r_eff = effective_radius(b.radius_i[q], b.radius_j[q]);  // Eq. (8)
-      m_eff = effective_mass(b.mass_i[q], b.mass_j[q]);        // Eq. (11)
     } else {
       n = d;
       overlap = b.gap[q];
-      r_eff = b.radius_i[q];  // Eq. (12): a plane has infinite radius and mass
-      m_eff = b.mass_i[q];
     }
-    const PairProperties props{r_eff, b.modulus[q], b.shear_modulus[q], m_eff,
-                               b.damping_ratio[q], b.friction[q]};
-    const double mt = Tangential == TangentialLaw::sliding ? 1.0 / b.inv_mt[q] : 0.0;
-    const PairCoefficients c = pair_coefficients(props, mt);
+    const PairCoefficients c{b.kn[q], b.dn[q], b.kt[q], b.gt[q], b.friction[q], b.tangential_mass[q]};
     const OverlapRoots roots = overlap_roots(overlap);
     const Vec3 dv(b.vx[q], b.vy[q], b.vz[q]);
     const double fn = hertz_normal_force(c, overlap, roots, -dv.dot(n));  // Eq. (7), (10)
@@ -66,6 +59,33 @@ template <ContactKind Kind, TangentialLaw Tangential, SlidingVelocity Sliding>
     b.ex[q] = nonelastic.x(), b.ey[q] = nonelastic.y(), b.ez[q] = nonelastic.z();
     b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
   }
+}
+
+template <ContactKind Kind, TangentialLaw Tangential>
+[[gnu::always_inline]] inline void coefficients(ContactBatch& b, int count) {
+  for (int q = 0; q < count; ++q) {
+    // Eq. (8), (11); Eq. (12) for a plane: infinite radius and mass
+    const double r_eff = Kind == ContactKind::grain_pair
+                             ? effective_radius(b.radius_i[q], b.radius_j[q]) : b.radius_i[q];
+    const double m_eff = Kind == ContactKind::grain_pair
+                             ? effective_mass(b.mass_i[q], b.mass_j[q]) : b.mass_i[q];
+    const PairProperties props{r_eff, b.modulus[q], b.shear_modulus[q], m_eff,
+                               b.damping_ratio[q], b.friction[q]};
+    const double mt = Tangential == TangentialLaw::sliding ? 1.0 / b.inv_mt[q] : 0.0;
+    const PairCoefficients c = pair_coefficients(props, mt);
+    b.kn[q] = c.kn, b.dn[q] = c.dn, b.kt[q] = c.kt, b.gt[q] = c.gt;
+    b.tangential_mass[q] = c.tangential_mass;
+  }
+}
+
+__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void
+coefficients_of(ContactBatch& b, ContactKind kind, TangentialLaw tangential, int count) {
+  const bool sliding = tangential == TangentialLaw::sliding;
+  if (kind == ContactKind::grain_pair)
+    return sliding ? coefficients<ContactKind::grain_pair, TangentialLaw::sliding>(b, count)
+                   : coefficients<ContactKind::grain_pair, TangentialLaw::stick_slip>(b, count);
+  sliding ? coefficients<ContactKind::plane, TangentialLaw::sliding>(b, count)
+          : coefficients<ContactKind::plane, TangentialLaw::stick_slip>(b, count);
 }
 
 // One entry point per law variant, each cloned for the instruction sets below.
@@ -169,6 +189,7 @@ PSY_AVX512 int collect_avx512(
     ContactBatch& __restrict b, int c) {
   const int whole = g.halo ? 0 : g.count & ~7;
   const __m512d zero = _mm512_setzero_pd(), near2v = _mm512_set1_pd(near2);
+  const __m512d touch2 = _mm512_set1_pd(touch * touch);
   const __m256i end = _mm256_set1_epi32(static_cast<int>(g.second_end));
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i touching_bit = _mm_set1_epi8(pair_touching);
@@ -176,17 +197,36 @@ PSY_AVX512 int collect_avx512(
   for (int t = 0; t < whole; t += 8) {
     const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(g.first + t));
     const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(g.second + t));
-    // Scalar loads (faster than gathers here), the rest in vectors.
-    alignas(64) double sx[8], sy[8], sz[8], st[8];
-    for (int l = 0; l < 8; ++l) {
-      const std::uint32_t i = 3 * g.first[t + l], j = 3 * g.second[t + l];
-      sx[l] = x[j] - x[i], sy[l] = x[j + 1] - x[i + 1], sz[l] = x[j + 2] - x[i + 2];
-      st[l] = touch > 0.0 ? touch : r[g.first[t + l]] + r[g.second[t + l]];
+    // x_j - x_i of each pair from two masked 4-wide loads (faster than gathers here; the mask
+    // keeps the load within the array), then transposed into dx, dy, dz of the 8 pairs.
+    __m256d d[8];
+    for (int l = 0; l < 8; ++l)
+      d[l] = _mm256_sub_pd(_mm256_maskz_loadu_pd(7, x + 3 * std::size_t{g.second[t + l]}),
+                           _mm256_maskz_loadu_pd(7, x + 3 * std::size_t{g.first[t + l]}));
+    __m512d two[4];  // pairs 2m and 2m + 1: x y z 0 x y z 0
+    for (int m = 0; m < 4; ++m) {  // (the masked form: the plain one warns in GCC 12)
+      two[m] = _mm512_mask_insertf64x4(zero, 0xff, _mm512_castpd256_pd512(d[2 * m]),
+                                       d[2 * m + 1], 1);
     }
-    const __m512d dx = _mm512_load_pd(sx), dy = _mm512_load_pd(sy), dz = _mm512_load_pd(sz);
+    const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13);
+    const __m512i zz = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
+    const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
+    const __m512i high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+    const __m512d xy_low = _mm512_permutex2var_pd(two[0], xy, two[1]);
+    const __m512d xy_high = _mm512_permutex2var_pd(two[2], xy, two[3]);
+    const __m512d z_low = _mm512_permutex2var_pd(two[0], zz, two[1]);
+    const __m512d z_high = _mm512_permutex2var_pd(two[2], zz, two[3]);
+    const __m512d dx = _mm512_permutex2var_pd(xy_low, low, xy_high);
+    const __m512d dy = _mm512_permutex2var_pd(xy_low, high, xy_high);
+    const __m512d dz = _mm512_permutex2var_pd(z_low, low, z_high);
     const __m512d dist2 = _mm512_add_pd(
         _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-    const __m512d sum = _mm512_load_pd(st), t2 = _mm512_mul_pd(sum, sum);
+    __m512d t2 = touch2;
+    if (!(touch > 0.0)) {
+      const __m512d sum = _mm512_add_pd(_mm512_mask_i32gather_pd(zero, 0xff, vi, r, 8),
+                                         _mm512_mask_i32gather_pd(zero, 0xff, vj, r, 8));
+      t2 = _mm512_mul_pd(sum, sum);
+    }
     const __mmask8 together = _mm512_cmp_pd_mask(dist2, zero, _CMP_GT_OQ);
     const __mmask8 contact = _mm512_cmp_pd_mask(dist2, t2, _CMP_LT_OQ) & together;
     const __mmask8 near = _mm512_cmp_pd_mask(dist2, near2v, _CMP_LT_OQ) & together;
@@ -232,6 +272,10 @@ int collect_pairs(const PairGroup& g, const double* __restrict x, const double* 
                   Vec3* __restrict history, ContactBatch& __restrict b, int c) {
   return has_avx512 ? collect_avx512(g, x, r, touch, near2, state, history, b, c)
                     : collect_generic(g, x, r, touch, near2, state, history, b, c);
+}
+
+void form_coefficients(ContactBatch& b, ContactKind kind, TangentialLaw tangential, int count) {
+  coefficients_of(b, kind, tangential, count);
 }
 
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt) {

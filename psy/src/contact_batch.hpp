@@ -44,9 +44,11 @@ struct ContactBatch {
   // Zero for a pair not touching.
   alignas(64) double fx[N], fy[N], fz[N], ex[N], ey[N], ez[N];
   alignas(64) double tx[N], ty[N], tz[N], ux[N], uy[N], uz[N];  // moment on i, on j
+  // The factors of the laws (PairCoefficients, contact_laws.hpp) formed from the above by
+  // form_coefficients: per contact, or once for the batch's life when every contact has the
+  // same constants.
+  alignas(64) double kn[N], dn[N], kt[N], gt[N], tangential_mass[N];
 };
-
-enum class ContactKind { grain_pair, plane };
 
 // Contact state of listed pairs from positions x and radii r: touching
 // (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2).
@@ -72,7 +74,13 @@ int collect_pairs(const PairGroup& g, const double* __restrict x, const double* 
                   double touch, double near2, unsigned char* __restrict state,
                   Vec3* __restrict history, ContactBatch& __restrict b, int c);
 
-// Runs the law over contacts [0, b.count) of b (see ContactBatch).
+enum class ContactKind { grain_pair, plane };
+
+// PairCoefficients of contacts [0, count) of b from their radii, masses and material constants
+// (Eq. 8, 11, 12): kn, dn, kt, gt, tangential_mass (m_t for the sliding law, else 0).
+void form_coefficients(ContactBatch& b, ContactKind kind, TangentialLaw tangential, int count);
+
+// Runs the law over contacts [0, b.count) of b (see ContactBatch), whose coefficients are formed.
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt);
 
 }  // namespace psy::detail

@@ -463,6 +463,15 @@ void World::prepare_batches() {
       if (uniform_pairs_) pair_constants(batches_[t], q, 0, 0);
       if (uniform_walls_ && !walls_.empty()) wall_constants(wall_batches_[t], q, 0, 0);
     }
+  // One set of coefficients for every contact: formed once, not per contact.
+  for (std::size_t t = 0; t < threads && particles_.size() > 0; ++t) {
+    if (uniform_pairs_)
+      detail::form_coefficients(batches_[t], detail::ContactKind::grain_pair,
+                                def_.grain_grain.tangential, detail::contact_batch_size);
+    if (uniform_walls_ && !walls_.empty())
+      detail::form_coefficients(wall_batches_[t], detail::ContactKind::plane,
+                                def_.grain_wall.tangential, detail::contact_batch_size);
+  }
 }
 
 void World::evaluate_pair_batch(detail::ContactBatch& b) {
@@ -489,8 +498,10 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
     const Vec3& h = history[k];
     b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
   }
-  if (!uniform_pairs_)
+  if (!uniform_pairs_) {
     for (int q = 0; q < b.count; ++q) pair_constants(b, q, b.i[q], b.j[q]);
+    detail::form_coefficients(b, detail::ContactKind::grain_pair, law.tangential, b.count);
+  }
   if (near_field)  // only then may a listed pair interact without touching
     for (int q = 0; q < b.count; ++q) b.touching[q] = (state[b.pair[q]] & detail::pair_touching) != 0;
   detail::evaluate_contacts(b, detail::ContactKind::grain_pair, law, dt_);
@@ -685,6 +696,8 @@ void World::compute_wall_loads() {
         b.hx[s] = h.x(), b.hy[s] = h.y(), b.hz[s] = h.z();
         if (!uniform_walls_) wall_constants(b, s, i, w);
       }
+      if (!uniform_walls_)
+        detail::form_coefficients(b, detail::ContactKind::plane, law.tangential, b.count);
       detail::evaluate_contacts(b, detail::ContactKind::plane, law, dt_);
       apply_wall_batch(b);
     }
