@@ -183,6 +183,28 @@ __attribute__((target_clones("default", "arch=x86-64-v3"))) int collect_generic(
 // same operations in the same order as collect(), so the same bits. The tail (g.count not a
 // multiple of 8) and halo groups go to the generic code.
 #define PSY_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,popcnt")))
+// Eight (x, y, z, unused) rows into the vectors of their x, y and z.
+PSY_AVX512 inline void transpose(const __m256d (&d)[8], __m512d& x, __m512d& y, __m512d& z) {
+  __m512d two[4];  // rows 2m and 2m + 1: x y z - x y z -
+  for (int m = 0; m < 4; ++m)  // (the masked form: the plain one warns in GCC 12)
+    two[m] = _mm512_mask_insertf64x4(_mm512_setzero_pd(), 0xff, _mm512_castpd256_pd512(d[2 * m]),
+                                     d[2 * m + 1], 1);
+  const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13);
+  const __m512i zz = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
+  const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
+  const __m512i high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  const __m512d xy_low = _mm512_permutex2var_pd(two[0], xy, two[1]);
+  const __m512d xy_high = _mm512_permutex2var_pd(two[2], xy, two[3]);
+  const __m512d z_low = _mm512_permutex2var_pd(two[0], zz, two[1]);
+  const __m512d z_high = _mm512_permutex2var_pd(two[2], zz, two[3]);
+  x = _mm512_permutex2var_pd(xy_low, low, xy_high);
+  y = _mm512_permutex2var_pd(xy_low, high, xy_high);
+  z = _mm512_permutex2var_pd(z_low, low, z_high);
+}
+
+// The three doubles at p (the mask keeps the load within the array).
+PSY_AVX512 inline __m256d load3(const double* p) { return _mm256_maskz_loadu_pd(7, p); }
+
 PSY_AVX512 int collect_avx512(
     const PairGroup& g, const double* __restrict x, const double* __restrict r, double touch,
     double near2, unsigned char* __restrict state, Vec3* __restrict history,
@@ -201,24 +223,10 @@ PSY_AVX512 int collect_avx512(
     // keeps the load within the array), then transposed into dx, dy, dz of the 8 pairs.
     __m256d d[8];
     for (int l = 0; l < 8; ++l)
-      d[l] = _mm256_sub_pd(_mm256_maskz_loadu_pd(7, x + 3 * std::size_t{g.second[t + l]}),
-                           _mm256_maskz_loadu_pd(7, x + 3 * std::size_t{g.first[t + l]}));
-    __m512d two[4];  // pairs 2m and 2m + 1: x y z 0 x y z 0
-    for (int m = 0; m < 4; ++m) {  // (the masked form: the plain one warns in GCC 12)
-      two[m] = _mm512_mask_insertf64x4(zero, 0xff, _mm512_castpd256_pd512(d[2 * m]),
-                                       d[2 * m + 1], 1);
-    }
-    const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13);
-    const __m512i zz = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
-    const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
-    const __m512i high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-    const __m512d xy_low = _mm512_permutex2var_pd(two[0], xy, two[1]);
-    const __m512d xy_high = _mm512_permutex2var_pd(two[2], xy, two[3]);
-    const __m512d z_low = _mm512_permutex2var_pd(two[0], zz, two[1]);
-    const __m512d z_high = _mm512_permutex2var_pd(two[2], zz, two[3]);
-    const __m512d dx = _mm512_permutex2var_pd(xy_low, low, xy_high);
-    const __m512d dy = _mm512_permutex2var_pd(xy_low, high, xy_high);
-    const __m512d dz = _mm512_permutex2var_pd(z_low, low, z_high);
+      d[l] = _mm256_sub_pd(load3(x + 3 * std::size_t{g.second[t + l]}),
+                           load3(x + 3 * std::size_t{g.first[t + l]}));
+    __m512d dx, dy, dz;
+    transpose(d, dx, dy, dz);
     const __m512d dist2 = _mm512_add_pd(
         _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
     __m512d t2 = touch2;
