@@ -11,7 +11,6 @@
 #include <cstdint>
 
 #include "psy/scene_def.hpp"
-#include "psy/vec.hpp"
 
 namespace psy::detail {
 
@@ -28,8 +27,8 @@ struct ContactBatch {
   // Filled by the caller, per contact q < count.
   std::uint32_t pair[N], i[N], j[N];  // the caller's own indices (pair or candidate, particles)
   std::uint32_t item[N];  // and where the contact stands in the caller's own list (halo)
-  // Grain pair: dx = x_j - x_i, gap = |dx|^2 (from pair_states), touch = r_i + r_j (the
-  // kernel forms n and the overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
+  // Grain pair: dx = x_j - x_i, gap = |dx|^2 (collect_pairs, pair_collect.hpp), touch =
+  // r_i + r_j (the kernel forms n and the overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
   alignas(64) double dx[N], dy[N], dz[N], gap[N], touch[N];
   alignas(64) double vx[N], vy[N], vz[N];  // v_j - v_i (the plane's velocity for j) [m/s]
   alignas(64) double sx[N], sy[N], sz[N];  // r_i omega_i + r_j omega_j (r_j = 0: plane)
@@ -49,30 +48,6 @@ struct ContactBatch {
   // same constants.
   alignas(64) double kn[N], dn[N], kt[N], gt[N], tangential_mass[N];
 };
-
-// Contact state of listed pairs from positions x and radii r: touching
-// (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2).
-inline constexpr unsigned char pair_interacting = 1, pair_touching = 2;
-inline constexpr int pair_state_group = 32;  // pairs at most per collect_pairs call
-
-// The pairs of one group, tested by collect_pairs.
-struct PairGroup {
-  const std::uint32_t* first;   // first and second particle of pair t < count
-  const std::uint32_t* second;
-  const std::uint32_t* halo;    // null: the group is pairs k0 + t of the list; else halo[k0 + t]
-  std::size_t k0;
-  int count;                    // at most pair_state_group
-  std::uint32_t second_end;     // pairs with second particle >= this are another pass's (the
-                                // halo's): neither kept nor their state touched
-};
-// Tests the pairs of g: updates their state byte in `state` (by pair index; a pair that stopped
-// touching gets a zero `history`) and writes every interacting pair (pair and position in the
-// group's list, particles, x_j - x_i and its square) to b from slot c on; returns the next free
-// slot. touch > 0: every r_i + r_j equals it (one radius), r is not read. c + g.count <= the
-// batch size.
-int collect_pairs(const PairGroup& g, const double* __restrict x, const double* __restrict r,
-                  double touch, double near2, unsigned char* __restrict state,
-                  Vec3* __restrict history, ContactBatch& __restrict b, int c);
 
 enum class ContactKind { grain_pair, plane };
 

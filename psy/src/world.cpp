@@ -12,6 +12,7 @@
 #include "psy/integrator.hpp"
 #include "pair_law.hpp"
 #include "contact_batch.hpp"
+#include "pair_collect.hpp"
 #include "pair_blocks.hpp"
 #include "parallel.hpp"
 #include "psy/step_limits.hpp"
