@@ -163,10 +163,19 @@ PSY_AVX512 int collect_avx512(
   return collect_pairs_generic(tail, x, r, touch, near2, state, history, b, c);
 }
 
-const bool has_avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
+// (__builtin_cpu_init: this initialiser may run before libgcc's own.)
+const bool has_avx512 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
+}();
 
 }  // namespace
+
+const char* collect_pairs_path() {
+  return has_avx512 ? "its pair test runs the AVX-512 code (the CPU has AVX-512 F, VL, BW, DQ)"
+                    : "its pair test runs the generic code (no AVX-512 F, VL, BW, DQ on this CPU)";
+}
 
 int collect_pairs(const PairGroup& g, const double* __restrict x, const double* __restrict r,
                   double touch, double near2, unsigned char* __restrict state,

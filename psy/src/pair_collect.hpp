@@ -39,5 +39,7 @@ int collect_pairs_generic(const PairGroup& g, const double* __restrict x,
                           const double* __restrict r, double touch, double near2,
                           unsigned char* __restrict state, Vec3* __restrict history,
                           ContactBatch& __restrict b, int c);
+// Which code collect_pairs runs on this CPU and why, for the run's report.
+const char* collect_pairs_path();
 
 }  // namespace psy::detail

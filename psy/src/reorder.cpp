@@ -15,6 +15,8 @@
 
 #include "psy/world.hpp"
 
+#include "pair_collect.hpp"
+
 namespace psy {
 
 namespace {
@@ -129,9 +131,11 @@ void World::choose_spatial_order() {
   // nearly fit (10k, 1.5 MB).
   pair_prefetch_ = bytes > prefetch_l2_factor * l2;
   std::snprintf(line, sizeof line,
-                "; the pair loop %s the second grains' data (pair-stage data %s %g x the L2 cache)",
+                "; the pair loop %s the second grains' data (pair-stage data %s %g x the L2 "
+                "cache); %s",
                 pair_prefetch_ ? "prefetches" : "does not prefetch",
-                pair_prefetch_ ? "exceed" : "within", prefetch_l2_factor);
+                pair_prefetch_ ? "exceed" : "within", prefetch_l2_factor,
+                detail::collect_pairs_path());
   prefetch_reason_ = line;
   spatial_order_reason_ += prefetch_reason_;
 }
