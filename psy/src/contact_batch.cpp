@@ -23,7 +23,8 @@ template <ContactKind Kind, TangentialLaw Tangential, SlidingVelocity Sliding>
       n = d;
       overlap = b.gap[q];
     }
-    const PairCoefficients c{b.kn[q], b.dn[q], b.kt[q], b.gt[q], b.friction[q], b.tangential_mass[q]};
+    const PairCoefficients c{b.kn[q], b.dn[q],       b.kt[q],
+                             b.gt[q], b.friction[q], b.tangential_mass[q]};
     const OverlapRoots roots = overlap_roots(overlap);
     const Vec3 dv(b.vx[q], b.vy[q], b.vz[q]);
     const double fn = hertz_normal_force(c, overlap, roots, -dv.dot(n));  // Eq. (7), (10)

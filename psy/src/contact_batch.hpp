@@ -26,9 +26,10 @@ struct ContactBatch {
   int count = 0;
   // Filled by the caller, per contact q < count.
   std::uint32_t pair[N], i[N], j[N];  // the caller's own indices (pair or candidate, particles)
-  std::uint32_t item[N];  // and where the contact stands in the caller's own list (halo)
+  std::uint32_t item[N];  // and where the contact stands in the caller's own list (halo pass)
   // Grain pair: dx = x_j - x_i, gap = |dx|^2 (collect_pairs, pair_collect.hpp), touch =
-  // r_i + r_j (the kernel forms n and the overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
+  // r_i + r_j (the kernel forms n and the overlap). Plane: dx = unit normal from the grain
+  // towards the plane, gap = overlap.
   alignas(64) double dx[N], dy[N], dz[N], gap[N], touch[N];
   alignas(64) double vx[N], vy[N], vz[N];  // v_j - v_i (the plane's velocity for j) [m/s]
   alignas(64) double sx[N], sy[N], sz[N];  // r_i omega_i + r_j omega_j (r_j = 0: plane)

@@ -52,7 +52,8 @@ Collected run(const Listed& c, bool one_radius, double near2, std::uint32_t seco
   out.state.resize(np);
   out.history.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
-    out.state[k] = static_cast<unsigned char>(rng() % 4 == 0 ? 0 : pair_touching | pair_interacting);
+    out.state[k] =
+        static_cast<unsigned char>(rng() % 4 == 0 ? 0 : pair_touching | pair_interacting);
     out.history[k] = out.state[k] ? Vec3(1e-6 * (k + 1), 2e-6, -3e-6) : Vec3::Zero();
   }
   const double touch = one_radius ? 2.0 * c.r[0] : 0.0;
@@ -94,7 +95,8 @@ TEST_CASE("collect_pairs keeps the interacting pairs with their separations, in 
     const double rr = c.r[i] + c.r[j];
     const bool contact = dist2 < rr * rr, near = dist2 < near2;
     if (j >= second_end) continue;
-    CHECK(got.state[k] == ((contact ? pair_touching : 0) | (contact || near ? pair_interacting : 0)));
+    CHECK(got.state[k] ==
+          ((contact ? pair_touching : 0) | (contact || near ? pair_interacting : 0)));
     if (!contact) CHECK(got.history[k] == Vec3::Zero());
     touching += contact;
     if (!(contact || near)) continue;
@@ -119,7 +121,8 @@ TEST_CASE("collect_pairs keeps the interacting pairs with their separations, in 
     for (int s = 0; s < a.count; ++s) {
       CHECK(a.pair[s] == b.pair[s]);
       CHECK((a.i[s] == b.i[s] && a.j[s] == b.j[s]));
-      CHECK((a.dx[s] == b.dx[s] && a.dy[s] == b.dy[s] && a.dz[s] == b.dz[s] && a.gap[s] == b.gap[s]));
+      CHECK((a.dx[s] == b.dx[s] && a.dy[s] == b.dy[s] && a.dz[s] == b.dz[s] &&
+             a.gap[s] == b.gap[s]));
     }
   }
   CHECK(got.state == generic.state);
