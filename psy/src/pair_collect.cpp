@@ -68,11 +68,6 @@ __attribute__((target_clones("default", "arch=x86-64-v3"))) int collect_pairs_ge
   return collect<false>(g, x, r, touch, near2, state, history, b, c);
 }
 
-// AVX-512, eight pairs at a time: the states compared as bit masks,
-// and the interacting pairs packed into the batch with compress (into a register, then a
-// plain store: the slots past the last kept pair are overwritten by the next pairs). The
-// same operations in the same order as collect(), so the same bits. The tail (g.count not a
-// multiple of 8) and halo groups go to the generic code.
 namespace {
 
 #define PSY_AVX512 __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,popcnt")))
@@ -98,6 +93,11 @@ PSY_AVX512 inline void transpose(const __m256d (&d)[8], __m512d& x, __m512d& y, 
 // The three doubles at p (the mask keeps the load within the array).
 PSY_AVX512 inline __m256d load3(const double* p) { return _mm256_maskz_loadu_pd(7, p); }
 
+// AVX-512, eight pairs at a time: x_j - x_i from 4-wide loads transposed, the states compared
+// as bit masks, and the interacting pairs packed into the batch with compress (into a register,
+// then a plain store: the slots past the last kept pair are overwritten by the next pairs). The
+// same operations in the same order as collect(), so the same bits. The tail (g.count not a
+// multiple of 8) and halo groups go to the generic code.
 PSY_AVX512 int collect_avx512(
     const PairGroup& g, const double* __restrict x, const double* __restrict r, double touch,
     double near2, unsigned char* __restrict state, Vec3* __restrict history,
