@@ -14,23 +14,17 @@ template <ContactKind Kind, TangentialLaw Tangential, SlidingVelocity Sliding>
   for (int q = 0; q < count; ++q) {
     const Vec3 d(b.dx[q], b.dy[q], b.dz[q]);
     Vec3 n;
-    double overlap, r_eff, m_eff;
+    double overlap;
     if constexpr (Kind == ContactKind::grain_pair) {
       const double dist = std::sqrt(b.gap[q]);
       n = d * (1.0 / dist);  // n_ij, Eq. (6)
       overlap = b.touch[q] - dist;
-      r_eff = effective_radius(b.radius_i[q], b.radius_j[q]);  // Eq. (8)
-      m_eff = effective_mass(b.mass_i[q], b.mass_j[q]);        // Eq. (11)
     } else {
       n = d;
       overlap = b.gap[q];
-      r_eff = b.radius_i[q];  // Eq. (12): a plane has infinite radius and mass
-      m_eff = b.mass_i[q];
     }
-    const PairProperties props{r_eff, b.modulus[q], b.shear_modulus[q], m_eff,
-                               b.damping_ratio[q], b.friction[q]};
-    const double mt = Tangential == TangentialLaw::sliding ? 1.0 / b.inv_mt[q] : 0.0;
-    const PairCoefficients c = pair_coefficients(props, mt);
+    const PairCoefficients c{b.kn[q], b.dn[q],       b.kt[q],
+                             b.gt[q], b.friction[q], b.tangential_mass[q]};
     const OverlapRoots roots = overlap_roots(overlap);
     const Vec3 dv(b.vx[q], b.vy[q], b.vz[q]);
     const double fn = hertz_normal_force(c, overlap, roots, -dv.dot(n));  // Eq. (7), (10)
@@ -55,10 +49,42 @@ template <ContactKind Kind, TangentialLaw Tangential, SlidingVelocity Sliding>
       h = select(touching, h, Vec3::Zero());
     }
     b.fx[q] = force.x(), b.fy[q] = force.y(), b.fz[q] = force.z();
-    b.tx[q] = torque.x(), b.ty[q] = torque.y(), b.tz[q] = torque.z();
+    const Vec3 moment_i = b.radius_i[q] * torque;
+    b.tx[q] = moment_i.x(), b.ty[q] = moment_i.y(), b.tz[q] = moment_i.z();
+    if constexpr (Kind == ContactKind::grain_pair) {
+      const Vec3 moment_j = b.radius_j[q] * torque;
+      b.ux[q] = moment_j.x(), b.uy[q] = moment_j.y(), b.uz[q] = moment_j.z();
+    }
     b.ex[q] = nonelastic.x(), b.ey[q] = nonelastic.y(), b.ez[q] = nonelastic.z();
     b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
   }
+}
+
+template <ContactKind Kind, TangentialLaw Tangential>
+[[gnu::always_inline]] inline void coefficients(ContactBatch& b, int count) {
+  for (int q = 0; q < count; ++q) {
+    // Eq. (8), (11); Eq. (12) for a plane: infinite radius and mass
+    const double r_eff = Kind == ContactKind::grain_pair
+                             ? effective_radius(b.radius_i[q], b.radius_j[q]) : b.radius_i[q];
+    const double m_eff = Kind == ContactKind::grain_pair
+                             ? effective_mass(b.mass_i[q], b.mass_j[q]) : b.mass_i[q];
+    const PairProperties props{r_eff, b.modulus[q], b.shear_modulus[q], m_eff,
+                               b.damping_ratio[q], b.friction[q]};
+    const double mt = Tangential == TangentialLaw::sliding ? 1.0 / b.inv_mt[q] : 0.0;
+    const PairCoefficients c = pair_coefficients(props, mt);
+    b.kn[q] = c.kn, b.dn[q] = c.dn, b.kt[q] = c.kt, b.gt[q] = c.gt;
+    b.tangential_mass[q] = c.tangential_mass;
+  }
+}
+
+__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void
+coefficients_of(ContactBatch& b, ContactKind kind, TangentialLaw tangential, int count) {
+  const bool sliding = tangential == TangentialLaw::sliding;
+  if (kind == ContactKind::grain_pair)
+    return sliding ? coefficients<ContactKind::grain_pair, TangentialLaw::sliding>(b, count)
+                   : coefficients<ContactKind::grain_pair, TangentialLaw::stick_slip>(b, count);
+  sliding ? coefficients<ContactKind::plane, TangentialLaw::sliding>(b, count)
+          : coefficients<ContactKind::plane, TangentialLaw::stick_slip>(b, count);
 }
 
 // One entry point per law variant, each cloned for the instruction sets below.
@@ -87,39 +113,8 @@ PSY_CONTACT_VARIANT(plane_slide_centers, ContactKind::plane, TangentialLaw::slid
 
 }  // namespace
 
-namespace {
-
-template <bool OneRadius>
-[[gnu::always_inline]] inline void states(const std::uint32_t* __restrict first,
-                                          const std::uint32_t* __restrict second,
-                                          const double* __restrict x,
-                                          const double* __restrict r, double one_touch,
-                                          double near2, int count,
-                                          unsigned char* __restrict state,
-                                          PairSeparation& __restrict out) {
-  for (int k = 0; k < count; ++k) {
-    // 32-bit offsets (the vectoriser gathers with them): fine below 1.4e9 particles.
-    const std::uint32_t i = 3 * first[k], j = 3 * second[k];
-    const double dx = x[j] - x[i], dy = x[j + 1] - x[i + 1], dz = x[j + 2] - x[i + 2];
-    const double dist2 = dx * dx + dy * dy + dz * dz;
-    out.dx[k] = dx, out.dy[k] = dy, out.dz[k] = dz, out.dist2[k] = dist2;
-    const double touch = OneRadius ? one_touch : r[first[k]] + r[second[k]];
-    const bool apart = !(dist2 > 0.0);
-    const bool contact = (dist2 < touch * touch) & !apart;
-    const bool near = (dist2 < near2) & !apart;
-    state[k] = static_cast<unsigned char>((contact ? pair_touching : 0) |
-                                          ((contact | near) ? pair_interacting : 0));
-  }
-}
-
-}  // namespace
-
-__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void pair_states(
-    const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
-    const double* __restrict x, const double* __restrict r, double touch, double near2,
-    int count, unsigned char* __restrict state, PairSeparation& __restrict out) {
-  if (touch > 0.0) return states<true>(first, second, x, r, touch, near2, count, state, out);
-  states<false>(first, second, x, r, touch, near2, count, state, out);
+void form_coefficients(ContactBatch& b, ContactKind kind, TangentialLaw tangential, int count) {
+  coefficients_of(b, kind, tangential, count);
 }
 
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt) {

@@ -26,9 +26,10 @@ struct ContactBatch {
   int count = 0;
   // Filled by the caller, per contact q < count.
   std::uint32_t pair[N], i[N], j[N];  // the caller's own indices (pair or candidate, particles)
-  std::uint32_t item[N];  // and where the contact stands in the caller's own list
-  // Grain pair: dx = x_j - x_i, gap = |dx|^2 (from pair_states), touch = r_i + r_j (the
-  // kernel forms n and the overlap). Plane: dx = unit normal from the grain towards the plane, gap = overlap.
+  std::uint32_t item[N];  // and where the contact stands in the caller's own list (halo pass)
+  // Grain pair: dx = x_j - x_i, gap = |dx|^2 (collect_pairs, pair_collect.hpp), touch =
+  // r_i + r_j (the kernel forms n and the overlap). Plane: dx = unit normal from the grain
+  // towards the plane, gap = overlap.
   alignas(64) double dx[N], dy[N], dz[N], gap[N], touch[N];
   alignas(64) double vx[N], vy[N], vz[N];  // v_j - v_i (the plane's velocity for j) [m/s]
   alignas(64) double sx[N], sy[N], sz[N];  // r_i omega_i + r_j omega_j (r_j = 0: plane)
@@ -38,29 +39,24 @@ struct ContactBatch {
   alignas(64) double modulus[N], shear_modulus[N], damping_ratio[N], friction[N];
   alignas(64) double touching[N];  // grain pair: 1 when in contact (else near field only)
   alignas(64) double hx[N], hy[N], hz[N];  // stick-slip history h: in, and out for the next step
-  // Results: force on i, n x f_t (moment on i is r_i times it, on j r_j times it), and the
-  // non-elastic part of the force (all but the Hertz spring). Zero for a pair not touching.
-  alignas(64) double fx[N], fy[N], fz[N], tx[N], ty[N], tz[N], ex[N], ey[N], ez[N];
+  // Results: force on i, the moments on i and on j, r_i (n x f_t) and r_j (n x f_t) (Eq. 16;
+  // the plane's unused), and the non-elastic part of the force (all but the Hertz spring).
+  // Zero for a pair not touching.
+  alignas(64) double fx[N], fy[N], fz[N], ex[N], ey[N], ez[N];
+  alignas(64) double tx[N], ty[N], tz[N], ux[N], uy[N], uz[N];  // moment on i, on j
+  // The factors of the laws (PairCoefficients, contact_laws.hpp) formed from the above by
+  // form_coefficients: per contact, or once for the batch's life when every contact has the
+  // same constants.
+  alignas(64) double kn[N], dn[N], kt[N], gt[N], tangential_mass[N];
 };
 
 enum class ContactKind { grain_pair, plane };
 
-// Contact state of listed pairs k in [0, count) from positions x and radii r: touching
-// (0 < |x_j - x_i|^2 < (r_i + r_j)^2) and within the near field (0 < |x_j - x_i|^2 < near2),
-// and their separations x_j - x_i and its square (the batch's dx, gap: not gathered twice).
-// touch > 0: every r_i + r_j equals it (one radius), r is not read.
-inline constexpr unsigned char pair_interacting = 1, pair_touching = 2;
-inline constexpr int pair_state_group = 32;  // pairs at most per call
-struct PairSeparation {
-  alignas(64) double dx[pair_state_group], dy[pair_state_group], dz[pair_state_group];
-  alignas(64) double dist2[pair_state_group];
-};
-void pair_states(const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
-                 const double* __restrict x, const double* __restrict r, double touch,
-                 double near2, int count, unsigned char* __restrict state,
-                 PairSeparation& __restrict out);
+// PairCoefficients of contacts [0, count) of b from their radii, masses and material constants
+// (Eq. 8, 11, 12): kn, dn, kt, gt, tangential_mass (m_t for the sliding law, else 0).
+void form_coefficients(ContactBatch& b, ContactKind kind, TangentialLaw tangential, int count);
 
-// Runs the law over contacts [0, b.count) of b (see ContactBatch).
+// Runs the law over contacts [0, b.count) of b (see ContactBatch), whose coefficients are formed.
 void evaluate_contacts(ContactBatch& b, ContactKind kind, const ContactLawDef& law, double dt);
 
 }  // namespace psy::detail

@@ -12,6 +12,7 @@
 #include "psy/integrator.hpp"
 #include "pair_law.hpp"
 #include "contact_batch.hpp"
+#include "pair_collect.hpp"
 #include "pair_blocks.hpp"
 #include "parallel.hpp"
 #include "psy/step_limits.hpp"
@@ -391,47 +392,27 @@ std::size_t World::fill_pair_batch(std::size_t k, std::size_t end, std::uint32_t
   const Vec3* v = particles_.velocity.data();
   const Vec3* w = particles_.angular_velocity.data();
   const bool prefetch = pair_prefetch_;
-  unsigned char now[group];
-  detail::PairSeparation sep;
   std::uint32_t listed_first[group], listed_second[group];
   int c = 0;
   while (k < end && c <= detail::contact_batch_size - group) {
     const int g = static_cast<int>(std::min<std::size_t>(group, end - k));
-    const std::uint32_t* gf = first + k;
-    const std::uint32_t* gs = second + k;
+    detail::PairGroup pairs{first + k, second + k, nullptr, k, g, second_end};
     if constexpr (Halo) {
       for (int t = 0; t < g; ++t)
         listed_first[t] = first[halo[k + t]], listed_second[t] = second[halo[k + t]];
-      gf = listed_first, gs = listed_second;
-    } else if (prefetch) {  // the next group's second positions, for its pair_states call
+      pairs = {listed_first, listed_second, halo, k, g, ~std::uint32_t{0}};
+    } else if (prefetch) {  // the next group's second positions, for its test
       const std::size_t ahead = std::min<std::size_t>(end, k + 2 * group);
       for (std::size_t a = k + group; a < ahead; ++a) __builtin_prefetch(x + 3 * second[a]);
     }
-    detail::pair_states(gf, gs, x, r, touch, near2, g, now, sep);
     const int c_group = c;
-    // Every pair is written to the next free slot, which is kept only when the pair interacts
-    // (about half do: a branch would be mispredicted about every other pair). The state
-    // changes seldom, so it is compared, not stored, for every pair. A halo pair is the halo
-    // pass's (it has set its state already).
-    for (int t = 0; t < g; ++t, ++k) {
-      const std::size_t p = Halo ? halo[k] : k;
-      const bool mine = Halo || gs[t] < second_end;
-      if (now[t] != state[p] && mine) [[unlikely]] {
-        // A pair that separated since the last step drops its stick-slip history.
-        if ((state[p] & detail::pair_touching) && !(now[t] & detail::pair_touching))
-          history[p] = Vec3::Zero();
-        state[p] = now[t];
-      }
-      b.pair[c] = static_cast<std::uint32_t>(p);
-      b.item[c] = static_cast<std::uint32_t>(k);
-      b.dx[c] = sep.dx[t], b.dy[c] = sep.dy[t], b.dz[c] = sep.dz[t], b.gap[c] = sep.dist2[t];
-      c += (now[t] & detail::pair_interacting) & mine;
-    }
+    c = detail::collect_pairs(pairs, x, r, touch, near2, state, history, b, c);
+    k += g;
     // The velocities of this group's second particles, gathered once the batch is full: in a
     // bed larger than the cache they come from memory at random.
     if (prefetch)
       for (int q = c_group; q < c; ++q) {
-        const std::uint32_t j = second[b.pair[q]];
+        const std::uint32_t j = b.j[q];
         __builtin_prefetch(v + j), __builtin_prefetch(w + j);
       }
   }
@@ -483,13 +464,20 @@ void World::prepare_batches() {
       if (uniform_pairs_) pair_constants(batches_[t], q, 0, 0);
       if (uniform_walls_ && !walls_.empty()) wall_constants(wall_batches_[t], q, 0, 0);
     }
+  // One set of coefficients for every contact: formed once, not per contact.
+  for (std::size_t t = 0; t < threads && particles_.size() > 0; ++t) {
+    if (uniform_pairs_)
+      detail::form_coefficients(batches_[t], detail::ContactKind::grain_pair,
+                                def_.grain_grain.tangential, detail::contact_batch_size);
+    if (uniform_walls_ && !walls_.empty())
+      detail::form_coefficients(wall_batches_[t], detail::ContactKind::plane,
+                                def_.grain_wall.tangential, detail::contact_batch_size);
+  }
 }
 
 void World::evaluate_pair_batch(detail::ContactBatch& b) {
   const ContactLawDef& law = def_.grain_grain;
   const Vec3* history = neighbors_.history().data();
-  const std::uint32_t* first = neighbors_.firsts().data();
-  const std::uint32_t* second = neighbors_.seconds().data();
   const unsigned char* state = pair_active_.data();
   const Vec3* v = particles_.velocity.data();
   const Vec3* w = particles_.angular_velocity.data();
@@ -500,8 +488,7 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
   Vec3* fd = dissipative_force_.data();
   const bool prefetch = pair_prefetch_;
   for (int q = 0; q < b.count; ++q) {
-    const std::uint32_t k = b.pair[q], i = first[k], j = second[k];
-    b.i[q] = i, b.j[q] = j;
+    const std::uint32_t k = b.pair[q], i = b.i[q], j = b.j[q];
     if (prefetch) {  // the loads of j, added to after the kernel (see fill_pair_batch)
       __builtin_prefetch(f + j, 1), __builtin_prefetch(m + j, 1), __builtin_prefetch(fd + j, 1);
     }
@@ -512,8 +499,10 @@ void World::evaluate_pair_batch(detail::ContactBatch& b) {
     const Vec3& h = history[k];
     b.hx[q] = h.x(), b.hy[q] = h.y(), b.hz[q] = h.z();
   }
-  if (!uniform_pairs_)
+  if (!uniform_pairs_) {
     for (int q = 0; q < b.count; ++q) pair_constants(b, q, b.i[q], b.j[q]);
+    detail::form_coefficients(b, detail::ContactKind::grain_pair, law.tangential, b.count);
+  }
   if (near_field)  // only then may a listed pair interact without touching
     for (int q = 0; q < b.count; ++q) b.touching[q] = (state[b.pair[q]] & detail::pair_touching) != 0;
   detail::evaluate_contacts(b, detail::ContactKind::grain_pair, law, dt_);
@@ -533,17 +522,15 @@ void World::apply_pair_batch(const detail::ContactBatch& b) {
   Vec3* m = p.moment.data();
   Vec3* fd = dissipative_force_.data();
   Vec3* history = neighbors_.history().data();
-  const double* r = p.radius.data();
   const bool stick_slip = def_.grain_grain.tangential == TangentialLaw::stick_slip;
   for (int q = 0; q < b.count; ++q) {
     const std::uint32_t i = b.i[q], j = b.j[q];
-    const Vec3 force(b.fx[q], b.fy[q], b.fz[q]), torque(b.tx[q], b.ty[q], b.tz[q]);
-    const Vec3 nonelastic(b.ex[q], b.ey[q], b.ez[q]);
+    const Vec3 force(b.fx[q], b.fy[q], b.fz[q]), nonelastic(b.ex[q], b.ey[q], b.ez[q]);
     f[i] += force;
-    m[i] += r[i] * torque;
+    m[i] += Vec3(b.tx[q], b.ty[q], b.tz[q]);
     fd[i] += nonelastic;
     f[j] -= force;
-    m[j] += r[j] * torque;
+    m[j] += Vec3(b.ux[q], b.uy[q], b.uz[q]);
     fd[j] -= nonelastic;
     if (stick_slip) history[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
   }
@@ -556,7 +543,8 @@ void World::store_halo_batch(const detail::ContactBatch& b) {
   for (int q = 0; q < b.count; ++q) {
     const std::uint32_t s = b.item[q];
     blocks.force[s] = Vec3(b.fx[q], b.fy[q], b.fz[q]);
-    blocks.torque[s] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    blocks.moment_first[s] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    blocks.moment_second[s] = Vec3(b.ux[q], b.uy[q], b.uz[q]);
     blocks.nonelastic[s] = Vec3(b.ex[q], b.ey[q], b.ez[q]);
     if (stick_slip) history[b.pair[q]] = Vec3(b.hx[q], b.hy[q], b.hz[q]);
   }
@@ -572,7 +560,7 @@ void World::apply_halo_loads(int block) {
     const std::uint32_t s = blocks.incoming[c], k = blocks.halo[s], j = second[k];
     if (!(pair_active_[k] & detail::pair_interacting)) continue;
     p.force[j] -= blocks.force[s];
-    p.moment[j] += p.radius[j] * blocks.torque[s];
+    p.moment[j] += blocks.moment_second[s];
     dissipative_force_[j] -= blocks.nonelastic[s];
   }
 }
@@ -587,7 +575,7 @@ void World::apply_outgoing_halo_loads(int block) {
     const std::uint32_t k = blocks.halo[s], i = first[k];
     if (!(pair_active_[k] & detail::pair_interacting)) continue;
     p.force[i] += blocks.force[s];
-    p.moment[i] += p.radius[i] * blocks.torque[s];
+    p.moment[i] += blocks.moment_first[s];
     dissipative_force_[i] += blocks.nonelastic[s];
   }
 }
@@ -670,7 +658,7 @@ void World::apply_wall_batch(const detail::ContactBatch& b) {
     const Vec3& vw = wall_velocity_[b.j[q]];
     const Vec3 load(b.fx[q], b.fy[q], b.fz[q]), nonelastic(b.ex[q], b.ey[q], b.ez[q]);
     p.force[i] += load;
-    p.moment[i] += p.radius[i] * Vec3(b.tx[q], b.ty[q], b.tz[q]);
+    p.moment[i] += Vec3(b.tx[q], b.ty[q], b.tz[q]);
     dissipative_force_[i] += nonelastic;
     wall_dissipative_power_[i] += nonelastic.dot(vw);  // powers at the walls' velocities [W]
     wall_power_[i] += load.dot(vw);
@@ -709,6 +697,8 @@ void World::compute_wall_loads() {
         b.hx[s] = h.x(), b.hy[s] = h.y(), b.hz[s] = h.z();
         if (!uniform_walls_) wall_constants(b, s, i, w);
       }
+      if (!uniform_walls_)
+        detail::form_coefficients(b, detail::ContactKind::plane, law.tangential, b.count);
       detail::evaluate_contacts(b, detail::ContactKind::plane, law, dt_);
       apply_wall_batch(b);
     }
