@@ -103,7 +103,7 @@ std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const
     const double step = sim.dt() / def.stepping.fem_substeps;
     const std::string start =
         def.rods.solver.predictor != giraffe::Predictor::automatic ? std::string()
-        : step < giraffe::kExtrapolationTransits * transit
+        : giraffe::automatic_predictor_extrapolates(step, transit)
             ? psy::format_text("; predictor \"auto\": Newton starts from u + h v + h^2 a/2 (dt below %g transits)",
                                giraffe::kExtrapolationTransits)
             : psy::format_text("; predictor \"auto\": Newton starts from the translation the supports share, zero "

@@ -22,13 +22,10 @@ Vector3d committed_rotation(const Topology& topo, const RodState& state, int nod
 
 void linear_rotations(const Topology& topo, const RodState& state, const std::vector<int>& elements, StepTrial& trial) {
   trial.committed_theta.resize(state.x.size());
-  int last = -1;  // the end node of the element before: the first node of the next one along its rod
   for (int ei : elements) {
     const std::size_t e = static_cast<std::size_t>(ei);
     if (state.linear_of(topo, e) == nullptr) continue;
-    for (int g : topo.elements[e].nodes)
-      if (g != last) trial.committed_theta[static_cast<std::size_t>(g)] = committed_rotation(topo, state, g);
-    last = topo.elements[e].nodes.back();
+    for (int g : topo.elements[e].nodes) trial.committed_theta[static_cast<std::size_t>(g)] = committed_rotation(topo, state, g);
   }
 }
 
@@ -54,16 +51,12 @@ LinearKinematics<NN> linear_kinematics(const Topology& topo, const RodState& sta
 
 std::vector<LinearMeasure> linear_measures(const Topology& topo, const RodState& state) {
   std::vector<LinearMeasure> m(topo.rod_range.size());
-  int last = -1;  // the end node of the element before (the first of this one along its rod)
-  Vector3d t_last = Vector3d::Zero();
   for (std::size_t e = 0; e < topo.elements.size(); ++e) {
     const ElementRef& el = topo.elements[e];
     LinearMeasure& r = m[static_cast<std::size_t>(el.rod)];
     const int na = el.nodes.front(), nb = el.nodes.back();
     const std::size_t a = static_cast<std::size_t>(na), b = static_cast<std::size_t>(nb);
-    const Vector3d ta = na == last ? t_last : committed_rotation(topo, state, na), tb = committed_rotation(topo, state, nb);
-    last = nb;
-    t_last = tb;
+    const Vector3d ta = committed_rotation(topo, state, na), tb = committed_rotation(topo, state, nb);
     const Vector3d dx = topo.reference_x[b] - topo.reference_x[a];
     const Vector3d du = (state.x[b] - topo.reference_x[b]) - (state.x[a] - topo.reference_x[a]);
     r.rotation = std::max({r.rotation, ta.norm(), tb.norm()});

@@ -19,7 +19,6 @@ namespace giraffe {
 
 namespace {
 
-
 std::string describe(const NewtonStatus& s) {
   std::ostringstream o;
   o << s.diverged << " (iterations " << s.iterations << ", force residual " << s.force_residual
@@ -168,7 +167,7 @@ void Model::Impl::predict(SolveSpace& sp, double h) {
 bool Model::Impl::extrapolate(const SolveSpace& sp, double h) {
   const Predictor predictor = topo.def.solver.predictor;
   if (!(predictor == Predictor::extrapolated ||
-        (predictor == Predictor::automatic && h < kExtrapolationTransits * topo.axial_transit_time)))
+        (predictor == Predictor::automatic && automatic_predictor_extrapolates(h, topo.axial_transit_time))))
     return false;
   // start Newton from the Taylor prediction u + h v + h^2/2 a (rotations likewise; see Predictor
   // for when it pays)

@@ -225,6 +225,11 @@ enum class Predictor { automatic, zero, extrapolated };
 /// a node spacing (measured: a steel rod at 2 transits saves 0.45 iterations per step, a nylon
 /// rod at 3.5 transits costs 2).
 inline constexpr double kExtrapolationTransits = 3.0;
+/// Whether Predictor::automatic takes the Taylor start at the step h, given the model's axial
+/// transit time over its shortest node spacing (the stepper and the stability report ask here).
+inline bool automatic_predictor_extrapolates(double h, double axial_transit_time) {
+  return h < kExtrapolationTransits * axial_transit_time;
+}
 
 struct SolverDef {
   Analysis analysis = Analysis::dynamic;
