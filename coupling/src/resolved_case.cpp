@@ -125,7 +125,7 @@ void resolve_grain_rod_law(ResolvedCase& r) {
     throw std::invalid_argument("/contact/grain_rod: damping and friction must be >= 0, slip_velocity > 0");
   double r_min = std::numeric_limits<double>::infinity();
   for (const psy::ParticleDef& p : r.grains->def.particles) r_min = std::min(r_min, p.radius);
-  for (const SpacingFinding& f : check_node_spacing(r.def.rods, r_min)) r.lines.push_back(describe(f));
+  for (std::string& line : describe(check_node_spacing(r.def.rods, r_min))) r.lines.push_back(std::move(line));
 }
 
 // What the grains add to every rod part for RodModel "auto" (giraffe::choose_rod_models): the

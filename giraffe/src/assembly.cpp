@@ -580,10 +580,30 @@ void Assembler::form_linear_shortcut(SolveSpace& sp, double a1) const {
 
 void Assembler::linear_shortcut_factorised(SolveSpace& sp, const SparseMatrix& f) const {
   LinearShortcut& c = sp.shortcut;
-  c.d = f - c.matrix;
   // what is left where F and A agree is the round-off of their (symmetrised) element sums
   const double floor = 1e-13 * c.matrix.coeffs().cwiseAbs().maxCoeff();
-  c.d.prune([floor](Eigen::Index, Eigen::Index, double v) { return std::abs(v) > floor; });
+  const Eigen::Index nnz = f.nonZeros();
+  const bool same_pattern = nnz == c.matrix.nonZeros() && f.cols() == c.matrix.cols() &&
+                            std::equal(f.outerIndexPtr(), f.outerIndexPtr() + f.cols() + 1, c.matrix.outerIndexPtr()) &&
+                            std::equal(f.innerIndexPtr(), f.innerIndexPtr() + nnz, c.matrix.innerIndexPtr());
+  if (!same_pattern) {  // extra blocks outside the element pattern (rod-rod pairs)
+    c.d = f - c.matrix;
+    c.d.prune([floor](Eigen::Index, Eigen::Index, double v) { return std::abs(v) > floor; });
+    return;
+  }
+  // the grain-rod blocks sit in the element pattern: D is their slots, found by one pass
+  std::vector<Eigen::Triplet<double>> entries;
+  const double* fv = f.valuePtr();
+  const double* av = c.matrix.valuePtr();
+  const int* outer = f.outerIndexPtr();
+  const int* inner = f.innerIndexPtr();
+  for (Eigen::Index j = 0; j < f.cols(); ++j)
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      const double v = fv[k] - av[k];
+      if (std::abs(v) > floor) entries.emplace_back(inner[k], static_cast<int>(j), v);
+    }
+  c.d.resize(f.rows(), f.cols());
+  c.d.setFromTriplets(entries.begin(), entries.end());
 }
 
 void Assembler::start_linear_shortcut(SolveSpace& sp, const ExternalContribution* extra, int iteration) const {

@@ -101,4 +101,17 @@ TEST_CASE("node spacing check: ridges, pass-through and the spacing that would n
   REQUIRE(gaps.size() == 1);
   CHECK(gaps[0].passes_through);
   CHECK(coupling::describe(gaps[0]).find("passes between") != std::string::npos);
+
+  // like rods share one line that names the first three and counts them; another spacing its own
+  giraffe::ModelDef screen = rod_61(1e9, 0.45, 1300, 2);
+  for (const char* name : {"r1", "r2", "r3", "r4"}) {
+    screen.rods.push_back(screen.rods[0]);
+    screen.rods.back().name = name;
+  }
+  screen.rods.push_back(one.rods[0]);
+  screen.rods.back().name = "coarse";
+  const std::vector<std::string> lines = coupling::describe(coupling::check_node_spacing(screen, 0.001));
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0].find("\"r1\", \"r2\" and 2 more (5 rods)") != std::string::npos);
+  CHECK(lines[1].find("rod \"coarse\"") != std::string::npos);
 }

@@ -40,5 +40,8 @@ std::vector<SpacingFinding> check_node_spacing(const giraffe::ModelDef& rods, do
                                                double tolerance = kRidgeTolerance);
 // One line of text for stderr.
 std::string describe(const SpacingFinding& f, double tolerance = kRidgeTolerance);
+// One line per set of findings with the same numbers (a screen of like rods: one line naming the
+// first rods and the count), in the order of their first rod.
+std::vector<std::string> describe(const std::vector<SpacingFinding>& findings, double tolerance = kRidgeTolerance);
 
 }  // namespace coupling
