@@ -10,6 +10,7 @@
 #include "psy/io/json_input.hpp"
 #include "psy/io/result_file.hpp"
 #include "psy/io/run_limits.hpp"
+#include "psy/io/run_loop.hpp"
 
 using namespace psy::io;
 
@@ -113,4 +114,13 @@ TEST_CASE("a key repeated in one object is refused with its pointer", "[io]") {
   CHECK_THROWS_WITH(Document::from_text(R"({"a": [{"b": 1}, {"c": {"d": 1, "d": 2}}]})", "t.json"),
                     Catch::StartsWith("t.json: /a/1/c/d: duplicate key \"d\""));
   CHECK_NOTHROW(Document::from_text(R"({"a": {"d": 1}, "b": {"d": 2}, "c": [{"d": 1}, {"d": 2}]})", "t.json"));
+}
+
+TEST_CASE("automatic checkpoints: runs of one case to different ends share their times", "[io][limits]") {
+  // end / 10 rounded to a power of ten: the sieve's 5, 10 and 20 s runs all checkpoint every second
+  for (double end : {5.0, 10.0, 20.0}) CHECK(psy::io::auto_checkpoint_interval(end, 1e-3) == Approx(1.0).epsilon(1e-12));
+  CHECK(psy::io::auto_checkpoint_interval(50.0, 1e-3) == Approx(10.0).epsilon(1e-12));
+  CHECK(psy::io::auto_checkpoint_interval(0.05, 1e-7) == Approx(0.01).epsilon(1e-12));  // 6.1: 5 checkpoints
+  CHECK(psy::io::auto_checkpoint_interval(0.05, 1e-6) == Approx(0.01).epsilon(1e-12));
+  CHECK(psy::io::auto_checkpoint_interval(2.0, 1e-2) == Approx(10.0).epsilon(1e-12));  // at least 1000 steps
 }

@@ -111,7 +111,7 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
 }
 
 double auto_checkpoint_interval(double end, double dt) {
-  return std::max(end / 10.0, 1000.0 * dt);
+  return std::max(std::pow(10.0, std::round(std::log10(end / 10.0))), 1000.0 * dt);
 }
 
 std::string checkpoint_line(const RunDef& run) {
@@ -121,7 +121,7 @@ std::string checkpoint_line(const RunDef& run) {
   std::ostringstream o;
   o.precision(6);
   o << "checkpoints: every " << run.checkpoint_interval << " s of simulated time ("
-    << (run.checkpoint_auto ? "auto: the larger of /time/end / 10 and 1000 steps"
+    << (run.checkpoint_auto ? "auto: /time/end / 10 rounded to a power of ten, at least 1000 steps"
                             : "/output/checkpoint_interval")
     << "), in the result file; --restart RESULT.h5 continues from the last";
   return o.str();
