@@ -24,8 +24,9 @@ class RunFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// /output/checkpoint_interval "auto": about end / 10 (a killed run loses about a tenth of its
-// work) rounded to a power of ten, 10^round(log10(end / 10)), and at least 1000 steps (a
+// /output/checkpoint_interval "auto": end / 10 rounded to the nearest power of ten,
+// 10^round(log10(end / 10)), i.e. 3 to 32 checkpoints a run (a killed run loses at most about a
+// third of its work), and at least 1000 steps (a
 // checkpoint costs 5 to 40 steps' worth: a state copy, HDF5 metadata and, for rods, a fresh
 // factorisation; cases/README.md, "Restart"). The rounding makes runs of one case to different
 // ends (5, 10, 20 s) checkpoint at the same times: a checkpoint drops the rods' solver caches in
