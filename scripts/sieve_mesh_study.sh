@@ -34,7 +34,7 @@ src, spec, out = sys.argv[1], sys.argv[2], sys.argv[3]
 n = int(spec.split(":")[0])
 case = json.load(open(src))
 if ":" in spec:
-    case["contact"]["grain_rod"]["penalty"] = float(spec.split(":")[1])
+    case.setdefault("contact", {}).setdefault("grain_rod", {})["penalty"] = float(spec.split(":")[1])
 old = {r["name"]: r["elements"] for r in case["rods"]}
 for r in case["rods"]:
     r["elements"] = n
@@ -73,14 +73,17 @@ path, case = sys.argv[2], json.load(open(sys.argv[3]))
 rod = case["rods"][0]
 n = rod["elements"]
 spacing = np.linalg.norm(np.subtract(rod["to"], rod["from"])) / (2 * n)  # quadratic: 2 nodes per element
-penalty = case["contact"]["grain_rod"]["penalty"]
+penalty = case.get("contact", {}).get("grain_rod", {}).get("penalty", "auto")
+numeric = isinstance(penalty, (int, float))
+per_length = f"{penalty / spacing:.4g}" if numeric else ""
+penalty = f"{penalty:g}" if numeric else penalty
 t, frac, _ = retained(path)
 at10 = frac[np.searchsorted(t, 10.0 - 1e-9)] if t[-1] >= 10.0 - 1e-9 else float("nan")
 with h5py.File(path, "r") as f:
     k = len(f["time"]) - 1
     cpu = f["stats/step_cpu_seconds"][k]
     contacts = f["stats/active_contacts"][k] / int(f.attrs["steps"])
-print(f"{n},{spacing:.5f},{penalty:g},{penalty / spacing:.4g},{cpu:.1f},{contacts:.0f},{100 * at10:.2f},{t[-1]:.1f},"
+print(f"{n},{spacing:.5f},{penalty},{per_length},{cpu:.1f},{contacts:.0f},{100 * at10:.2f},{t[-1]:.1f},"
       f"{100 * frac[-1]:.2f}")
 PY
   done

@@ -26,12 +26,11 @@ class RunFailure : public std::runtime_error {
 
 // /output/checkpoint_interval "auto": end / 10 rounded to the nearest power of ten,
 // 10^round(log10(end / 10)), i.e. 3 to 32 checkpoints a run (a killed run loses at most about a
-// third of its work), and at least 1000 steps (a
-// checkpoint costs 5 to 40 steps' worth: a state copy, HDF5 metadata and, for rods, a fresh
-// factorisation; cases/README.md, "Restart"). The rounding makes runs of one case to different
-// ends (5, 10, 20 s) checkpoint at the same times: a checkpoint drops the rods' solver caches in
-// the saving run too (so that a restart repeats it to the bit), and with checkpoints at
-// different times their paths would part.
+// third of its work), and at least 1000 steps (a checkpoint costs 5 to 40 steps' worth: a state
+// copy, HDF5 metadata and, for rods, a fresh factorisation; cases/README.md, "Restart"). The
+// rounding makes runs of one case to different ends (5, 10, 20 s) checkpoint at the same times:
+// a checkpoint drops the rods' solver caches in the saving run too (so that a restart repeats
+// it to the bit), and with checkpoints at different times their paths would part.
 double auto_checkpoint_interval(double end, double dt);
 // The line printed at the start of a run on its checkpoints (cases/README.md, "Restart").
 std::string checkpoint_line(const RunDef& run);
