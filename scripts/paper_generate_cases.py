@@ -53,7 +53,8 @@ def grass():
         "walls": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1]}],
         "contact": {"grain_grain": {"damping_ratio": 0.9, "friction": 0.2},
                     "grain_wall": {"damping_ratio": 0.9, "friction": 0.2},
-                    "grain_rod": {"penalty": 1.46e6, "damping": 5.45, "friction": 0},
+                    "grain_rod": {"geometry": "node_spheres", "penalty": 1.46e6, "damping": 5.45,
+                                  "friction": 0},
                     "rod_rod": {"penalty": 1.46e6, "damping": 0}},
         "rods": rods,
         "solver": {"analysis": "dynamic",
@@ -62,13 +63,13 @@ def grass():
                               "max_iterations": 20, "reuse_factorization": True}}})
 
 
-def sieve(sample, shaken, n_gaps=20, end=10.0):
+def sieve(sample, shaken, n_gaps=20, end=10.0, geometry="node_spheres", per_gap=3):
     """6.3: a welded square screen of steel rods on a box, a 1 m cube of soft grains above.
     n_gaps < 20: the same rods, void and grains on a smaller screen, the cube, the box and the
     grain count scaled by n_gaps / 20 (its cube), for the charts of scripts/make_charts.sh."""
-    scale, per_gap = n_gaps / 20, 3
-    side = 0.077 * n_gaps                         # 0.077 m between axes, 3 elements per gap
-    elements = n_gaps * per_gap                   # 60 per rod, 42 rods -> 2520 elements
+    scale = n_gaps / 20
+    side = 0.077 * n_gaps                         # 0.077 m between axes, per_gap elements per gap
+    elements = n_gaps * per_gap                   # the paper's 3: 60 per rod, 42 rods -> 2520 elements
     n_rods, cube = 2 * (n_gaps + 1), "1.0" if n_gaps == 20 else "%.3g" % scale
     half = side / 2
     coords = [-half + k * side / n_gaps for k in range(n_gaps + 1)]
@@ -132,7 +133,8 @@ def sieve(sample, shaken, n_gaps=20, end=10.0):
                    "open": ["+z"]}],
         "contact": {"grain_grain": {"damping_ratio": 0.9, "friction": 0.2},
                     "grain_wall": {"damping_ratio": 0.5, "friction": 0.1},
-                    "grain_rod": {"penalty": 4.73e3, "damping": 17.6, "friction": 0}},
+                    "grain_rod": {"geometry": geometry, "penalty": 4.73e3, "damping": 17.6,
+                                  "friction": 0}},
         "rods": rods,
         "joints": welds,
         "solver": {"analysis": "dynamic",

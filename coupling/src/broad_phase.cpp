@@ -71,10 +71,10 @@ void GrainRodBroadPhase::query(std::span<const Eigen::Vector3d> nodes,
     // own loop): a stable counting sort by node gives the (node, grain) order
     std::vector<std::uint32_t>& slot = node_slot_;
     slot.assign(nodes.size() + 1, 0);
-    for (std::size_t k = first; k < out.size(); ++k) ++slot[static_cast<std::size_t>(out[k].node) + 1];
+    for (std::size_t k = first; k < out.size(); ++k) ++slot[static_cast<std::size_t>(out[k].site) + 1];
     for (std::size_t a = 0; a < nodes.size(); ++a) slot[a + 1] += slot[a];
     pair_scratch_.resize(out.size() - first);
-    for (std::size_t k = first; k < out.size(); ++k) pair_scratch_[slot[static_cast<std::size_t>(out[k].node)]++] = out[k];
+    for (std::size_t k = first; k < out.size(); ++k) pair_scratch_[slot[static_cast<std::size_t>(out[k].site)]++] = out[k];
     std::copy(pair_scratch_.begin(), pair_scratch_.end(), out.begin() + static_cast<std::ptrdiff_t>(first));
   } else {
     // nodes in ascending order, each appending its own few candidates: sorted node by node

@@ -326,6 +326,11 @@ giraffe::LoadDef read_load(const JsonNode& node, const std::vector<giraffe::RodD
 
 GrainRodContactDef read_grain_rod(const JsonNode& node) {
   GrainRodContactDef c;
+  if (auto g = node.find("geometry")) {
+    c.geometry_given = true;
+    c.geometry = g->one_of({"surface", "node_spheres"}) == "surface" ? GrainRodGeometry::surface
+                                                                      : GrainRodGeometry::node_spheres;
+  }
   if (auto p = node.find("penalty")) {
     if (p->is_string()) {
       p->one_of({"auto"});

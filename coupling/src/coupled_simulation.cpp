@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "coupling/grain_rod_contribution.hpp"
+#include "coupling/grain_rod_surface_contribution.hpp"
 #include "coupling/stability_report.hpp"
 #include "giraffe/partition.hpp"
 #include "coupling/thread_choice.hpp"
@@ -75,7 +76,8 @@ void GrainLoads::set_zero() {
 }
 
 CoupledSimulation::CoupledSimulation(const ResolvedCase& setup, bool quiet)
-    : def_(setup.def), law_(setup.law), dt_(setup.dt),
+    : def_(setup.def), law_(setup.law),
+      geometry_(setup.def.grain_rod ? setup.def.grain_rod->geometry : GrainRodGeometry::surface), dt_(setup.dt),
       dem_substeps_(setup.def.stepping.dem_substeps), fem_substeps_(setup.def.stepping.fem_substeps),
       quiet_(quiet) {
   if (setup.grains) {
@@ -108,6 +110,7 @@ void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
       node_radius_max_ = std::max(node_radius_max_, g.model->contact_radius(n));
     }
     g.time_invariant = !part.time_dependent;
+    if (geometry_ == GrainRodGeometry::surface) g.elements = rod_elements(*g.model);
     groups_.push_back(std::move(g));
   }
   // Case numbering of nodes, elements and supports (rods in order).
@@ -284,10 +287,18 @@ void CoupledSimulation::solve_rods(double t0, double t1, bool with_grains) {
     }
     margin = half_travel_ + node_travel + kRestMargin * node_radius_max_;
     const ScopedSeconds timer(stats_.broad_phase_seconds);
-    Eigen::AlignedBox3d nodes;  // where the groups' nodes ask from (solve_group)
-    for (const Group& g : groups_)
-      for (int n = 0; n < g.model->node_count(); ++n) nodes.extend(g.model->position(n));
-    broad_.bin(x_mid_, grain_radius_max_ + node_radius_max_ + margin, nodes);
+    Eigen::AlignedBox3d sites;  // where the groups' sites ask from (solve_group)
+    double site_radius_max = 0.0;
+    for (Group& g : groups_) {
+      g.scratch.resize(static_cast<std::size_t>(g.model->node_count()));
+      for (int n = 0; n < g.model->node_count(); ++n) g.scratch[static_cast<std::size_t>(n)] = g.model->position(n);
+      fill_sites(g, g.scratch);
+      for (std::size_t k = 0; k < g.site_centre.size(); ++k) {
+        sites.extend(g.site_centre[k]);
+        site_radius_max = std::max(site_radius_max, g.site_radius[k]);
+      }
+    }
+    broad_.bin(x_mid_, grain_radius_max_ + site_radius_max + margin, sites);
   }
   for (Group& g : groups_) solve_group(g, t0, t1, with_grains, margin);
 }
@@ -301,7 +312,7 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
   if (with_grains) {
     const ScopedSeconds timer(stats_.broad_phase_seconds);
-    broad_.query(g.scratch, g.radius, x_mid_, world_->particles().radius, margin, g.pairs);
+    broad_.query(g.site_centre, g.site_radius, x_mid_, world_->particles().radius, margin, g.pairs);
   }
   stats_.candidate_pairs += static_cast<long>(g.pairs.size());
 
@@ -321,11 +332,8 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     const CandidatePair& c = g.pairs[k];
     const Eigen::Vector3d& a = x_start_[c.grain];
     const Eigen::Vector3d& b = x_end_[c.grain];
-    const double touch = g.radius[static_cast<std::size_t>(c.node)] + world_->particles().radius[c.grain];
-    for (int j = 1; rest && j <= fem_substeps_; ++j) {
-      const Eigen::Vector3d x = a + (static_cast<double>(j) / fem_substeps_) * (b - a);
-      rest = (x - g.scratch[static_cast<std::size_t>(c.node)]).squaredNorm() >= touch * touch;
-    }
+    for (int j = 1; rest && j <= fem_substeps_; ++j)
+      rest = !touches(g, c, g.scratch, a + (static_cast<double>(j) / fem_substeps_) * (b - a));
   }
   if (rest) {
     ++stats_.group_skips;
@@ -352,7 +360,13 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     const psy::ParticleStore& p = world_->particles();
     motion = {m0, m1, x_start_, x_end_, p.angular_velocity, p.radius};
   }
-  const GrainRodContribution contribution(law_, motion, g.pairs, omega);
+  const bool surface = geometry_ == GrainRodGeometry::surface;
+  std::optional<GrainRodContribution> on_nodes;
+  std::optional<GrainRodSurfaceContribution> on_surface;
+  if (surface) on_surface.emplace(law_, motion, g.elements, g.pairs, omega);
+  else on_nodes.emplace(law_, motion, g.pairs, omega);
+  const giraffe::ExternalContribution* contribution =
+      surface ? static_cast<const giraffe::ExternalContribution*>(&*on_surface) : &*on_nodes;
   const double h = (t1 - t0) / fem_substeps_;
   for (int k = 0; k < fem_substeps_; ++k) {
     // The last substep lands exactly on t1.
@@ -360,24 +374,38 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     giraffe::StepStatus st;
     {
       const ScopedSeconds timer(stats_.rod_seconds);
-      st = model.step(step, g.pairs.empty() ? nullptr : &contribution);
+      st = model.step(step, g.pairs.empty() ? nullptr : contribution);
     }
     count_rod_step(st);
     if (!st.converged) fail(st);
   }
   // f_str, m_str (Eq. 2-3) from the converged pair forces.
-  const auto responses = contribution.responses();
+  const auto responses = surface ? on_surface->responses() : on_nodes->responses();
+  std::vector<ContactSite> contact_sites(g.pairs.size());
   for (std::size_t k = 0; k < g.pairs.size(); ++k) {
     const GrainRodResponse& r = responses[k];
     if (!r.active) continue;
     if (stats_.active_contacts == 0) stats_.first_contact_time = t1;
     ++stats_.active_contacts;
-    next_.force[g.pairs[k].grain] += r.force;
-    next_.moment[g.pairs[k].grain] += r.grain_moment;
+    const CandidatePair& c = g.pairs[k];
+    next_.force[c.grain] += r.force;
+    next_.moment[c.grain] += r.grain_moment;
+    ContactSite& site = contact_sites[k];
+    if (surface) {
+      const CurvePoint& at = on_surface->points()[k];
+      site.start = closest_point(g.elements.curve(c.site, g.scratch), x_start_[c.grain]).c;
+      site.end = at.c;
+      site.axis = at.dc.normalized();
+      site.radius = g.elements.radius[static_cast<std::size_t>(c.site)];
+    } else {
+      site.start = g.scratch[static_cast<std::size_t>(c.site)];
+      site.end = model.position(c.site);
+      site.axis = model.triad(c.site).col(2);
+      site.radius = g.radius[static_cast<std::size_t>(c.site)];
+    }
   }
   if (with_grains && !g.pairs.empty())
-    note_contacts(inspect_contacts(g.pairs, responses, x_start_, x_end_, world_->particles().radius,
-                                   g.scratch, g.radius, model), t1);
+    note_contacts(inspect_contacts(g.pairs, responses, contact_sites, x_start_, x_end_, world_->particles().radius), t1);
   g.last_travel = 0.0;
   for (std::size_t n = 0; n < nodes; ++n)
     g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());
@@ -385,35 +413,76 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     // A node that moved farther than its share of the margin may have met a grain the broad
     // phase did not list: only such a grain, within reach of where the node ended, counts.
     const double budget = margin - half_travel_;
+    std::vector<char> moved(nodes, 0);
+    bool any = false;
     for (std::size_t n = 0; n < nodes; ++n) {
-      const Eigen::Vector3d x = model.position(static_cast<int>(n));
-      if ((x - g.scratch[n]).norm() <= budget || !unlisted_grain_near(g, static_cast<int>(n), x)) continue;
-      ++stats_.missed_contact_risk;
-      if (!warned_margin_ && !quiet_)
-        std::cerr << "coupling: warning: at t = " << t1 << " s a rod node moved farther than the "
-                  << "grain search margin (" << budget << " m) towards a grain it was not checked against: "
-                  << "that contact may start a step late; decrease time.dt\n";
-      warned_margin_ = true;
-      break;
+      moved[n] = (model.position(static_cast<int>(n)) - g.scratch[n]).norm() > budget ? 1 : 0;
+      any = any || moved[n] != 0;
+    }
+    if (any) {
+      std::vector<Eigen::Vector3d> x(nodes);
+      for (std::size_t n = 0; n < nodes; ++n) x[n] = model.position(static_cast<int>(n));
+      fill_sites(g, x);  // the sites where the step ended
+      for (std::size_t k = 0; k < g.site_centre.size(); ++k) {
+        bool site_moved = !surface && moved[k] != 0;
+        for (int a = 0; surface && a < g.elements.count[k]; ++a)
+          site_moved = site_moved || moved[static_cast<std::size_t>(g.elements.nodes[k][static_cast<std::size_t>(a)])] != 0;
+        if (!site_moved || !unlisted_grain_near(g, static_cast<int>(k), g.site_centre[k], g.site_radius[k])) continue;
+        ++stats_.missed_contact_risk;
+        if (!warned_margin_ && !quiet_)
+          std::cerr << "coupling: warning: at t = " << t1 << " s a rod node moved farther than the "
+                    << "grain search margin (" << budget << " m) towards a grain it was not checked against: "
+                    << "that contact may start a step late; decrease time.dt\n";
+        warned_margin_ = true;
+        break;
+      }
     }
   }
 }
 
-bool CoupledSimulation::unlisted_grain_near(const Group& g, int node, const Eigen::Vector3d& x) const {
-  // grains within touch + their half travel of the node's end position (the bins are at the
-  // grains' mid-step positions), against the step's candidates of that node (sorted by node, grain)
+bool CoupledSimulation::unlisted_grain_near(const Group& g, int site, const Eigen::Vector3d& centre,
+                                            double radius) const {
+  // grains within touch + their half travel of the site's end sphere (the bins are at the
+  // grains' mid-step positions), against the step's candidates of that site (sorted by site, grain)
   std::vector<CandidatePair> near;
-  broad_.query(std::span<const Eigen::Vector3d>(&x, 1),
-               std::span<const double>(&g.radius[static_cast<std::size_t>(node)], 1), x_mid_,
+  broad_.query(std::span<const Eigen::Vector3d>(&centre, 1), std::span<const double>(&radius, 1), x_mid_,
                world_->particles().radius, half_travel_, near);
   for (const CandidatePair& c : near) {
-    const CandidatePair listed{node, c.grain};
+    const CandidatePair listed{site, c.grain};
     const auto at = std::lower_bound(g.pairs.begin(), g.pairs.end(), listed, [](const CandidatePair& p, const CandidatePair& q) {
-      return p.node != q.node ? p.node < q.node : p.grain < q.grain;
+      return p.site != q.site ? p.site < q.site : p.grain < q.grain;
     });
-    if (at == g.pairs.end() || at->node != node || at->grain != c.grain) return true;
+    if (at == g.pairs.end() || at->site != site || at->grain != c.grain) return true;
   }
   return false;
+}
+
+void CoupledSimulation::fill_sites(Group& g, std::span<const Eigen::Vector3d> x) const {
+  if (geometry_ == GrainRodGeometry::node_spheres) {
+    g.site_centre.assign(x.begin(), x.end());
+    g.site_radius = g.radius;
+    return;
+  }
+  const auto n = static_cast<std::size_t>(g.elements.size());
+  g.site_centre.resize(n);
+  g.site_radius.resize(n);
+  for (std::size_t e = 0; e < n; ++e) {
+    const Ball ball = enclosing_ball(g.elements.curve(static_cast<int>(e), x));
+    g.site_centre[e] = ball.centre;
+    g.site_radius[e] = ball.radius + g.elements.radius[e];
+  }
+}
+
+bool CoupledSimulation::touches(const Group& g, const CandidatePair& c, std::span<const Eigen::Vector3d> nodes,
+                                const Eigen::Vector3d& x) const {
+  const double grain = world_->particles().radius[c.grain];
+  const auto k = static_cast<std::size_t>(c.site);
+  if (geometry_ == GrainRodGeometry::node_spheres) {
+    const double touch = g.radius[k] + grain;
+    return (x - nodes[k]).squaredNorm() < touch * touch;
+  }
+  const double touch = g.elements.radius[k] + grain;
+  return (closest_point(g.elements.curve(c.site, nodes), x).c - x).squaredNorm() < touch * touch;
 }
 
 psy::io::ThreadChoice CoupledSimulation::threads_that_pay(int available) const {

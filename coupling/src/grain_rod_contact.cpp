@@ -44,6 +44,7 @@ GrainRodResponse grain_rod_contact(const GrainRodPair& p, const GrainRodLaw& law
   out.force = F * n;
   // Eq. (33) is n (eps n^T) + eps g dn = eps [f I + (1 - f) n n^T]; damping adds its part.
   out.stiffness = n * dF + F * dn;
+  out.stiffness_velocity = damping * n * n.transpose();
   out.energy = 0.5 * penalty * out.gap * out.gap;   // Eq. (24) [J]
   out.dissipated_power = damping * vn * vn;          // Eq. (34) dissipation [W]
 
@@ -62,6 +63,9 @@ GrainRodResponse grain_rod_contact(const GrainRodPair& p, const GrainRodLaw& law
     const Mat3 dw = P * dws - n.dot(ws) * dn - n * w.transpose() / dist;
     const Mat3 ds = Mat3::Identity() / q - w * w.transpose() / (q * q * q);
     out.stiffness += law.friction * (s * (-dF) + N * ds * dw);
+    // d/dv1: dws = I, dF = c n^T; d/domega1: dws = r1 skew(n) (ws = v + skew(n) Omega)
+    out.stiffness_velocity += law.friction * (s * (-damping * n.transpose()) + N * ds * P);
+    out.stiffness_spin = law.friction * N * ds * P * (p.node_radius * skew(n));
     out.force += rt;
     out.grain_moment = (p.grain_radius * n).cross(rt);
     out.node_moment = (p.node_radius * n).cross(rt);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "coupling/spacing_check.hpp"
 #include "giraffe/rigid_part.hpp"
@@ -125,6 +126,15 @@ void resolve_grain_rod_law(ResolvedCase& r) {
     throw std::invalid_argument("/contact/grain_rod: damping and friction must be >= 0, slip_velocity > 0");
   double r_min = std::numeric_limits<double>::infinity();
   for (const psy::ParticleDef& p : r.grains->def.particles) r_min = std::min(r_min, p.radius);
+  if (law_def.geometry == GrainRodGeometry::surface) {
+    r.lines.push_back(
+        "grain-rod geometry \"surface\"" + std::string(law_def.geometry_given ? "" : " (the default)") +
+        ": a grain touches the tube of the section radius around each element's centreline at its closest point "
+        "(one contact per rod and local minimum of the distance; hemispherical caps at free ends), whatever the mesh");
+    return;
+  }
+  r.lines.push_back("grain-rod geometry \"node_spheres\": a sphere of the section radius on every rod node (Sect. 4); "
+                    "the contact depends on the node spacing");
   for (std::string& line : describe(check_node_spacing(r.def.rods, r_min))) r.lines.push_back(std::move(line));
 }
 

@@ -48,7 +48,7 @@ std::vector<CandidatePair> all_pairs(const Scene& s, double margin) {
 void require_same(const std::vector<CandidatePair>& got, const std::vector<CandidatePair>& expected) {
   REQUIRE(got.size() == expected.size());
   for (std::size_t k = 0; k < got.size(); ++k) {
-    REQUIRE(got[k].node == expected[k].node);
+    REQUIRE(got[k].site == expected[k].site);
     REQUIRE(got[k].grain == expected[k].grain);
   }
 }
@@ -81,6 +81,6 @@ TEST_CASE("grain-rod broad phase: a node outside the binned box is checked again
   std::vector<CandidatePair> got;
   broad.query(s.nodes, s.node_radius, s.grains, s.grain_radius, margin, got);
   const std::vector<CandidatePair> expected = all_pairs(s, margin);
-  REQUIRE(expected.back().node > static_cast<int>(s.nodes.size() / 2));  // outside nodes have candidates
+  REQUIRE(expected.back().site > static_cast<int>(s.nodes.size() / 2));  // outside nodes have candidates
   require_same(got, expected);
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Broad phase of the grain-rod contact: grains are binned once per FEM step in psy's cell grid
-// (psy/cell_grid.hpp) and every rod node asks for the grains near its sphere, so the cost is
-// O(grains + nodes), never grains x nodes.
+// (psy/cell_grid.hpp) and every rod site asks for the grains near its sphere, so the cost is
+// O(grains + sites), never grains x sites. A site is a rod node with its contact sphere
+// (geometry "node_spheres", Sect. 4) or an element with a ball that holds its centreline, grown
+// by the section radius (geometry "surface"). The queries below name the sites "nodes".
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -13,10 +15,10 @@
 
 namespace coupling {
 
-// A rod node (global node of one giraffe::Model) and a grain (psy particle index) that may
-// touch during the coming step.
+// A rod site (a global node or an element of one giraffe::Model) and a grain (psy particle
+// index) that may touch during the coming step.
 struct CandidatePair {
-  int node = 0;
+  int site = 0;
   std::uint32_t grain = 0;
 };
 

@@ -1,9 +1,9 @@
 #pragma once
 // What a converged grain-rod solve reveals about contacts the step could not resolve:
 //   pass-through:       a grain in contact at the step's end whose centre crossed the axis of
-//                       the rod at a touching node during the step (the component of its
-//                       offset from the node normal to the node's axis t3 changed sign, at a
-//                       point within the node's radius along the axis: through the rod, not
+//                       the rod where it touches during the step (the component of its offset
+//                       from the contact site normal to the rod's axis there changed sign, at a
+//                       point within the rod's radius along the axis: through the rod, not
 //                       past a free end), i.e. the penalty did not stop it
 //                       (stability_report.hpp: pass-through speed);
 //   deep first contact: a pair in contact at the step's end that was apart at its start, first
@@ -15,7 +15,6 @@
 
 #include "coupling/broad_phase.hpp"
 #include "coupling/grain_rod_contact.hpp"
-#include "giraffe/model.hpp"
 
 namespace coupling {
 
@@ -25,14 +24,20 @@ struct ContactFindings {
   double deepest = 0.0;  // deepest first penetration over the smaller radius [-]
 };
 
-// pairs and responses: of the converged solve (same order); grain_start, grain_end: the grains
-// at the step's start and end; node_start: the model's node positions at the start; model: at
-// the end.
+// Where a contact touches the rod: the node (node spheres) or the closest point of the element's
+// centreline (surface) at the step's start and end, the rod's axis there and its radius.
+struct ContactSite {
+  Vec3 start = Vec3::Zero(), end = Vec3::Zero();  // [m]
+  Vec3 axis = Vec3::UnitZ();                      // unit
+  double radius = 0.0;                            // [m]
+};
+
+// pairs, responses and sites: of the converged solve (same order; sites read where active);
+// grain_start, grain_end: the grains at the step's start and end.
 ContactFindings inspect_contacts(std::span<const CandidatePair> pairs,
                                  std::span<const GrainRodResponse> responses,
+                                 std::span<const ContactSite> sites,
                                  std::span<const Vec3> grain_start, std::span<const Vec3> grain_end,
-                                 std::span<const double> grain_radius,
-                                 std::span<const Vec3> node_start,
-                                 std::span<const double> node_radius, const giraffe::Model& model);
+                                 std::span<const double> grain_radius);
 
 }  // namespace coupling

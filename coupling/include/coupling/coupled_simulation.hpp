@@ -25,6 +25,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +35,7 @@
 #include "coupling/coupling_def.hpp"
 #include "coupling/grain_rod_contact.hpp"
 #include "coupling/resolved_case.hpp"
+#include "coupling/rod_elements.hpp"
 #include "coupling/step_control.hpp"
 #include "giraffe/model.hpp"
 #include "psy/io/run_loop.hpp"
@@ -151,8 +153,11 @@ class CoupledSimulation final : public psy::io::Simulation {
   struct Group {
     std::vector<int> rods;                 // case rod indices
     std::unique_ptr<giraffe::Model> model;
-    std::vector<CandidatePair> pairs;      // this step's candidates (model nodes)
+    std::vector<CandidatePair> pairs;      // this step's candidates (sites: model nodes or elements)
     std::vector<double> radius;            // contact radius per model node
+    RodElements elements;                  // the model's elements (geometry "surface")
+    std::vector<Eigen::Vector3d> site_centre;  // the broad phase's spheres: nodes or element balls [m]
+    std::vector<double> site_radius;           // their radii, the section radius included [m]
     std::vector<Eigen::Vector3d> scratch;  // node positions / angular velocities
     bool time_invariant = true;            // no loads, no prescribed motions: may lag the host
     double last_travel = -1.0;             // largest node travel of the last host step [m]; < 0: none yet
@@ -188,7 +193,13 @@ class CoupledSimulation final : public psy::io::Simulation {
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
   // A grain within reach of rod node `node` at x (its position after the step) that the step's
   // broad phase did not pair with it (the node outran the search margin).
-  bool unlisted_grain_near(const Group& g, int node, const Eigen::Vector3d& x) const;
+  bool unlisted_grain_near(const Group& g, int site, const Eigen::Vector3d& centre, double radius) const;
+  // The broad phase's spheres of a group's sites at the node positions x (g.site_centre,
+  // g.site_radius): each node's contact sphere, or each element's ball grown by its radius.
+  void fill_sites(Group& g, std::span<const Eigen::Vector3d> x) const;
+  // Whether the pair's grain at x touches the rods at the node positions `nodes` (no law).
+  bool touches(const Group& g, const CandidatePair& c, std::span<const Eigen::Vector3d> nodes,
+               const Eigen::Vector3d& x) const;
   void check_grains() const;
   void count_rod_step(const giraffe::StepStatus& st);  // adds a Model::step result to stats_
   void note_contacts(const ContactFindings& found, double t);  // stats_ and one warning each
@@ -197,6 +208,7 @@ class CoupledSimulation final : public psy::io::Simulation {
   CaseDef def_;
   std::unique_ptr<psy::World> world_;  // null: rods only
   GrainRodLaw law_;
+  GrainRodGeometry geometry_ = GrainRodGeometry::surface;
   double dt_ = 0.0;
   int dem_substeps_ = 1, fem_substeps_ = 1;
   double time_ = 0.0;

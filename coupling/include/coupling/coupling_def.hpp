@@ -9,8 +9,17 @@
 
 namespace coupling {
 
-// contact/grain_rod: penalty sphere-sphere contact between grains and rod-node spheres.
+// contact/grain_rod/geometry: what a grain touches.
+//   surface:      the tube of the section radius around each element's interpolated centreline
+//                 (grain_rod_surface.hpp): the contact does not depend on the mesh.
+//   node_spheres: a sphere of the section radius on every FE node (Sect. 4, Fig. 5), the paper's
+//                 model, with ridges between the spheres.
+enum class GrainRodGeometry { surface, node_spheres };
+
+// contact/grain_rod: penalty contact between grains and rods (Eq. 24-36).
 struct GrainRodContactDef {
+  GrainRodGeometry geometry = GrainRodGeometry::surface;
+  bool geometry_given = false;  // the case names it (the run's first line says "the default" otherwise)
   bool penalty_auto = true;   // "penalty": "auto" -> Hertz stiffness of a typical pair at 5 %
   double penalty = 0.0;       //   penetration of its effective radius, as a linear spring (Sect. 6)
   bool damping_auto = false;  // "damping": "auto" -> Eq. (10) at 5 % penetration with damping_ratio

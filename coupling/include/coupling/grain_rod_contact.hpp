@@ -21,7 +21,9 @@
 // velocity follows the Newmark update, d v1 / d x1 = velocity_factor * I (TrialState). The grain
 // is a prescribed point (Sect. 5), so no x2 column exists. The normal part is Eq. (33),
 //   eps_n [f I + (1 - f) n (x) n],  f = g / |x1 - x2|                    Eq. (32)
-// plus the linearisation of the damping term of Eq. (36) and of the friction force.
+// plus the linearisation of the damping term of Eq. (36) and of the friction force. The partials
+// in v1 and omega1 are given apart too, for a contact point that slides over a rod element
+// (grain_rod_surface.hpp), whose position, velocity and spin all move with its coordinate.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -59,6 +61,8 @@ struct GrainRodResponse {
   Vec3 grain_moment = Vec3::Zero();  // friction moment on the grain about its centre [N m]
   Vec3 node_moment = Vec3::Zero();   // friction moment on the rod node (physical) [N m]
   Mat3 stiffness = Mat3::Zero();     // d r / d x1 with d v1/d x1 = velocity_factor I [N/m]
+  Mat3 stiffness_velocity = Mat3::Zero();  // partial d r / d v1 [N s/m] (its part of `stiffness`)
+  Mat3 stiffness_spin = Mat3::Zero();      // partial d r / d omega1 [N s] (friction only)
   double energy = 0.0;               // 1/2 eps_n g^2 [J], Eq. (24)
   double dissipated_power = 0.0;     // c_n v_n^2 + r_t . w >= 0 [W]
 };

@@ -32,6 +32,11 @@ struct GrainMotion {
   std::span<const Vec3> end;                  // x(t1) [m]
   std::span<const Vec3> angular_velocity;     // omega [rad/s] (friction only)
   std::span<const double> radius;             // [m]
+
+  // Where grain i is at the trial time t (linear over [t0, t1]) and its velocity then (zero in
+  // statics, dt = 0).
+  Vec3 position(std::uint32_t i, double t) const;
+  Vec3 velocity(std::uint32_t i, double dt) const;
 };
 
 class GrainRodContribution final : public giraffe::ExternalContribution {
