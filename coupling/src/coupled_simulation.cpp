@@ -313,6 +313,10 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   if (with_grains) {
     const ScopedSeconds timer(stats_.broad_phase_seconds);
     broad_.query(g.site_centre, g.site_radius, x_mid_, world_->particles().radius, margin, g.pairs);
+    // an element's ball holds much more than its tube: keep the pairs within the margin of the
+    // centreline itself (the node test of the broad phase is already this one)
+    if (geometry_ == GrainRodGeometry::surface)
+      std::erase_if(g.pairs, [&](const CandidatePair& c) { return !touches(g, c, g.scratch, x_mid_[c.grain], margin); });
   }
   stats_.candidate_pairs += static_cast<long>(g.pairs.size());
 
@@ -447,8 +451,12 @@ bool CoupledSimulation::unlisted_grain_near(const Group& g, int site, const Eige
   std::vector<CandidatePair> near;
   broad_.query(std::span<const Eigen::Vector3d>(&centre, 1), std::span<const double>(&radius, 1), x_mid_,
                world_->particles().radius, half_travel_, near);
+  std::vector<Eigen::Vector3d> x;  // where the step ended (the element's centreline)
+  if (geometry_ == GrainRodGeometry::surface)
+    for (int n = 0; n < g.model->node_count(); ++n) x.push_back(g.model->position(n));
   for (const CandidatePair& c : near) {
     const CandidatePair listed{site, c.grain};
+    if (geometry_ == GrainRodGeometry::surface && !touches(g, listed, x, x_mid_[c.grain], half_travel_)) continue;
     const auto at = std::lower_bound(g.pairs.begin(), g.pairs.end(), listed, [](const CandidatePair& p, const CandidatePair& q) {
       return p.site != q.site ? p.site < q.site : p.grain < q.grain;
     });
@@ -474,14 +482,14 @@ void CoupledSimulation::fill_sites(Group& g, std::span<const Eigen::Vector3d> x)
 }
 
 bool CoupledSimulation::touches(const Group& g, const CandidatePair& c, std::span<const Eigen::Vector3d> nodes,
-                                const Eigen::Vector3d& x) const {
+                                const Eigen::Vector3d& x, double slack) const {
   const double grain = world_->particles().radius[c.grain];
   const auto k = static_cast<std::size_t>(c.site);
   if (geometry_ == GrainRodGeometry::node_spheres) {
-    const double touch = g.radius[k] + grain;
+    const double touch = g.radius[k] + grain + slack;
     return (x - nodes[k]).squaredNorm() < touch * touch;
   }
-  const double touch = g.elements.radius[k] + grain;
+  const double touch = g.elements.radius[k] + grain + slack;
   return (closest_point(g.elements.curve(c.site, nodes), x).c - x).squaredNorm() < touch * touch;
 }
 

@@ -3,9 +3,10 @@
 namespace coupling {
 
 SurfaceResponse grain_rod_surface_contact(const SurfacePair& p, const GrainRodLaw& law,
-                                          double velocity_factor, DampingOnset onset) {
+                                          double velocity_factor, DampingOnset onset,
+                                          bool with_tangent, double start) {
   SurfaceResponse out;
-  out.where = closest_point(p.element, p.grain_position);
+  out.where = closest_point(p.element, p.grain_position, start);
   const CurvePoint& cp = out.where;
   const ShapeValues& s = cp.shape;
   const int count = p.element.count;
@@ -33,6 +34,7 @@ SurfaceResponse grain_rod_surface_contact(const SurfacePair& p, const GrainRodLa
     out.node_force[k] = s.n[k] * r.force;
     out.node_moment[k] = s.n[k] * r.node_moment;
   }
+  if (!with_tangent) return out;
   // d xi* / d X_b (rows), zero where the minimum is clamped to an end
   std::array<Eigen::RowVector3d, 3> dxi{};
   for (auto& row : dxi) row.setZero();

@@ -2,16 +2,24 @@
 
 namespace coupling {
 
+namespace {
+
+constexpr signed char kUndecided = -1;
+constexpr double kNoStart = 2.0;  // closest_point's "start from the chord projection"
+
+}  // namespace
+
 GrainRodSurfaceContribution::GrainRodSurfaceContribution(GrainRodLaw law, GrainMotion grains,
                                                          const RodElements& elements,
                                                          std::span<const CandidatePair> pairs,
                                                          std::span<const Vec3> node_angular_velocity)
     : law_(law), grains_(grains), elements_(elements), pairs_(pairs), node_omega_(node_angular_velocity),
       converged_(pairs.size()), points_(pairs.size()), damped_(pairs.size(), 0),
-      owner_(pairs.size(), 0) {}
+      owner_(pairs.size(), kUndecided), xi_(pairs.size(), kNoStart) {}
 
 SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState& s, std::size_t k,
-                                                      DampingOnset how, bool decide_owner) const {
+                                                      DampingOnset how, bool decide_owner,
+                                                      bool with_tangent) const {
   const CandidatePair& c = pairs_[k];
   const int e = c.site;
   const auto ek = static_cast<std::size_t>(e);
@@ -20,14 +28,17 @@ SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState&
   p.rod_radius = elements_.radius[ek];
   p.grain_position = grains_.position(c.grain, s.time);
   p.grain_radius = grains_.radius[c.grain];
-  if (decide_owner) owner_[k] = elements_.owns(e, *s.position, p.grain_position) ? 1 : 0;
-  if (owner_[k] == 0) return {};
   if (how != DampingOnset::held_on) {
     // a relative margin far above round-off: the full evaluation decides the rest
     const Ball ball = enclosing_ball(p.element);
     const double reach = ball.radius + p.rod_radius + p.grain_radius;
-    if ((p.grain_position - ball.centre).squaredNorm() > (1.0 + 1e-9) * reach * reach) return {};
+    if ((p.grain_position - ball.centre).squaredNorm() > (1.0 + 1e-9) * reach * reach) {
+      if (decide_owner) owner_[k] = kUndecided;  // decided when it comes within reach
+      return {};
+    }
   }
+  if (decide_owner || owner_[k] == kUndecided) owner_[k] = elements_.owns(e, *s.position, p.grain_position) ? 1 : 0;
+  if (owner_[k] == 0) return {};
   for (int a = 0; a < p.element.count; ++a) {
     const auto node = static_cast<std::size_t>(elements_.nodes[ek][static_cast<std::size_t>(a)]);
     p.node_velocity[static_cast<std::size_t>(a)] = (*s.velocity)[node];
@@ -35,7 +46,9 @@ SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState&
   }
   p.grain_velocity = grains_.velocity(c.grain, s.dt);
   if (!grains_.angular_velocity.empty()) p.grain_angular_velocity = grains_.angular_velocity[c.grain];
-  return grain_rod_surface_contact(p, law_, s.velocity_factor, how);
+  SurfaceResponse r = grain_rod_surface_contact(p, law_, s.velocity_factor, how, with_tangent, xi_[k]);
+  xi_[k] = r.where.xi;
+  return r;
 }
 
 void GrainRodSurfaceContribution::assemble(const giraffe::TrialState& s,
@@ -44,10 +57,11 @@ void GrainRodSurfaceContribution::assemble(const giraffe::TrialState& s,
     const auto e = static_cast<std::size_t>(pairs_[k].site);
     const std::array<int, 3>& nodes = elements_.nodes[e];
     if (!s.solves(nodes[0])) continue;
-    const DampingOnset how = s.iteration < kDampingHeldFrom ? DampingOnset::by_gap
-                             : damped_[k] != 0              ? DampingOnset::held_on
-                                                            : DampingOnset::held_off;
-    const SurfaceResponse r = evaluate(s, k, how, s.iteration < kDampingHeldFrom);
+    const bool deciding = s.iteration < kDampingHeldFrom;
+    const DampingOnset how = deciding ? DampingOnset::by_gap
+                             : damped_[k] != 0 ? DampingOnset::held_on
+                                               : DampingOnset::held_off;
+    const SurfaceResponse r = evaluate(s, k, how, deciding, s.tangent);
     damped_[k] = r.point.damped ? 1 : 0;
     if (!r.point.active) continue;
     const int count = elements_.count[e];
@@ -57,7 +71,9 @@ void GrainRodSurfaceContribution::assemble(const giraffe::TrialState& s,
       sink.add_force(nodes[i], r.node_force[i]);
       // internal-like: minus the physical friction moment share
       if (law_.friction > 0.0) sink.add_moment(nodes[i], -r.node_moment[i]);
-      for (int b = 0; b < count; ++b) sink.add_stiffness(nodes[i], nodes[static_cast<std::size_t>(b)], r.stiffness[i][static_cast<std::size_t>(b)]);
+      // every block lies in the element's pattern: without a tangent there is nothing to add
+      for (int b = 0; s.tangent && b < count; ++b)
+        sink.add_stiffness(nodes[i], nodes[static_cast<std::size_t>(b)], r.stiffness[i][static_cast<std::size_t>(b)]);
       if (r.where.shape.n[i] > r.where.shape.n[heaviest]) heaviest = i;
     }
     sink.add_energy(nodes[heaviest], r.point.energy);
@@ -68,8 +84,8 @@ void GrainRodSurfaceContribution::assemble(const giraffe::TrialState& s,
 void GrainRodSurfaceContribution::converged(const giraffe::TrialState& s) const {
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (!s.solves(elements_.nodes[static_cast<std::size_t>(pairs_[k].site)][0])) continue;
-    const SurfaceResponse r =
-        evaluate(s, k, damped_[k] != 0 ? DampingOnset::held_on : DampingOnset::held_off, false);
+    const DampingOnset how = damped_[k] != 0 ? DampingOnset::held_on : DampingOnset::held_off;
+    const SurfaceResponse r = evaluate(s, k, how, false, false);
     converged_[k] = r.point;
     points_[k] = r.where;
   }

@@ -51,7 +51,7 @@ class Assembler {
   /// (note §8); a linear element's constant alpha M0 + beta K0 is applied in its assembly.
   void form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>& damping) const;
   /// The state handed to an ExternalContribution, filled for the nodes of `sp` (its buffers).
-  TrialState trial_state(SolveSpace& sp, int iteration, bool angular_velocity = true) const;
+  TrialState trial_state(SolveSpace& sp, int iteration, bool angular_velocity = true, bool tangent = true) const;
   Vector3d trial_velocity(const SolveSpace& sp, int node) const;
   Vector3d trial_angular_velocity(const SolveSpace& sp, int node) const;
   /// Re-evaluates the node rules of the decided pairs at the trial state, stores the new decisions

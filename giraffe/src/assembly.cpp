@@ -331,7 +331,7 @@ Vector3d Assembler::trial_angular_velocity(const SolveSpace& sp, int node) const
   return rotation_matrix(da) * (sp.nm.a4 * da + trial_.w_pred[static_cast<std::size_t>(node)]);
 }
 
-TrialState Assembler::trial_state(SolveSpace& sp, int iteration, bool angular_velocity) const {
+TrialState Assembler::trial_state(SolveSpace& sp, int iteration, bool angular_velocity, bool tangent) const {
   const std::size_t n = state_.x.size();
   sp.trial_position.resize(n, Vector3d::Zero());
   sp.trial_velocity.resize(n, Vector3d::Zero());
@@ -347,6 +347,7 @@ TrialState Assembler::trial_state(SolveSpace& sp, int iteration, bool angular_ve
   s.dt = trial_.dynamic ? sp.dt : 0.0;
   s.velocity_factor = trial_.dynamic ? sp.nm.a4 : 0.0;
   s.iteration = iteration;
+  s.tangent = tangent;
   s.position = &sp.trial_position;
   s.velocity = &sp.trial_velocity;
   s.angular_velocity = angular_velocity ? &sp.trial_omega : nullptr;
@@ -525,7 +526,7 @@ void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution
   add_gravity(sp, a);
   add_rod_contact(sp, a);
   if (extra != nullptr && how == Extra::evaluate) {
-    const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
+    const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity(), with_tangent);
     Sink sink(topo_, trial_, sp, a);
     extra->assemble(s, sink);
   } else if (extra != nullptr) {
@@ -566,7 +567,7 @@ void Assembler::assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContri
     e.extra_blocks.clear();
   }
   if (extra == nullptr) return;
-  const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity());
+  const TrialState s = trial_state(sp, iteration, extra->uses_angular_velocity(), false);
   Sink sink(topo_, trial_, sp, e);
   extra->assemble(s, sink);
 }

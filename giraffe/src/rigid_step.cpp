@@ -81,6 +81,7 @@ TrialState Model::Impl::rigid_trial(SolveSpace& sp, const std::vector<int>& part
   s.time = t;
   s.dt = dynamic ? h : 0.0;
   s.velocity_factor = dynamic ? sp.nm.a4 : 0.0;
+  s.tangent = false;  // a rigid part has no tangent
   s.position = &sp.trial_position;
   s.velocity = &sp.trial_velocity;
   s.angular_velocity = &sp.trial_omega;

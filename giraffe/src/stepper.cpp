@@ -252,7 +252,7 @@ bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, 
   }
   compute_reactions(sp, a);
   if (extra != nullptr)
-    extra->converged(newton.assembler().trial_state(sp, st.newton.iterations, extra->uses_angular_velocity()));
+    extra->converged(newton.assembler().trial_state(sp, st.newton.iterations, extra->uses_angular_velocity(), false));
   commit(sp, a, trial.dynamic ? h : 0.0);
   return true;
 }

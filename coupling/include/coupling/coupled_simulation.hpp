@@ -197,9 +197,10 @@ class CoupledSimulation final : public psy::io::Simulation {
   // The broad phase's spheres of a group's sites at the node positions x (g.site_centre,
   // g.site_radius): each node's contact sphere, or each element's ball grown by its radius.
   void fill_sites(Group& g, std::span<const Eigen::Vector3d> x) const;
-  // Whether the pair's grain at x touches the rods at the node positions `nodes` (no law).
+  // Whether the pair's grain at x is within `slack` of touching the rods at the node positions
+  // `nodes` (no law; slack 0: touches).
   bool touches(const Group& g, const CandidatePair& c, std::span<const Eigen::Vector3d> nodes,
-               const Eigen::Vector3d& x) const;
+               const Eigen::Vector3d& x, double slack = 0.0) const;
   void check_grains() const;
   void count_rod_step(const giraffe::StepStatus& st);  // adds a Model::step result to stats_
   void note_contacts(const ContactFindings& found, double t);  // stats_ and one warning each

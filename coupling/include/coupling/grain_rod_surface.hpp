@@ -50,9 +50,11 @@ struct SurfaceResponse {
   std::array<std::array<Mat3, 3>, 3> stiffness{};  // d r_a / d X_b [N/m]
 };
 
-// Evaluates the contact of one pair; `velocity_factor` as for grain_rod_contact.
+// Evaluates the contact of one pair; `velocity_factor` as for grain_rod_contact. Without
+// `with_tangent` the stiffness blocks are left zero; `start` as for closest_point.
 SurfaceResponse grain_rod_surface_contact(const SurfacePair& pair, const GrainRodLaw& law,
                                           double velocity_factor,
-                                          DampingOnset onset = DampingOnset::by_gap);
+                                          DampingOnset onset = DampingOnset::by_gap,
+                                          bool with_tangent = true, double start = 2.0);
 
 }  // namespace coupling

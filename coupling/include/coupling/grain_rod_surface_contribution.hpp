@@ -40,8 +40,10 @@ class GrainRodSurfaceContribution final : public giraffe::ExternalContribution {
  private:
   // The pair's response at `s` with the damping state `how`; inactive (and undamped) where the
   // element does not own the grain's closest point or the grain is clearly out of reach.
+  // decide_owner: the ownership rule decides now (else the held decision, or the rule where
+  // none is held: the pair was out of reach when the others were decided).
   SurfaceResponse evaluate(const giraffe::TrialState& s, std::size_t pair, DampingOnset how,
-                           bool decide_owner) const;
+                           bool decide_owner, bool with_tangent) const;
 
   static constexpr int kDampingHeldFrom = 2;  // as GrainRodContribution
 
@@ -53,7 +55,8 @@ class GrainRodSurfaceContribution final : public giraffe::ExternalContribution {
   mutable std::vector<GrainRodResponse> converged_;
   mutable std::vector<CurvePoint> points_;
   mutable std::vector<char> damped_;
-  mutable std::vector<char> owner_;  // per pair: the element owned the grain's point at the last decision
+  mutable std::vector<signed char> owner_;  // per pair: 1 owns, 0 does not, -1 not decided
+  mutable std::vector<double> xi_;          // per pair: the last closest point's xi (Newton's start)
 };
 
 }  // namespace coupling

@@ -42,6 +42,10 @@ struct TrialState {
   double dt = 0.0;              ///< [s] the (possibly cut) step size; 0 in static analysis
   double velocity_factor = 0.0; ///< d v_{i+1} / d(Delta u) [1/s] = gamma / (beta dt); 0 in static
   int iteration = 0;            ///< Newton iteration index within the step (0 = predictor)
+  /// false: the caller keeps no tangent from this evaluation (a modified-Newton iteration, the
+  /// converged state); add_stiffness may then be skipped, except for blocks outside the element
+  /// pattern (between nodes of different elements), which also set the pattern.
+  bool tangent = true;
   const std::vector<Eigen::Vector3d>* position = nullptr; ///< [m] x_{i+1} of every global node
   const std::vector<Eigen::Vector3d>* velocity = nullptr; ///< [m/s] v_{i+1} of every global node
   const std::vector<Eigen::Vector3d>* angular_velocity = nullptr; ///< [rad/s] spatial omega_{i+1} of
