@@ -489,8 +489,7 @@ bool CoupledSimulation::touches(const Group& g, const CandidatePair& c, std::spa
     const double touch = g.radius[k] + grain + slack;
     return (x - nodes[k]).squaredNorm() < touch * touch;
   }
-  const double touch = g.elements.radius[k] + grain + slack;
-  return (closest_point(g.elements.curve(c.site, nodes), x).c - x).squaredNorm() < touch * touch;
+  return distance_lower_bound(g.elements.curve(c.site, nodes), x) < g.elements.radius[k] + grain + slack;
 }
 
 psy::io::ThreadChoice CoupledSimulation::threads_that_pay(int available) const {

@@ -71,6 +71,16 @@ Ball enclosing_ball(const ElementCurve& e) {
   return ball;
 }
 
+double distance_lower_bound(const ElementCurve& e, const Vec3& x) {
+  const Vec3& a = e.node[0];
+  const Vec3& b = e.node[static_cast<std::size_t>(e.count - 1)];
+  const Vec3 chord = b - a;
+  const double l2 = chord.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((x - a).dot(chord) / l2, 0.0, 1.0) : 0.0;
+  const double offset = e.count == 3 ? (e.node[1] - 0.5 * (a + b)).norm() : 0.0;
+  return (a + t * chord - x).norm() - offset;
+}
+
 Vec3 outward_tangent(const ElementCurve& e, bool at_end) {
   const CurvePoint p = curve_point(e, at_end ? 1.0 : -1.0);
   const double l = p.dc.norm();

@@ -24,6 +24,9 @@ std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const
     out = psy::granular_step_limits(world->definition(), world->dt(), world->impact_speed());
 
   if (derived && world && world->particles().size() > 0 && sim.group_count() > 0) {
+    // one contact per rod on the surface; on the node spheres a grain may press several, each
+    // with eps_n, so these limits hold for the first sphere it meets
+    const bool on_nodes = def.grain_rod && def.grain_rod->geometry == GrainRodGeometry::node_spheres;
     // Smallest grain of each material against every rod (the pairs of Eq. 37 in
     // derive_grain_rod).
     const psy::SceneDef& scene = world->definition();
@@ -77,8 +80,9 @@ std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const
     };
     out.push_back(speed_limit("pass_through", "grain-rod pass-through speed",
                               psy::format_text("1/2 m* v^2 = 1/2 eps_n (R_rod + r)^2: the grain's centre "
-                                               "reaches the axis of a head-on hit on a node, %s; %s",
-                                               pass_pair.c_str(), derived->v_reason.c_str()),
+                                               "reaches the axis of a head-on hit on %s, %s; %s",
+                                               on_nodes ? "a node" : "the rod", pass_pair.c_str(),
+                                               derived->v_reason.c_str()),
                               axis, true,
                               "grains can pass through the rods (counted in /stats/pass_through); "
                               "raise /contact/grain_rod/penalty"));

@@ -241,3 +241,19 @@ TEST_CASE("surface contact: distance to an arc converges at the elements' order"
     CHECK(order > (type == giraffe::ElementType::linear ? 1.9 : 2.9));
   }
 }
+
+TEST_CASE("surface contact: the broad phase's distance bound never exceeds the distance", "[coupling]") {
+  const SurfacePair p = bent_pair();
+  ElementCurve line = p.element;
+  line.count = 2;
+  line.node[1] = line.node[2];
+  double tightest = 1.0;
+  for (int k = 0; k < 500; ++k) {
+    const Vec3 x = Vec3(0.0, 0.0, 0.005) + 0.03 * Vec3(std::sin(1.3 * k), std::cos(0.7 * k), std::sin(0.31 * k));
+    const double exact = (coupling::closest_point(p.element, x).c - x).norm();
+    CHECK(coupling::distance_lower_bound(p.element, x) <= exact + 1e-15);
+    tightest = std::min(tightest, exact - coupling::distance_lower_bound(p.element, x));
+    CHECK(coupling::distance_lower_bound(line, x) == Approx((coupling::closest_point(line, x).c - x).norm()).epsilon(1e-12));
+  }
+  CHECK(tightest < 0.0015);  // within the curve's offset from its chord, 1.2 mm here
+}

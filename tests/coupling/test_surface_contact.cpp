@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "coupling/coupled_simulation.hpp"
+#include "coupling/resolved_case.hpp"
 #include "coupling/simulation.hpp"
 #include "coupling_cases.hpp"
 
@@ -177,4 +178,40 @@ TEST_CASE("surface contact: an elastic impact on an element joint conserves ener
   CHECK(joint < 5e-4);
   CHECK(mid < 5e-4);
   CHECK(std::abs(joint - mid) < 0.05 * mid);
+}
+
+TEST_CASE("surface contact: the run says which geometry it uses; the ridge warning is the node spheres' only",
+          "[coupling][surface]") {
+  const auto lines_of = [](coupling::GrainRodGeometry geometry, bool given) {
+    coupling::CaseDef c = grain_on_rigid_rod(geometry, 6, 0.01, 1.0);
+    c.grain_rod->geometry_given = given;
+    std::string all;
+    for (const std::string& line : coupling::resolve_case(c).lines) all += line + "\n";
+    return all;
+  };
+  const std::string surface = lines_of(coupling::GrainRodGeometry::surface, false);
+  CHECK_THAT(surface, Catch::Contains("grain-rod geometry \"surface\" (the default)"));
+  CHECK_THAT(surface, !Catch::Contains("node spacing"));
+  const std::string spheres = lines_of(coupling::GrainRodGeometry::node_spheres, true);
+  CHECK_THAT(spheres, Catch::Contains("grain-rod geometry \"node_spheres\""));
+  CHECK_THAT(spheres, Catch::Contains("passes between its contact spheres"));
+}
+
+TEST_CASE("surface contact: 6.1's rebound converges with the rod's mesh", "[coupling][surface]") {
+  // 6.1 elastic on the surface with 10, 20 and 40 quadratic elements: 47.400, 47.488, 47.492 m/s
+  // (the node spheres: 44.8, 42.3, 45.7 m/s, and 34.5 at 80; cases/paper/6.1_elastic).
+  const auto rebound = [](int elements) {
+    coupling::CaseDef c = coupling_test::paper_6_1_elastic(1e-6, 4e-3);
+    c.grain_rod->geometry = coupling::GrainRodGeometry::surface;
+    giraffe::RodDef& rod = c.rods.rods[0];
+    rod.nodes = giraffe::straight_nodes(rod.nodes.front(), rod.nodes.back(), elements, rod.element);
+    auto sim = coupling::make_simulation(c, true);
+    while (sim->time() < 4e-3 - 0.5e-6) sim->advance();
+    return sim->world()->particles().velocity[0].norm();
+  };
+  const double v10 = rebound(10), v20 = rebound(20), v40 = rebound(40);
+  INFO("rebound speed " << v10 << ", " << v20 << ", " << v40 << " m/s");
+  CHECK(std::abs(v20 - v40) < 2e-4 * v40);
+  CHECK(std::abs(v10 - v40) < 4e-3 * v40);
+  CHECK(std::abs(v10 - v40) > 4.0 * std::abs(v20 - v40));  // converging
 }

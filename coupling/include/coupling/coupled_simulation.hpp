@@ -197,8 +197,9 @@ class CoupledSimulation final : public psy::io::Simulation {
   // The broad phase's spheres of a group's sites at the node positions x (g.site_centre,
   // g.site_radius): each node's contact sphere, or each element's ball grown by its radius.
   void fill_sites(Group& g, std::span<const Eigen::Vector3d> x) const;
-  // Whether the pair's grain at x is within `slack` of touching the rods at the node positions
-  // `nodes` (no law; slack 0: touches).
+  // Whether the pair's grain at x may be within `slack` of touching the rods at the node
+  // positions `nodes` (no law; slack 0: may touch): exact for the node spheres, a lower bound of
+  // the distance to an element's centreline for the surface (rod_centreline.hpp).
   bool touches(const Group& g, const CandidatePair& c, std::span<const Eigen::Vector3d> nodes,
                const Eigen::Vector3d& x, double slack = 0.0) const;
   void check_grains() const;

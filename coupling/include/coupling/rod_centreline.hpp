@@ -52,6 +52,11 @@ struct Ball {
 };
 Ball enclosing_ball(const ElementCurve& e);
 
+// A lower bound of the distance from x to the centreline, exact for a linear element: the
+// distance to the chord less the largest offset of the curve from it, |X_mid - (X_start +
+// X_end) / 2| (c(xi) is the chord's point plus (1 - xi^2) times that offset). A broad-phase test.
+double distance_lower_bound(const ElementCurve& e, const Vec3& x);
+
 // Tangent of the element at one of its ends pointing out of the element through it: c'(+1) at
 // the end, -c'(-1) at the start, unit length [-].
 Vec3 outward_tangent(const ElementCurve& e, bool at_end);
