@@ -4,9 +4,9 @@ namespace coupling {
 
 SurfaceResponse grain_rod_surface_contact(const SurfacePair& p, const GrainRodLaw& law,
                                           double velocity_factor, DampingOnset onset,
-                                          bool with_tangent, double start) {
+                                          bool with_tangent) {
   SurfaceResponse out;
-  out.where = closest_point(p.element, p.grain_position, start);
+  out.where = closest_point(p.element, p.grain_position);
   const CurvePoint& cp = out.where;
   const ShapeValues& s = cp.shape;
   const int count = p.element.count;

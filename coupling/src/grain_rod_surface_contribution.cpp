@@ -5,7 +5,6 @@ namespace coupling {
 namespace {
 
 constexpr signed char kUndecided = -1;
-constexpr double kNoStart = 2.0;  // closest_point's "start from the chord projection"
 
 }  // namespace
 
@@ -15,7 +14,7 @@ GrainRodSurfaceContribution::GrainRodSurfaceContribution(GrainRodLaw law, GrainM
                                                          std::span<const Vec3> node_angular_velocity)
     : law_(law), grains_(grains), elements_(elements), pairs_(pairs), node_omega_(node_angular_velocity),
       converged_(pairs.size()), points_(pairs.size()), damped_(pairs.size(), 0),
-      owner_(pairs.size(), kUndecided), xi_(pairs.size(), kNoStart) {}
+      owner_(pairs.size(), kUndecided) {}
 
 SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState& s, std::size_t k,
                                                       DampingOnset how, bool decide_owner,
@@ -46,9 +45,7 @@ SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState&
   }
   p.grain_velocity = grains_.velocity(c.grain, s.dt);
   if (!grains_.angular_velocity.empty()) p.grain_angular_velocity = grains_.angular_velocity[c.grain];
-  SurfaceResponse r = grain_rod_surface_contact(p, law_, s.velocity_factor, how, with_tangent, xi_[k]);
-  xi_[k] = r.where.xi;
-  return r;
+  return grain_rod_surface_contact(p, law_, s.velocity_factor, how, with_tangent);
 }
 
 void GrainRodSurfaceContribution::assemble(const giraffe::TrialState& s,

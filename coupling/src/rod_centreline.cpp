@@ -31,15 +31,13 @@ CurvePoint curve_point(const ElementCurve& e, double xi) {
   return p;
 }
 
-CurvePoint closest_point(const ElementCurve& e, const Vec3& x, double start) {
+CurvePoint closest_point(const ElementCurve& e, const Vec3& x) {
   constexpr int kIterations = 30;
   constexpr double kTolerance = 1e-14;
   const Vec3& a = e.node[0];
   const Vec3 chord = e.node[static_cast<std::size_t>(e.count - 1)] - a;
   const double l2 = chord.squaredNorm();
-  double xi = std::abs(start) <= 1.0 ? start
-              : l2 > 0.0          ? std::clamp(2.0 * (x - a).dot(chord) / l2 - 1.0, -1.0, 1.0)
-                                  : 0.0;
+  double xi = l2 > 0.0 ? std::clamp(2.0 * (x - a).dot(chord) / l2 - 1.0, -1.0, 1.0) : 0.0;
   CurvePoint p = curve_point(e, xi);
   for (int it = 0; it < kIterations; ++it) {
     const Vec3 d = p.c - x;

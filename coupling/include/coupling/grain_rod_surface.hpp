@@ -51,10 +51,10 @@ struct SurfaceResponse {
 };
 
 // Evaluates the contact of one pair; `velocity_factor` as for grain_rod_contact. Without
-// `with_tangent` the stiffness blocks are left zero; `start` as for closest_point.
+// `with_tangent` the stiffness blocks are left zero.
 SurfaceResponse grain_rod_surface_contact(const SurfacePair& pair, const GrainRodLaw& law,
                                           double velocity_factor,
                                           DampingOnset onset = DampingOnset::by_gap,
-                                          bool with_tangent = true, double start = 2.0);
+                                          bool with_tangent = true);
 
 }  // namespace coupling

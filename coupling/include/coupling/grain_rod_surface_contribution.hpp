@@ -56,7 +56,6 @@ class GrainRodSurfaceContribution final : public giraffe::ExternalContribution {
   mutable std::vector<CurvePoint> points_;
   mutable std::vector<char> damped_;
   mutable std::vector<signed char> owner_;  // per pair: 1 owns, 0 does not, -1 not decided
-  mutable std::vector<double> xi_;          // per pair: the last closest point's xi (Newton's start)
 };
 
 }  // namespace coupling

@@ -40,9 +40,10 @@ CurvePoint curve_point(const ElementCurve& e, double xi);
 
 // The closest point of the element's centreline to x. Converges to 1e-14 in xi (quadratically:
 // a few iterations); where c'' makes h' non-positive (x beyond the centre of curvature) the step
-// falls back to the Gauss-Newton one, h / c'.c'. `start` in [-1, 1]: Newton starts there (the
-// last solution of a pair) instead of at the chord projection.
-CurvePoint closest_point(const ElementCurve& e, const Vec3& x, double start = 2.0);
+// falls back to the Gauss-Newton one, h / c'.c'. Always from the chord projection: a start
+// from a pair's last solution makes the point depend on the iterations' history (within the
+// tolerance, or across two minima of a bent element), which stalls giraffe's Newton solves.
+CurvePoint closest_point(const ElementCurve& e, const Vec3& x);
 
 // A ball that holds the whole centreline: the quadratic curve lies in the triangle of its end
 // nodes and its Bezier control point 2 X_mid - (X_start + X_end) / 2.
