@@ -36,8 +36,15 @@ SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState&
       return {};
     }
   }
-  if (decide_owner || owner_[k] == kUndecided) owner_[k] = elements_.owns(e, *s.position, p.grain_position) ? 1 : 0;
-  if (owner_[k] == 0) return {};
+  if (decide_owner || owner_[k] == kUndecided) {
+    // decided once the grain is within reach of the element (until then it cannot touch it)
+    const CurvePoint mine = closest_point(p.element, p.grain_position);
+    const double reach = p.rod_radius + p.grain_radius;
+    owner_[k] = (mine.c - p.grain_position).squaredNorm() >= reach * reach ? kUndecided
+                : elements_.owns(e, *s.position, p.grain_position, mine, reach)  ? 1
+                                                                                 : 0;
+  }
+  if (owner_[k] != 1) return {};  // not its contact, or out of reach
   for (int a = 0; a < p.element.count; ++a) {
     const auto node = static_cast<std::size_t>(elements_.nodes[ek][static_cast<std::size_t>(a)]);
     p.node_velocity[static_cast<std::size_t>(a)] = (*s.velocity)[node];

@@ -79,11 +79,4 @@ double distance_lower_bound(const ElementCurve& e, const Vec3& x) {
   return (a + t * chord - x).norm() - offset;
 }
 
-Vec3 outward_tangent(const ElementCurve& e, bool at_end) {
-  const CurvePoint p = curve_point(e, at_end ? 1.0 : -1.0);
-  const double l = p.dc.norm();
-  if (!(l > 0.0)) return Vec3::Zero();
-  return (at_end ? 1.0 : -1.0) * p.dc / l;
-}
-
 }  // namespace coupling

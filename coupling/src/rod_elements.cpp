@@ -46,18 +46,25 @@ ElementCurve RodElements::curve(int e, std::span<const Vec3> x) const {
   return c;
 }
 
-bool RodElements::owns(int e, std::span<const Vec3> x, const Vec3& p) const {
-  const auto k = static_cast<std::size_t>(e);
-  const ElementCurve mine = curve(e, x);
+bool RodElements::owns(int e, std::span<const Vec3> x, const Vec3& p, const CurvePoint& mine,
+                       double reach) const {
+  const double mine_distance = (mine.c - p).squaredNorm();
+  const double reach2 = reach * reach;
+  // walk the chain both ways from e while the elements come within reach
   for (int side = 0; side < 2; ++side) {
-    const Joint& j = joint[k][static_cast<std::size_t>(side)];
-    if (j.element < 0) continue;
-    const bool at_end = side == 1;
-    const Vec3& shared = mine.node[static_cast<std::size_t>(at_end ? mine.count - 1 : 0)];
-    // b = t_e - t_f: computed the same way from both sides (IEEE a - b == -(b - a))
-    const Vec3 b = outward_tangent(mine, at_end) - outward_tangent(curve(j.element, x), j.at_end);
-    const double s = (p - shared).dot(b);
-    if (s > 0.0 || (s == 0.0 && e > j.element)) return false;
+    int from = e;
+    Joint j = joint[static_cast<std::size_t>(e)][static_cast<std::size_t>(side)];
+    while (j.element >= 0 && j.element != e) {
+      const double d = (closest_point(curve(j.element, x), p).c - p).squaredNorm();
+      if (!(d < reach2)) break;
+      if (d < mine_distance || (d == mine_distance && j.element < e)) return false;
+      // on to the next element, across the end of j.element that is not shared with `from`
+      const int next = j.element;
+      const auto& ends = joint[static_cast<std::size_t>(next)];
+      j = ends[j.at_end ? 0 : 1];
+      from = next;
+    }
+    (void)from;
   }
   return true;
 }

@@ -86,7 +86,7 @@ std::vector<std::pair<int, CurvePoint>> owned(const coupling::RodElements& els, 
   std::vector<std::pair<int, CurvePoint>> out;
   for (int e = 0; e < els.size(); ++e) {
     const CurvePoint p = coupling::closest_point(els.curve(e, x), grain);
-    if ((p.c - grain).norm() < reach && els.owns(e, x, grain)) out.push_back({e, p});
+    if ((p.c - grain).norm() < reach && els.owns(e, x, grain, p, reach)) out.push_back({e, p});
   }
   return out;
 }
@@ -233,6 +233,17 @@ TEST_CASE("surface contact: distance to an arc converges at the elements' order"
     }
     return err;
   };
+  // a grain at the arc's centre, the whole arc within its reach: every element's point is a
+  // minimum of nearly the same distance, one chain, one contact
+  {
+    giraffe::ModelDef def = straight(8, giraffe::ElementType::quadratic, 0.1);
+    def.rods[0].nodes.clear();
+    for (int k = 0; k <= 16; ++k)
+      def.rods[0].nodes.push_back(R * Vec3(std::cos(0.5 * std::numbers::pi * k / 16), std::sin(0.5 * std::numbers::pi * k / 16), 0.0));
+    const giraffe::Model model(def);
+    const coupling::RodElements els = coupling::rod_elements(model);
+    CHECK(owned(els, positions(model), Vec3(1e-4, 2e-4, 0.0), 0.11).size() == 1);
+  }
   for (const auto type : {giraffe::ElementType::linear, giraffe::ElementType::quadratic}) {
     const double e1 = worst(4, type), e2 = worst(8, type), e3 = worst(16, type);
     const double order = std::log2(e2 / e3);

@@ -5,11 +5,11 @@
 // grain, counted only where the element owns the grain's closest point (rod_elements.hpp).
 // Ownership is decided like the damping onset: by the rule in the first iterations of a solve,
 // then held. At a joint the rule hands the contact from one element to the next with the gap
-// continuous but the force's share of the nodes changed by the kink: a grain sitting on the
-// plane between them would flip it at every iteration and stall the solve. Held, the element
-// that owns it keeps its closest point, clamped to the joint if the grain has moved past it:
-// the node's sphere, the exact surface on the convex side of a kink and within the kink angle
-// of it on the concave side, for one step until the next solve decides again.
+// continuous but the force's share of the nodes changed by the kink: a grain where the two
+// hand over would flip it at every iteration and stall the solve. Held, the element that owns
+// it keeps its closest point, clamped to the joint if the grain has moved past it: the node's
+// sphere, the exact surface on the convex side of a kink and within the kink angle of it on the
+// concave side, for one step until the next solve decides again.
 #include <span>
 #include <vector>
 

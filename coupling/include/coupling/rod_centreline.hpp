@@ -58,8 +58,4 @@ Ball enclosing_ball(const ElementCurve& e);
 // X_end) / 2| (c(xi) is the chord's point plus (1 - xi^2) times that offset). A broad-phase test.
 double distance_lower_bound(const ElementCurve& e, const Vec3& x);
 
-// Tangent of the element at one of its ends pointing out of the element through it: c'(+1) at
-// the end, -c'(-1) at the start, unit length [-].
-Vec3 outward_tangent(const ElementCurve& e, bool at_end);
-
 }  // namespace coupling

@@ -2,19 +2,20 @@
 // The elements of one giraffe::Model as the grain-rod surface contact sees them: nodes, section
 // radius, the neighbour across each end, and which element owns a point near a joint.
 //
-// Ownership. A grain near the node J shared by elements e and f has a closest point on each. On
-// the convex side of a kink (and at every joint of a straight rod) both are clamped to J, the
-// same point; on the concave side both are interior, nearly the same distance. Counting both
-// would double the force, the ridge problem of Sect. 4 again. So the joint splits space by the
-// plane through J normal to b = t_e - t_f, t_e and t_f the unit tangents of e and f pointing out
-// of each through J (on a straight rod, the plane normal to the axis): e owns the points with
-// (x - X_J).b < 0, f the others (a point exactly on the plane goes to the lower element
-// index). The gap is continuous across the plane: both distances are |x - X_J| on the convex
-// side, and equal by symmetry of the two tangents on the concave one (to the curvature of a
-// quadratic element's ends); the normal turns there by at most the kink angle.
-// A rod's free end has no neighbour: the closest point is clamped to the end node, so the rod
-// ends in a hemispherical cap of its radius (the node sphere of Sect. 4 there). Rods welded at a
-// crossing are separate rods, each with its own contact: the grain meets two cylinders.
+// Ownership: one contact per grain, rod and local minimum of the distance along the rod. The
+// elements of a rod that come within the grain's reach (r1 + r2) form chains of consecutive
+// elements; each chain touches the grain in one contact, at the nearest of its elements'
+// closest points (the lower element index at equal distance). That point is a minimum of the
+// distance along the rod: inside an element, at a free end (a hemispherical cap of the rod's
+// radius, the node sphere of Sect. 4 there), or at a joint both elements are clamped to (the
+// convex side of a kink and every joint of a straight rod: the surface is the node's sphere
+// there). Where two elements' points are both inside them (the concave side of a kink, where the
+// tubes overlap) the nearer counts, so the gap is continuous where they hand over and the normal
+// turns by the kink angle. A soft rod wrapped round a grain has many nearly equal minima along
+// the wrap, which appear and vanish with every wiggle; one contact per chain keeps them from
+// doubling the force. Two parts of a rod that touch the grain apart from each other (a U round
+// it) are two chains and two contacts. Rods welded at a crossing are separate rods, each with
+// its own contact: the grain meets two cylinders.
 #include <array>
 #include <span>
 #include <vector>
@@ -39,8 +40,9 @@ struct RodElements {
   int size() const { return static_cast<int>(count.size()); }
   // The element's centreline at the node positions `x` (model numbering).
   ElementCurve curve(int e, std::span<const Vec3> x) const;
-  // Whether element e owns the point p (see above), with the node positions `x`.
-  bool owns(int e, std::span<const Vec3> x, const Vec3& p) const;
+  // Whether element e owns the contact of a grain centred at p within `reach` of its closest
+  // point on e, `mine` (see above), with the node positions `x`.
+  bool owns(int e, std::span<const Vec3> x, const Vec3& p, const CurvePoint& mine, double reach) const;
 };
 
 RodElements rod_elements(const giraffe::Model& model);
