@@ -180,7 +180,7 @@ TEST_CASE("surface contact: an elastic impact on an element joint conserves ener
   CHECK(std::abs(joint - mid) < 0.05 * mid);
 }
 
-TEST_CASE("surface contact: the run says which geometry it uses; the ridge warning is the node spheres' only",
+TEST_CASE("surface contact: the run says which geometry it uses, and the ridge warning is the node spheres' only",
           "[coupling][surface]") {
   const auto lines_of = [](coupling::GrainRodGeometry geometry, bool given) {
     coupling::CaseDef c = grain_on_rigid_rod(geometry, 6, 0.01, 1.0);
