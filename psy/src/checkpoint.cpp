@@ -1,6 +1,7 @@
 // Restart checkpoints of psy (world.hpp, neighbor_list.hpp): the state a step reads that the
 // definition does not give, written into and read back from a psy::StateArchive.
 #include <algorithm>
+#include <charconv>
 #include <stdexcept>
 
 #include "psy/neighbor_list.hpp"
@@ -10,6 +11,12 @@
 namespace psy {
 
 namespace {
+
+// The shortest text that reads back as `v` (so that two different steps never print alike).
+std::string exact(double v) {
+  char text[32];
+  return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
 
 std::invalid_argument mismatch(const std::string& what) {
   return std::invalid_argument("the checkpoint does not belong to this case: " + what);
@@ -86,8 +93,7 @@ void World::restore_state(const psy::StateArchive& in) {
   ParticleStore& p = particles_;
   const long n = static_cast<long>(p.size());
   if (in.real("dt") != dt_)
-    throw mismatch("its psy step " + std::to_string(in.real("dt")) + " s differs from the case's " +
-                   std::to_string(dt_) + " s");
+    throw mismatch("its psy step " + exact(in.real("dt")) + " s differs from the case's " + exact(dt_) + " s");
   std::vector<std::uint32_t> ids;
   in.get_integers("stable_id", ids);
   restore_slot_order(ids);

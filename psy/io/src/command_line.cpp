@@ -17,7 +17,10 @@ std::string usage_text(const std::string& program, const std::string& purpose) {
          " --restart RESULT.h5 [options] [CASE.json]\n" + purpose +
          "\n\nOptions:\n"
          "  -o, --output FILE    write the results to FILE (default: the case's /output/file,\n"
-         "                       or CASE.h5 in the current directory); FILE.xmf beside it\n"
+         "                       or CASE.h5 in the current directory); FILE.xmf beside it;\n"
+         "                       never a device, directory or FIFO (exit 3), except /dev/null\n"
+         "  --no-output          run without a result file (no frames, no checkpoints); also\n"
+         "                       -o /dev/null, which leaves the device as it is\n"
          "  --set PTR=VALUE      override a case value before it is read, by JSON pointer:\n"
          "                       --set /time/dt=5e-7  --set /rods/0/elements=20 (repeatable;\n"
          "                       this is how step size, mesh and tolerances are swept)\n"
@@ -31,10 +34,10 @@ std::string usage_text(const std::string& program, const std::string& purpose) {
          "  --quiet              no progress line; errors and the final summary only\n"
          "  --version            print the code version and exit\n"
          "  -h, --help           print this help and exit\n"
-         "\nExit status: 0 completed, 1 run stopped (diverged or did not converge; the results\n"
-         "written so far are kept), 2 bad command line or case file (or a --restart file with\n"
-         "no checkpoint or of another case), 3 result file not writable\n"
-         "or being written by another run.\n";
+         "\nExit status: 0 completed, 1 run stopped (diverged, did not converge or a non-finite\n"
+         "energy; the results written so far are kept), 2 bad command line or case file (or a\n"
+         "--restart file that is damaged, has no checkpoint or is of another case), 3 result\n"
+         "file not writable or being written by another run.\n";
 }
 
 CommandLine parse_command_line(int argc, const char* const* argv) {
@@ -53,6 +56,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       cl.check = true;
     } else if (a == "--force") {
       cl.force = true;
+    } else if (a == "--no-output") {
+      cl.no_output = true;
     } else if (a == "--quiet" || a == "-q") {
       cl.quiet = true;
     } else if (a == "-o" || a == "--output") {
@@ -80,6 +85,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     throw UsageError("no case file given");
   if (!cl.restart.empty() && !cl.output.empty())
     throw UsageError("--restart continues RESULT.h5 in place: -o cannot be given with it");
+  if (!cl.restart.empty() && cl.no_output)
+    throw UsageError("--restart continues RESULT.h5 in place: --no-output cannot be given with it");
   return cl;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Small HDF5 helpers of the result file (result_file.cpp, checkpoint_file.cpp); errors become
-// OutputError with the operating system's reason.
+// OutputError with the operating system's reason, or HDF5's where the system gives none.
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -17,12 +17,39 @@ inline std::string os_reason() {
   return errno ? std::string(": ") + std::strerror(errno) : std::string();
 }
 
+// HDF5's own reason for the call that just failed, in one line: the description of the most
+// specific entry of its error stack (where the fault was detected), e.g. "truncated file: eof =
+// 4096, sblock->base_addr = 0, stored_eof = 81921". Read it before any further HDF5 call,
+// which clears the stack.
+inline std::string hdf5_reason() {
+  std::string reason;
+  const auto first = [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+    auto& r = *static_cast<std::string*>(out);
+    if (r.empty() && e->desc && *e->desc) r = e->desc;
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, first, &reason);
+  std::replace(reason.begin(), reason.end(), '\n', ' ');
+  return reason.empty() ? "HDF5 gives no reason" : reason;
+}
+
+// Why H5Fopen failed on an existing path: HDF5's reason; the operating system's (`err`, errno
+// after the call) where the file could not be opened at all.
+inline std::string open_reason(int err) {
+  return err && err != EAGAIN ? std::strerror(err) : hdf5_reason();
+}
+
+// The operating system's reason where the call set one, else HDF5's.
+inline std::string failure_reason() {
+  return errno ? os_reason() : ": " + hdf5_reason();
+}
+
 inline void check(herr_t status, const std::string& what) {
-  if (status < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
+  if (status < 0) throw OutputError("HDF5: " + what + " failed" + failure_reason());
 }
 
 inline hid_t check_id(hid_t id, const std::string& what) {
-  if (id < 0) throw OutputError("HDF5: " + what + " failed" + os_reason());
+  if (id < 0) throw OutputError("HDF5: " + what + " failed" + failure_reason());
   return id;
 }
 

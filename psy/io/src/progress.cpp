@@ -42,8 +42,9 @@ void Progress::update(double time, long steps) {
 
 void Progress::finish(long steps, const std::string& output_path, const std::string& status) {
   if (drawn_) std::fprintf(stderr, "\r\033[K");
-  std::fprintf(stderr, "%s: %ld steps in %.3f s wall, results in %s\n", status.c_str(), steps,
-               elapsed(), output_path.c_str());
+  std::fprintf(stderr, "%s: %ld steps in %.3f s wall, %s%s\n", status.c_str(), steps, elapsed(),
+               output_path.empty() ? "no result file (--no-output)" : "results in ",
+               output_path.c_str());
   std::fflush(stderr);
 }
 

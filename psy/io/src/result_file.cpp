@@ -40,8 +40,10 @@ hid_t result_file_access() {
 
 }  // namespace
 
+ResultFile::ResultFile(Discard) : discard_(true), renamed_(true) {}
+
 ResultFile::ResultFile(const std::string& path)
-    : path_(path), lock_(path), partial_(path + ".partial") {
+    : path_(path), lock_(std::in_place, path), partial_(path + ".partial") {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
   const hid_t fapl = result_file_access();
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
@@ -58,20 +60,29 @@ ResultFile::ResultFile(const std::string& path)
 }
 
 ResultFile::ResultFile(const std::string& path, ContinueRun)
-    : path_(path), lock_(path), renamed_(true) {
+    : path_(path), lock_(std::in_place, path), renamed_(true) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t fapl = result_file_access();
   errno = 0;
   file_ = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
-  const int err = errno;
+  const std::string unopened = file_ < 0 ? open_reason(errno) : std::string();
   H5Pclose(fapl);
-  if (file_ < 0)
-    throw RestartError("--restart " + path_ + ": cannot open it as a result file" +
-                       (err ? std::string(": ") + std::strerror(err) : std::string()));
+  if (file_ < 0) throw RestartError("--restart " + path_ + ": cannot open it as a result file: " + unopened);
+  try {
+    open_restart_point();
+  } catch (const OutputError& e) {  // a damaged file is bad input, not an output fault
+    throw RestartError("--restart " + path_ + ": cannot read it: " + e.what());
+  } catch (const RestartError& e) {
+    throw RestartError("--restart " + path_ + ": " + e.what());
+  }
+  add_series("time", {});
+}
+
+void ResultFile::open_restart_point() {
   restart_ = read_checkpoint(file_);
   if (!restart_)
-    throw RestartError("--restart " + path_ + ": the file holds no checkpoint (the run was killed "
-                       "before its first, or ran with /output/checkpoint_interval false)");
+    throw RestartError("the file holds no checkpoint (the run was killed before its first, or ran "
+                       "with /output/checkpoint_interval false)");
   checkpoint_slot_ = restart_->slot;
   frames_ = restart_->frames;
   // /time of the frames kept (flushed after their data: at least restart_->frames long)
@@ -79,16 +90,21 @@ ResultFile::ResultFile(const std::string& path, ContinueRun)
   const hid_t space = H5Dget_space(id);
   const hssize_t stored = H5Sget_simple_extent_npoints(space);
   H5Sclose(space);
-  if (stored < frames_) {
+  if (stored < frames_ || frames_ < 0) {
     H5Dclose(id);
-    throw RestartError("--restart " + path_ + ": /time holds " + std::to_string(stored) +
-                       " frames, fewer than the checkpoint's " + std::to_string(frames_));
+    throw RestartError("/time holds " + std::to_string(stored) + " frames, fewer than the checkpoint's " +
+                       std::to_string(frames_));
   }
   std::vector<double> all(static_cast<std::size_t>(stored));
-  if (stored > 0) check(H5Dread(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, all.data()), "reading /time");
-  H5Dclose(id);
+  if (stored > 0) {
+    const herr_t read = H5Dread(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, all.data());
+    const std::string reason = read < 0 ? hdf5_reason() : std::string();
+    H5Dclose(id);
+    if (read < 0) throw RestartError("/time cannot be read: " + reason);
+  } else {
+    H5Dclose(id);
+  }
   times_.assign(all.begin(), all.begin() + frames_);
-  add_series("time", {});
 }
 
 ResultFile::~ResultFile() {
@@ -114,6 +130,7 @@ void ResultFile::close_all() {
 }
 
 void ResultFile::set_attribute(const std::string& name, const std::string& value) {
+  if (discard_) return;
   write_string_attribute(file_, name, value);
 }
 
@@ -129,6 +146,7 @@ void ResultFile::write_static(const std::string& dataset, const std::vector<hsiz
 
 void ResultFile::write_static_typed(const std::string& dataset, const std::vector<hsize_t>& dims,
                                     hid_t type, const void* data) {
+  if (discard_) return;
   if (restart_ && H5Lexists(file_, dataset.c_str(), H5P_DEFAULT) > 0) return;  // kept from the run
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   const hid_t lcpl = intermediate_groups();
@@ -140,33 +158,42 @@ void ResultFile::write_static_typed(const std::string& dataset, const std::vecto
   H5Sclose(space);
 }
 
+void ResultFile::reopen_series(const std::string& dataset, Series s) {
+  if (H5Lexists(file_, dataset.c_str(), H5P_DEFAULT) <= 0)
+    throw RestartError("--restart " + path_ + ": the file has no series /" + dataset +
+                       " (written for another case?)");
+  s.id = check_id(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), "opening " + dataset);
+  std::vector<hsize_t> dims{static_cast<hsize_t>(frames_)};
+  dims.insert(dims.end(), s.frame_dims.begin(), s.frame_dims.end());
+  const hid_t space = H5Dget_space(s.id);
+  std::vector<hsize_t> found(static_cast<std::size_t>(std::max(H5Sget_simple_extent_ndims(space), 0)));
+  H5Sget_simple_extent_dims(space, found.data(), nullptr);
+  H5Sclose(space);
+  if (found.size() != dims.size() || !std::equal(found.begin() + 1, found.end(), dims.begin() + 1) ||
+      found[0] < dims[0]) {
+    H5Dclose(s.id);
+    throw RestartError("--restart " + path_ + ": the series /" + dataset +
+                       " does not have the layout of this case");
+  }
+  check(H5Dset_extent(s.id, dims.data()), "cutting back " + dataset);
+  s.written = dataset == "time" ? static_cast<long>(times_.size()) : frames_;
+  Series& slot = series_[dataset];
+  if (slot.id >= 0) H5Dclose(slot.id);
+  slot = s;
+}
+
 void ResultFile::add_series(const std::string& dataset, const std::vector<hsize_t>& frame_dims) {
+  if (discard_) return;
   if (appending_) throw std::logic_error("ResultFile::add_series after begin_frames");
   Series s;
   s.frame_dims = frame_dims;
   s.frame_size = std::accumulate(frame_dims.begin(), frame_dims.end(), hsize_t{1}, std::multiplies<>());
   if (restart_) {  // the series of the run continued, cut back to the checkpoint's frames
-    if (H5Lexists(file_, dataset.c_str(), H5P_DEFAULT) <= 0)
-      throw RestartError("--restart " + path_ + ": the file has no series /" + dataset +
-                         " (written for another case?)");
-    s.id = check_id(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), "opening " + dataset);
-    std::vector<hsize_t> dims{static_cast<hsize_t>(frames_)};
-    dims.insert(dims.end(), frame_dims.begin(), frame_dims.end());
-    const hid_t space = H5Dget_space(s.id);
-    std::vector<hsize_t> found(static_cast<std::size_t>(std::max(H5Sget_simple_extent_ndims(space), 0)));
-    H5Sget_simple_extent_dims(space, found.data(), nullptr);
-    H5Sclose(space);
-    if (found.size() != dims.size() || !std::equal(found.begin() + 1, found.end(), dims.begin() + 1) ||
-        found[0] < dims[0]) {
-      H5Dclose(s.id);
-      throw RestartError("--restart " + path_ + ": the series /" + dataset +
-                         " does not have the layout of this case");
+    try {
+      reopen_series(dataset, s);
+    } catch (const OutputError& e) {  // a damaged file: bad input
+      throw RestartError("--restart " + path_ + ": cannot read it: " + e.what());
     }
-    check(H5Dset_extent(s.id, dims.data()), "cutting back " + dataset);
-    s.written = dataset == "time" ? static_cast<long>(times_.size()) : frames_;
-    Series& slot = series_[dataset];
-    if (slot.id >= 0) H5Dclose(slot.id);
-    slot = s;
     return;
   }
   std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk{1};
@@ -192,6 +219,7 @@ void ResultFile::add_series(const std::string& dataset, const std::vector<hsize_
 }
 
 void ResultFile::begin_frames() {
+  if (discard_) return;
   // Placeholders, so that a killed run's file carries the summary attributes too.
   write_number_attribute(file_, "wall_time", H5T_NATIVE_DOUBLE, 0.0);
   write_number_attribute(file_, "steps", H5T_NATIVE_LONG, 0L);
@@ -212,6 +240,7 @@ void ResultFile::begin_frames() {
 }
 
 void ResultFile::append(const std::string& dataset, const double* data) {
+  if (discard_) return;
   auto it = series_.find(dataset);
   if (it == series_.end()) throw std::logic_error("ResultFile::append: unknown series " + dataset);
   Series& s = it->second;
@@ -235,6 +264,10 @@ void ResultFile::append(const std::string& dataset, const double* data) {
 }
 
 void ResultFile::end_frame(double time) {
+  if (discard_) {
+    ++frames_;
+    return;
+  }
   for (auto& [name, s] : series_)
     if (name != "time" && s.written != frames_ + 1)
       throw std::logic_error("ResultFile::end_frame: series " + name + " not filled this frame");
@@ -279,11 +312,13 @@ void ResultFile::write_xdmf_sidecar() {
 }
 
 void ResultFile::note_restart(const std::string& line) {
+  if (discard_) return;
   const std::string before = read_string_attribute(file_, "restarts");
   write_string_attribute(file_, "restarts", before.empty() ? line : before + "\n" + line);
 }
 
 void ResultFile::write_checkpoint(psy::StateArchive state, double time, long steps) {
+  if (discard_) return;
   // The frames it belongs with are on disk first; the sidecar (1.1 MB for 6.1's 400 frames,
   // most of a checkpoint's cost) follows at the next flush, within a second.
   flush_frames(false);

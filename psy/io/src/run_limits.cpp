@@ -106,7 +106,7 @@ RunPlan plan_run(const RunDef& run, double dt, const CaseSize& size, bool force)
   const double file_bytes = frames * frame_bytes;
   const double space = free_space(run.output_file);
   const double limit = std::min(kMaxResultBytes, space);
-  if (file_bytes > limit && !force)
+  if (file_bytes > limit && !force && !run.output_file.empty())  // "": no result file
     throw CaseError(run.case_file, out_ptr,
                     "an interval of " + number(plan.output_interval) + " s makes " + number(frames) +
                         " frames of " + bytes(frame_bytes) + ", a result file of about " +

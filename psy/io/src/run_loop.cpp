@@ -12,7 +12,9 @@
 
 #include <omp.h>
 
+#include "psy/io/case_difference.hpp"
 #include "psy/io/command_line.hpp"
+#include "psy/io/output_target.hpp"
 #include "psy/io/progress.hpp"
 #include "psy/threading.hpp"
 #include "psy/io/step_report.hpp"
@@ -44,6 +46,22 @@ void write_checkpoint(Simulation& sim, const EnergyGuard& guard, double next_out
   state.put("run/next_checkpoint", next_checkpoint);
   guard.save_state(state, "run/guard/");
   file.write_checkpoint(std::move(state), sim.time(), sim.steps());
+}
+
+// Why a checkpoint may not fit the case: where the case differs from the one the file records,
+// or else the version that wrote it.
+std::string recorded_case_note(const StoredCase& stored, const Json& now) {
+  Json recorded;
+  try {
+    recorded = Json::parse(stored.json);
+  } catch (const Json::exception&) {
+    return "the case the file records is no JSON";
+  }
+  const std::string differences = case_differences(recorded, now);
+  if (!differences.empty()) return "the case differs from the one the file records at " + differences;
+  return "the case is the one the file records; the checkpoint was written by " +
+         (stored.code_version.empty() ? std::string("an unnamed version") : stored.code_version) +
+         ", this is " + code_version();
 }
 
 }  // namespace
@@ -116,8 +134,8 @@ double auto_checkpoint_interval(double end, double dt) {
 
 std::string checkpoint_line(const RunDef& run) {
   if (!(run.checkpoint_interval > 0.0))
-    return "checkpoints: none (/output/checkpoint_interval false, or a static analysis): the run "
-           "cannot be continued with --restart";
+    return "checkpoints: none (/output/checkpoint_interval false, no output, or a static analysis): "
+           "the run cannot be continued with --restart";
   std::ostringstream o;
   o.precision(6);
   o << "checkpoints: every " << run.checkpoint_interval << " s of simulated time ("
@@ -157,22 +175,24 @@ int run_program(int argc, const char* const* argv, const std::string& program,
   try {
     const bool restart = !cl.restart.empty();
     StoredCase stored;
-    if (restart && cl.case_file.empty()) {  // the case as the result file records it
-      stored = read_stored_case(cl.restart);
-      cl.case_file = stored.case_file.empty() ? cl.restart : stored.case_file;
-    }
-    Document doc = stored.json.empty() ? Document::from_file(cl.case_file)
-                                       : Document::from_text(stored.json, cl.case_file);
+    if (restart) stored = read_stored_case(cl.restart);
+    const bool stored_case = restart && cl.case_file.empty();  // the case as the file records it
+    if (stored_case) cl.case_file = stored.case_file.empty() ? cl.restart : stored.case_file;
+    Document doc = stored_case ? Document::from_text(stored.json, cl.case_file) : Document::from_file(cl.case_file);
     for (const std::string& o : cl.overrides) doc.apply_override(o);
     CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet, {}, {}};
     if (!cl.output.empty()) input.run.output_file = cl.output;
     if (restart) input.run.output_file = cl.restart;
+    const bool discard = cl.no_output || (!restart && is_null_device(input.run.output_file));
+    if (discard) input.run.output_file.clear();
+    else if (!restart) check_output_target(input.run.output_file);  // before any set-up
     std::unique_ptr<Simulation> sim = factory(input);
     doc.reject_unread_keys();
     const RunPlan plan = plan_run(input.run, sim->dt(), input.size, cl.force);
     input.run.output_interval = plan.output_interval;
     if (input.run.checkpoint_auto)
       input.run.checkpoint_interval = auto_checkpoint_interval(input.run.end, sim->dt());
+    if (discard) input.run.checkpoint_interval = 0.0;
     if (!cl.quiet) {
       for (const std::string& w : input.warnings) std::cerr << program << ": warning: " << w << "\n";
       for (const std::string& n : plan.notes) std::cerr << program << ": " << n << "\n";
@@ -184,13 +204,19 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     }
 
     std::unique_ptr<ResultFile> opened =
-        restart ? std::make_unique<ResultFile>(input.run.output_file, ResultFile::ContinueRun{})
-                : std::make_unique<ResultFile>(input.run.output_file);
+        discard   ? std::make_unique<ResultFile>(ResultFile::Discard{})
+        : restart ? std::make_unique<ResultFile>(input.run.output_file, ResultFile::ContinueRun{})
+                  : std::make_unique<ResultFile>(input.run.output_file);
     ResultFile& file = *opened;
     std::optional<psy::StateArchive> resume;
     if (restart) {
       const Checkpoint& c = file.restart_point();
-      sim->restore_state(c.state.under("sim/"));
+      try {
+        sim->restore_state(c.state.under("sim/"));
+      } catch (const std::invalid_argument& e) {
+        throw RestartError("--restart " + cl.restart + ": " + e.what() + "; " +
+                           recorded_case_note(stored, doc.json()));
+      }
       resume = c.state.under("run/");
       std::ostringstream line;
       line.precision(17);
@@ -214,7 +240,9 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     file.begin_frames();
     if (file.replaced() && !cl.quiet)
       std::cerr << program << ": replaced the existing result file " << file.path() << "\n";
-    if (!cl.quiet) {
+    if (!cl.quiet && discard) {
+      std::cerr << program << ": " << cl.case_file << ": no result file (--no-output)\n";
+    } else if (!cl.quiet) {
       std::filesystem::path xmf(input.run.output_file);
       xmf.replace_extension(".xmf");
       std::cerr << program << ": " << cl.case_file << " -> " << input.run.output_file

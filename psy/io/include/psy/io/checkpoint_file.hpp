@@ -38,9 +38,10 @@ std::optional<Checkpoint> read_checkpoint(hid_t file);
 // Writes `c` into slot c.slot (replacing what was there) and then names it current; flushes.
 void write_checkpoint(hid_t file, const Checkpoint& c);
 
-// The case as run (root attributes "case" and "case_file") of the result file at `path`.
+// The case as run (root attributes "case", "case_file" and "code_version") of the result file
+// at `path`.
 struct StoredCase {
-  std::string json, case_file;
+  std::string json, case_file, code_version;
 };
 StoredCase read_stored_case(const std::string& path);
 

@@ -22,6 +22,7 @@ struct CommandLine {
   bool quiet = false;                  // --quiet: no progress, only errors and the summary
   bool check = false;                  // --check: read, validate and build the case, run nothing
   bool force = false;                  // --force: lift the step, frame and file-size limits
+  bool no_output = false;              // --no-output (or -o /dev/null): run, write no result file
   bool help = false, version = false;
 };
 

@@ -15,7 +15,7 @@ class Progress {
     time0_ = time;
     steps0_ = steps;
   }
-  // Ends the live line and prints the one-line summary.
+  // Ends the live line and prints the one-line summary (output_path "": no result file).
   void finish(long steps, const std::string& output_path, const std::string& status);
   double elapsed() const;  // wall seconds since construction
 

@@ -38,14 +38,19 @@ class ResultFile {
   // Continues the run in the existing result file `path` from its newest checkpoint
   // (--restart): takes the lock and opens it; add_series then opens each series and cuts it
   // back to the checkpoint's frames, write_static keeps what is there, begin_frames marks the
-  // run running again. RestartError when the file holds no checkpoint.
+  // run running again. RestartError (with the reason) when the file holds no checkpoint,
+  // or one that fails its checksums, or cannot be read.
   struct ContinueRun {};
   ResultFile(const std::string& path, ContinueRun);
+  // No result file (--no-output, -o /dev/null): every call is accepted and nothing is written.
+  struct Discard {};
+  explicit ResultFile(Discard);
   ~ResultFile();
   ResultFile(const ResultFile&) = delete;
   ResultFile& operator=(const ResultFile&) = delete;
 
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return path_; }  // empty: Discard
+  bool discarding() const { return discard_; }
   long frames() const { return frames_; }
   // After begin_frames(): whether a file at `path` was replaced.
   bool replaced() const { return replaced_; }
@@ -83,6 +88,11 @@ class ResultFile {
     hsize_t frame_size = 1;
     long written = 0;
   };
+  // ContinueRun: the newest checkpoint and the /time it keeps; RestartError naming the fault.
+  void open_restart_point();
+  // ContinueRun: opens the series `dataset` of the run continued and cuts it back to the
+  // checkpoint's frames (`s`: its layout in this case).
+  void reopen_series(const std::string& dataset, Series s);
   void write_xdmf_sidecar();
   void write_static_typed(const std::string& dataset, const std::vector<hsize_t>& dims, hid_t type,
                           const void* data);
@@ -91,7 +101,8 @@ class ResultFile {
   void close_all();
 
   std::string path_;
-  FileLock lock_;        // held until the file is closed (declared first, released last)
+  std::optional<FileLock> lock_;  // held until the file is closed (declared first, released last)
+  bool discard_ = false;
   std::string partial_;  // the name until begin_frames()
   bool renamed_ = false, replaced_ = false;
   hid_t file_ = -1;

@@ -18,7 +18,7 @@ struct RunDef {
   double dt = 0.0;               // /time/dt [s]; 0 when "auto"
   bool dt_auto = false;          // /time/dt == "auto": Eq. (37), t_c / 20
   double output_interval = 0.0;  // /time/output_interval [s]; default: end / 100
-  std::string output_file;       // /output/file; default: the case name with .h5
+  std::string output_file;       // /output/file; default: the case name with .h5; "": none (--no-output)
   double impact_velocity = 0.0;  // /time/impact_velocity [m/s]: v_rel of Eq. (37); 0 -> estimated
   bool has_time = false;         // /time was given (static rod analyses may leave it out)
   double energy_guard = kDefaultEnergyGuard;  // /solver/energy_guard (energy_guard.hpp); 0: off
