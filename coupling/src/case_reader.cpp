@@ -9,6 +9,7 @@
 #include <variant>
 #include <sstream>
 
+#include "coupling/initial_overlaps.hpp"
 #include "giraffe/reference_geometry.hpp"
 #include "giraffe/rigid_part.hpp"
 #include "giraffe/section.hpp"
@@ -440,6 +441,7 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
   if (!c.has_rods && !c.has_particles) root.fail("a case needs \"particles\", \"rods\" or both");
   if (c.run.dt_auto && c.has_rods && !c.has_particles)
     root.at("time").at("dt").fail_expected("a number: \"auto\" (Eq. 37) needs grains");
+  refuse_initial_grain_rod_overlaps(c, root.document().file());
   return c;
 }
 

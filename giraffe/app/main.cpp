@@ -1,5 +1,6 @@
 // giraffe: the host (Sect. 5). Runs any case — rods, grains or both — through coupling.
 #include "coupling/case_reader.hpp"
+#include "coupling/motion_sampling.hpp"
 #include "coupling/simulation.hpp"
 #include "psy/io/run_loop.hpp"
 #include "psy/io/scene_checks.hpp"
@@ -20,6 +21,9 @@ int main(int argc, char** argv) {
         in.warnings = psy::io::scene_warnings(def.scene);
         std::unique_ptr<coupling::CoupledSimulation> sim = coupling::make_simulation(def, in.quiet);
         in.size.substeps = sim->substeps();  // as resolved ("auto" substeps)
+        for (std::string& w : psy::io::check_prescribed_frequencies(
+                 coupling::prescribed_frequencies(def, sim->dem_dt(), sim->fem_dt()), in.run.case_file))
+          in.warnings.push_back(std::move(w));
         return sim;
       });
 }

@@ -5,6 +5,7 @@
 
 #include "psy/integrator.hpp"
 #include "psy/io/particle_output.hpp"
+#include "psy/io/prescribed_motion.hpp"
 #include "psy/io/run_loop.hpp"
 #include "psy/io/scene_checks.hpp"
 #include "psy/state_check.hpp"
@@ -114,6 +115,10 @@ int main(int argc, char** argv) {
                        check_memory(in.size, in.run.case_file, "/particles",
                                     std::to_string(in.size.grains) + " grains");
                        in.warnings = scene_warnings(scene);
-                       return std::make_unique<GranularSimulation>(scene, in.quiet);
+                       auto sim = std::make_unique<GranularSimulation>(scene, in.quiet);
+                       for (std::string& w : check_prescribed_frequencies(wall_frequencies(scene, sim->dt()),
+                                                                          in.run.case_file))
+                         in.warnings.push_back(std::move(w));
+                       return sim;
                      });
 }

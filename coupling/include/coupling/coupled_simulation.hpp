@@ -138,6 +138,9 @@ class CoupledSimulation final : public psy::io::Simulation {
   const StepControl* step_control() const { return control_ ? &*control_ : nullptr; }
   // Steps of the finer solver per host step (Remark 3): dem_substeps or fem_substeps as resolved.
   int substeps() const { return std::max(dem_substeps_, fem_substeps_); }
+  // The steps of the two solvers now: the host step split by its substeps [s].
+  double dem_dt() const { return dt() / dem_substeps_; }
+  double fem_dt() const { return dt() / fem_substeps_; }
   int group_count() const { return static_cast<int>(groups_.size()); }
   const giraffe::Model& group_model(int g) const { return *groups_[static_cast<std::size_t>(g)].model; }
   // Rod nodes in the case's numbering (rods in order, each rod's nodes from its start).

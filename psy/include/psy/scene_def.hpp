@@ -91,6 +91,7 @@ struct GenerateDef {
 struct SceneDef {
   std::vector<MaterialDef> materials;
   std::vector<ParticleDef> particles;
+  std::size_t listed_particles = 0;   // the first ones, from /particles/list; the rest generated
   std::optional<GenerateDef> generate;
   Vec3 gravity = Vec3::Zero();        // g [m/s^2]; zero -> none
   double drag = 0.0;                  // c_F of Eq. (4) [N s/m]

@@ -23,9 +23,20 @@ namespace psy::io {
 
 namespace {
 
+// A frame of the state now; RunFailure, once it is written, when the energy ledger's total is
+// not finite (NaN or inf: a state no result can be read from, whether or not the guard is on).
 void write_frame(Simulation& sim, ResultFile& file) {
   sim.write_frame(file);
   file.end_frame(sim.time());
+  const std::optional<EnergyLedger> e = sim.energy_ledger(false);
+  if (e && !std::isfinite(e->total)) {
+    std::ostringstream msg;
+    msg.precision(4);
+    msg << "non-finite energy at step " << sim.steps() << ", t = " << sim.time() << " s: the total energy is "
+        << e->total << " J (stored " << e->stored << " J, external work " << e->external_work
+        << " J); a value of the case is out of any physical range, or the run diverged";
+    throw RunFailure(msg.str());
+  }
 }
 
 void record_cost(const Simulation& sim, ResultFile& file) {
@@ -83,11 +94,10 @@ void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet
     next_output = resume->real("next_output");
     next_checkpoint = resume->real("next_checkpoint");
     if (guard.active()) guard.restore_state(*resume, "guard/");
-  } else {
-    write_frame(sim, file);
   }
   std::string status = "completed";
   try {
+    if (!resume) write_frame(sim, file);
     while (sim.time() < run.end - 0.5 * sim.dt()) {
       sim.land_on(std::min(next_output, run.end));
       sim.advance();

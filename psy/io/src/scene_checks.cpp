@@ -9,13 +9,13 @@
 
 namespace psy::io {
 
-namespace {
-
 std::string percent(double fraction) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g %%", 100.0 * fraction);
   return buf;
 }
+
+namespace {
 
 std::string number(double x) {
   char buf[32];

@@ -294,6 +294,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
   }
   if (auto walls = root.find("walls"))
     for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));
+  s.listed_particles = listed;
   refuse_initial_overlaps(s, listed, root.document().file());
   return s;
 }
