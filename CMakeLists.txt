@@ -26,10 +26,13 @@ option(GRANULAR_RODS_SANITIZE "Build with -fsanitize=address,undefined (tests la
 if(GRANULAR_RODS_SANITIZE)
   # -O1 -g1 (line tables for the reports): 2.3x less compile time than -O2 -g (giraffe/src/solver.cpp
   # 13.5 s vs 31 s); placed after the build type's flags, so they win.
-  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # float-cast-overflow: GCC's "undefined" leaves it out (a double beyond an int's range cast to
+  # int is undefined behaviour all the same).
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
   # GCC 12 reports false -Wmaybe-uninitialized in libstdc++'s <regex> (Catch2) under ASan.
   add_compile_options(-Wno-maybe-uninitialized)
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -59,7 +59,7 @@ giraffe::HistoryDef read_history(const JsonNode& node) {
 // "amplitude" (u(t) = amplitude h(t)).
 giraffe::MotionDef read_support_motion(const JsonNode& node) {
   giraffe::MotionDef m;
-  m.amplitude = node.at("amplitude").vec3();
+  m.amplitude = node.at("amplitude").position();
   m.history = read_history(node);
   return m;
 }
@@ -145,13 +145,13 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     if (node.has("from") || node.has("to") || node.has("elements") || node.has("arc"))
       node.fail("give either \"nodes\" or \"from\"/\"to\"/\"elements\", not both");
     const JsonNode nodes = node.at("nodes");
-    for (const JsonNode& x : nodes.items(quadratic ? 3 : 2)) rod.nodes.push_back(x.vec3());
+    for (const JsonNode& x : nodes.items(quadratic ? 3 : 2)) rod.nodes.push_back(x.position());
     if (quadratic && rod.nodes.size() % 2 == 0)
       nodes.fail_expected("an odd number of nodes for quadratic elements (mid-nodes included)");
   } else if (auto arc = node.find("arc")) {
     if (node.has("to")) node.fail("give either \"to\" or \"arc\", not both");
-    const psy::Vec3 from = node.at("from").vec3();
-    const psy::Vec3 center = arc->at("center").vec3();
+    const psy::Vec3 from = node.at("from").position();
+    const psy::Vec3 center = arc->at("center").position();
     const psy::Vec3 axis = arc->at("axis").unit_vec3();
     if (!((from - center).cross(axis).norm() > 0.0))
       arc->at("center").fail_expected("a centre off the axis line through \"from\"");
@@ -159,8 +159,8 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     rod.nodes = giraffe::arc_nodes(from, center, axis, angle, node.at("elements").positive_integer(),
                                    rod.element);
   } else {
-    const psy::Vec3 from = node.at("from").vec3();
-    const psy::Vec3 to = node.at("to").vec3();
+    const psy::Vec3 from = node.at("from").position();
+    const psy::Vec3 to = node.at("to").position();
     if (!((to - from).norm() > 0.0)) node.at("to").fail_expected("a point different from \"from\"");
     const JsonNode count = node.at("elements");
     const int elements = count.positive_integer();
@@ -388,7 +388,7 @@ giraffe::ModelDef read_rod_model(const JsonNode& root, const std::vector<psy::Ma
     for (const JsonNode& j : joints->items()) m.joints.push_back(read_joint(j, m.rods));
   if (auto loads = root.find("loads"))
     for (const JsonNode& l : loads->items()) m.loads.push_back(read_load(l, m.rods));
-  m.gravity = root.vec3_or("gravity", psy::Vec3::Zero());
+  m.gravity = root.acceleration_or("gravity", psy::Vec3::Zero());
   if (auto contact = root.find("contact")) {
     if (auto rr = contact->find("rod_rod")) {
       m.rod_rod.enabled = true;

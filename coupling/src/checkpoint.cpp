@@ -66,7 +66,7 @@ void CoupledSimulation::restore_state(const psy::StateArchive& in) {
   if (in.reals.contains("coupling/last_travel/" + std::to_string(groups_.size())))
     throw std::invalid_argument("the checkpoint holds more rod groups than this case");
   time_ = in.real("coupling/time");
-  steps_ = static_cast<long>(in.integer("coupling/steps"));
+  steps_ = static_cast<long>(in.integer_in("coupling/steps", 0, psy::kMaxRestoredCount));
   const long n = static_cast<long>(current_.force.size());
   for (const auto& [name, loads] : exchanged()) {
     in.get_all("coupling/" + name + "/force", loads->force, n);
@@ -75,12 +75,14 @@ void CoupledSimulation::restore_state(const psy::StateArchive& in) {
   work_on_grains_ = in.real("coupling/work_on_grains");
   drag_dissipated_ = in.real("coupling/drag_dissipated");
   std::vector<int> warned;
-  in.get_integers("coupling/warned", warned, 3);
+  in.get_integers_in("coupling/warned", warned, 3, 0, 1);
   warned_margin_ = warned[0] != 0;
   warned_pass_through_ = warned[1] != 0;
   warned_deep_contact_ = warned[2] != 0;
   std::vector<std::int64_t> c;
-  in.get_integers("coupling/stats/counters", c, static_cast<long>(counters(stats_).size()));
+  // each within [0, 2^53], so that the cost line's sums and ratios of them cannot overflow
+  in.get_integers_in("coupling/stats/counters", c, static_cast<long>(counters(stats_).size()), 0,
+                     psy::kMaxRestoredCount);
   stats_.group_solves = c[0], stats_.group_skips = c[1], stats_.newton_iterations = c[2];
   stats_.factorizations = c[3], stats_.candidate_pairs = c[4], stats_.active_contacts = c[5];
   stats_.missed_contact_risk = c[6], stats_.pass_through = c[7], stats_.deep_first_contact = c[8];

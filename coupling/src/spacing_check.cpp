@@ -43,7 +43,7 @@ std::vector<SpacingFinding> check_node_spacing(const giraffe::ModelDef& rods, do
     f.spacing_limit = spacing_limit(f.node_radius, R, tolerance);
     const int per = rod.element == giraffe::ElementType::linear ? 1 : 2;
     f.elements = (static_cast<int>(rod.nodes.size()) - 1) / per;
-    f.elements_needed = static_cast<int>(std::ceil(length / (per * f.spacing_limit) - 1e-9));
+    f.elements_needed = std::ceil(length / (per * f.spacing_limit) - 1e-9);
     if (f.passes_through || f.ridge_height > tolerance * f.node_radius) out.push_back(f);
   }
   return out;
@@ -75,7 +75,7 @@ std::string describe(const std::vector<const SpacingFinding*>& set, double toler
     std::snprintf(buf, sizeof buf,
                   "warning: %s: node spacing %.4g m >= 2 (r + R) = %.4g m: a grain of "
                   "radius %.4g m passes between its contact spheres (r = %.4g m) without touching "
-                  "them (Sect. 4). Spacing <= %.4g m (>= %d elements instead of %d) keeps ridges "
+                  "them (Sect. 4). Spacing <= %.4g m (>= %.0f elements instead of %d) keeps ridges "
                   "below %.0f %% of r.",
                   who.c_str(), f.spacing, 2.0 * (f.node_radius + f.grain_radius),
                   f.grain_radius, f.node_radius, f.spacing_limit, f.elements_needed, f.elements,
@@ -84,7 +84,7 @@ std::string describe(const std::vector<const SpacingFinding*>& set, double toler
     std::snprintf(buf, sizeof buf,
                   "warning: %s: node spacing %.4g m leaves ridges %.3g m deep (%.1f %% of "
                   "the rod radius %.4g m) between its contact spheres for grains of radius %.4g m "
-                  "(Sect. 4). Spacing <= %.4g m (>= %d elements instead of %d) keeps them below "
+                  "(Sect. 4). Spacing <= %.4g m (>= %.0f elements instead of %d) keeps them below "
                   "%.0f %%.",
                   who.c_str(), f.spacing, f.ridge_height, 100.0 * f.ridge_height / f.node_radius,
                   f.node_radius, f.grain_radius, f.spacing_limit, f.elements_needed, f.elements,

@@ -2,6 +2,7 @@
 // reads (RodState, the elements' frames, the EnergyLedger), as named arrays of StateArrays.
 #include "model_impl.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -52,11 +53,25 @@ void get(const StateArrays& in, const std::string& name, VectorXd& v) {
   std::copy(r.begin(), r.end(), v.data());
 }
 
-std::int64_t integer(const StateArrays& in, const std::string& name) {
+// A single integer entry within [lo, hi] (a count or a flag of this model).
+std::int64_t integer(const StateArrays& in, const std::string& name, std::int64_t lo, std::int64_t hi) {
   const auto it = in.integers.find(name);
   if (it == in.integers.end() || it->second.size() != 1)
     throw std::invalid_argument("the checkpoint holds no rod " + name + " (restart with the case it was run with)");
+  if (it->second[0] < lo || it->second[0] > hi)
+    throw std::invalid_argument("the checkpoint's rod " + name + " holds " + std::to_string(it->second[0]) +
+                                " where this case allows " + std::to_string(lo) + " to " + std::to_string(hi));
   return it->second[0];
+}
+
+// Whether rod r of this model may hold `flag` for `name`: 0 or 1, and solved_linear set only
+// where the rod has linear elements (RodModel::linear always, automatic until its limit).
+bool flag_fits(const Topology& topo, const std::string& name, std::size_t r, std::int64_t flag) {
+  if (flag != 0 && flag != 1) return false;
+  const RodModel model = topo.def.rods[r].model;
+  const bool has_linear = model == RodModel::linear || model == RodModel::automatic;
+  if (!has_linear) return flag == 0;
+  return name != "solved_linear" || model == RodModel::automatic || flag == 1;
 }
 
 // The elements' frames in element order: Lambda_i and k_i per Gauss point, Lambda_i per mass point.
@@ -150,8 +165,8 @@ void Model::restore_state(const StateArrays& in) {
   p = get_frames(p, s.el2);
   get_frames(p, s.el3);
   s.t = reals(in, "t", 1)[0];
-  s.step_count = static_cast<int>(integer(in, "step_count"));
-  s.initial_acceleration_done = integer(in, "initial_acceleration_done") != 0;
+  s.step_count = static_cast<int>(integer(in, "step_count", 0, std::numeric_limits<int>::max()));
+  s.initial_acceleration_done = integer(in, "initial_acceleration_done", 0, 1) != 0;
   const std::vector<double>& refs = reals(in, "newton_references", 5 * static_cast<long>(s.references.size()));
   for (std::size_t r = 0; r < s.references.size(); ++r)
     s.references[r] = {refs[5 * r], refs[5 * r + 1], refs[5 * r + 2], refs[5 * r + 3], refs[5 * r + 4]};
@@ -175,6 +190,11 @@ void Model::restore_state(const StateArrays& in) {
     if (saved == in.integers.end()) continue;
     if (saved->second.size() != flags->size())
       throw std::invalid_argument(std::string("the checkpoint's ") + name + " flags do not match this case's rods");
+    for (std::size_t r = 0; r < flags->size(); ++r)
+      if (!flag_fits(impl_->topo, name, r, saved->second[r]))
+        throw std::invalid_argument(std::string("the checkpoint's ") + name + " flag " +
+                                    std::to_string(saved->second[r]) + " of rod \"" + impl_->topo.def.rods[r].name +
+                                    "\" does not fit this case's rod model (restart with the case it was run with)");
     for (std::size_t r = 0; r < flags->size(); ++r) (*flags)[r] = saved->second[r] != 0 ? 1 : 0;
   }
   // RodModel::rigid changes what the state means: the rods must be rigid where they were (a

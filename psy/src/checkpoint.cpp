@@ -7,6 +7,7 @@
 #include "psy/neighbor_list.hpp"
 #include "psy/world.hpp"
 #include "pair_blocks.hpp"
+#include "pair_collect.hpp"
 
 namespace psy {
 
@@ -35,25 +36,37 @@ void NeighborList::save_state(psy::StateArchive& out, const std::string& prefix)
   out.put_integer(prefix + "candidates", static_cast<std::int64_t>(candidates_));
 }
 
+namespace {
+
+// CSR rows: from 0, never decreasing, ending at `entries`.
+void check_rows(const std::vector<std::uint32_t>& row, std::size_t entries, const std::string& what) {
+  if (row.empty()) return;
+  bool ordered = row.front() == 0 && row.back() == entries;
+  for (std::size_t k = 1; ordered && k < row.size(); ++k) ordered = row[k] >= row[k - 1];
+  if (!ordered) throw mismatch("its " + what + " rows do not run from 0 to the " + std::to_string(entries) + " entries");
+}
+
+}  // namespace
+
 void NeighborList::restore_state(const psy::StateArchive& in, const std::string& prefix,
                                  std::size_t particles) {
-  in.get_integers(prefix + "first", i_);
+  const auto last = static_cast<std::int64_t>(particles) - 1;
+  in.get_integers_in(prefix + "first", i_, -1, 0, last);
   const long pairs = static_cast<long>(i_.size());
-  in.get_integers(prefix + "second", j_, pairs);
-  in.get_integers(prefix + "row", row_);
+  in.get_integers_in(prefix + "second", j_, pairs, 0, last);
+  in.get_integers_in(prefix + "row", row_, -1, 0, pairs);
   in.get_all(prefix + "history", history_, pairs);
   in.get_all(prefix + "build_positions", x_at_build_);
   if (!row_.empty() && row_.size() != particles + 1)
     throw mismatch("its neighbour list has " + std::to_string(row_.size() - 1) + " rows for " +
                    std::to_string(particles) + " particles");
-  for (std::size_t p = 0; p < i_.size(); ++p)
-    if (i_[p] >= particles || j_[p] >= particles) throw mismatch("a listed pair names no particle");
+  check_rows(row_, i_.size(), "neighbour list");
   skin_ = in.real(prefix + "skin");
-  builds_ = static_cast<long>(in.integer(prefix + "builds"));
+  builds_ = static_cast<long>(in.integer_in(prefix + "builds", 0, kMaxRestoredCount));
   // absent from checkpoints written before the automatic skin: its first choice then
   // counts no distance tests of the build
   const bool counted = in.integers.count(prefix + "candidates") != 0;
-  candidates_ = counted ? static_cast<std::size_t>(in.integer(prefix + "candidates")) : 0;
+  candidates_ = counted ? static_cast<std::size_t>(in.integer_in(prefix + "candidates", 0, kMaxRestoredCount)) : 0;
 }
 
 void World::save_state(psy::StateArchive& out) const {
@@ -95,10 +108,10 @@ void World::restore_state(const psy::StateArchive& in) {
   if (in.real("dt") != dt_)
     throw mismatch("its psy step " + exact(in.real("dt")) + " s differs from the case's " + exact(dt_) + " s");
   std::vector<std::uint32_t> ids;
-  in.get_integers("stable_id", ids);
+  in.get_integers_in("stable_id", ids, -1, 0, n - 1);
   restore_slot_order(ids);
-  spatial_order_ = in.integer("spatial_order") != 0;
-  rebuilds_since_order_ = static_cast<long>(in.integer("rebuilds_since_order"));
+  spatial_order_ = in.integer_in("spatial_order", 0, 1) != 0;
+  rebuilds_since_order_ = static_cast<long>(in.integer_in("rebuilds_since_order", 0, kMaxRestoredCount));
   in.get_all("position", p.position, n);
   in.get_all("velocity", p.velocity, n);
   in.get_all("angular_velocity", p.angular_velocity, n);
@@ -109,15 +122,15 @@ void World::restore_state(const psy::StateArchive& in) {
   in.get_all("moment", p.moment, n);
   in.get_all("external_force", external_force_, n);
   in.get_all("external_moment", external_moment_, n);
-  external_loads_ = in.integer("external_loads") != 0;
-  spin_free_ = in.integer("spin_free") != 0;
+  external_loads_ = in.integer_in("external_loads", 0, 1) != 0;
+  spin_free_ = in.integer_in("spin_free", 0, 1) != 0;
   neighbors_.restore_state(in, "neighbors/", p.size());
   if (neighbors_.builds() > 0) skin_ = neighbors_.skin();  // the automatic one may differ from the first
-  steps_ = static_cast<long>(in.integer("steps"));
+  steps_ = static_cast<long>(in.integer_in("steps", 0, kMaxRestoredCount));
   // Absent from checkpoints written before the automatic skin: the list's life then counts
   // from the restart, and the skin statistics start from the list's skin.
   built_at_step_ = in.integers.count("neighbors/built_at_step") != 0
-                       ? static_cast<long>(in.integer("neighbors/built_at_step"))
+                       ? static_cast<long>(in.integer_in("neighbors/built_at_step", 0, steps_))
                        : steps_;
   if (in.reals.count("neighbors/skin_stats") != 0) {
     std::vector<double> stats;
@@ -127,24 +140,19 @@ void World::restore_state(const psy::StateArchive& in) {
     skin_stats_ = {1.0, skin_, skin_, skin_};
   }
   pair_blocks_->clear();
-  in.get_integers("pair_state", pair_active_, static_cast<long>(neighbors_.size()));
-  in.get_integers("wall/candidate_row", wall_candidate_row_, n + 1);
-  in.get_integers("wall/candidates", wall_candidates_);
+  in.get_integers_in("pair_state", pair_active_, static_cast<long>(neighbors_.size()), 0,
+                     detail::pair_interacting | detail::pair_touching);
+  in.get_integers_in("wall/candidates", wall_candidates_, -1, 0, static_cast<std::int64_t>(walls_.size()) - 1);
   const long candidates = static_cast<long>(wall_candidates_.size());
-  in.get_integers("wall/particles", wall_particles_);
+  in.get_integers_in("wall/candidate_row", wall_candidate_row_, n + 1, 0, candidates);
+  check_rows(wall_candidate_row_, wall_candidates_.size(), "wall candidate");
+  in.get_integers_in("wall/particles", wall_particles_, -1, 0, n - 1);
   in.get_all("wall/history", wall_history_, candidates);
-  in.get_integers("wall/touching", wall_touching_, candidates);
-  for (std::uint16_t w : wall_candidates_)
-    if (w >= walls_.size()) throw mismatch("a wall candidate names no wall plane");
-  if (wall_candidate_row_.back() != wall_candidates_.size())
-    throw mismatch("its wall candidate rows do not end at the candidate count");
-  for (std::uint32_t i : wall_particles_)
-    if (i >= p.size()) throw mismatch("a wall particle names no particle");
+  in.get_integers_in("wall/touching", wall_touching_, candidates, 0, 1);
   std::vector<double> v;
   in.get_all("scalars", v, 7);
   last_power_ = {v[0], v[1]};
   dissipated_ = v[2], wall_work_ = v[3], max_displacement2_ = v[4], position_time_ = v[5], time_ = v[6];
-  steps_ = static_cast<long>(in.integer("steps"));
 }
 
 }  // namespace psy

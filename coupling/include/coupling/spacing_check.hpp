@@ -26,7 +26,8 @@ struct SpacingFinding {
   bool passes_through = false; // s >= 2 (r + R)
   double ridge_height = 0.0;   // h [m] (when not passing through)
   double spacing_limit = 0.0;  // s_max [m]
-  int elements_needed = 0;     // elements of the rod's type giving a spacing <= s_max
+  double elements_needed = 0;  // elements of the rod's type giving a spacing <= s_max (a double:
+                               // a long rod at a fine spacing needs more than an int holds)
   int elements = 0;            // elements it has
 };
 

@@ -17,6 +17,11 @@
 
 namespace psy {
 
+// The largest counter a checkpoint may hold (steps, builds, solves): 2^53. No run reaches it (at
+// most 2^40 steps, README "Limits"), it converts to a double exactly, and the sums of two such
+// counters stay far inside an int64.
+inline constexpr std::int64_t kMaxRestoredCount = std::int64_t{1} << 53;
+
 class StateArchive {
  public:
   std::map<std::string, std::vector<double>> reals;
@@ -51,6 +56,19 @@ class StateArchive {
   template <class Int>
   void get_integers(const std::string& name, std::vector<Int>& out, long count = -1) const {
     const std::vector<std::int64_t>& in = find(integers, name, count);
+    out.assign(in.begin(), in.end());
+  }
+
+  // The same, every value checked to lie in [lo, hi]: restored indices, flags and counters are
+  // validated against the model built from the case, so that a damaged checkpoint or one of
+  // another version is refused instead of read as an index (std::invalid_argument).
+  std::int64_t integer_in(const std::string& name, std::int64_t lo, std::int64_t hi) const {
+    return find_in(name, 1, lo, hi)[0];
+  }
+  template <class Int>
+  void get_integers_in(const std::string& name, std::vector<Int>& out, long count, std::int64_t lo,
+                       std::int64_t hi) const {
+    const std::vector<std::int64_t>& in = find_in(name, count, lo, hi);
     out.assign(in.begin(), in.end());
   }
 
@@ -93,6 +111,17 @@ class StateArchive {
     return std::invalid_argument("the checkpoint's " + name + " holds " + std::to_string(found) +
                                  " values where this case needs " + expected +
                                  " (restart a result file with the case it was run with)");
+  }
+  const std::vector<std::int64_t>& find_in(const std::string& name, long count, std::int64_t lo,
+                                           std::int64_t hi) const {
+    const std::vector<std::int64_t>& in = find(integers, name, count);
+    for (std::size_t k = 0; k < in.size(); ++k)
+      if (in[k] < lo || in[k] > hi)
+        throw std::invalid_argument("the checkpoint's " + name + " holds " + std::to_string(in[k]) +
+                                    (in.size() > 1 ? " at " + std::to_string(k) : std::string()) +
+                                    " where this case allows " + std::to_string(lo) + " to " +
+                                    std::to_string(hi) + " (restart a result file with the case it was run with)");
+    return in;
   }
   template <class V>
   static const V& find(const std::map<std::string, V>& m, const std::string& name, long count) {

@@ -207,6 +207,28 @@ Vec3 JsonNode::vec3() const {
   return v;
 }
 
+namespace {
+
+// `v` read at `node`, each component within +-bound; CaseError at the first beyond it.
+Vec3 within(const JsonNode& node, Vec3 v, double bound, const std::string& what) {
+  for (int k = 0; k < 3; ++k)
+    if (!(std::abs(v[k]) <= bound)) {
+      std::ostringstream expected;
+      expected << what << " within +-" << bound << " (cases/README.md, \"Limits\")";
+      JsonNode(node.raw()[static_cast<std::size_t>(k)], node.pointer() + "/" + std::to_string(k), node.document())
+          .fail_expected(expected.str());
+    }
+  return v;
+}
+
+}  // namespace
+
+Vec3 JsonNode::position() const { return within(*this, vec3(), kMaxCoordinate, "a coordinate [m]"); }
+
+Vec3 JsonNode::acceleration() const {
+  return within(*this, vec3(), kMaxAcceleration, "an acceleration [m/s^2]");
+}
+
 Vec3 JsonNode::unit_vec3() const {
   const Vec3 v = vec3();
   const double scale = v.cwiseAbs().maxCoeff();

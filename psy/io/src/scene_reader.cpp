@@ -121,7 +121,7 @@ MotionDef read_motion(const JsonNode& node) {
     return m;
   }
   m.type = MotionDef::Type::sine;  // x = amplitude sin(2 pi f t)
-  m.amplitude = node.at("amplitude").vec3();
+  m.amplitude = node.at("amplitude").position();
   m.frequency = node.at("frequency").positive();
   return m;
 }
@@ -176,12 +176,12 @@ WallDef read_wall(const JsonNode& node, const std::vector<MaterialDef>& material
   const std::string type = node.at("type").one_of({"plane", "box"});
   if (type == "plane") {
     w.type = WallDef::Type::plane;
-    w.point = node.at("point").vec3();
+    w.point = node.at("point").position();
     w.normal = node.at("normal").unit_vec3();
   } else {
     w.type = WallDef::Type::box;
-    w.min = node.at("min").vec3();
-    w.max = node.at("max").vec3();
+    w.min = node.at("min").position();
+    w.max = node.at("max").position();
     for (int k = 0; k < 3; ++k)
       if (!(w.max[k] > w.min[k])) node.at("max").fail_expected("each coordinate above \"min\"");
     if (auto open = node.find("open"))
@@ -195,7 +195,7 @@ WallDef read_wall(const JsonNode& node, const std::vector<MaterialDef>& material
 ParticleDef read_particle(const JsonNode& node, int default_material,
                           const std::vector<MaterialDef>& materials) {
   ParticleDef p;
-  p.position = node.at("position").vec3();
+  p.position = node.at("position").position();
   p.velocity = node.vec3_or("velocity", Vec3::Zero());
   p.angular_velocity = node.vec3_or("angular_velocity", Vec3::Zero());
   p.radius = node.at("radius").positive();
@@ -209,8 +209,8 @@ GenerateDef read_generate(const JsonNode& node, int default_material,
                           const std::vector<MaterialDef>& materials) {
   GenerateDef g;
   const JsonNode region = node.at("region");
-  g.region_min = region.at("min").vec3();
-  g.region_max = region.at("max").vec3();
+  g.region_min = region.at("min").position();
+  g.region_max = region.at("max").position();
   for (int k = 0; k < 3; ++k)
     if (!(g.region_max[k] > g.region_min[k])) region.at("max").fail_expected("each coordinate above \"min\"");
   const bool by_fraction = node.has("packing_fraction"), by_count = node.has("count");
@@ -258,7 +258,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
   std::size_t listed = 0;  // particles from /particles/list, before the generated ones
   s.materials = materials;
   s.dt = run.dt_auto ? 0.0 : run.dt;
-  s.gravity = root.vec3_or("gravity", Vec3::Zero());
+  s.gravity = root.acceleration_or("gravity", Vec3::Zero());
   s.impact_velocity = run.impact_velocity;
   if (auto neighbor = root.find("neighbor")) s.neighbor_skin = neighbor->at("skin").positive();
   if (auto fluid = root.find("fluid")) {

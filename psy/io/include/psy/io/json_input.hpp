@@ -44,6 +44,13 @@ std::string pointer_token(const std::string& key);
 
 class Document;
 
+// Size limits of case values (cases/README.md, "Limits"). Coordinates: positions, wall points and
+// corners, rod nodes, motion amplitudes, whose squares and sums must stay far inside a double
+// and whose ratios to a grain's radius (cells, elements) inside an index: 1000 km.
+// Accelerations (gravity): 1e5 g, beyond any centrifuge.
+inline constexpr double kMaxCoordinate = 1e6;    // [m]
+inline constexpr double kMaxAcceleration = 1e6;  // [m/s^2]
+
 class JsonNode {
  public:
   JsonNode(const Json& value, std::string pointer, Document& document);
@@ -77,6 +84,8 @@ class JsonNode {
   std::string string() const;
   std::string one_of(const std::vector<std::string>& choices) const;
   Vec3 vec3() const;                        // [x, y, z] of finite numbers
+  Vec3 position() const;                    // vec3, each coordinate within kMaxCoordinate [m]
+  Vec3 acceleration() const;                // vec3, each component within kMaxAcceleration
   Vec3 unit_vec3() const;                   // non-zero, normalised
 
   // Optional fields with defaults: the member at `key` read by `read`, or `fallback` if absent.
@@ -92,6 +101,7 @@ class JsonNode {
   bool boolean_or(const std::string& k, bool d) const { return read_or(k, &JsonNode::boolean, d); }
   std::string string_or(const std::string& k, const std::string& d) const { return read_or(k, &JsonNode::string, d); }
   Vec3 vec3_or(const std::string& k, const Vec3& d) const { return read_or(k, &JsonNode::vec3, d); }
+  Vec3 acceleration_or(const std::string& k, const Vec3& d) const { return read_or(k, &JsonNode::acceleration, d); }
 
   // Throws CaseError at this node: "expected <what>, found <describe(value)>".
   [[noreturn]] void fail_expected(const std::string& what) const;
