@@ -15,6 +15,10 @@ set_source_files_properties(src/contact_batch.cpp PROPERTIES COMPILE_DEFINITIONS
 
 # Generic I/O shared by both executables: JSON reading with JSON-pointer errors, result files.
 # It lives here because psy's executable must stand alone and coupling builds on psy.
+# The case format's keys come from cases/schema.json (case_keys.cpp: "did you mean" suggestions).
+file(READ ${CMAKE_SOURCE_DIR}/cases/schema.json CASE_SCHEMA_TEXT)
+configure_file(io/src/case_schema.hpp.in ${CMAKE_BINARY_DIR}/generated/case_schema.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/schema.json)
 file(GLOB PSY_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/src/*.cpp)
 add_library(psy_io STATIC ${PSY_IO_SOURCES})
 add_dependencies(psy_io code_version)

@@ -1,12 +1,12 @@
 #include "psy/generate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <numbers>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace psy {
 
@@ -49,20 +49,71 @@ std::vector<double> draw_radii(const GenerateDef& g, SplitMix64& rng) {
   return radii;
 }
 
+// Dense cell grid over the region with cells of at least h per axis (any two overlapping
+// spheres are in neighbouring cells), at most 2 N + 64 cells; each cell a linked list of the
+// spheres placed in it (head per cell, next per sphere): O(1) per overlap test.
+class PlacementGrid {
+ public:
+  PlacementGrid(const Vec3& lo, const Vec3& hi, double h, std::size_t n) : lo_(lo) {
+    const Vec3 size = (hi - lo).cwiseMax(Vec3::Constant(h));
+    const double most = 2.0 * static_cast<double>(n) + 64.0;
+    const double volume = (size / h).array().ceil().prod();
+    if (volume > most) h *= std::cbrt(volume / most) * (1.0 + 1e-9);
+    for (int k = 0; k < 3; ++k) {
+      dims_[k] = std::max(1, static_cast<int>(std::min(size[k] / h, 1e9)));
+      inv_[k] = dims_[k] / size[k];
+    }
+    while (static_cast<double>(dims_[0]) * dims_[1] * dims_[2] > most)  // rounding
+      for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, dims_[k] / 2), inv_[k] = dims_[k] / size[k];
+    head_.assign(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2], -1);
+    next_.reserve(n);
+  }
+
+  void add(const Vec3& x) {
+    const std::size_t c = index(cell(x));
+    next_.push_back(head_[c]);
+    head_[c] = static_cast<int>(next_.size()) - 1;
+  }
+
+  // f(k) for every sphere k in the 3x3x3 cells around x until f returns false; false then.
+  template <class F>
+  bool all_of_near(const Vec3& x, F&& f) const {
+    const std::array<int, 3> c = cell(x);
+    for (int z = std::max(c[2] - 1, 0); z <= std::min(c[2] + 1, dims_[2] - 1); ++z)
+      for (int y = std::max(c[1] - 1, 0); y <= std::min(c[1] + 1, dims_[1] - 1); ++y)
+        for (int xx = std::max(c[0] - 1, 0); xx <= std::min(c[0] + 1, dims_[0] - 1); ++xx)
+          for (int k = head_[index({xx, y, z})]; k >= 0; k = next_[static_cast<std::size_t>(k)])
+            if (!f(k)) return false;
+    return true;
+  }
+
+ private:
+  std::array<int, 3> cell(const Vec3& x) const {
+    std::array<int, 3> c{};
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(static_cast<int>(std::clamp((x[k] - lo_[k]) * inv_[k], 0.0, 1e9)), 0, dims_[k] - 1);
+    return c;
+  }
+  std::size_t index(const std::array<int, 3>& c) const {
+    return (static_cast<std::size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0];
+  }
+
+  Vec3 lo_;
+  std::array<int, 3> dims_{1, 1, 1};
+  Vec3 inv_ = Vec3::Ones();  // cells per metre along each axis
+  std::vector<int> head_, next_;
+};
+
 }  // namespace
 
-std::vector<ParticleDef> generate_particles(const GenerateDef& g) {
+std::vector<ParticleDef> generate_particles(const GenerateDef& g, const GenerationProgress& progress) {
   if (g.count <= 0 && !(g.packing_fraction > 0.0))
     throw std::invalid_argument("psy: generate needs a count or a packing fraction");
   SplitMix64 rng{g.seed};
   const std::vector<double> radii = draw_radii(g, rng);
   if (radii.empty()) return {};
-  const double h = 2.0 * radii.front();  // cell edge: any overlapping pair is in adjacent cells
-  auto key = [&](const Vec3& x) {
-    const Eigen::Vector3i c = ((x - g.region_min) / h).array().floor().cast<int>();
-    return (static_cast<std::int64_t>(c[0]) * 1000003 + c[1]) * 1000003 + c[2];
-  };
-  std::unordered_map<std::int64_t, std::vector<int>> cells;
+  // cell edge 2 r_max: any overlapping pair is in neighbouring cells
+  PlacementGrid grid(g.region_min, g.region_max, 2.0 * radii.front(), radii.size());
   std::vector<ParticleDef> out;
   out.reserve(radii.size());
   for (double r : radii) {
@@ -73,22 +124,12 @@ std::vector<ParticleDef> generate_particles(const GenerateDef& g) {
     bool placed = false;
     for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
       const Vec3 x = lo + Vec3(rng.uniform(), rng.uniform(), rng.uniform()).cwiseProduct(span);
-      bool free = true;
-      for (int dz = -1; dz <= 1 && free; ++dz)
-        for (int dy = -1; dy <= 1 && free; ++dy)
-          for (int dx = -1; dx <= 1 && free; ++dx) {
-            const auto it = cells.find(key(x + h * Vec3(dx, dy, dz)));
-            if (it == cells.end()) continue;
-            for (int k : it->second) {
-              const double s = r + out[k].radius;
-              if ((out[k].position - x).squaredNorm() < s * s) {
-                free = false;
-                break;
-              }
-            }
-          }
+      const bool free = grid.all_of_near(x, [&](int k) {
+        const double s = r + out[static_cast<std::size_t>(k)].radius;
+        return !((out[static_cast<std::size_t>(k)].position - x).squaredNorm() < s * s);
+      });
       if (!free) continue;
-      cells[key(x)].push_back(static_cast<int>(out.size()));
+      grid.add(x);
       out.push_back({x, g.velocity, Vec3::Zero(), r, g.material});
       placed = true;
     }
@@ -97,6 +138,7 @@ std::vector<ParticleDef> generate_particles(const GenerateDef& g) {
                                   std::to_string(radii.size()) + " after 10^5 tries (random sequential "
                                   "addition jams near a solid fraction of 0.38: enlarge the region or "
                                   "lower the count)");
+    if (progress && out.size() % kGenerationProgressEvery == 0) progress(out.size(), radii.size());
   }
   return out;
 }

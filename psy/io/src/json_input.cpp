@@ -1,5 +1,7 @@
 #include "psy/io/json_input.hpp"
 
+#include "psy/io/case_keys.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -32,7 +34,8 @@ CaseError::CaseError(const std::string& file, const std::string& pointer,
     : InputError(printable(file + ": " + (pointer.empty() ? std::string("/") : pointer) +
                                    ": " + message)),
       file_(file),
-      pointer_(pointer) {}
+      pointer_(pointer),
+      message_(message) {}
 
 std::string describe(const Json& v) {
   switch (v.type()) {
@@ -384,9 +387,7 @@ void Document::reject_unread_keys() const {
   collect_unread(*json_, "", read_, first);
   if (!first.empty()) {
     const auto slash = first.rfind('/');
-    throw CaseError(file_, first,
-                    "unknown key \"" + first.substr(slash + 1) +
-                        "\" (not part of the case format; see cases/schema.json)");
+    throw CaseError(file_, first, unknown_key_message(first.substr(slash + 1)));
   }
 }
 

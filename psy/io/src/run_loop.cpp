@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include "psy/io/case_difference.hpp"
+#include "psy/io/case_keys.hpp"
 #include "psy/io/command_line.hpp"
 #include "psy/io/output_target.hpp"
 #include "psy/io/progress.hpp"
@@ -73,6 +74,22 @@ std::string recorded_case_note(const StoredCase& stored, const Json& now) {
   return "the case is the one the file records; the checkpoint was written by " +
          (stored.code_version.empty() ? std::string("an unnamed version") : stored.code_version) +
          ", this is " + code_version();
+}
+
+// The factory's simulation. A case refused for any reason while it also holds a key the case
+// format has nowhere is refused for that key first, the other reason beside it: a misspelt key
+// ("particle") is often why a required one ("particles") is missing.
+std::unique_ptr<Simulation> build_simulation(const SimulationFactory& factory, CaseInput& input) {
+  try {
+    return factory(input);
+  } catch (const CaseError& e) {
+    const std::optional<std::string> unknown = first_unknown_key(input.document.json());
+    if (!unknown || *unknown == e.pointer()) throw;
+    const std::string key = Json::json_pointer(*unknown).back();
+    throw CaseError(e.file(), *unknown,
+                    unknown_key_message(key) + "; and " + (e.pointer().empty() ? "/" : e.pointer()) + ": " +
+                        e.message());
+  }
 }
 
 }  // namespace
@@ -191,12 +208,13 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     Document doc = stored_case ? Document::from_text(stored.json, cl.case_file) : Document::from_file(cl.case_file);
     for (const std::string& o : cl.overrides) doc.apply_override(o);
     CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet, {}, {}};
+    input.run.quiet = cl.quiet;
     if (!cl.output.empty()) input.run.output_file = cl.output;
     if (restart) input.run.output_file = cl.restart;
     const bool discard = cl.no_output || (!restart && is_null_device(input.run.output_file));
     if (discard) input.run.output_file.clear();
     else if (!restart) check_output_target(input.run.output_file);  // before any set-up
-    std::unique_ptr<Simulation> sim = factory(input);
+    std::unique_ptr<Simulation> sim = build_simulation(factory, input);
     doc.reject_unread_keys();
     const RunPlan plan = plan_run(input.run, sim->dt(), input.size, cl.force);
     input.run.output_interval = plan.output_interval;

@@ -1,6 +1,7 @@
 #include "psy/io/scene_reader.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <numbers>
 
 #include "psy/generate.hpp"
@@ -280,7 +281,10 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
       check_memory(grain_case_size(generated_count_estimate(g)), gen->document().file(), gen->pointer(),
                    "about " + std::to_string(generated_count_estimate(g)) + " generated grains");
       try {
-        const std::vector<ParticleDef> extra = generate_particles(g);
+        const auto progress = [&](std::size_t placed, std::size_t total) {
+          if (!run.quiet) std::cerr << "psy: generated " << placed << " of " << total << " grains\n";
+        };
+        const std::vector<ParticleDef> extra = generate_particles(g, progress);
         s.particles.insert(s.particles.end(), extra.begin(), extra.end());
       } catch (const std::exception& e) {
         gen->fail(e.what());

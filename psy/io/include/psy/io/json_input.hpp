@@ -31,9 +31,10 @@ class CaseError : public InputError {
   CaseError(const std::string& file, const std::string& pointer, const std::string& message);
   const std::string& file() const { return file_; }
   const std::string& pointer() const { return pointer_; }
+  const std::string& message() const { return message_; }  // without the file and pointer
 
  private:
-  std::string file_, pointer_;
+  std::string file_, pointer_, message_;
 };
 
 // Short description of a JSON value for messages: `-3`, `"steel"`, `an object`, ...

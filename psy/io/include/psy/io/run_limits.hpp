@@ -26,8 +26,9 @@ inline CaseSize grain_case_size(std::size_t grains) {
   return s;
 }
 
-// Resident memory per grain: measured peaks (cases/README.md, "Limits") with a margin.
-inline constexpr double kBytesPerGrain = 4096.0;
+// Resident memory per grain: the largest measured peak, 1.5 KiB (cases/README.md, "Limits"),
+// with a third more as margin.
+inline constexpr double kBytesPerGrain = 2048.0;
 // Documented limits lifted by --force.
 inline constexpr double kMaxSteps = 1e9;
 inline constexpr double kMaxFrames = 1e5;  // the XDMF sidecar lists every frame at each flush

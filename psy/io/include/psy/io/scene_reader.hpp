@@ -26,6 +26,7 @@ struct RunDef {
   // Absent or "auto" (checkpoint_auto): auto_checkpoint_interval(), false: none.
   double checkpoint_interval = 0.0;
   bool checkpoint_auto = false;
+  bool quiet = false;  // --quiet: no progress lines while the case is set up (not from the case)
 };
 
 // `description`, `output`, `/solver/energy_guard` and, when present, `time`. `case_path` gives the default output name.
