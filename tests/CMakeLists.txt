@@ -46,6 +46,13 @@ foreach(check psy_settling paper_6_1 adaptive sieve refusals)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.py ${CMAKE_BINARY_DIR}/bin ${check})
   set_tests_properties(cli_restart_${check} PROPERTIES LABELS cli)
 endforeach()
+# Faults never passed silently: output targets, damaged checkpoints, non-finite energy, aliasing.
+foreach(check output_targets checkpoint_integrity foreign_checkpoint non_finite_energy motion_frequency
+              generation)
+  add_test(NAME cli_faults_${check}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_faults.py ${CMAKE_BINARY_DIR}/bin ${check})
+  set_tests_properties(cli_faults_${check} PROPERTIES LABELS cli)
+endforeach()
 add_test(NAME cases_schema_and_parser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cases.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cases_schema_and_parser PROPERTIES LABELS cli)

@@ -288,8 +288,9 @@ def test_notes_and_warnings():
 
 def test_runaway():
     # Both executables stop a grain that runs away at its first step; none ends "completed".
+    # (At 1e300 m/s its kinetic energy is infinite already: the first frame stops the run.)
     case = falling_beads(end=0.01, dt=1e-5)
-    case["particles"]["list"][0]["velocity"] = [0, 0, 1e300]
+    case["particles"]["list"][0]["velocity"] = [0, 0, 1e150]
     path = write_case("runaway.json", case)
     for program in ("psy", "giraffe"):
         rc, _, err = run(program, "--quiet", path)

@@ -17,7 +17,7 @@ namespace psy {
 // dense cell grid over the region: O(1) per try, O(N) for N spheres away from jamming.
 // `progress(placed, total)` (if given) is called every kGenerationProgressEvery spheres.
 using GenerationProgress = std::function<void(std::size_t placed, std::size_t total)>;
-inline constexpr std::size_t kGenerationProgressEvery = std::size_t{1} << 18;
+inline constexpr std::size_t kGenerationProgressEvery = std::size_t{1} << 16;
 std::vector<ParticleDef> generate_particles(const GenerateDef& g, const GenerationProgress& progress = {});
 
 }  // namespace psy
