@@ -66,8 +66,9 @@ add_test(NAME cli_examples
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli_examples PROPERTIES LABELS cli)
 
-# Seeded fuzzing: 2000 mutants of the shipped cases to --check, 40 short runs (tests/cli/fuzz_cases.py).
+# Seeded fuzzing: 2000 mutants of the shipped cases to --check, 40 short runs, 12 restarts of
+# checkpoints with a flipped byte and the output-target runs (tests/cli/fuzz_cases.py).
 add_test(NAME cli_fuzz_cases
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cases.py ${CMAKE_BINARY_DIR}/bin
-                 --mutants 2000 --runs 40 --seed 13)
+                 --mutants 2000 --runs 40 --seed 13 --faults 12)
 set_tests_properties(cli_fuzz_cases PROPERTIES LABELS cli TIMEOUT 1200)

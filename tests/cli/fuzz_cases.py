@@ -5,7 +5,8 @@ error, a refusal whose message names no JSON pointer, or a completed run with a 
 energy. Inputs that once failed live in tests/data/fuzz_regressions/ and are replayed first.
 
 Run by CTest (label `cli`) as: fuzz_cases.py BIN_DIR [--mutants N] [--runs N] [--seed S]
-  [--keep DIR]  (write each failing mutant to DIR, to add it to the regression corpus)
+  [--faults N] (N restarts of a checkpoint with one flipped byte, and runs writing to /dev/null,
+  a directory and a FIFO) [--keep DIR]  (write each failing mutant to DIR, to add it to the regression corpus)
 Prints the outcomes by class.
 """
 import argparse
@@ -71,7 +72,7 @@ def mutate_tree(case, rng):
         return "none"
     kind = rng.choice(["delete", "type", "extreme", "extreme", "extreme", "scale", "huge_array",
                        "empty_array", "node_index", "zero_length_rod", "coincident_grains",
-                       "extreme"])
+                       "extreme", "grain_on_rod"])
     if kind == "delete":
         c, k, _ = rng.choice([s for s in all_slots if isinstance(s[0], dict)] or all_slots)
         del c[k]
@@ -111,6 +112,18 @@ def mutate_tree(case, rng):
             rod["to"] = copy.deepcopy(rod["from"])
         elif isinstance(rod.get("nodes"), list) and len(rod["nodes"]) > 1:
             rod["nodes"][1] = copy.deepcopy(rod["nodes"][0])
+    elif kind == "grain_on_rod":
+        # a grain moved onto a rod's node or end (refused: a grain-rod overlap at t = 0)
+        rods = case.get("rods")
+        grains = case.get("particles", {}).get("list") if isinstance(case.get("particles"), dict) else None
+        if not isinstance(rods, list) or not rods or not isinstance(grains, list) or not grains:
+            return "none"
+        rod, grain = rng.choice(rods), rng.choice(grains)
+        points = [rod.get("from"), rod.get("to")] + (rod["nodes"] if isinstance(rod.get("nodes"), list) else [])
+        points = [p for p in points if isinstance(p, list) and len(p) == 3]
+        if not points or not isinstance(grain, dict):
+            return "none"
+        grain["position"] = copy.deepcopy(rng.choice(points))
     elif kind == "coincident_grains":
         grains = case.get("particles", {}).get("list") if isinstance(case.get("particles"), dict) else None
         if not isinstance(grains, list) or not grains:
@@ -180,11 +193,13 @@ def classify(rc, err, timed_out, run):
     """The outcome class of one invocation; classes in FAILURES fail the test."""
     if timed_out:
         return "hang"
+    if any(s in err for s in ("AddressSanitizer", "LeakSanitizer", "runtime error:")):
+        return "crash message"
     if rc < 0:
         return "signal %d" % -rc
     if "internal error" in err:
         return "internal error"
-    if any(s in err for s in ("terminate called", "Segmentation", "AddressSanitizer", "runtime error:")):
+    if any(s in err for s in ("terminate called", "Segmentation")):
         return "crash message"
     if rc == 0:
         return "completed" if run else "valid"
@@ -200,7 +215,8 @@ def classify(rc, err, timed_out, run):
     return "exit %d" % rc
 
 
-FAILURES = {"hang", "internal error", "crash message", "refused without pointer", "non-finite energy"}
+FAILURES = {"hang", "internal error", "crash message", "refused without pointer", "non-finite energy",
+            "output target written", "silent checkpoint corruption", "silently different"}
 
 
 def invoke(bin_dir, program, path, extra, timeout):
@@ -246,6 +262,81 @@ def run_one(bin_dir, path):
     return outcome, err
 
 
+SMALL_RUN = {"description": "two beads over a floor", "time": {"end": 0.002, "dt": 1e-5, "output_interval": 5e-4},
+             "gravity": [0, 0, -9.81], "materials": {"glass": {"E": 1e7, "nu": 0.3, "density": 2500}},
+             "particles": {"material": "glass", "list": [{"position": [0, 0, 0.02], "radius": 0.01},
+                                                         {"position": [0.03, 0, 0.02], "radius": 0.01}]},
+             "walls": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1]}],
+             "output": {"checkpoint_interval": 0.001}}
+
+
+def fault_runs(bin_dir, work, count, rng):
+    """Runs against faulty output targets and restarts of checkpoints with a flipped byte:
+    (family, outcome, stderr) each; outcomes in FAILURES fail the test."""
+    case = os.path.join(work, "small_run.json")
+    with open(case, "w") as f:
+        json.dump(SMALL_RUN, f)
+    program = os.path.join(bin_dir, "psy")
+
+    def call(*args):
+        p = subprocess.run([program, "--quiet", "--threads", "1", *args], capture_output=True, text=True,
+                           errors="replace", timeout=RUN_TIMEOUT, cwd=work)
+        return p.returncode, p.stderr
+
+    out = []
+    folder, fifo = os.path.join(work, "target_dir"), os.path.join(work, "target_fifo")
+    os.makedirs(folder, exist_ok=True)
+    if not os.path.exists(fifo):
+        os.mkfifo(fifo)
+    for target, want in (("/dev/null", 0), (folder, 3), (fifo, 3)):
+        rc, err = call(case, "-o", target)
+        intact = os.path.exists("/dev/null") and not os.path.isfile("/dev/null") and os.path.isdir(folder) \
+            and not os.listdir(folder) and not os.path.isfile(fifo)
+        out.append(("output target", "as documented" if rc == want and intact else "output target written", err))
+    good = os.path.join(work, "checkpointed.h5")
+    rc, err = call(case, "-o", good)
+    if rc != 0:
+        return out + [("checkpoint bytes", "internal error", err)]
+    reference = os.path.join(work, "reference.h5")
+    shutil.copy(good, reference)
+    call("--restart", reference, "--set", "/time/end=0.003")
+    with h5py.File(reference, "r") as f:
+        want = f["particles/position"][-1].copy()
+    chunks = []
+    with h5py.File(good, "r") as f:
+        slot = f["checkpoint"].attrs["current"]
+        group = f["checkpoint"][slot.decode() if isinstance(slot, bytes) else slot]
+        group.visititems(lambda name, o: chunks.extend(
+            (o.id.get_chunk_info(k).byte_offset, o.id.get_chunk_info(k).size)
+            for k in range(o.id.get_num_chunks())) if isinstance(o, h5py.Dataset) and o.size else None)
+    size = os.path.getsize(good)
+    for k in range(count):
+        in_checkpoint = k % 2 == 0
+        if in_checkpoint:
+            start, length = rng.choice(chunks)
+            offset = start + rng.randrange(length)
+        else:
+            offset = rng.randrange(size // 3, 2 * size // 3)
+        path = os.path.join(work, "flipped%d.h5" % k)
+        shutil.copy(good, path)
+        with open(path, "r+b") as f:
+            f.seek(offset)
+            b = f.read(1)
+            f.seek(offset)
+            f.write(bytes([b[0] ^ (1 << rng.randrange(8))]))
+        rc, err = call("--restart", path, "--set", "/time/end=0.003")
+        if rc == 2 and err.count("\n") == 1:
+            outcome = "refused with reason"
+        elif rc == 0 and not in_checkpoint:
+            with h5py.File(path, "r") as f:
+                same = numpy.array_equal(f["particles/position"][-1], want)
+            outcome = "continued identically" if same else "silently different"
+        else:
+            outcome = "silent checkpoint corruption" if rc == 0 else "exit %d" % rc
+        out.append(("checkpoint bytes", outcome, err))
+    return out
+
+
 def programs_for(text):
     return ["giraffe"] + ([] if '"rods"' in text else ["psy"])
 
@@ -257,6 +348,8 @@ def main():
     ap.add_argument("--runs", type=int, default=40)
     ap.add_argument("--seed", type=int, default=13)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--faults", type=int, default=0,
+                    help="restarts of checkpoints with a flipped byte (and the output-target runs)")
     ap.add_argument("--keep")
     args = ap.parse_args()
     bin_dir = os.path.abspath(args.bin)
@@ -311,6 +404,11 @@ def main():
                     if args.keep:
                         os.makedirs(args.keep, exist_ok=True)
                         shutil.copy(path, os.path.join(args.keep, "run_" + os.path.basename(path)))
+        if args.faults:
+            for family, outcome, err in fault_runs(bin_dir, work, args.faults, random.Random(args.seed + 2)):
+                counts["%s: %s" % (family, outcome)] += 1
+                if outcome in FAILURES or classify(0, err, False, True) == "crash message":
+                    failures.append("%s: %s: %s" % (family, outcome, err.strip()[:300]))
         print("fuzz: seed %d, %d mutants of %d cases, %d regression inputs replayed" % (
             args.seed, args.mutants, len(seed_list), replayed))
         for outcome, n in sorted(counts.items()):
