@@ -181,7 +181,7 @@ StoredCase read_stored_case(const std::string& path) {
   H5Pset_file_locking(fapl, false, true);
   errno = 0;
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
-  const std::string unopened = file < 0 ? open_reason(errno) : std::string();
+  const std::string unopened = file < 0 ? open_reason(path) : std::string();
   H5Pclose(fapl);
   if (file < 0) throw RestartError("--restart " + path + ": cannot open it as a result file: " + unopened);
   StoredCase c;

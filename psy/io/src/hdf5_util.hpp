@@ -6,6 +6,8 @@
 #include <cstring>
 #include <string>
 
+#include <unistd.h>
+
 #include <hdf5.h>
 
 #include "psy/io/result_file.hpp"
@@ -33,10 +35,11 @@ inline std::string hdf5_reason() {
   return reason.empty() ? "HDF5 gives no reason" : reason;
 }
 
-// Why H5Fopen failed on an existing path: HDF5's reason; the operating system's (`err`, errno
-// after the call) where the file could not be opened at all.
-inline std::string open_reason(int err) {
-  return err && err != EAGAIN ? std::strerror(err) : hdf5_reason();
+// Why H5Fopen just failed on `path`: the operating system's reason where the file cannot be
+// read at all (missing, no permission), else HDF5's (truncated, not HDF5, damaged).
+inline std::string open_reason(const std::string& path) {
+  if (access(path.c_str(), R_OK) != 0) return std::strerror(errno);
+  return hdf5_reason();
 }
 
 // The operating system's reason where the call set one, else HDF5's.

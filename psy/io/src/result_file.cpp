@@ -65,7 +65,7 @@ ResultFile::ResultFile(const std::string& path, ContinueRun)
   const hid_t fapl = result_file_access();
   errno = 0;
   file_ = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
-  const std::string unopened = file_ < 0 ? open_reason(errno) : std::string();
+  const std::string unopened = file_ < 0 ? open_reason(path_) : std::string();
   H5Pclose(fapl);
   if (file_ < 0) throw RestartError("--restart " + path_ + ": cannot open it as a result file: " + unopened);
   try {
