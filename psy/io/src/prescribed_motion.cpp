@@ -1,6 +1,6 @@
 #include "psy/io/prescribed_motion.hpp"
 
-#include <cstdio>
+#include <sstream>
 
 #include "psy/io/json_input.hpp"
 
@@ -8,10 +8,12 @@ namespace psy::io {
 
 namespace {
 
+// Four significant digits, as the stability lines print their ratios.
 std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
+  std::ostringstream o;
+  o.precision(4);
+  o << x;
+  return o.str();
 }
 
 }  // namespace
