@@ -172,9 +172,9 @@ def test_checkpoint_integrity():
 
 def test_foreign_checkpoint():
     good = completed_run("foreign")
-    rc, err = run("psy", "--quiet", "--restart", good, "--set", "/time/dt=1.0000000000000002e-05")
-    expect(rc == 2 and "its psy step 1e-05 s differs from the case's 1.0000000000000002e-05 s" in err and
-           "/time/dt (1e-05 in the file, 1.0000000000000002e-05 now)" in err and one_line(err),
+    rc, err = run("psy", "--quiet", "--restart", good, "--set", "/time/dt=1.0000000000000003e-05")
+    expect(rc == 2 and "its psy step 1e-05 s differs from the case's 1.0000000000000003e-05 s" in err and
+           "/time/dt (1e-05 in the file, 1.0000000000000003e-05 now)" in err and one_line(err),
            "another dt: %d %s" % (rc, err))
 
 

@@ -1,5 +1,7 @@
 #include "psy/io/output_target.hpp"
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <system_error>
 
@@ -34,8 +36,9 @@ void regular_or_absent(const fs::path& path, const std::string& role) {
 }  // namespace
 
 bool is_null_device(const std::string& path) {
-  std::error_code ec;
-  return fs::equivalent(path, "/dev/null", ec) && !ec;
+  struct stat given {}, null {};
+  return stat(path.c_str(), &given) == 0 && stat("/dev/null", &null) == 0 && S_ISCHR(given.st_mode) &&
+         given.st_rdev == null.st_rdev;
 }
 
 void check_output_target(const std::string& path) {

@@ -104,9 +104,10 @@ RunPlan plan_run(const RunDef& run, double dt, const CaseSize& size, bool force)
   const double frame_bytes =
       8.0 * (9.0 * static_cast<double>(size.grains) + size.other_frame_values + 32.0);
   const double file_bytes = frames * frame_bytes;
-  const double space = free_space(run.output_file);
+  const bool writes = !run.output_file.empty();  // "": no result file (--no-output)
+  const double space = writes ? free_space(run.output_file) : INFINITY;
   const double limit = std::min(kMaxResultBytes, space);
-  if (file_bytes > limit && !force && !run.output_file.empty())  // "": no result file
+  if (file_bytes > limit && !force && writes)
     throw CaseError(run.case_file, out_ptr,
                     "an interval of " + number(plan.output_interval) + " s makes " + number(frames) +
                         " frames of " + bytes(frame_bytes) + ", a result file of about " +
