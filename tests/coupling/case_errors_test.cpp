@@ -56,7 +56,8 @@ TEST_CASE("each broken case gets its message with file and JSON pointer", "[io]"
   const Json data = corpus();
   REQUIRE(data["cases"].size() >= 40);
   for (const Json& entry : data["cases"]) {
-    if (entry.value("stage", "") == "set-up") continue;  // found after reading: tests/cli
+    // found after reading (set-up), or by the executables' edge (misspelt keys named first): tests/cli
+    if (entry.value("stage", "") == "set-up") continue;
     const std::string name = entry["name"].get<std::string>();
     const std::string file = "broken/" + name + ".json";
     INFO(name);
