@@ -219,6 +219,10 @@ FAILURES = {"hang", "internal error", "crash message", "refused without pointer"
             "output target written", "silent checkpoint corruption", "silently different"}
 
 
+def failed(outcome):
+    return outcome in FAILURES or outcome.startswith("signal")
+
+
 def invoke(bin_dir, program, path, extra, timeout):
     try:
         p = subprocess.run([os.path.join(bin_dir, program), *extra, path], capture_output=True,
@@ -332,7 +336,7 @@ def fault_runs(bin_dir, work, count, rng):
                 same = numpy.array_equal(f["particles/position"][-1], want)
             outcome = "continued identically" if same else "silently different"
         else:
-            outcome = "silent checkpoint corruption" if rc == 0 else "exit %d" % rc
+            outcome = "silent checkpoint corruption" if rc == 0 else "signal %d" % -rc if rc < 0 else "exit %d" % rc
         out.append(("checkpoint bytes", outcome, err))
     return out
 
@@ -364,7 +368,7 @@ def main():
             text = open(path, errors="replace").read()
             for program, outcome, err in check_one(bin_dir, local, programs_for(text)):
                 replayed += 1
-                if outcome in FAILURES:
+                if failed(outcome):
                     failures.append("%s (%s): %s: %s" % (os.path.basename(path), program, outcome, err.strip()[:300]))
         rng = random.Random(args.seed)
         seed_list = seeds()
@@ -385,7 +389,7 @@ def main():
             for (path, name, kind, _), res in zip(mutants, results):
                 for program, outcome, err in res:
                     counts["check " + outcome] += 1
-                    if outcome in FAILURES:
+                    if failed(outcome):
                         failures.append("%s from %s [%s] (%s --check): %s: %s" % (
                             os.path.basename(path), name, kind, program, outcome, err.strip()[:300]))
                         if args.keep:
@@ -399,7 +403,7 @@ def main():
                     continue
                 outcome, err = res
                 counts["run " + outcome] += 1
-                if outcome in FAILURES:
+                if failed(outcome):
                     failures.append("%s (short run): %s: %s" % (os.path.basename(path), outcome, err.strip()[:300]))
                     if args.keep:
                         os.makedirs(args.keep, exist_ok=True)
@@ -407,7 +411,7 @@ def main():
         if args.faults:
             for family, outcome, err in fault_runs(bin_dir, work, args.faults, random.Random(args.seed + 2)):
                 counts["%s: %s" % (family, outcome)] += 1
-                if outcome in FAILURES or classify(0, err, False, True) == "crash message":
+                if failed(outcome) or classify(0, err, False, True) == "crash message":
                     failures.append("%s: %s: %s" % (family, outcome, err.strip()[:300]))
         print("fuzz: seed %d, %d mutants of %d cases, %d regression inputs replayed" % (
             args.seed, args.mutants, len(seed_list), replayed))

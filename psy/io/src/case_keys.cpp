@@ -45,21 +45,26 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return d[a.size()][b.size()];
 }
 
-void find_unknown(const Json& v, const std::string& pointer, std::optional<std::string>& first) {
-  if (first) return;
+// Deeper than this, a case holds no keys of the format (its deepest objects sit at depth 8):
+// arrays nested deeper are not searched (nor is the stack spent on them).
+constexpr int kDeepestKey = 32;
+
+void find_unknown(const Json& v, const std::string& pointer, std::optional<std::string>& first, int depth = 0) {
+  if (first || depth > kDeepestKey) return;
   if (v.is_object()) {
     for (auto it = v.begin(); it != v.end() && !first; ++it) {
       const std::string p = pointer + "/" + pointer_token(it.key());
       if (pointer == "/materials") {  // the user's names; their members are keys again
-        find_unknown(it.value(), p, first);
+        find_unknown(it.value(), p, first, depth + 1);
       } else if (!known_keys().count(it.key())) {
         first = p;
       } else {
-        find_unknown(it.value(), p, first);
+        find_unknown(it.value(), p, first, depth + 1);
       }
     }
   } else if (v.is_array()) {
-    for (std::size_t i = 0; i < v.size() && !first; ++i) find_unknown(v[i], pointer + "/" + std::to_string(i), first);
+    for (std::size_t i = 0; i < v.size() && !first; ++i)
+      find_unknown(v[i], pointer + "/" + std::to_string(i), first, depth + 1);
   }
 }
 

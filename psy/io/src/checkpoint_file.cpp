@@ -153,6 +153,16 @@ std::optional<Checkpoint> read_checkpoint(hid_t file) {
   return c;
 }
 
+void drop_older_checkpoint(hid_t file, const std::string& current) {
+  const std::string older = current == "a" ? "b" : "a";
+  const hid_t root = check_id(H5Gopen2(file, "checkpoint", H5P_DEFAULT), "opening /checkpoint");
+  const bool exists = H5Lexists(root, older.c_str(), H5P_DEFAULT) > 0;
+  const herr_t dropped = exists ? H5Ldelete(root, older.c_str(), H5P_DEFAULT) : 0;
+  const std::string reason = dropped < 0 ? hdf5_reason() : std::string();
+  H5Gclose(root);
+  if (dropped < 0) throw RestartError("its older checkpoint /checkpoint/" + older + " is damaged: " + reason);
+}
+
 void write_checkpoint(hid_t file, const Checkpoint& c) {
   errno = 0;
   if (H5Lexists(file, "checkpoint", H5P_DEFAULT) <= 0)
@@ -176,7 +186,7 @@ void write_checkpoint(hid_t file, const Checkpoint& c) {
 }
 
 StoredCase read_stored_case(const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  start_hdf5();
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_file_locking(fapl, false, true);
   errno = 0;

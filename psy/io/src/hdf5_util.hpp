@@ -14,6 +14,15 @@
 
 namespace psy::io::detail {
 
+// Before the first HDF5 call of the process: errors are reported as exceptions, not printed; and
+// no exit handler of the library, which would close what a failure in a damaged file left open
+// by walking its damaged metadata again (and crash). The files themselves are closed by
+// ResultFile.
+inline void start_hdf5() {
+  H5dont_atexit();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
 // The operating system's reason, when the failed HDF5 call set one (callers clear errno first).
 inline std::string os_reason() {
   return errno ? std::string(": ") + std::strerror(errno) : std::string();

@@ -35,6 +35,10 @@ hid_t result_file_access() {
   // No file lock: ParaView, h5py and the scripts may read a running result (every flush leaves a
   // consistent file; a reader sees the frames up to the last one, /time telling how many).
   H5Pset_file_locking(fapl, false, true);
+  // Closing the file closes every object still open in it: an error thrown between an open and
+  // its close (a damaged file) leaves nothing for the library's exit handler, which would
+  // otherwise walk the damaged metadata again.
+  H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
   return fapl;
 }
 
@@ -44,7 +48,7 @@ ResultFile::ResultFile(Discard) : discard_(true), renamed_(true) {}
 
 ResultFile::ResultFile(const std::string& path)
     : path_(path), lock_(std::in_place, path), partial_(path + ".partial") {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as OutputError
+  start_hdf5();
   const hid_t fapl = result_file_access();
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_attr_phase_change(fcpl, 0, 0);
@@ -61,7 +65,7 @@ ResultFile::ResultFile(const std::string& path)
 
 ResultFile::ResultFile(const std::string& path, ContinueRun)
     : path_(path), lock_(std::in_place, path), renamed_(true) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  start_hdf5();
   const hid_t fapl = result_file_access();
   errno = 0;
   file_ = H5Fopen(path_.c_str(), H5F_ACC_RDWR, fapl);
@@ -84,6 +88,7 @@ void ResultFile::open_restart_point() {
     throw RestartError("the file holds no checkpoint (the run was killed before its first, or ran "
                        "with /output/checkpoint_interval false)");
   checkpoint_slot_ = restart_->slot;
+  drop_older_checkpoint(file_, checkpoint_slot_);
   frames_ = restart_->frames;
   // /time of the frames kept (flushed after their data: at least restart_->frames long)
   const hid_t id = check_id(H5Dopen2(file_, "time", H5P_DEFAULT), "opening /time");

@@ -35,6 +35,10 @@ struct Checkpoint {
 
 // The newest checkpoint of an open result file; nothing when it holds none.
 std::optional<Checkpoint> read_checkpoint(hid_t file);
+// Deletes the slot other than `current` (a continued run writes its next checkpoint there):
+// RestartError when its metadata is damaged, so that a damaged file is refused before the run,
+// not when the first checkpoint is due.
+void drop_older_checkpoint(hid_t file, const std::string& current);
 // Writes `c` into slot c.slot (replacing what was there) and then names it current; flushes.
 void write_checkpoint(hid_t file, const Checkpoint& c);
 
