@@ -66,3 +66,13 @@ TEST_CASE("coupling checkpoint: a checkpoint of another case is refused", "[chec
   const auto b = coupling::make_simulation(other, true);
   CHECK_THROWS_AS(b->restore_state(state), std::invalid_argument);
 }
+
+TEST_CASE("coupling checkpoint: counters beyond 2^53 are refused", "[checkpoint]") {
+  const auto a = coupling::make_simulation(coupling_test::paper_6_1_elastic(2e-6, 0.0016), true);
+  a->advance();
+  psy::StateArchive state;
+  a->save_state(state);
+  state.integers["coupling/stats/counters"][9] = std::int64_t{1} << 62;  // its sum would overflow
+  const auto b = coupling::make_simulation(coupling_test::paper_6_1_elastic(2e-6, 0.0016), true);
+  CHECK_THROWS_WITH(b->restore_state(state), Catch::Contains("coupling/stats/counters holds 4611686018427387904 at 9"));
+}

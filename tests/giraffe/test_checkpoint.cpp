@@ -87,6 +87,26 @@ TEST_CASE("giraffe checkpoint: an archive of another mesh is refused", "[checkpo
   CHECK_THROWS_AS(b.restore_state(state), std::invalid_argument);
 }
 
+TEST_CASE("giraffe checkpoint: flags and counts this model cannot hold are refused", "[checkpoint]") {
+  Model a(touching_cantilevers(8));  // exact rods: no linear elements
+  REQUIRE(a.step(1e-4).converged);
+  giraffe::StateArrays saved;
+  a.save_state(saved);
+  const auto refused = [&](const std::string& name, std::vector<std::int64_t> values) {
+    giraffe::StateArrays state = saved;
+    state.integers[name] = std::move(values);
+    Model b(touching_cantilevers(8));
+    CHECK_THROWS_AS(b.restore_state(state), std::invalid_argument);
+  };
+  refused("solved_linear", {1, 0});  // would read a linear element the rod does not have
+  refused("linear_limit_passed", {0, 2});
+  refused("step_count", {-1});
+  refused("step_count", {std::int64_t{1} << 40});
+  refused("initial_acceleration_done", {7});
+  Model b(touching_cantilevers(8));
+  CHECK_NOTHROW(b.restore_state(saved));
+}
+
 TEST_CASE("giraffe checkpoint: a linear model restored over one that has stepped takes the same steps", "[checkpoint]") {
   // The committed rotations of linear nodes are formed once per committed triad (RodState::theta):
   // a restore must not keep those of the model's own earlier state.

@@ -90,3 +90,27 @@ TEST_CASE("psy checkpoint: an archive of another scene is refused", "[checkpoint
   World c(finer);
   CHECK_THROWS_AS(c.restore_state(state), std::invalid_argument);
 }
+
+TEST_CASE("psy checkpoint: indices, flags and counters out of this scene's range are refused", "[checkpoint]") {
+  World a(shaken_column(4));
+  for (int k = 0; k < 5; ++k) a.step();
+  psy::StateArchive saved;
+  a.save_state(saved);
+  REQUIRE_FALSE(saved.integers["neighbors/first"].empty());
+  const auto refused = [&](const std::string& name, std::size_t at, std::int64_t value) {
+    psy::StateArchive state = saved;
+    REQUIRE(state.integers[name].size() > at);
+    state.integers[name][at] = value;
+    World b(shaken_column(4));
+    CHECK_THROWS_AS(b.restore_state(state), std::invalid_argument);
+  };
+  refused("neighbors/first", 0, (std::int64_t{1} << 32) + 1);  // would wrap to grain 1
+  refused("neighbors/second", 0, -1);
+  refused("neighbors/row", 1, 1 << 20);
+  refused("pair_state", 0, 9);
+  refused("steps", 0, -5);
+  refused("steps", 0, std::int64_t{1} << 60);
+  refused("spin_free", 0, 2);
+  World b(shaken_column(4));
+  CHECK_NOTHROW(b.restore_state(saved));
+}
