@@ -127,27 +127,26 @@ std::optional<Checkpoint> read_checkpoint(hid_t file) {
   const std::string unopened = g < 0 ? hdf5_reason() : std::string();
   H5Gclose(root);
   if (g < 0) throw RestartError(where + " cannot be opened: " + unopened);
-  const bool sealed = H5Aexists(g, kDigestAttribute) > 0;
+  if (H5Aexists(g, kDigestAttribute) <= 0) {
+    H5Gclose(g);
+    throw RestartError(where + " carries no checksum (written by a version before checksummed "
+                       "checkpoints, or damaged): run the case from the start");
+  }
   std::uint64_t stored = 0;
-  herr_t status = sealed ? 0 : -1;
+  herr_t status = -1;
   ReadEntries entries{c.state, {}};
   try {
     c.time = read_number_attribute<double>(g, "time", H5T_NATIVE_DOUBLE);
     c.steps = read_number_attribute<long>(g, "steps", H5T_NATIVE_LONG);
     c.frames = read_number_attribute<long>(g, "frames", H5T_NATIVE_LONG);
-    if (sealed) stored = read_number_attribute<std::uint64_t>(g, kDigestAttribute, H5T_NATIVE_UINT64);
-    if (sealed) status = H5Lvisit(g, H5_INDEX_NAME, H5_ITER_INC, read_entry, &entries);
+    stored = read_number_attribute<std::uint64_t>(g, kDigestAttribute, H5T_NATIVE_UINT64);
+    status = H5Lvisit(g, H5_INDEX_NAME, H5_ITER_INC, read_entry, &entries);
     if (status < 0 && entries.reason.empty()) entries.reason = hdf5_reason();
-  } catch (const OutputError& e) {
-    status = -1;
+  } catch (const OutputError& e) {  // an attribute that cannot be read
     entries.reason = e.what();
   }
-  const std::string reason = entries.reason;
   H5Gclose(g);
-  if (!sealed)
-    throw RestartError(where + " carries no checksum (written by a version before checksummed "
-                       "checkpoints, or damaged): run the case from the start");
-  if (status < 0) throw RestartError(where + " is damaged: " + reason);
+  if (status < 0) throw RestartError(where + " is damaged: " + entries.reason);
   if (checkpoint_digest(c) != stored)
     throw RestartError(where + " is damaged: its FNV-1a checksum does not match its contents");
   return c;

@@ -3,7 +3,9 @@
 //   /checkpoint/a, /checkpoint/b   two slots, each one psy::StateArchive: every entry a 1-D
 //                                  dataset (double, or int64 for counters, indices and flags)
 //                                  named by its archive name; attributes time [s], steps,
-//                                  frames (the frames written when it was taken)
+//                                  frames (the frames written when it was taken), fnv1a64
+//                                  (the FNV-1a digest of the whole checkpoint); every
+//                                  non-empty entry chunked with HDF5's Fletcher-32 filter
 //   /checkpoint  attribute current: the slot of the newest complete checkpoint
 // A checkpoint is written into the other slot and named current only once it is on disk, so a
 // run killed while writing one keeps the one before.
@@ -33,7 +35,8 @@ struct Checkpoint {
   std::string slot;            // "a" or "b"
 };
 
-// The newest checkpoint of an open result file; nothing when it holds none.
+// The newest checkpoint of an open result file; nothing when it holds none. RestartError (with
+// HDF5's reason) when a chunk fails its Fletcher-32, the digest does not match or is missing.
 std::optional<Checkpoint> read_checkpoint(hid_t file);
 // Deletes the slot other than `current` (a continued run writes its next checkpoint there):
 // RestartError when its metadata is damaged, so that a damaged file is refused before the run,
