@@ -93,12 +93,14 @@ TEST_CASE("node spacing check: ridges, pass-through and the spacing that would n
         0.05 * 0.0025);
   CHECK(coupling::describe(coarse[0]).find("ridges") != std::string::npos);
 
-  // A rod 1e6 m long in 2 elements: far more elements needed than an int holds, counted exactly.
+  // A wire 10 um thick and 1e6 m long in 2 elements, grains of 10 um: far more elements needed
+  // than an int holds, counted exactly.
   giraffe::ModelDef long_rod = rod_61(1e9, 0.45, 1300, 2);
+  long_rod.rods[0].diameter = 1e-5;
   long_rod.rods[0].nodes = giraffe::straight_nodes({0, 0, 0}, {0, 0, 1e6}, 2, giraffe::ElementType::quadratic);
-  const auto far = coupling::check_node_spacing(long_rod, 0.01);
+  const auto far = coupling::check_node_spacing(long_rod, 1e-5);
   REQUIRE(far.size() == 1);
-  CHECK(far[0].elements_needed == Approx(std::ceil(1e6 / (2 * limit))));
+  CHECK(far[0].elements_needed == Approx(std::ceil(1e6 / (2 * coupling::spacing_limit(5e-6, 1e-5)))));
   CHECK(far[0].elements_needed > 2147483647.0);
   CHECK(coupling::describe(far[0]).find("-2147483648") == std::string::npos);
 

@@ -354,8 +354,16 @@ Document Document::from_text(const std::string& text, const std::string& name) {
 }
 
 Document Document::from_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw CaseError(path, "", "cannot open the file for reading");
+  const auto bytes = static_cast<double>(in.tellg());
+  if (bytes > kMaxCaseFileBytes) {
+    std::ostringstream what;
+    what << "a case file of " << bytes / (1024.0 * 1024.0) << " MiB, above the limit of "
+         << kMaxCaseFileBytes / (1024.0 * 1024.0) << " MiB (cases/README.md, \"Limits\")";
+    throw CaseError(path, "", what.str());
+  }
+  in.seekg(0);
   std::ostringstream text;
   text << in.rdbuf();
   return from_text(text.str(), path);

@@ -7,6 +7,7 @@
 #include "psy/generate.hpp"
 #include "psy/io/run_limits.hpp"
 #include "psy/io/scene_checks.hpp"
+#include "psy/walls.hpp"
 
 namespace psy::io {
 
@@ -229,7 +230,8 @@ GenerateDef read_generate(const JsonNode& node, int default_material,
     radius.at("distribution").one_of({"normal", "constant"});
     g.radius_mean = radius.at("mean").positive();
     g.radius_std = radius.non_negative_or("std", 0.0);
-    g.truncate_sigmas = radius.positive_or("truncate_sigmas", 3.0);
+    // below 0.1 sigma, fewer than 8 % of the normal draws fall inside: drawing would not end
+    if (auto t = radius.find("truncate_sigmas")) g.truncate_sigmas = t->in_range(0.1, 100.0);
     if (g.radius_mean - g.truncate_sigmas * g.radius_std <= 0.0)
       radius.fail("mean - truncate_sigmas * std must stay positive (no radius may be <= 0)");
   }
@@ -239,6 +241,20 @@ GenerateDef read_generate(const JsonNode& node, int default_material,
   if (auto m = node.find("material")) g.material = material_index(materials, *m);
   if (g.material < 0) node.fail("missing \"material\" (give it here or in /particles/material)");
   return g;
+}
+
+// A generator whose region reaches behind a plane wall by more than the mean radius would place
+// grains wholly behind it (refused after generating by the initial-overlap check; here before).
+void refuse_region_behind_walls(const GenerateDef& g, const std::vector<WallDef>& walls, const JsonNode& region) {
+  for (const PlaneWall& w : expand_walls(walls))
+    for (int corner = 0; corner < 8; ++corner) {
+      Vec3 x;
+      for (int k = 0; k < 3; ++k) x[k] = (corner >> k) & 1 ? g.region_max[k] : g.region_min[k];
+      const double behind = -plane_distance(w, x, 0.0);
+      if (behind > g.radius_mean)
+        region.fail("reaches " + std::to_string(behind) + " m behind the wall /walls/" + std::to_string(w.source) +
+                    ": grains placed there would start behind it (expected a region on the grains' side of every wall)");
+    }
 }
 
 // Grains a generator will place: `count`, or the packing fraction of the region over the mean
@@ -266,6 +282,8 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
     s.drag = fluid->non_negative_or("drag", 0.0);
     s.fluid_velocity = fluid->vec3_or("velocity", Vec3::Zero());
   }
+  if (auto walls = root.find("walls"))  // before the grains: a generator checks its region against them
+    for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));
   if (auto particles = root.find("particles")) {
     int default_material = -1;
     if (auto m = particles->find("material")) default_material = material_index(materials, *m);
@@ -278,6 +296,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
       // Generated here, at the edge, so that what follows (memory, overlaps, the solvers) sees
       // every grain, and a generator without room is named by its pointer.
       const GenerateDef g = read_generate(*gen, default_material, materials);
+      refuse_region_behind_walls(g, s.walls, gen->at("region"));
       check_memory(grain_case_size(generated_count_estimate(g)), gen->document().file(), gen->pointer(),
                    "about " + std::to_string(generated_count_estimate(g)) + " generated grains");
       try {
@@ -296,8 +315,6 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
     if (auto gg = contact->find("grain_grain")) s.grain_grain = read_grain_law(*gg, false, materials);
     if (auto gw = contact->find("grain_wall")) s.grain_wall = read_grain_law(*gw, true, materials);
   }
-  if (auto walls = root.find("walls"))
-    for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));
   s.listed_particles = listed;
   refuse_initial_overlaps(s, listed, root.document().file());
   return s;

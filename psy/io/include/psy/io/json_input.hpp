@@ -51,6 +51,8 @@ class Document;
 // Accelerations (gravity): 1e5 g, beyond any centrifuge.
 inline constexpr double kMaxCoordinate = 1e6;    // [m]
 inline constexpr double kMaxAcceleration = 1e6;  // [m/s^2]
+// A case file: the largest shipped one (a sieve) is 0.3 MiB; 64 MiB parse in about a second.
+inline constexpr double kMaxCaseFileBytes = 64.0 * 1024 * 1024;
 
 class JsonNode {
  public:
