@@ -46,6 +46,13 @@ foreach(check psy_settling paper_6_1 adaptive sieve refusals)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.py ${CMAKE_BINARY_DIR}/bin ${check})
   set_tests_properties(cli_restart_${check} PROPERTIES LABELS cli)
 endforeach()
+# Faults never passed silently: output targets, damaged checkpoints, non-finite energy, aliasing.
+foreach(check output_targets checkpoint_integrity foreign_checkpoint non_finite_energy motion_frequency
+              generation)
+  add_test(NAME cli_faults_${check}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_faults.py ${CMAKE_BINARY_DIR}/bin ${check})
+  set_tests_properties(cli_faults_${check} PROPERTIES LABELS cli)
+endforeach()
 add_test(NAME cases_schema_and_parser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cases.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cases_schema_and_parser PROPERTIES LABELS cli)
@@ -59,8 +66,9 @@ add_test(NAME cli_examples
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_examples.py ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli_examples PROPERTIES LABELS cli)
 
-# Seeded fuzzing: 2000 mutants of the shipped cases to --check, 40 short runs (tests/cli/fuzz_cases.py).
+# Seeded fuzzing: 2000 mutants of the shipped cases to --check, 40 short runs, 12 restarts of
+# checkpoints with a flipped byte and the output-target runs (tests/cli/fuzz_cases.py).
 add_test(NAME cli_fuzz_cases
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cases.py ${CMAKE_BINARY_DIR}/bin
-                 --mutants 2000 --runs 40 --seed 13)
+                 --mutants 2000 --runs 40 --seed 13 --faults 12)
 set_tests_properties(cli_fuzz_cases PROPERTIES LABELS cli TIMEOUT 1200)

@@ -1,5 +1,7 @@
 #include "psy/io/json_input.hpp"
 
+#include "psy/io/case_keys.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -32,7 +34,8 @@ CaseError::CaseError(const std::string& file, const std::string& pointer,
     : InputError(printable(file + ": " + (pointer.empty() ? std::string("/") : pointer) +
                                    ": " + message)),
       file_(file),
-      pointer_(pointer) {}
+      pointer_(pointer),
+      message_(message) {}
 
 std::string describe(const Json& v) {
   switch (v.type()) {
@@ -207,6 +210,28 @@ Vec3 JsonNode::vec3() const {
   return v;
 }
 
+namespace {
+
+// `v` read at `node`, each component within +-bound; CaseError at the first beyond it.
+Vec3 within(const JsonNode& node, Vec3 v, double bound, const std::string& what) {
+  for (int k = 0; k < 3; ++k)
+    if (!(std::abs(v[k]) <= bound)) {
+      std::ostringstream expected;
+      expected << what << " within +-" << bound << " (cases/README.md, \"Limits\")";
+      JsonNode(node.raw()[static_cast<std::size_t>(k)], node.pointer() + "/" + std::to_string(k), node.document())
+          .fail_expected(expected.str());
+    }
+  return v;
+}
+
+}  // namespace
+
+Vec3 JsonNode::position() const { return within(*this, vec3(), kMaxCoordinate, "a coordinate [m]"); }
+
+Vec3 JsonNode::acceleration() const {
+  return within(*this, vec3(), kMaxAcceleration, "an acceleration [m/s^2]");
+}
+
 Vec3 JsonNode::unit_vec3() const {
   const Vec3 v = vec3();
   const double scale = v.cwiseAbs().maxCoeff();
@@ -329,8 +354,16 @@ Document Document::from_text(const std::string& text, const std::string& name) {
 }
 
 Document Document::from_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw CaseError(path, "", "cannot open the file for reading");
+  const auto bytes = static_cast<double>(in.tellg());
+  if (bytes > kMaxCaseFileBytes) {
+    std::ostringstream what;
+    what << "a case file of " << bytes / (1024.0 * 1024.0) << " MiB, above the limit of "
+         << kMaxCaseFileBytes / (1024.0 * 1024.0) << " MiB (cases/README.md, \"Limits\")";
+    throw CaseError(path, "", what.str());
+  }
+  in.seekg(0);
   std::ostringstream text;
   text << in.rdbuf();
   return from_text(text.str(), path);
@@ -362,9 +395,7 @@ void Document::reject_unread_keys() const {
   collect_unread(*json_, "", read_, first);
   if (!first.empty()) {
     const auto slash = first.rfind('/');
-    throw CaseError(file_, first,
-                    "unknown key \"" + first.substr(slash + 1) +
-                        "\" (not part of the case format; see cases/schema.json)");
+    throw CaseError(file_, first, unknown_key_message(first.substr(slash + 1)));
   }
 }
 

@@ -1,11 +1,13 @@
 #include "psy/io/scene_reader.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <numbers>
 
 #include "psy/generate.hpp"
 #include "psy/io/run_limits.hpp"
 #include "psy/io/scene_checks.hpp"
+#include "psy/walls.hpp"
 
 namespace psy::io {
 
@@ -121,7 +123,7 @@ MotionDef read_motion(const JsonNode& node) {
     return m;
   }
   m.type = MotionDef::Type::sine;  // x = amplitude sin(2 pi f t)
-  m.amplitude = node.at("amplitude").vec3();
+  m.amplitude = node.at("amplitude").position();
   m.frequency = node.at("frequency").positive();
   return m;
 }
@@ -176,12 +178,12 @@ WallDef read_wall(const JsonNode& node, const std::vector<MaterialDef>& material
   const std::string type = node.at("type").one_of({"plane", "box"});
   if (type == "plane") {
     w.type = WallDef::Type::plane;
-    w.point = node.at("point").vec3();
+    w.point = node.at("point").position();
     w.normal = node.at("normal").unit_vec3();
   } else {
     w.type = WallDef::Type::box;
-    w.min = node.at("min").vec3();
-    w.max = node.at("max").vec3();
+    w.min = node.at("min").position();
+    w.max = node.at("max").position();
     for (int k = 0; k < 3; ++k)
       if (!(w.max[k] > w.min[k])) node.at("max").fail_expected("each coordinate above \"min\"");
     if (auto open = node.find("open"))
@@ -195,7 +197,7 @@ WallDef read_wall(const JsonNode& node, const std::vector<MaterialDef>& material
 ParticleDef read_particle(const JsonNode& node, int default_material,
                           const std::vector<MaterialDef>& materials) {
   ParticleDef p;
-  p.position = node.at("position").vec3();
+  p.position = node.at("position").position();
   p.velocity = node.vec3_or("velocity", Vec3::Zero());
   p.angular_velocity = node.vec3_or("angular_velocity", Vec3::Zero());
   p.radius = node.at("radius").positive();
@@ -209,8 +211,8 @@ GenerateDef read_generate(const JsonNode& node, int default_material,
                           const std::vector<MaterialDef>& materials) {
   GenerateDef g;
   const JsonNode region = node.at("region");
-  g.region_min = region.at("min").vec3();
-  g.region_max = region.at("max").vec3();
+  g.region_min = region.at("min").position();
+  g.region_max = region.at("max").position();
   for (int k = 0; k < 3; ++k)
     if (!(g.region_max[k] > g.region_min[k])) region.at("max").fail_expected("each coordinate above \"min\"");
   const bool by_fraction = node.has("packing_fraction"), by_count = node.has("count");
@@ -228,7 +230,8 @@ GenerateDef read_generate(const JsonNode& node, int default_material,
     radius.at("distribution").one_of({"normal", "constant"});
     g.radius_mean = radius.at("mean").positive();
     g.radius_std = radius.non_negative_or("std", 0.0);
-    g.truncate_sigmas = radius.positive_or("truncate_sigmas", 3.0);
+    // below 0.1 sigma, fewer than 8 % of the normal draws fall inside: drawing would not end
+    if (auto t = radius.find("truncate_sigmas")) g.truncate_sigmas = t->in_range(0.1, 100.0);
     if (g.radius_mean - g.truncate_sigmas * g.radius_std <= 0.0)
       radius.fail("mean - truncate_sigmas * std must stay positive (no radius may be <= 0)");
   }
@@ -238,6 +241,20 @@ GenerateDef read_generate(const JsonNode& node, int default_material,
   if (auto m = node.find("material")) g.material = material_index(materials, *m);
   if (g.material < 0) node.fail("missing \"material\" (give it here or in /particles/material)");
   return g;
+}
+
+// A generator whose region reaches behind a plane wall by more than the mean radius would place
+// grains wholly behind it (refused after generating by the initial-overlap check; here before).
+void refuse_region_behind_walls(const GenerateDef& g, const std::vector<WallDef>& walls, const JsonNode& region) {
+  for (const PlaneWall& w : expand_walls(walls))
+    for (int corner = 0; corner < 8; ++corner) {
+      Vec3 x;
+      for (int k = 0; k < 3; ++k) x[k] = (corner >> k) & 1 ? g.region_max[k] : g.region_min[k];
+      const double behind = -plane_distance(w, x, 0.0);
+      if (behind > g.radius_mean)
+        region.fail("reaches " + std::to_string(behind) + " m behind the wall /walls/" + std::to_string(w.source) +
+                    ": grains placed there would start behind it (expected a region on the grains' side of every wall)");
+    }
 }
 
 // Grains a generator will place: `count`, or the packing fraction of the region over the mean
@@ -258,13 +275,15 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
   std::size_t listed = 0;  // particles from /particles/list, before the generated ones
   s.materials = materials;
   s.dt = run.dt_auto ? 0.0 : run.dt;
-  s.gravity = root.vec3_or("gravity", Vec3::Zero());
+  s.gravity = root.acceleration_or("gravity", Vec3::Zero());
   s.impact_velocity = run.impact_velocity;
   if (auto neighbor = root.find("neighbor")) s.neighbor_skin = neighbor->at("skin").positive();
   if (auto fluid = root.find("fluid")) {
     s.drag = fluid->non_negative_or("drag", 0.0);
     s.fluid_velocity = fluid->vec3_or("velocity", Vec3::Zero());
   }
+  if (auto walls = root.find("walls"))  // before the grains: a generator checks its region against them
+    for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));
   if (auto particles = root.find("particles")) {
     int default_material = -1;
     if (auto m = particles->find("material")) default_material = material_index(materials, *m);
@@ -277,10 +296,14 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
       // Generated here, at the edge, so that what follows (memory, overlaps, the solvers) sees
       // every grain, and a generator without room is named by its pointer.
       const GenerateDef g = read_generate(*gen, default_material, materials);
+      refuse_region_behind_walls(g, s.walls, gen->at("region"));
       check_memory(grain_case_size(generated_count_estimate(g)), gen->document().file(), gen->pointer(),
                    "about " + std::to_string(generated_count_estimate(g)) + " generated grains");
       try {
-        const std::vector<ParticleDef> extra = generate_particles(g);
+        const auto progress = [&](std::size_t placed, std::size_t total) {
+          if (!run.quiet) std::cerr << "psy: generated " << placed << " of " << total << " grains\n";
+        };
+        const std::vector<ParticleDef> extra = generate_particles(g, progress);
         s.particles.insert(s.particles.end(), extra.begin(), extra.end());
       } catch (const std::exception& e) {
         gen->fail(e.what());
@@ -292,8 +315,7 @@ SceneDef read_scene(const JsonNode& root, const std::vector<MaterialDef>& materi
     if (auto gg = contact->find("grain_grain")) s.grain_grain = read_grain_law(*gg, false, materials);
     if (auto gw = contact->find("grain_wall")) s.grain_wall = read_grain_law(*gw, true, materials);
   }
-  if (auto walls = root.find("walls"))
-    for (const JsonNode& w : walls->items()) s.walls.push_back(read_wall(w, materials));
+  s.listed_particles = listed;
   refuse_initial_overlaps(s, listed, root.document().file());
   return s;
 }

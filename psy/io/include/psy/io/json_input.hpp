@@ -31,9 +31,10 @@ class CaseError : public InputError {
   CaseError(const std::string& file, const std::string& pointer, const std::string& message);
   const std::string& file() const { return file_; }
   const std::string& pointer() const { return pointer_; }
+  const std::string& message() const { return message_; }  // without the file and pointer
 
  private:
-  std::string file_, pointer_;
+  std::string file_, pointer_, message_;
 };
 
 // Short description of a JSON value for messages: `-3`, `"steel"`, `an object`, ...
@@ -43,6 +44,15 @@ std::string describe(const Json& value);
 std::string pointer_token(const std::string& key);
 
 class Document;
+
+// Size limits of case values (cases/README.md, "Limits"). Coordinates: positions, wall points and
+// corners, rod nodes, motion amplitudes, whose squares and sums must stay far inside a double
+// and whose ratios to a grain's radius (cells, elements) inside an index: 1000 km.
+// Accelerations (gravity): 1e5 g, beyond any centrifuge.
+inline constexpr double kMaxCoordinate = 1e6;    // [m]
+inline constexpr double kMaxAcceleration = 1e6;  // [m/s^2]
+// A case file: the largest shipped one (a sieve) is 0.3 MiB; 64 MiB parse in about a second.
+inline constexpr double kMaxCaseFileBytes = 64.0 * 1024 * 1024;
 
 class JsonNode {
  public:
@@ -77,6 +87,8 @@ class JsonNode {
   std::string string() const;
   std::string one_of(const std::vector<std::string>& choices) const;
   Vec3 vec3() const;                        // [x, y, z] of finite numbers
+  Vec3 position() const;                    // vec3, each coordinate within kMaxCoordinate [m]
+  Vec3 acceleration() const;                // vec3, each component within kMaxAcceleration
   Vec3 unit_vec3() const;                   // non-zero, normalised
 
   // Optional fields with defaults: the member at `key` read by `read`, or `fallback` if absent.
@@ -92,6 +104,7 @@ class JsonNode {
   bool boolean_or(const std::string& k, bool d) const { return read_or(k, &JsonNode::boolean, d); }
   std::string string_or(const std::string& k, const std::string& d) const { return read_or(k, &JsonNode::string, d); }
   Vec3 vec3_or(const std::string& k, const Vec3& d) const { return read_or(k, &JsonNode::vec3, d); }
+  Vec3 acceleration_or(const std::string& k, const Vec3& d) const { return read_or(k, &JsonNode::acceleration, d); }
 
   // Throws CaseError at this node: "expected <what>, found <describe(value)>".
   [[noreturn]] void fail_expected(const std::string& what) const;
