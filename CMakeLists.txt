@@ -55,9 +55,27 @@ add_custom_target(code_version ALL
           -P ${CMAKE_SOURCE_DIR}/scripts/code_version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/code_version.hpp)
 
+# The Python module granular_rods (python/README.md), built whenever pybind11 is found, for
+# Debian's Python (its numpy and pytest). Not in the sanitizer build (a plain Python cannot load
+# it). The libraries it links are then position-independent; -fno-semantic-interposition keeps
+# their calls within a file as direct (and inlinable) as without.
+set(GRANULAR_RODS_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python granular_rods is built for")
+if(NOT GRANULAR_RODS_SANITIZE)
+  set(Python_EXECUTABLE ${GRANULAR_RODS_PYTHON})
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 add_subdirectory(psy)
 add_subdirectory(giraffe)
 add_subdirectory(coupling)
+if(pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -72,3 +72,16 @@ add_test(NAME cli_fuzz_cases
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/fuzz_cases.py ${CMAKE_BINARY_DIR}/bin
                  --mutants 2000 --runs 40 --seed 13 --faults 12)
 set_tests_properties(cli_fuzz_cases PROPERTIES LABELS cli TIMEOUT 1200)
+
+# The Python module (python/README.md), with Debian's pytest: the module from BUILD/python, the
+# executables from BUILD/bin, run from the source tree (the examples read cases/ from there).
+if(TARGET granular_rods_core)
+  foreach(check case simulation restart examples)
+    add_test(NAME python_${check}
+             COMMAND ${GRANULAR_RODS_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${check}.py
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(python_${check} PROPERTIES LABELS python
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANULAR_RODS_BIN=${CMAKE_BINARY_DIR}/bin")
+  endforeach()
+endif()

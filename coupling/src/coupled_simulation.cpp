@@ -193,6 +193,15 @@ void CoupledSimulation::finish_dem_step(const GrainLoads& loads) {
   check_grains();
 }
 
+void CoupledSimulation::set_applied_forces(std::span<const Eigen::Vector3d> forces) {
+  if (!world_) throw std::logic_error("coupling::CoupledSimulation::set_applied_forces: the case has no grains");
+  world_->set_applied_forces(forces);
+}
+
+std::vector<Eigen::Vector3d> CoupledSimulation::applied_forces() const {
+  return world_ ? world_->applied_forces() : std::vector<Eigen::Vector3d>{};
+}
+
 double CoupledSimulation::drag_power() const {
   // Eq. (4): c_F |v - v_F|^2 summed over grains [W]; psy takes the drag trapezoidally (implicit
   // closing half-kick), so the trapezoidal rule on this power is its discrete dissipation.
@@ -527,6 +536,7 @@ SystemEnergy CoupledSimulation::energy(bool grain_contact) const {
     e.grain_drag_dissipated = drag_dissipated_;
     e.grain_dissipated = world_->dissipated_energy();
     e.grain_wall_work = world_->wall_work();
+    e.grain_applied_work = world_->applied_work();
   }
   // Each rod-group energy and the system energy it adds to (the grain-rod ones are giraffe's
   // ExternalContribution books).
@@ -553,6 +563,11 @@ Eigen::Vector3d CoupledSimulation::rod_position(int node) const {
 Eigen::Vector3d CoupledSimulation::rod_velocity(int node) const {
   const NodeRef& n = node_map_.at(static_cast<std::size_t>(node));
   return groups_[static_cast<std::size_t>(n.group)].model->velocity(n.node);
+}
+
+Eigen::Vector3d CoupledSimulation::rod_rotation(int node) const {
+  const NodeRef& n = node_map_.at(static_cast<std::size_t>(node));
+  return groups_[static_cast<std::size_t>(n.group)].model->rotation(n.node);
 }
 
 std::vector<Eigen::Matrix<double, 6, 1>> CoupledSimulation::support_reactions() const {

@@ -2,7 +2,10 @@
 
 #include <iostream>
 
+#include "coupling/case_reader.hpp"
+#include "coupling/motion_sampling.hpp"
 #include "coupling/resolved_case.hpp"
+#include "psy/io/scene_checks.hpp"
 
 namespace coupling {
 
@@ -14,6 +17,24 @@ std::unique_ptr<CoupledSimulation> make_simulation(const CaseDef& def, bool quie
   if (!quiet && sim->world() && sim->world()->spin_free() && resolved.law.friction == 0.0)
     std::cerr << "coupling: psy: no friction anywhere (grains, walls, rods): no moment acts on the grains, their "
                  "angular velocities stay as given and their update is skipped\n";
+  return sim;
+}
+
+std::unique_ptr<CoupledSimulation> make_host_simulation(psy::io::CaseInput& in) {
+  const CaseDef def = read_case(in.document.root(), in.run);
+  in.document.reject_unread_keys();  // before any expensive set-up
+  in.run = def.run;
+  in.size = case_size(def);
+  psy::io::check_memory(in.size, in.run.case_file, "",
+                        std::to_string(in.size.grains) + " grains and " +
+                            std::to_string(static_cast<long>(in.size.other_bytes / kBytesPerRodNode)) +
+                            " rod nodes");
+  in.warnings = psy::io::scene_warnings(def.scene);
+  std::unique_ptr<CoupledSimulation> sim = make_simulation(def, in.quiet);
+  in.size.substeps = sim->substeps();  // as resolved ("auto" substeps)
+  for (std::string& w : psy::io::check_prescribed_frequencies(
+           prescribed_frequencies(def, sim->dem_dt(), sim->fem_dt()), in.run.case_file))
+    in.warnings.push_back(std::move(w));
   return sim;
 }
 

@@ -29,6 +29,8 @@ namespace {
 
 using Series = std::pair<const char*, double>;
 
+}  // namespace
+
 std::array<Series, 18> energy_series(const SystemEnergy& e) {
   const double coupling_error =
       e.grain_rod_work_on_grains + e.grain_rod_work_on_rods + e.grain_rod_contact + e.grain_rod_dissipated;
@@ -48,6 +50,8 @@ std::array<Series, 18> energy_series(const SystemEnergy& e) {
            {"energy/grain_rod_work_on_rods", e.grain_rod_work_on_rods},
            {"energy/coupling_error", coupling_error}}};
 }
+
+namespace {
 
 std::array<Series, 16> stats_series(const CouplingStats& s) {
   const auto count = [](long n) { return static_cast<double>(n); };

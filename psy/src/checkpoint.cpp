@@ -85,6 +85,10 @@ void World::save_state(psy::StateArchive& out) const {
   out.put_all("external_force", external_force_);
   out.put_all("external_moment", external_moment_);
   out.put_integer("external_loads", external_loads_ ? 1 : 0);
+  if (!applied_force_.empty()) {  // only when set: the checkpoints of other runs are unchanged
+    out.put_all("applied_force", applied_force_);
+    out.put("applied_work", applied_work_);
+  }
   out.put_integer("spin_free", spin_free_ ? 1 : 0);
   neighbors_.save_state(out, "neighbors/");
   out.put_integer("neighbors/built_at_step", built_at_step_);
@@ -123,6 +127,12 @@ void World::restore_state(const psy::StateArchive& in) {
   in.get_all("external_force", external_force_, n);
   in.get_all("external_moment", external_moment_, n);
   external_loads_ = in.integer_in("external_loads", 0, 1) != 0;
+  applied_force_.clear();
+  applied_work_ = 0.0;
+  if (in.reals.count("applied_force") != 0) {
+    in.get_all("applied_force", applied_force_, n);
+    applied_work_ = in.real("applied_work");
+  }
   spin_free_ = in.integer_in("spin_free", 0, 1) != 0;
   neighbors_.restore_state(in, "neighbors/", p.size());
   if (neighbors_.builds() > 0) skin_ = neighbors_.skin();  // the automatic one may differ from the first

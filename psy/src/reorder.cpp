@@ -189,6 +189,7 @@ void World::apply_spatial_order() {
   gather(stable_id_, order);
   gather(particles_, order);
   gather(external_force_, order), gather(external_moment_, order);
+  if (!applied_force_.empty()) gather(applied_force_, order);
   gather(dissipative_force_, order);
   gather(wall_dissipative_power_, order), gather(wall_power_, order);
   neighbors_.renumber(new_of_old);

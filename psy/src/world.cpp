@@ -210,6 +210,28 @@ void World::set_external_loads(std::span<const Vec3> forces, std::span<const Vec
   stop_spatial_order();
 }
 
+void World::set_applied_forces(std::span<const Vec3> forces) {
+  if (mid_step_) throw std::logic_error("psy::World::set_applied_forces: a step is under way");
+  const std::size_t n = particles_.size();
+  if (!forces.empty() && forces.size() != n)
+    throw std::invalid_argument("psy::World::set_applied_forces: one force per particle expected");
+  if (applied_force_.empty() && forces.empty()) return;
+  if (applied_force_.empty()) applied_force_.assign(n, Vec3::Zero());
+  for (std::size_t k = 0; k < n; ++k) {  // ids to slots; the held loads take the difference
+    const Vec3 f = forces.empty() ? Vec3::Zero() : forces[stable_id_.empty() ? k : stable_id_[k]];
+    particles_.force[k] += f - applied_force_[k];
+    applied_force_[k] = f;
+  }
+  if (forces.empty()) applied_force_.clear();
+  ++state_version_;  // particles().force
+}
+
+std::vector<Vec3> World::applied_forces() const {
+  std::vector<Vec3> out(applied_force_.size());
+  for (std::size_t k = 0; k < applied_force_.size(); ++k) out[stable_id_.empty() ? k : stable_id_[k]] = applied_force_[k];
+  return out;
+}
+
 PairProperties World::grain_pair(double ri, double mi, int ai, double rj, double mj,
                                  int aj) const {
   const PairMaterial& m = grain_materials_[ai * def_.materials.size() + aj];
@@ -263,6 +285,11 @@ void World::run_stage(Stage s) {
       break;
     case Stage::drift:
       max_displacement2_ = drift_positions(particles_, dt_, neighbors_.build_positions(), 0, n);
+      if (!applied_force_.empty()) {  // in slot order on one thread: the same bits for any count
+        double power = 0.0;
+        for (std::size_t i = 0; i < n; ++i) power += applied_force_[i].dot(particles_.velocity[i]);
+        applied_work_ += dt_ * power;
+      }
       if (def_.track_orientation) rotate(particles_, dt_, 0, n);
       break;
     case Stage::neighbours:
@@ -354,6 +381,7 @@ void World::compute_body_loads() {
     const double* mass = p.mass.data();
     const Vec3* fe = external_force_.data();
     const Vec3* me = external_moment_.data();
+    const Vec3* fa = applied_force_.empty() ? nullptr : applied_force_.data();
     if (external_loads_) {
       for (std::size_t i = b; i < e; ++i) {
         f[i] = gravity_force(mass[i], g) + fe[i];
@@ -367,6 +395,8 @@ void World::compute_body_loads() {
         fd[i] = Vec3::Zero();
       }
     }
+    if (fa)
+      for (std::size_t i = b; i < e; ++i) f[i] += fa[i];
   });
 }
 

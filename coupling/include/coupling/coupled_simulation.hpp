@@ -58,6 +58,7 @@ struct SystemEnergy {
   double rod_external_work = 0.0;   // loads, rod gravity, prescribed support motions, giraffe
   double grain_gravity_work = 0.0;  // m g . (x - x0) summed over grains
   double grain_wall_work = 0.0;     // work of moving walls on the grains, psy
+  double grain_applied_work = 0.0;  // work of the forces applied by the user (psy::World::set_applied_forces)
   double grain_rod_work_on_grains = 0.0;  // work of f_str (trapezoidal) and m_str on the grains
   double grain_rod_work_on_rods = 0.0;    // work of the grain-rod forces on the rods, giraffe
 
@@ -66,10 +67,15 @@ struct SystemEnergy {
   double dissipated() const {
     return rod_dissipated + grain_rod_dissipated + grain_drag_dissipated + grain_dissipated;
   }
-  double external_work() const { return rod_external_work + grain_gravity_work + grain_wall_work; }
+  double external_work() const {
+    return rod_external_work + grain_gravity_work + grain_wall_work + grain_applied_work;
+  }
   // Conserved up to time-integration error.
   double total() const { return kinetic() + rod_strain + contact() + dissipated() - external_work(); }
 };
+
+// The result file's /energy/* series of `e` (simulation_output.cpp): name and value.
+std::array<std::pair<const char*, double>, 18> energy_series(const SystemEnergy& e);
 
 // Counters and wall-clock costs for benchmarks and tests (recorded as /stats/* series, see
 // simulation_output.cpp). Seconds are wall time, summed from the start of the run.
@@ -147,10 +153,18 @@ class CoupledSimulation final : public psy::io::Simulation {
   int rod_node_count() const { return static_cast<int>(node_map_.size()); }
   Eigen::Vector3d rod_position(int node) const;
   Eigen::Vector3d rod_velocity(int node) const;
+  Eigen::Vector3d rod_rotation(int node) const;  // rotation vector from the reference triad [rad]
   // Reactions at every support, rods in order (case-format.md /supports/reaction).
   std::vector<Eigen::Matrix<double, 6, 1>> support_reactions() const;
   // f_str, m_str currently applied to the grains.
   const GrainLoads& grain_rod_loads() const { return current_; }
+  // Forces of the user on the grains, one per grain in id order [N], acting from now on and
+  // held until replaced (psy::World::set_applied_forces; their work is booked as external).
+  // Between steps only; std::logic_error for a case without grains.
+  void set_applied_forces(std::span<const Eigen::Vector3d> forces);
+  std::vector<Eigen::Vector3d> applied_forces() const;  // as set, id order; empty: none
+  // The case as read (case_reader.hpp) and resolved for the run.
+  const CaseDef& definition() const { return def_; }
 
  private:
   struct Group {

@@ -4,6 +4,7 @@
 
 #include "coupling/coupled_simulation.hpp"
 #include "coupling/coupling_def.hpp"
+#include "psy/io/run_loop.hpp"
 
 namespace coupling {
 
@@ -14,5 +15,10 @@ namespace coupling {
 // the message opening with the JSON pointer where known; a step that fails later throws
 // psy::io::RunFailure.
 std::unique_ptr<CoupledSimulation> make_simulation(const CaseDef& def, bool quiet);
+
+// The host's reading of a case (giraffe's executable and the Python module): the whole case
+// (read_case), every key read, its size against the machine's memory and its warnings into
+// `in`, then make_simulation. Bad input throws as above.
+std::unique_ptr<CoupledSimulation> make_host_simulation(psy::io::CaseInput& in);
 
 }  // namespace coupling

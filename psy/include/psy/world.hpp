@@ -106,6 +106,17 @@ class World {
   // f_str and m_str of Eq. (2-3): loads from neighbouring structures, one per particle,
   // held until replaced. Sizes must equal particles().size().
   void set_external_loads(std::span<const Vec3> forces, std::span<const Vec3> moments);
+  // Forces a user applies to the grains (a drag from their own field, a push), one per
+  // particle in id order [N], added to f at body_loads of every later step and held until
+  // replaced. The loads held now, which the next opening kick reads, take the change at once:
+  // a force set between steps acts from time() on. Empty: none (a World never given any steps
+  // as before, to the bit). Not between begin_step() and finish_step().
+  void set_applied_forces(std::span<const Vec3> forces);
+  // Work of the applied forces since t = 0 [J]: per step dt F . v_{n+1/2}, which is the change
+  // of velocity-Verlet's kinetic energy that a force constant over the step makes, exactly.
+  double applied_work() const { return applied_work_; }
+  // The applied forces in id order (empty: none).
+  std::vector<Vec3> applied_forces() const;
 
   double kinetic_energy() const;   // translational + rotational [J]
   double potential_energy() const; // gravity, relative to the origin [J]
@@ -194,6 +205,8 @@ class World {
   std::vector<PlaneWall> walls_;
   std::vector<Vec3> external_force_, external_moment_;
   bool external_loads_ = false;  // set_external_loads was called
+  std::vector<Vec3> applied_force_;  // set_applied_forces, per slot; empty: none
+  double applied_work_ = 0.0;        // [J]
   NeighborList neighbors_;
   std::vector<detail::ContactBatch> batches_, wall_batches_;  // one per thread
   bool uniform_pairs_ = false, uniform_walls_ = false;  // constants written once (see ctor)

@@ -16,49 +16,12 @@
 #include "psy/io/case_keys.hpp"
 #include "psy/io/command_line.hpp"
 #include "psy/io/output_target.hpp"
-#include "psy/io/progress.hpp"
 #include "psy/threading.hpp"
-#include "psy/io/step_report.hpp"
+#include "psy/io/time_loop.hpp"
 
 namespace psy::io {
 
 namespace {
-
-// A frame of the state now; RunFailure, once it is written, when the energy ledger's total is
-// not finite (NaN or inf: a state no result can be read from, whether or not the guard is on).
-void write_frame(Simulation& sim, ResultFile& file) {
-  sim.write_frame(file);
-  file.end_frame(sim.time());
-  const std::optional<EnergyLedger> e = sim.energy_ledger(false);
-  if (e && !std::isfinite(e->total)) {
-    std::ostringstream msg;
-    msg.precision(4);
-    msg << "non-finite energy at step " << sim.steps() << ", t = " << sim.time() << " s: the total energy is "
-        << e->total << " J (stored " << e->stored << " J, external work " << e->external_work
-        << " J); a value of the case is out of any physical range, or the run diverged";
-    throw RunFailure(msg.str());
-  }
-}
-
-void record_cost(const Simulation& sim, ResultFile& file) {
-  const std::string cost = sim.cost_summary();
-  if (cost.empty()) return;
-  file.set_attribute("cost", cost);
-  std::cout << "cost: " << cost << "\n";
-}
-
-// The loop's own state beside the simulation's: where the next frame and checkpoint fall (sums
-// of intervals, kept to the bit) and the energy guard's references.
-void write_checkpoint(Simulation& sim, const EnergyGuard& guard, double next_output,
-                      double next_checkpoint, ResultFile& file) {
-  psy::StateArchive state, own;
-  sim.save_state(own);
-  state.merge(own, "sim/");
-  state.put("run/next_output", next_output);
-  state.put("run/next_checkpoint", next_checkpoint);
-  guard.save_state(state, "run/guard/");
-  file.write_checkpoint(std::move(state), sim.time(), sim.steps());
-}
 
 // Why a checkpoint may not fit the case: where the case differs from the one the file records,
 // or else the version that wrote it.
@@ -96,63 +59,77 @@ std::unique_ptr<Simulation> build_simulation(const SimulationFactory& factory, C
 
 void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet,
                 const psy::StateArchive* resume) {
-  const std::vector<StepLimit> limits = sim.step_limits();
-  const std::optional<EnergyLedger> ledger = sim.energy_ledger(false);
-  EnergyGuard guard(ledger ? run.energy_guard : 0.0, limits);
-  if (!limits.empty()) file.set_attribute("step_limits", step_limits_json(limits));
-  if (!quiet && (!limits.empty() || ledger)) print_step_report(std::cerr, limits, guard);
-  Progress progress(run.end, quiet);
-  double next_output = run.output_interval;
-  const bool checkpoints = run.checkpoint_interval > 0.0;
-  double next_checkpoint = run.checkpoint_interval;
-  long checkpointed = resume ? sim.steps() : -1;  // step of the newest checkpoint
-  if (resume) {
-    progress.start_from(sim.time(), sim.steps());
-    next_output = resume->real("next_output");
-    next_checkpoint = resume->real("next_checkpoint");
-    if (guard.active()) guard.restore_state(*resume, "guard/");
-  }
-  std::string status = "completed";
+  TimeLoop loop(sim, run, &file, quiet, resume);
   try {
-    if (!resume) write_frame(sim, file);
-    while (sim.time() < run.end - 0.5 * sim.dt()) {
-      sim.land_on(std::min(next_output, run.end));
-      sim.advance();
-      if (guard.active() && sim.steps() == 1) guard.start(*sim.energy_ledger(false));
-      if (guard.active())
-        if (auto blow_up = guard.check(*sim.energy_ledger(!guard.exact_due(sim.steps())),
-                                       sim.steps(), sim.time())) {
-          write_frame(sim, file);  // the state that tripped the guard
-          throw RunFailure(*blow_up);
-        }
-      if (sim.time() >= next_output - 0.5 * sim.dt()) {
-        write_frame(sim, file);
-        while (next_output <= sim.time() + 0.5 * sim.dt()) next_output += run.output_interval;
-      }
-      if (checkpoints && sim.time() >= next_checkpoint - 0.5 * sim.dt()) {
-        while (next_checkpoint <= sim.time() + 0.5 * sim.dt()) next_checkpoint += run.checkpoint_interval;
-        write_checkpoint(sim, guard, next_output, next_checkpoint, file);
-        checkpointed = sim.steps();
-      }
-      progress.update(sim.time(), sim.steps());
-    }
-    // A completed run ends with one, so that it can be run further (--set /time/end=...).
-    if (checkpoints && checkpointed != sim.steps())
-      write_checkpoint(sim, guard, next_output, next_checkpoint, file);
+    loop.begin();
+    while (!loop.done()) loop.step(run.end);
   } catch (const RunFailure&) {
-    record_cost(sim, file);
-    file.finish(progress.elapsed(), sim.steps(), "stopped");
-    progress.finish(sim.steps(), file.path(), "stopped");
+    loop.finish(RunEnd::stopped);
     throw;
   }
-  record_cost(sim, file);
-  if (guard.active()) {
-    char growth[32];
-    std::snprintf(growth, sizeof growth, "%.4g", guard.largest_growth());
-    file.set_attribute("energy_growth", growth);  // the largest (E - E0) / S checked
+  loop.finish(RunEnd::completed);
+}
+
+PreparedRun prepare_run(Document& document, const RunDef& run, bool quiet, bool force,
+                        const SimulationFactory& factory) {
+  CaseInput input{document, run, quiet, {}, {}};
+  input.run.quiet = quiet;
+  PreparedRun prepared;
+  prepared.sim = build_simulation(factory, input);
+  document.reject_unread_keys();
+  const RunPlan plan = plan_run(input.run, prepared.sim->dt(), input.size, force);
+  input.run.output_interval = plan.output_interval;
+  if (input.run.checkpoint_auto)
+    input.run.checkpoint_interval = auto_checkpoint_interval(input.run.end, prepared.sim->dt());
+  if (input.run.output_file.empty()) input.run.checkpoint_interval = 0.0;  // no result file
+  prepared.run = input.run;
+  prepared.warnings = std::move(input.warnings);
+  prepared.notes = plan.notes;
+  prepared.notes.push_back(checkpoint_line(prepared.run));
+  return prepared;
+}
+
+OpenedResult open_result(Simulation& sim, const RunDef& run, const Document& document,
+                         const std::string& case_file, bool restart) {
+  OpenedResult opened;
+  opened.file = run.output_file.empty() ? std::make_unique<ResultFile>(ResultFile::Discard{})
+                : restart                ? std::make_unique<ResultFile>(run.output_file, ResultFile::ContinueRun{})
+                                         : std::make_unique<ResultFile>(run.output_file);
+  ResultFile& file = *opened.file;
+  if (restart) {
+    const Checkpoint& c = file.restart_point();
+    try {
+      sim.restore_state(c.state.under("sim/"));
+    } catch (const std::invalid_argument& e) {
+      throw RestartError("--restart " + run.output_file + ": " + e.what() + "; " +
+                         recorded_case_note(read_stored_case(run.output_file), document.json()));
+    }
+    opened.resume = c.state.under("run/");
+    std::ostringstream line;
+    line.precision(17);
+    line << "continued from the checkpoint at t = " << c.time << " s (step " << c.steps << ", "
+         << c.frames << " frames kept) by " << code_version();
+    opened.restart_line = line.str();
+    file.note_restart(opened.restart_line);
   }
-  file.finish(progress.elapsed(), sim.steps(), status);
-  progress.finish(sim.steps(), file.path(), status);
+  file.set_attribute("case", document.json().dump(2));
+  file.set_attribute("case_file", case_file);
+  file.set_attribute("code_version", code_version());
+  file.set_attribute("description", run.description);
+  sim.describe_output(file);
+  file.begin_frames();
+  return opened;
+}
+
+std::optional<ThreadChoice> choose_threads(const Simulation& sim, int requested) {
+  if (requested > 0 || std::getenv("OMP_NUM_THREADS") != nullptr) return std::nullopt;
+  const ThreadChoice choice = sim.threads_that_pay(omp_get_max_threads());
+  omp_set_num_threads(choice.threads);
+  return choice;
+}
+
+std::string definition_error(const std::string& case_file, const std::exception& e) {
+  return case_file + ": " + e.what();
 }
 
 double auto_checkpoint_interval(double end, double dt) {
@@ -207,76 +184,40 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     if (stored_case) cl.case_file = stored.case_file.empty() ? cl.restart : stored.case_file;
     Document doc = stored_case ? Document::from_text(stored.json, cl.case_file) : Document::from_file(cl.case_file);
     for (const std::string& o : cl.overrides) doc.apply_override(o);
-    CaseInput input{doc, read_run(doc.root(), cl.case_file), cl.quiet, {}, {}};
-    input.run.quiet = cl.quiet;
-    if (!cl.output.empty()) input.run.output_file = cl.output;
-    if (restart) input.run.output_file = cl.restart;
-    const bool discard = cl.no_output || (!restart && is_null_device(input.run.output_file));
-    if (discard) input.run.output_file.clear();
-    else if (!restart) check_output_target(input.run.output_file);  // before any set-up
-    std::unique_ptr<Simulation> sim = build_simulation(factory, input);
-    doc.reject_unread_keys();
-    const RunPlan plan = plan_run(input.run, sim->dt(), input.size, cl.force);
-    input.run.output_interval = plan.output_interval;
-    if (input.run.checkpoint_auto)
-      input.run.checkpoint_interval = auto_checkpoint_interval(input.run.end, sim->dt());
-    if (discard) input.run.checkpoint_interval = 0.0;
+    RunDef run = read_run(doc.root(), cl.case_file);
+    if (!cl.output.empty()) run.output_file = cl.output;
+    if (restart) run.output_file = cl.restart;
+    const bool discard = cl.no_output || (!restart && is_null_device(run.output_file));
+    if (discard) run.output_file.clear();
+    else if (!restart) check_output_target(run.output_file);  // before any set-up
+    PreparedRun prepared = prepare_run(doc, run, cl.quiet, cl.force, factory);
     if (!cl.quiet) {
-      for (const std::string& w : input.warnings) std::cerr << program << ": warning: " << w << "\n";
-      for (const std::string& n : plan.notes) std::cerr << program << ": " << n << "\n";
-      std::cerr << program << ": " << checkpoint_line(input.run) << "\n";
+      for (const std::string& w : prepared.warnings) std::cerr << program << ": warning: " << w << "\n";
+      for (const std::string& n : prepared.notes) std::cerr << program << ": " << n << "\n";
     }
     if (cl.check) {
       std::cout << cl.case_file << ": valid\n";
       return exit_ok;
     }
 
-    std::unique_ptr<ResultFile> opened =
-        discard   ? std::make_unique<ResultFile>(ResultFile::Discard{})
-        : restart ? std::make_unique<ResultFile>(input.run.output_file, ResultFile::ContinueRun{})
-                  : std::make_unique<ResultFile>(input.run.output_file);
-    ResultFile& file = *opened;
-    std::optional<psy::StateArchive> resume;
-    if (restart) {
-      const Checkpoint& c = file.restart_point();
-      try {
-        sim->restore_state(c.state.under("sim/"));
-      } catch (const std::invalid_argument& e) {
-        throw RestartError("--restart " + cl.restart + ": " + e.what() + "; " +
-                           recorded_case_note(stored, doc.json()));
-      }
-      resume = c.state.under("run/");
-      std::ostringstream line;
-      line.precision(17);
-      line << "continued from the checkpoint at t = " << c.time << " s (step " << c.steps << ", "
-           << c.frames << " frames kept) by " << code_version();
-      file.note_restart(line.str());
-      if (!cl.quiet) std::cerr << program << ": restart: " << line.str() << "\n";
-    }
-    file.set_attribute("case", doc.json().dump(2));
-    file.set_attribute("case_file", cl.case_file);
-    file.set_attribute("code_version", code_version());
-    file.set_attribute("description", input.run.description);
-    if (cl.threads == 0 && std::getenv("OMP_NUM_THREADS") == nullptr) {
-      const ThreadChoice choice = sim->threads_that_pay(omp_get_max_threads());
-      omp_set_num_threads(choice.threads);
-      if (!cl.quiet)
-        std::cerr << program << ": threads: " << choice.threads << " (auto: " << choice.reason
-                  << "; --threads N overrides)\n";
-    }
-    sim->describe_output(file);
-    file.begin_frames();
+    Simulation& sim = *prepared.sim;
+    OpenedResult opened = open_result(sim, prepared.run, doc, cl.case_file, restart);
+    ResultFile& file = *opened.file;
+    if (restart && !cl.quiet) std::cerr << program << ": restart: " << opened.restart_line << "\n";
+    if (const std::optional<ThreadChoice> choice = choose_threads(sim, cl.threads); choice && !cl.quiet)
+      std::cerr << program << ": threads: " << choice->threads << " (auto: " << choice->reason
+                << "; --threads N overrides)\n";
     if (file.replaced() && !cl.quiet)
       std::cerr << program << ": replaced the existing result file " << file.path() << "\n";
     if (!cl.quiet && discard) {
       std::cerr << program << ": " << cl.case_file << ": no result file (--no-output)\n";
     } else if (!cl.quiet) {
-      std::filesystem::path xmf(input.run.output_file);
+      std::filesystem::path xmf(prepared.run.output_file);
       xmf.replace_extension(".xmf");
-      std::cerr << program << ": " << cl.case_file << " -> " << input.run.output_file
+      std::cerr << program << ": " << cl.case_file << " -> " << prepared.run.output_file
                 << " (open " << xmf.string() << " in ParaView)\n";
     }
-    run_to_end(*sim, input.run, file, cl.quiet, resume ? &*resume : nullptr);
+    run_to_end(sim, prepared.run, file, cl.quiet, opened.resume ? &*opened.resume : nullptr);
     return exit_ok;
   } catch (const InputError& e) {  // a bad case, or a file --restart cannot continue
     std::cerr << program << ": error: " << e.what() << "\n";
@@ -289,7 +230,7 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     return exit_output_error;
   } catch (const std::invalid_argument& e) {
     // A definition the solvers reject while building (e.g. welded nodes that do not meet).
-    std::cerr << program << ": error: " << cl.case_file << ": " << e.what() << "\n";
+    std::cerr << program << ": error: " << definition_error(cl.case_file, e) << "\n";
     return exit_bad_input;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << program << ": output error: " << e.what() << "\n";

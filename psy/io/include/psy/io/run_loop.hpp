@@ -101,9 +101,44 @@ using SimulationFactory = std::function<std::unique_ptr<Simulation>(CaseInput&)>
 int run_program(int argc, const char* const* argv, const std::string& program,
                 const std::string& purpose, const SimulationFactory& factory);
 
+// The steps of run_program, for a host that runs cases itself (the Python module):
+
+// A case made ready to run: its simulation built by `factory` from `document` (overrides
+// applied, every key read), its frame and checkpoint intervals planned (plan_run, "auto"
+// checkpoints), and the lines a run prints before its first step. Throws InputError for a bad
+// case (std::invalid_argument from the solvers' constructors: see definition_error).
+struct PreparedRun {
+  RunDef run;
+  std::unique_ptr<Simulation> sim;
+  std::vector<std::string> warnings, notes;  // notes: the plan's, then the checkpoint line
+};
+PreparedRun prepare_run(Document& document, const RunDef& run, bool quiet, bool force,
+                        const SimulationFactory& factory);
+
+// The result file of a prepared run at run.output_file: created, or with `restart` continued
+// from its newest checkpoint, into which `sim` is restored; then the root attributes (the
+// case as run: `document`, named `case_file`; code version, description) and the layout of
+// `sim`, and frames begun.
+struct OpenedResult {
+  std::unique_ptr<ResultFile> file;
+  std::optional<psy::StateArchive> resume;  // restart: the time loop's part of the checkpoint
+  std::string restart_line;                 // restart: where and by what the run goes on
+};
+OpenedResult open_result(Simulation& sim, const RunDef& run, const Document& document,
+                         const std::string& case_file, bool restart);
+
+// Sets the OpenMP threads of a run that gives no count (neither --threads nor
+// OMP_NUM_THREADS) to those that pay for `sim` (Simulation::threads_that_pay), and returns that
+// choice; nothing when a count is given.
+std::optional<ThreadChoice> choose_threads(const Simulation& sim, int requested);
+
+// The message of a definition that the solvers reject while building (std::invalid_argument):
+// "CASE_FILE: what" (the message opens with the JSON pointer where known).
+std::string definition_error(const std::string& case_file, const std::exception& e);
+
 // Advances `sim` to `end`, writing a frame at t = 0 and every `interval`, and a checkpoint
-// every run.checkpoint_interval. `resume`: the time loop's part ("run/...") of the checkpoint
-// a restored `sim` continues from (its frames are in `file` already).
+// every run.checkpoint_interval (time_loop.hpp). `resume`: the time loop's part ("run/...") of
+// the checkpoint a restored `sim` continues from (its frames are in `file` already).
 void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet,
                 const psy::StateArchive* resume = nullptr);
 
