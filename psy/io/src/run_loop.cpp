@@ -92,6 +92,9 @@ PreparedRun prepare_run(Document& document, const RunDef& run, bool quiet, bool 
 OpenedResult open_result(Simulation& sim, const RunDef& run, const Document& document,
                          const std::string& case_file, bool restart) {
   OpenedResult opened;
+  // The case the file records, read before the file is opened for the run (HDF5 opens a file
+  // once): the note of a checkpoint that does not fit.
+  const StoredCase stored = restart ? read_stored_case(run.output_file) : StoredCase{};
   opened.file = run.output_file.empty() ? std::make_unique<ResultFile>(ResultFile::Discard{})
                 : restart                ? std::make_unique<ResultFile>(run.output_file, ResultFile::ContinueRun{})
                                          : std::make_unique<ResultFile>(run.output_file);
@@ -102,7 +105,7 @@ OpenedResult open_result(Simulation& sim, const RunDef& run, const Document& doc
       sim.restore_state(c.state.under("sim/"));
     } catch (const std::invalid_argument& e) {
       throw RestartError("--restart " + run.output_file + ": " + e.what() + "; " +
-                         recorded_case_note(read_stored_case(run.output_file), document.json()));
+                         recorded_case_note(stored, document.json()));
     }
     opened.resume = c.state.under("run/");
     std::ostringstream line;
