@@ -317,8 +317,10 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   giraffe::Model& model = *g.model;
   const auto nodes = static_cast<std::size_t>(model.node_count());
   g.pairs.clear();
-  g.scratch.resize(nodes);
-  for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
+  if (!with_grains) {  // with grains, solve_rods gathered the positions for the broad phase
+    g.scratch.resize(nodes);
+    for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
+  }
   if (with_grains) {
     const ScopedSeconds timer(stats_.broad_phase_seconds);
     broad_.query(g.site_centre, g.site_radius, x_mid_, world_->particles().radius, margin, g.pairs);
