@@ -10,7 +10,7 @@ scripts/stability_map.py and the tests in tests/cli/test_guards.py (Debian's pyt
 
 A run that fails is an outcome like any other, never an exception. The run's own report is the
 source of every theoretical value: the step limits printed before the first step are the root
-attribute "step_limits" (psy/io/step_report.hpp), the pass-through and deep-first-contact counts
+attribute "step_limits" (io/step_report.hpp), the pass-through and deep-first-contact counts
 /stats series (coupling/contact_watch.hpp), the energy guard's stop the "run stopped: energy
 blow-up ..." line (exit status 1).
 """

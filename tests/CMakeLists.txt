@@ -20,7 +20,7 @@ function(add_library_tests name)
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
-add_library_tests(psy psy psy_io)
+add_library_tests(psy psy app_io)
 target_include_directories(test_psy PRIVATE ${CMAKE_SOURCE_DIR}/psy/src)  # tests of internal laws
 add_library_tests(giraffe giraffe)
 # giraffe's tests also check its internals (element, rotation update, contact kernels: giraffe/src).

@@ -13,11 +13,11 @@
 #include "giraffe/reference_geometry.hpp"
 #include "giraffe/rigid_part.hpp"
 #include "giraffe/section.hpp"
-#include "psy/io/run_limits.hpp"
+#include "io/run_limits.hpp"
 
 namespace coupling {
 
-using psy::io::JsonNode;
+using io::JsonNode;
 
 namespace {
 
@@ -169,7 +169,7 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     if (nodes > std::numeric_limits<int>::max())
       count.fail_expected("at most " + std::to_string((std::numeric_limits<int>::max() - 1) / (quadratic ? 2 : 1)) +
                           " elements (the node count must fit a 32-bit integer)");
-    psy::io::check_memory(rod_case_size(static_cast<double>(nodes), 0.0), count.document().file(),
+    io::check_memory(rod_case_size(static_cast<double>(nodes), 0.0), count.document().file(),
                           count.pointer(), std::to_string(nodes) + " rod nodes");
     rod.nodes = giraffe::straight_nodes(from, to, elements, rod.element);
   }
@@ -182,7 +182,7 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
       node.fail("give either \"section\" or \"material\" with \"diameter\", not both");
     rod.section = read_section(node.at("section"));
   } else {
-    rod.material = psy::io::material_index(materials, node.at("material"));
+    rod.material = io::material_index(materials, node.at("material"));
     rod.diameter = node.at("diameter").positive();
   }
   double length = 0.0;
@@ -402,10 +402,10 @@ giraffe::ModelDef read_rod_model(const JsonNode& root, const std::vector<psy::Ma
   return m;
 }
 
-CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
+CaseDef read_case(const JsonNode& root, const io::RunDef& run_in) {
   CaseDef c;
   c.run = run_in;
-  const auto materials = psy::io::read_materials(root);
+  const auto materials = io::read_materials(root);
   c.rods = read_rod_model(root, materials);
   c.has_rods = !c.rods.rods.empty();
   if (c.rods.solver.analysis == giraffe::Analysis::static_analysis) {
@@ -416,7 +416,7 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
   } else if (!c.run.has_time) {
     root.at("time");  // "missing required key"
   }
-  c.scene = psy::io::read_scene(root, materials, c.run);
+  c.scene = io::read_scene(root, materials, c.run);
   c.has_particles = root.has("particles");
   if (auto contact = root.find("contact"))
     if (auto gr = contact->find("grain_rod")) c.grain_rod = read_grain_rod(*gr);
@@ -449,8 +449,8 @@ CaseDef read_case(const JsonNode& root, const psy::io::RunDef& run_in) {
 
 namespace coupling {
 
-psy::io::CaseSize rod_case_size(double nodes, double supports) {
-  psy::io::CaseSize size;
+io::CaseSize rod_case_size(double nodes, double supports) {
+  io::CaseSize size;
   size.other_bytes = kBytesPerRodNode * nodes;
   // position, rotation and velocity of every rod node; six reaction components per support
   size.other_frame_values = 9.0 * nodes + 6.0 * supports;
@@ -458,14 +458,14 @@ psy::io::CaseSize rod_case_size(double nodes, double supports) {
   return size;
 }
 
-psy::io::CaseSize case_size(const CaseDef& def) {
+io::CaseSize case_size(const CaseDef& def) {
   double nodes = 0.0, supports = 0.0;
   for (const giraffe::RodDef& rod : def.rods.rods) {
     nodes += static_cast<double>(rod.nodes.size());
     for (const giraffe::SupportDef& s : rod.supports)
       supports += s.node == giraffe::kAllNodes ? static_cast<double>(rod.nodes.size()) : 1.0;
   }
-  psy::io::CaseSize size = rod_case_size(nodes, supports);
+  io::CaseSize size = rod_case_size(nodes, supports);
   size.grains = def.scene.particles.size();
   size.substeps = std::max(def.stepping.dem_substeps, def.stepping.fem_substeps);
   return size;

@@ -144,7 +144,7 @@ void CoupledSimulation::check_grains() const {
   if (auto problem = psy::find_runaway_particle(world_->particles(), world_->dt())) {
     std::ostringstream msg;
     msg << "diverged at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: " << *problem;
-    throw psy::io::RunFailure(msg.str());
+    throw io::RunFailure(msg.str());
   }
 }
 
@@ -226,7 +226,7 @@ void CoupledSimulation::advance() {
       const giraffe::StepStatus st = g.model->solve_static_to(factor, nullptr);
       count_rod_step(st);
       if (!st.converged)
-        throw psy::io::RunFailure("static solution did not converge: " + st.message);
+        throw io::RunFailure("static solution did not converge: " + st.message);
     }
     ++steps_;
     time_ = factor;
@@ -336,7 +336,7 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     msg << "step " << steps_ + 1 << ", t = " << t1 << " s: rod group of rods";
     for (int r : g.rods) msg << " \"" << def_.rods.rods[static_cast<std::size_t>(r)].name << "\"";
     msg << " did not converge (" << g.pairs.size() << " grain-rod candidates): " << st.message;
-    throw psy::io::RunFailure(msg.str());
+    throw io::RunFailure(msg.str());
   };
   // A group at rest stays exactly at rest when no candidate touches its unmoved nodes at any
   // (sub)step end: its residual is zero at a zero increment. Such a group needs no solve.
@@ -503,7 +503,7 @@ bool CoupledSimulation::touches(const Group& g, const CandidatePair& c, std::spa
   return distance_lower_bound(g.elements.curve(c.site, nodes), x) < g.elements.radius[k] + grain + slack;
 }
 
-psy::io::ThreadChoice CoupledSimulation::threads_that_pay(int available) const {
+io::ThreadChoice CoupledSimulation::threads_that_pay(int available) const {
   return coupling::threads_that_pay(available, world_ ? world_->particles().size() : 0, def_.rods);
 }
 

@@ -6,8 +6,8 @@
 #include "coupling/auto_parameters.hpp"
 #include "coupling/rod_centreline.hpp"
 #include "psy/cell_grid.hpp"
-#include "psy/io/json_input.hpp"
-#include "psy/io/scene_checks.hpp"
+#include "io/json_input.hpp"
+#include "io/scene_checks.hpp"
 
 namespace coupling {
 
@@ -58,17 +58,17 @@ void refuse_initial_grain_rod_overlaps(const CaseDef& def, const std::string& fi
       const double distance = (x[i] - closest).norm();
       const double overlap = p[i].radius + piece.radius - distance;
       const double r_small = std::min(p[i].radius, piece.radius);
-      if (!(overlap > psy::io::kMaxInitialOverlap * r_small)) return;
+      if (!(overlap > io::kMaxInitialOverlap * r_small)) return;
       const giraffe::RodDef& rod = def.rods.rods[static_cast<std::size_t>(piece.rod)];
       const std::string inside = distance < piece.radius ? "; its centre is inside the rod"
                                  : distance < p[i].radius ? "; the rod runs through the grain"
                                                           : "";
-      throw psy::io::CaseError(
-          file, psy::io::particle_pointer(i, def.scene.listed_particles),
+      throw io::CaseError(
+          file, io::particle_pointer(i, def.scene.listed_particles),
           "overlaps /rods/" + std::to_string(piece.rod) + " (\"" + rod.name + "\", " +
               (surface ? "element " : "node ") + std::to_string(piece.index) + ") by " +
-              psy::io::percent(overlap / r_small) + " of the smaller radius at t = 0 (at most " +
-              psy::io::percent(psy::io::kMaxInitialOverlap) + ", the grain-rod contact being the " +
+              io::percent(overlap / r_small) + " of the smaller radius at t = 0 (at most " +
+              io::percent(io::kMaxInitialOverlap) + ", the grain-rod contact being the " +
               (surface ? "rod's surface" : "node spheres") + inside +
               ": the penalty energy of a deeper overlap throws the grain off)");
     });

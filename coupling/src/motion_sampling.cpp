@@ -4,8 +4,8 @@
 
 namespace coupling {
 
-std::vector<psy::io::PrescribedFrequency> prescribed_frequencies(const CaseDef& def, double dem_dt, double fem_dt) {
-  std::vector<psy::io::PrescribedFrequency> out = psy::io::wall_frequencies(def.scene, dem_dt);
+std::vector<io::PrescribedFrequency> prescribed_frequencies(const CaseDef& def, double dem_dt, double fem_dt) {
+  std::vector<io::PrescribedFrequency> out = io::wall_frequencies(def.scene, dem_dt);
   const auto sine = [](const giraffe::HistoryDef& h) { return h.type == giraffe::HistoryType::sine; };
   for (std::size_t r = 0; r < def.rods.rods.size(); ++r) {
     const std::vector<giraffe::SupportDef>& supports = def.rods.rods[r].supports;

@@ -5,7 +5,7 @@
 #include "coupling/case_reader.hpp"
 #include "coupling/motion_sampling.hpp"
 #include "coupling/resolved_case.hpp"
-#include "psy/io/scene_checks.hpp"
+#include "io/scene_checks.hpp"
 
 namespace coupling {
 
@@ -20,19 +20,19 @@ std::unique_ptr<CoupledSimulation> make_simulation(const CaseDef& def, bool quie
   return sim;
 }
 
-std::unique_ptr<CoupledSimulation> make_host_simulation(psy::io::CaseInput& in) {
+std::unique_ptr<CoupledSimulation> make_host_simulation(io::CaseInput& in) {
   const CaseDef def = read_case(in.document.root(), in.run);
   in.document.reject_unread_keys();  // before any expensive set-up
   in.run = def.run;
   in.size = case_size(def);
-  psy::io::check_memory(in.size, in.run.case_file, "",
+  io::check_memory(in.size, in.run.case_file, "",
                         std::to_string(in.size.grains) + " grains and " +
                             std::to_string(static_cast<long>(in.size.other_bytes / kBytesPerRodNode)) +
                             " rod nodes");
-  in.warnings = psy::io::scene_warnings(def.scene);
+  in.warnings = io::scene_warnings(def.scene);
   std::unique_ptr<CoupledSimulation> sim = make_simulation(def, in.quiet);
   in.size.substeps = sim->substeps();  // as resolved ("auto" substeps)
-  for (std::string& w : psy::io::check_prescribed_frequencies(
+  for (std::string& w : io::check_prescribed_frequencies(
            prescribed_frequencies(def, sim->dem_dt(), sim->fem_dt()), in.run.case_file))
     in.warnings.push_back(std::move(w));
   return sim;

@@ -1,5 +1,5 @@
 // Result file layout of a coupled run (case-format.md), written by CoupledSimulation.
-//   /particles/*                      psy::io::describe_particle_output (when grains exist)
+//   /particles/*                      io::describe_particle_output (when grains exist)
 //   /rods/elements [E, k]             case node indices (mixed element types: 2-node segments)
 //   /rods/position, /rods/rotation, /rods/velocity [F, M, 3]
 //   /supports/reaction [F, S, 6]      force and moment on the rod at each support, rods in order
@@ -21,7 +21,7 @@
 
 #include "coupling/coupled_simulation.hpp"
 #include "psy/integrator.hpp"
-#include "psy/io/particle_output.hpp"
+#include "io/particle_output.hpp"
 
 namespace coupling {
 
@@ -77,16 +77,16 @@ std::array<Series, 4> step_series(const StepControl& c) {
 
 }  // namespace
 
-std::optional<psy::io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_bound) const {
+std::optional<io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_bound) const {
   if (static_) return std::nullopt;
   const SystemEnergy e = energy(!lower_bound);
   const double shadow = world_ ? psy::verlet_shadow_term(world_->particles(), world_->dt()) : 0.0;
-  return psy::io::EnergyLedger{e.total() - shadow, e.kinetic() + e.rod_strain + e.contact(),
+  return io::EnergyLedger{e.total() - shadow, e.kinetic() + e.rod_strain + e.contact(),
                                e.external_work()};
 }
 
-void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
-  if (world_) psy::io::describe_particle_output(file, world_->particles());
+void CoupledSimulation::describe_output(io::ResultFile& file) const {
+  if (world_) io::describe_particle_output(file, world_->particles());
   const auto m = static_cast<hsize_t>(node_map_.size());
   if (m > 0) {
     const std::size_t k = elements_.empty() ? 2 : elements_.front().size();
@@ -106,8 +106,8 @@ void CoupledSimulation::describe_output(psy::io::ResultFile& file) const {
     for (const Series& s : step_series(*control_)) file.add_series(s.first, {});
 }
 
-void CoupledSimulation::write_frame(psy::io::ResultFile& file) const {
-  if (world_) psy::io::write_particle_frame(file, world_->particles());
+void CoupledSimulation::write_frame(io::ResultFile& file) const {
+  if (world_) io::write_particle_frame(file, world_->particles());
   if (!node_map_.empty()) {
     std::vector<double> x(3 * node_map_.size()), r(x.size()), v(x.size());
     for (std::size_t n = 0; n < node_map_.size(); ++n) {

@@ -4,8 +4,8 @@
 
 namespace coupling {
 
-psy::io::ThreadChoice threads_that_pay(int available, std::size_t grains, const giraffe::ModelDef& rods) {
-  const psy::io::ThreadChoice g = psy::io::grain_threads(available, grains);
+io::ThreadChoice threads_that_pay(int available, std::size_t grains, const giraffe::ModelDef& rods) {
+  const io::ThreadChoice g = io::grain_threads(available, grains);
   if (rods.rods.empty() || g.threads > 1 || available == 1) return g;
   int elements = 0;
   for (const giraffe::RodDef& r : rods.rods)

@@ -3,15 +3,15 @@
 #include "case.hpp"
 
 #include "coupling/case_reader.hpp"
-#include "psy/io/scene_reader.hpp"
+#include "io/scene_reader.hpp"
 
 namespace granular_rods {
 
 namespace {
 
 // Reads every key of the document as the giraffe host does before it builds anything.
-Case checked(psy::io::Document doc) {
-  const psy::io::RunDef run = psy::io::read_run(doc.root(), doc.file());
+Case checked(io::Document doc) {
+  const io::RunDef run = io::read_run(doc.root(), doc.file());
   (void)coupling::read_case(doc.root(), run);
   doc.reject_unread_keys();
   return {doc.json().dump(), doc.file()};
@@ -22,16 +22,16 @@ std::string json_text(const py::handle& value) {
 }
 
 Case load(const std::string& path, const py::object& overrides) {
-  return make_case(psy::io::Document::from_file(path), overrides);
+  return make_case(io::Document::from_file(path), overrides);
 }
 
 Case from_dict(const py::dict& d, const std::string& name) {
-  return checked(psy::io::Document::from_text(json_text(d), name));
+  return checked(io::Document::from_text(json_text(d), name));
 }
 
 }  // namespace
 
-Case make_case(psy::io::Document doc, const py::object& overrides) {
+Case make_case(io::Document doc, const py::object& overrides) {
   if (!overrides.is_none())
     for (const auto& [pointer, value] : overrides.cast<py::dict>())
       doc.apply_override(pointer.cast<std::string>() + "=" + json_text(value));

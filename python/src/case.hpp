@@ -5,7 +5,7 @@
 
 #include <pybind11/pybind11.h>
 
-#include "psy/io/json_input.hpp"
+#include "io/json_input.hpp"
 
 namespace granular_rods {
 
@@ -14,11 +14,11 @@ struct Case {
   std::string file;  // its name in messages and in the result file (the path it was loaded from)
 
   // A fresh document of the case for a reader (which marks the keys it reads).
-  psy::io::Document document() const { return psy::io::Document::from_text(json, file); }
+  io::Document document() const { return io::Document::from_text(json, file); }
 };
 
 // The case of `doc` with `overrides` (a dict of JSON pointer -> value, or None) applied as
 // --set applies them, checked: CaseError when bad.
-Case make_case(psy::io::Document doc, const pybind11::object& overrides);
+Case make_case(io::Document doc, const pybind11::object& overrides);
 
 }  // namespace granular_rods

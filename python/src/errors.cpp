@@ -5,10 +5,10 @@
 
 #include <filesystem>
 
-#include "psy/io/checkpoint_file.hpp"
-#include "psy/io/json_input.hpp"
-#include "psy/io/result_file.hpp"
-#include "psy/io/run_loop.hpp"
+#include "io/checkpoint_file.hpp"
+#include "io/json_input.hpp"
+#include "io/result_file.hpp"
+#include "io/run_loop.hpp"
 
 namespace granular_rods {
 
@@ -50,13 +50,13 @@ void register_errors(py::module_& m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const psy::io::CaseError& e) {
+    } catch (const io::CaseError& e) {
       set_case_error(e.what(), e.pointer(), e.file());
-    } catch (const psy::io::InputError& e) {  // a result file that cannot be continued
+    } catch (const io::InputError& e) {  // a result file that cannot be continued
       PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const psy::io::RunFailure& e) {
+    } catch (const io::RunFailure& e) {
       PyErr_SetString(run_failure_type.ptr(), e.what());
-    } catch (const psy::io::OutputError& e) {
+    } catch (const io::OutputError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
     } catch (const std::filesystem::filesystem_error& e) {
       PyErr_SetString(PyExc_OSError, e.what());

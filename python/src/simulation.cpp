@@ -6,14 +6,14 @@
 #include <omp.h>
 
 #include "coupling/simulation.hpp"
-#include "psy/io/output_target.hpp"
-#include "psy/io/step_report.hpp"
+#include "io/output_target.hpp"
+#include "io/step_report.hpp"
 
 namespace granular_rods {
 
 namespace {
 
-using psy::io::RunEnd;
+using io::RunEnd;
 
 // Wall time between two looks at Python's signal flags (Ctrl-C) during run() [s].
 constexpr double kSignalCheckSeconds = 0.05;
@@ -33,38 +33,38 @@ Simulation::Simulation(const Case& c, const std::optional<std::string>& output, 
     if (*threads < 1) throw py::value_error("threads: at least 1");
     omp_set_num_threads(*threads);
   }
-  psy::io::RunDef run = psy::io::read_run(document_.root(), c.file);
+  io::RunDef run = io::read_run(document_.root(), c.file);
   run.output_file = output.value_or("");  // none: no result file, no checkpoints
-  if (output && !restart) psy::io::check_output_target(*output);  // before any set-up
-  const psy::io::SimulationFactory factory = [this](psy::io::CaseInput& in) -> std::unique_ptr<psy::io::Simulation> {
+  if (output && !restart) io::check_output_target(*output);  // before any set-up
+  const io::SimulationFactory factory = [this](io::CaseInput& in) -> std::unique_ptr<io::Simulation> {
     std::unique_ptr<coupling::CoupledSimulation> sim = coupling::make_host_simulation(in);
     host_ = sim.get();
     return sim;
   };
   try {
-    prepared_ = psy::io::prepare_run(document_, run, quiet, false, factory);
+    prepared_ = io::prepare_run(document_, run, quiet, false, factory);
   } catch (const std::invalid_argument& e) {
-    raise_case_error(psy::io::definition_error(c.file, e), leading_pointer(e.what()), c.file);
+    raise_case_error(io::definition_error(c.file, e), leading_pointer(e.what()), c.file);
   }
   if (!quiet) {
     for (const std::string& w : prepared_.warnings) std::cerr << "granular_rods: warning: " << w << "\n";
     for (const std::string& n : prepared_.notes) std::cerr << "granular_rods: " << n << "\n";
   }
-  psy::io::Simulation& sim = *prepared_.sim;
-  if (output) opened_ = psy::io::open_result(sim, prepared_.run, document_, c.file, restart);
-  const auto choice = psy::io::choose_threads(sim, threads.value_or(0));
+  io::Simulation& sim = *prepared_.sim;
+  if (output) opened_ = io::open_result(sim, prepared_.run, document_, c.file, restart);
+  const auto choice = io::choose_threads(sim, threads.value_or(0));
   if (choice && !quiet)
     std::cerr << "granular_rods: threads: " << choice->threads << " (auto: " << choice->reason << ")\n";
   threads_ = omp_get_max_threads();
-  loop_ = std::make_unique<psy::io::TimeLoop>(sim, prepared_.run, opened_.file.get(), quiet,
+  loop_ = std::make_unique<io::TimeLoop>(sim, prepared_.run, opened_.file.get(), quiet,
                                               opened_.resume ? &*opened_.resume : nullptr, !quiet);
   std::ostringstream report;
-  psy::io::print_step_report(report, loop_->limits(), loop_->guard());
+  io::print_step_report(report, loop_->limits(), loop_->guard());
   std::istringstream lines(report.str());
   for (std::string line; std::getline(lines, line);) stability_.push_back(line);
   try {
     loop_->begin();
-  } catch (const psy::io::RunFailure&) {
+  } catch (const io::RunFailure&) {
     end_run(RunEnd::stopped);
     throw;
   }
@@ -126,7 +126,7 @@ void Simulation::drive(KeepGoing keep_going, double stop, const py::object& self
       }
       if (due && !call_back(self)) break;
     }
-  } catch (const psy::io::RunFailure&) {
+  } catch (const io::RunFailure&) {
     end_run(RunEnd::stopped);
     throw;
   } catch (py::error_already_set& e) {  // from a callback: Ctrl-C may land in its Python code
@@ -158,7 +158,7 @@ void Simulation::on_step(py::function callback, long every) {
 }
 
 void Simulation::end_run(RunEnd end) {
-  std::unique_ptr<psy::io::TimeLoop> loop = std::move(loop_);
+  std::unique_ptr<io::TimeLoop> loop = std::move(loop_);
   status_ = end == RunEnd::completed ? "completed" : end == RunEnd::stopped ? "stopped" : "interrupted";
   loop->finish(end);
   opened_.file.reset();  // closed, its lock released

@@ -1,7 +1,7 @@
 #pragma once
 // granular_rods.Simulation: the giraffe host's run of a case (coupling::CoupledSimulation; psy
 // alone when the case has no rods), driven by the executables' own time loop
-// (psy::io::TimeLoop): the same frames, checkpoints, energy guard and result file.
+// (io::TimeLoop): the same frames, checkpoints, energy guard and result file.
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -11,8 +11,8 @@
 #include "bindings.hpp"
 #include "case.hpp"
 #include "coupling/coupled_simulation.hpp"
-#include "psy/io/run_loop.hpp"
-#include "psy/io/time_loop.hpp"
+#include "io/run_loop.hpp"
+#include "io/time_loop.hpp"
 
 namespace granular_rods {
 
@@ -35,12 +35,12 @@ class Simulation {
   void on_step(py::function callback, long every);
 
   const coupling::CoupledSimulation& host() const { return *host_; }
-  const psy::io::RunDef& run_def() const { return prepared_.run; }
+  const io::RunDef& run_def() const { return prepared_.run; }
   bool is_open() const { return loop_ != nullptr; }
   const std::string& status() const { return status_; }
   const std::optional<std::string>& output() const { return output_; }
   int threads() const { return threads_; }
-  // The stability report's lines (psy::io::print_step_report), as printed before the first step.
+  // The stability report's lines (io::print_step_report), as printed before the first step.
   const std::vector<std::string>& stability() const { return stability_; }
   py::dict energy() const;
 
@@ -62,15 +62,15 @@ class Simulation {
   template <class KeepGoing>
   void drive(KeepGoing keep_going, double stop, const py::object& self);
   bool call_back(const py::object& self);  // false: a callback asked to stop
-  void end_run(psy::io::RunEnd end);
+  void end_run(io::RunEnd end);
   void require_open() const;
 
-  psy::io::Document document_;
+  io::Document document_;
   std::optional<std::string> output_;
-  psy::io::PreparedRun prepared_;
+  io::PreparedRun prepared_;
   coupling::CoupledSimulation* host_ = nullptr;  // prepared_.sim
-  psy::io::OpenedResult opened_;
-  std::unique_ptr<psy::io::TimeLoop> loop_;      // null once the run has ended
+  io::OpenedResult opened_;
+  std::unique_ptr<io::TimeLoop> loop_;      // null once the run has ended
   std::string status_ = "running";
   std::vector<std::string> stability_;
   std::vector<Callback> callbacks_;

@@ -3,7 +3,7 @@
 #include "particle_views.hpp"
 #include "simulation.hpp"
 
-#include "psy/io/checkpoint_file.hpp"
+#include "io/checkpoint_file.hpp"
 
 namespace granular_rods {
 
@@ -27,9 +27,9 @@ struct Rods {
 
 std::unique_ptr<Simulation> restart(const std::string& path, const py::object& overrides,
                                     std::optional<int> threads, bool quiet) {
-  const psy::io::StoredCase stored = psy::io::read_stored_case(path);
+  const io::StoredCase stored = io::read_stored_case(path);
   const std::string name = stored.case_file.empty() ? path : stored.case_file;
-  const Case c = make_case(psy::io::Document::from_text(stored.json, name), overrides);
+  const Case c = make_case(io::Document::from_text(stored.json, name), overrides);
   return std::make_unique<Simulation>(c, path, threads, quiet, true);
 }
 

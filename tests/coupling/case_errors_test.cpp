@@ -7,11 +7,11 @@
 #include <numbers>
 
 #include "coupling/case_reader.hpp"
-#include "psy/io/scene_reader.hpp"
+#include "io/scene_reader.hpp"
 
-using psy::io::CaseError;
-using psy::io::Document;
-using psy::io::Json;
+using io::CaseError;
+using io::Document;
+using io::Json;
 
 namespace {
 
@@ -22,7 +22,7 @@ Json corpus() {
 
 // Reads a whole case as the host does.
 void read_whole_case(Document& doc) {
-  const psy::io::RunDef run = psy::io::read_run(doc.root(), doc.file());
+  const io::RunDef run = io::read_run(doc.root(), doc.file());
   coupling::read_case(doc.root(), run);
   doc.reject_unread_keys();
 }
@@ -95,7 +95,7 @@ TEST_CASE("a rod along an arc: nodes on the circle, equally spaced, mid-nodes in
               "elements": 8, "element": "quadratic",
               "section": {"EA": 1, "GA": 1, "EI": 1, "GJ": 1, "rhoA": 1, "rhoI": 1, "radius": 1}}]})";
   Document doc = Document::from_text(text, "arc.json");
-  const psy::io::RunDef run = psy::io::read_run(doc.root(), doc.file());
+  const io::RunDef run = io::read_run(doc.root(), doc.file());
   const coupling::CaseDef c = coupling::read_case(doc.root(), run);
   const auto& nodes = c.rods.rods.at(0).nodes;
   REQUIRE(nodes.size() == 17);
@@ -107,6 +107,6 @@ TEST_CASE("a rod along an arc: nodes on the circle, equally spaced, mid-nodes in
       R"({"time": {"end": 1}, "rods": [{"from": [0, 0, 0], "to": [1, 0, 0], "elements": 2,
           "arc": {"center": [0, 1, 0], "axis": [0, 0, 1], "angle": 90}, "material": "m", "diameter": 1}]})",
       "both.json");
-  CHECK_THROWS_WITH(coupling::read_case(both.root(), psy::io::read_run(both.root(), both.file())),
+  CHECK_THROWS_WITH(coupling::read_case(both.root(), io::read_run(both.root(), both.file())),
                     Catch::Contains("give either \"to\" or \"arc\", not both"));
 }

@@ -26,9 +26,9 @@ inline giraffe::RodDef straight_rod(const char* name, const Eigen::Vector3d& fro
 // A shipped case as the host reads it (SOURCE_DIR-relative path), with --set overrides.
 inline coupling::CaseDef shipped_case(const std::string& path, const std::vector<std::string>& overrides) {
   const std::string file = std::string(SOURCE_DIR) + "/" + path;
-  psy::io::Document doc = psy::io::Document::from_file(file);
+  io::Document doc = io::Document::from_file(file);
   for (const std::string& o : overrides) doc.apply_override(o);
-  return coupling::read_case(doc.root(), psy::io::read_run(doc.root(), file));
+  return coupling::read_case(doc.root(), io::read_run(doc.root(), file));
 }
 
 // Example 6.1 (elastic), cases/paper/6.1_elastic: grain d 0.02 m at 60 m/s on a clamped steel

@@ -15,7 +15,7 @@ bool mentions(const std::string& reason, const std::string& what) { return reaso
 
 TEST_CASE("threads: one grain on a 10-element rod (6.1) runs on one thread", "[coupling][threads]") {
   const coupling::CaseDef c = coupling_test::paper_6_1_elastic(1e-6, 1e-3);
-  const psy::io::ThreadChoice t = coupling::threads_that_pay(2, 1, c.rods);
+  const io::ThreadChoice t = coupling::threads_that_pay(2, 1, c.rods);
   CHECK(t.threads == 1);
   CHECK(mentions(t.reason, "10 rod elements in 1 rod"));
   CHECK(mentions(t.reason, "1 grain is too few"));
@@ -37,7 +37,7 @@ TEST_CASE("threads: grains above psy's parallel cut-off use every core, with or 
   CHECK(coupling::threads_that_pay(2, 2 * psy::min_parallel_items, none).threads == 1);
   CHECK(coupling::threads_that_pay(2, 2 * psy::min_parallel_items + 1, none).threads == 2);
   const coupling::CaseDef c = coupling_test::paper_6_1_elastic(1e-6, 1e-3);
-  const psy::io::ThreadChoice t = coupling::threads_that_pay(4, 10000, c.rods);
+  const io::ThreadChoice t = coupling::threads_that_pay(4, 10000, c.rods);
   CHECK(t.threads == 4);
   CHECK(mentions(t.reason, "10000 grains share psy's loops"));
 }

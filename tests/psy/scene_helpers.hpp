@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "psy/io/scene_reader.hpp"
+#include "io/scene_reader.hpp"
 #include "psy/scene_def.hpp"
 
 namespace psy_test {
@@ -14,9 +14,9 @@ namespace psy_test {
 // (`path` relative to the source tree).
 inline psy::SceneDef shipped_scene(const std::string& path) {
   const std::string file = std::string(SOURCE_DIR) + "/" + path;
-  psy::io::Document doc = psy::io::Document::from_file(file);
-  const psy::io::RunDef run = psy::io::read_run(doc.root(), file);
-  return psy::io::read_scene(doc.root(), psy::io::read_materials(doc.root()), run);
+  io::Document doc = io::Document::from_file(file);
+  const io::RunDef run = io::read_run(doc.root(), file);
+  return io::read_scene(doc.root(), io::read_materials(doc.root()), run);
 }
 
 inline psy::MaterialDef material(double E, double nu, double rho) {

@@ -6,13 +6,13 @@
 #include <filesystem>
 #include <string>
 
-#include "psy/io/file_lock.hpp"
-#include "psy/io/json_input.hpp"
-#include "psy/io/result_file.hpp"
-#include "psy/io/run_limits.hpp"
-#include "psy/io/run_loop.hpp"
+#include "io/file_lock.hpp"
+#include "io/json_input.hpp"
+#include "io/result_file.hpp"
+#include "io/run_limits.hpp"
+#include "io/run_loop.hpp"
 
-using namespace psy::io;
+using namespace io;
 
 namespace {
 
@@ -118,9 +118,9 @@ TEST_CASE("a key repeated in one object is refused with its pointer", "[io]") {
 
 TEST_CASE("automatic checkpoints: runs of one case to different ends share their times", "[io][limits]") {
   // end / 10 rounded to a power of ten: the sieve's 5, 10 and 20 s runs all checkpoint every second
-  for (double end : {5.0, 10.0, 20.0}) CHECK(psy::io::auto_checkpoint_interval(end, 1e-3) == Approx(1.0).epsilon(1e-12));
-  CHECK(psy::io::auto_checkpoint_interval(50.0, 1e-3) == Approx(10.0).epsilon(1e-12));
-  CHECK(psy::io::auto_checkpoint_interval(0.05, 1e-7) == Approx(0.01).epsilon(1e-12));  // 6.1: 5 checkpoints
-  CHECK(psy::io::auto_checkpoint_interval(0.05, 1e-6) == Approx(0.01).epsilon(1e-12));
-  CHECK(psy::io::auto_checkpoint_interval(2.0, 1e-2) == Approx(10.0).epsilon(1e-12));  // at least 1000 steps
+  for (double end : {5.0, 10.0, 20.0}) CHECK(io::auto_checkpoint_interval(end, 1e-3) == Approx(1.0).epsilon(1e-12));
+  CHECK(io::auto_checkpoint_interval(50.0, 1e-3) == Approx(10.0).epsilon(1e-12));
+  CHECK(io::auto_checkpoint_interval(0.05, 1e-7) == Approx(0.01).epsilon(1e-12));  // 6.1: 5 checkpoints
+  CHECK(io::auto_checkpoint_interval(0.05, 1e-6) == Approx(0.01).epsilon(1e-12));
+  CHECK(io::auto_checkpoint_interval(2.0, 1e-2) == Approx(10.0).epsilon(1e-12));  // at least 1000 steps
 }

@@ -38,7 +38,7 @@
 #include "coupling/rod_elements.hpp"
 #include "coupling/step_control.hpp"
 #include "giraffe/model.hpp"
-#include "psy/io/run_loop.hpp"
+#include "io/run_loop.hpp"
 #include "psy/world.hpp"
 
 namespace coupling {
@@ -111,7 +111,7 @@ struct GrainLoads {
   void set_zero();
 };
 
-class CoupledSimulation final : public psy::io::Simulation {
+class CoupledSimulation final : public io::Simulation {
  public:
   // Builds psy's world and giraffe's models of a resolved case. Throws std::runtime_error on a
   // definition the solvers reject. quiet: no warnings on stderr.
@@ -124,12 +124,12 @@ class CoupledSimulation final : public psy::io::Simulation {
   // The step size: /time/dt, or with /time/tolerance the last step taken (dt_ before the first)
   double dt() const override { return control_ && steps_ > 0 ? last_h_ : dt_; }
   void land_on(double t) override { stop_ = t; }
-  void describe_output(psy::io::ResultFile& file) const override;
-  void write_frame(psy::io::ResultFile& file) const override;
+  void describe_output(io::ResultFile& file) const override;
+  void write_frame(io::ResultFile& file) const override;
   std::string cost_summary() const override;
-  psy::io::ThreadChoice threads_that_pay(int available) const override;
+  io::ThreadChoice threads_that_pay(int available) const override;
   std::vector<psy::StepLimit> step_limits() const override { return limits_; }
-  std::optional<psy::io::EnergyLedger> energy_ledger(bool lower_bound) const override;  // none in statics
+  std::optional<io::EnergyLedger> energy_ledger(bool lower_bound) const override;  // none in statics
   // Restart checkpoint (checkpoint.cpp): psy's world, every rod group's model and last travel,
   // the exchanged reactions with the two FEM steps the substep extrapolation reads, the
   // grain-side ledger, the warnings given, the counters and the clock.

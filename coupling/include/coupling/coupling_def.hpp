@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "giraffe/model_def.hpp"
-#include "psy/io/scene_reader.hpp"
+#include "io/scene_reader.hpp"
 #include "psy/scene_def.hpp"
 
 namespace coupling {
@@ -45,7 +45,7 @@ struct SteppingDef {
 
 // A whole case as read by the host.
 struct CaseDef {
-  psy::io::RunDef run;
+  io::RunDef run;
   psy::SceneDef scene;                 // grains, walls (may hold no particles)
   giraffe::ModelDef rods;              // may hold no rods
   std::optional<GrainRodContactDef> grain_rod;  // absent -> defaults when both grains and rods exist

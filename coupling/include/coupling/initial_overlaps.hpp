@@ -1,6 +1,6 @@
 #pragma once
 // Grain-rod overlaps at t = 0, refused as grain-grain and grain-wall ones are
-// (psy::io::refuse_initial_overlaps): deeper than psy::io::kMaxInitialOverlap of the smaller of
+// (io::refuse_initial_overlaps): deeper than io::kMaxInitialOverlap of the smaller of
 // the two radii, the penalty energy of the overlap throws the grain off at the first step (a grain
 // centred on a rod's axis, or one that swallows the rod, is not a scene any solver can mean).
 // The rod is what the contact sees (/contact/grain_rod/geometry): the tube of its section radius

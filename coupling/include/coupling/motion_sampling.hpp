@@ -1,14 +1,14 @@
 #pragma once
 // The prescribed sine motions of a whole case with the step that samples each
-// (psy/io/prescribed_motion.hpp): walls by psy's step, rod supports and load histories by
+// (io/prescribed_motion.hpp): walls by psy's step, rod supports and load histories by
 // giraffe's.
 #include <vector>
 
 #include "coupling/coupling_def.hpp"
-#include "psy/io/prescribed_motion.hpp"
+#include "io/prescribed_motion.hpp"
 
 namespace coupling {
 
-std::vector<psy::io::PrescribedFrequency> prescribed_frequencies(const CaseDef& def, double dem_dt, double fem_dt);
+std::vector<io::PrescribedFrequency> prescribed_frequencies(const CaseDef& def, double dem_dt, double fem_dt);
 
 }  // namespace coupling

@@ -4,7 +4,7 @@
 
 #include "coupling/coupled_simulation.hpp"
 #include "coupling/coupling_def.hpp"
-#include "psy/io/run_loop.hpp"
+#include "io/run_loop.hpp"
 
 namespace coupling {
 
@@ -13,12 +13,12 @@ namespace coupling {
 // "auto" (Sect. 6), and the node-spacing warnings of Sect. 4. Definition problems that the case
 // reader cannot see (also those found by psy or giraffe) are thrown as std::invalid_argument,
 // the message opening with the JSON pointer where known; a step that fails later throws
-// psy::io::RunFailure.
+// io::RunFailure.
 std::unique_ptr<CoupledSimulation> make_simulation(const CaseDef& def, bool quiet);
 
 // The host's reading of a case (giraffe's executable and the Python module): the whole case
 // (read_case), every key read, its size against the machine's memory and its warnings into
 // `in`, then make_simulation. Bad input throws as above.
-std::unique_ptr<CoupledSimulation> make_host_simulation(psy::io::CaseInput& in);
+std::unique_ptr<CoupledSimulation> make_host_simulation(io::CaseInput& in);
 
 }  // namespace coupling

@@ -30,7 +30,7 @@ void drift(ParticleStore& p, double dt, std::size_t begin, std::size_t end);
 // dt^2/8 sum (|f|^2/m + |m|^2/j) [J]: H - this is the energy velocity-Verlet conserves along its
 // trajectory, to O(dt^4) (exactly for a linear spring: 1/2 v^2 + 1/2 omega^2 x^2 (1 - (omega
 // dt)^2/4)); H itself oscillates by up to 1/(1 - (omega dt)^2/4) - 1 in a sustained contact
-// although the scheme is stable. The energy guard (psy/io/energy_guard.hpp) checks H - this.
+// although the scheme is stable. The energy guard (io/energy_guard.hpp) checks H - this.
 double verlet_shadow_term(const ParticleStore& p, double dt);
 
 // The translation part of drift. With `reference` (one position per particle) it also returns

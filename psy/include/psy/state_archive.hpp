@@ -2,7 +2,7 @@
 // A restart checkpoint as named arrays of plain numbers: what a solver needs to continue
 // bit-identically (cases/README.md, "Restart"). Reals are doubles copied bit for bit; counters, indices
 // and flags are 64-bit integers. Names may hold '/': the result file keeps every entry as a
-// dataset /checkpoint/<slot>/<name> (psy/io/checkpoint_file.hpp).
+// dataset /checkpoint/<slot>/<name> (io/checkpoint_file.hpp).
 //
 // psy::World and coupling::CoupledSimulation write their state into one (giraffe::Model into
 // its own plain giraffe::StateArrays, which the coupling files under a prefix: psy and giraffe

@@ -1,0 +1,124 @@
+// psy: runs a pure granular case (no rods) with the DEM engine alone.
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "psy/integrator.hpp"
+#include "io/particle_output.hpp"
+#include "io/prescribed_motion.hpp"
+#include "io/run_loop.hpp"
+#include "io/scene_checks.hpp"
+#include "psy/state_check.hpp"
+#include "psy/world.hpp"
+
+namespace {
+
+using namespace psy;
+using namespace io;
+
+class GranularSimulation final : public Simulation {
+ public:
+  GranularSimulation(const SceneDef& scene, bool quiet) : world_(scene) {
+    if (!quiet)
+      std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason()
+                << "\npsy: " << world_.spatial_order_reason() << "\npsy: " << world_.skin_reason()
+                << "\n";
+    if (!quiet && world_.spin_free())
+      std::cerr << "psy: no friction anywhere: no moment acts, the angular velocities stay as given and "
+                   "their update is skipped\n";
+  }
+
+  void advance() override {
+    world_.step();
+    check_state();
+  }
+  std::string cost_summary() const override { return world_.neighbor_summary(); }
+  double time() const override { return world_.time(); }
+  long steps() const override { return world_.steps(); }
+  double dt() const override { return world_.dt(); }
+  ThreadChoice threads_that_pay(int available) const override {
+    return grain_threads(available, world_.particles().size());
+  }
+
+  void save_state(psy::StateArchive& out) override { world_.save_state(out); }
+  void restore_state(const psy::StateArchive& in) override { world_.restore_state(in); }
+
+  void describe_output(ResultFile& file) const override {
+    describe_particle_output(file, world_.particles());
+    for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
+                             "energy/external_work", "energy/total"})
+      file.add_series(name, {});
+  }
+
+  std::vector<StepLimit> step_limits() const override {
+    return granular_step_limits(world_.definition(), world_.dt(), world_.impact_speed());
+  }
+
+  // Balance: kinetic + contact + dissipated - external_work stays at its initial value
+  // (external work: gravity and moving walls; drag is not booked, see World).
+  std::optional<EnergyLedger> energy_ledger(bool lower_bound) const override {
+    EnergyLedger e;
+    e.stored = world_.kinetic_energy() + (lower_bound ? 0.0 : world_.contact_energy());
+    e.external_work = external_work();
+    e.total = e.stored + world_.dissipated_energy() - e.external_work -
+              verlet_shadow_term(world_.particles_as_stored(), world_.dt());
+    return e;
+  }
+
+  void write_frame(ResultFile& file) const override {
+    write_particle_frame(file, world_.particles());
+    const double kinetic = world_.kinetic_energy();
+    const double contact = world_.contact_energy();
+    const double dissipated = world_.dissipated_energy();
+    const double external = external_work();
+    const double total = kinetic + contact + dissipated - external;
+    file.append("energy/kinetic", &kinetic);
+    file.append("energy/contact", &contact);
+    file.append("energy/dissipated", &dissipated);
+    file.append("energy/external_work", &external);
+    file.append("energy/total", &total);
+  }
+
+ private:
+  double external_work() const {
+    return initial_potential_ - world_.potential_energy() + world_.wall_work();
+  }
+
+  void check_state() const {
+    if (auto problem = find_runaway_particle(world_.particles_as_stored(), world_.dt(),
+                                             world_.stable_ids())) {
+      std::ostringstream msg;
+      msg << "diverged at step " << world_.steps() << ", t = " << world_.time() << " s: " << *problem;
+      throw RunFailure(msg.str());
+    }
+  }
+
+  World world_;
+  double initial_potential_ = world_.potential_energy();
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_program(argc, argv, "psy", "Runs a pure granular case (particles, walls; no rods) with the DEM engine.",
+                     [](CaseInput& in) -> std::unique_ptr<Simulation> {
+                       JsonNode root = in.document.root();
+                       root.at("time");  // a granular run needs its duration
+                       if (auto rods = root.find("rods"))
+                         rods->fail("psy runs pure granular cases; run cases with rods with the giraffe host");
+                       if (!root.has("particles"))
+                         root.fail("a case needs \"particles\" (psy runs pure granular cases)");
+                       const auto materials = read_materials(root);
+                       SceneDef scene = read_scene(root, materials, in.run);
+                       in.document.reject_unread_keys();
+                       in.size.grains = scene.particles.size();
+                       check_memory(in.size, in.run.case_file, "/particles",
+                                    std::to_string(in.size.grains) + " grains");
+                       in.warnings = scene_warnings(scene);
+                       auto sim = std::make_unique<GranularSimulation>(scene, in.quiet);
+                       for (std::string& w : check_prescribed_frequencies(wall_frequencies(scene, sim->dt()),
+                                                                          in.run.case_file))
+                         in.warnings.push_back(std::move(w));
+                       return sim;
+                     });
+}

@@ -1,0 +1,28 @@
+#pragma once
+// XDMF 3 sidecar for ParaView: one temporal collection per grid, each frame read by hyperslab
+// from the HDF5 file written beside it. A grid is a set of points (the particles) or of line
+// elements on points (2-node "Polyline" or 3-node "Edge_3", e.g. a host's rods), with per-point
+// scalars written once and per-point vectors written every frame.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace io {
+
+struct XdmfGrid {
+  std::string name;                 // grid and HDF5 group name, e.g. "particles": /particles/*
+  std::size_t points = 0;           // N; the geometry is <group>/position [F, N, 3]
+  std::size_t elements = 0;         // E, 0: points only; else <group>/elements [E, k]
+  int nodes_per_element = 2;        // k: 2 or 3
+  std::vector<std::string> static_scalars;  // <group>/<name> [N], written once
+  std::vector<std::string> vectors;         // <group>/<name> [F, N, 3]
+};
+
+using XdmfLayout = std::vector<XdmfGrid>;
+
+// The XDMF text for `times.size()` frames of the HDF5 file named `h5_name` (relative to the
+// sidecar).
+std::string xdmf_text(const XdmfLayout& layout, const std::string& h5_name,
+                      const std::vector<double>& times);
+
+}  // namespace io
