@@ -85,3 +85,8 @@ if(TARGET granular_rods_core)
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANULAR_RODS_BIN=${CMAKE_BINARY_DIR}/bin")
   endforeach()
 endif()
+
+# The source layout: no include runs from a library up to a layer above it, no include loops
+# between modules, at most two functions over 100 lines (scripts/check_layout.py).
+add_test(NAME layout_rules COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layout.py)
+set_tests_properties(layout_rules PROPERTIES LABELS layout)

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "psy/integrator.hpp"
+#include "io/case_keys.hpp"
 #include "io/particle_output.hpp"
 #include "io/prescribed_motion.hpp"
 #include "io/run_loop.hpp"
@@ -110,7 +111,7 @@ int main(int argc, char** argv) {
                          root.fail("a case needs \"particles\" (psy runs pure granular cases)");
                        const auto materials = read_materials(root);
                        SceneDef scene = read_scene(root, materials, in.run);
-                       in.document.reject_unread_keys();
+                       io::reject_unread_keys(in.document);
                        in.size.grains = scene.particles.size();
                        check_memory(in.size, in.run.case_file, "/particles",
                                     std::to_string(in.size.grains) + " grains");

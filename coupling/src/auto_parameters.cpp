@@ -57,8 +57,8 @@ RodSphere rod_sphere(const giraffe::ModelDef& rods, int index) {
     const giraffe::MaterialDef& m = rods.materials.at(static_cast<std::size_t>(rod.material));
     s.radius = 0.5 * rod.diameter;
     s.element_mass = m.density * std::numbers::pi * s.radius * s.radius * element_length;
-    s.modulus = m.E;
-    s.poisson = m.nu;
+    s.modulus = m.youngs_modulus;
+    s.poisson = m.poisson_ratio;
   }
   return s;
 }

@@ -132,14 +132,8 @@ giraffe::SectionDef read_section(const JsonNode& node) {
   return s;
 }
 
-giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
-                         const std::vector<psy::MaterialDef>& materials) {
-  giraffe::RodDef rod;
-  rod.name = node.has("name") ? node.at("name").string() : "rod" + std::to_string(index);
-  if (rod.name.empty()) node.at("name").fail_expected("a non-empty name");
-  rod.element = node.has("element") && node.at("element").one_of({"linear", "quadratic"}) == "linear"
-                    ? giraffe::ElementType::linear
-                    : giraffe::ElementType::quadratic;
+// The nodes of `rod` (its element type set): listed, on an arc or on a straight line.
+void read_rod_nodes(const JsonNode& node, giraffe::RodDef& rod) {
   const bool quadratic = rod.element == giraffe::ElementType::quadratic;
   if (node.has("nodes")) {
     if (node.has("from") || node.has("to") || node.has("elements") || node.has("arc"))
@@ -177,14 +171,11 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
     if (!((rod.nodes[k] - rod.nodes[k - 1]).norm() > 0.0))
       node.at("nodes").items()[k].fail_expected("a node distinct from the previous one");
 
-  if (node.has("section")) {
-    if (node.has("material") || node.has("diameter"))
-      node.fail("give either \"section\" or \"material\" with \"diameter\", not both");
-    rod.section = read_section(node.at("section"));
-  } else {
-    rod.material = io::material_index(materials, node.at("material"));
-    rod.diameter = node.at("diameter").positive();
-  }
+}
+
+// A rod must be longer than it is thick (Sect. 3), with section constants a double holds.
+void check_rod_section(const JsonNode& node, const giraffe::RodDef& rod,
+                       const std::vector<giraffe::MaterialDef>& materials) {
   double length = 0.0;
   for (std::size_t k = 1; k < rod.nodes.size(); ++k) length += (rod.nodes[k] - rod.nodes[k - 1]).norm();
   const double thickness = rod.section ? 2.0 * rod.section->radius : rod.diameter;
@@ -195,12 +186,8 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
         << " m is not a rod: beam theory (Sect. 3) needs a rod longer than it is thick";
     where.fail(msg.str());
   }
-  rod.shear_factor = node.positive_or("shear_factor", 1.0);
   {
-    std::vector<giraffe::MaterialDef> rod_materials;
-    for (const psy::MaterialDef& m : materials)
-      rod_materials.push_back({m.name, m.youngs_modulus, m.poisson_ratio, m.density});
-    const giraffe::SectionDef c = giraffe::section_constants(rod, rod_materials);
+    const giraffe::SectionDef c = giraffe::section_constants(rod, materials);
     for (const double v : {c.EA, c.GA1, c.GA2, c.EI1, c.EI2, c.GJ, c.rhoA, c.rhoI1, c.rhoI2})
       if (!(v > 0.0) || !std::isfinite(v)) {
         std::ostringstream msg;
@@ -209,6 +196,28 @@ giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
         (rod.section ? node.at("section") : node.at("diameter")).fail(msg.str());
       }
   }
+}
+
+giraffe::RodDef read_rod(const JsonNode& node, std::size_t index,
+                         const std::vector<psy::MaterialDef>& materials,
+                         const std::vector<giraffe::MaterialDef>& rod_materials) {
+  giraffe::RodDef rod;
+  rod.name = node.has("name") ? node.at("name").string() : "rod" + std::to_string(index);
+  if (rod.name.empty()) node.at("name").fail_expected("a non-empty name");
+  rod.element = node.has("element") && node.at("element").one_of({"linear", "quadratic"}) == "linear"
+                    ? giraffe::ElementType::linear
+                    : giraffe::ElementType::quadratic;
+  read_rod_nodes(node, rod);
+  if (node.has("section")) {
+    if (node.has("material") || node.has("diameter"))
+      node.fail("give either \"section\" or \"material\" with \"diameter\", not both");
+    rod.section = read_section(node.at("section"));
+  } else {
+    rod.material = io::material_index(materials, node.at("material"));
+    rod.diameter = node.at("diameter").positive();
+  }
+  rod.shear_factor = node.positive_or("shear_factor", 1.0);
+  check_rod_section(node, rod, rod_materials);
   const std::optional<JsonNode> hint = node.find("triad_hint");
   if (hint) rod.triad_hint = hint->unit_vec3();
   try {
@@ -373,13 +382,14 @@ void check_rigid_rods(const JsonNode& root, const giraffe::ModelDef& m) {
 
 giraffe::ModelDef read_rod_model(const JsonNode& root, const std::vector<psy::MaterialDef>& materials) {
   giraffe::ModelDef m;
+  // the elastic part of each material (giraffe::MaterialDef)
   for (const psy::MaterialDef& mat : materials)
     m.materials.push_back({mat.name, mat.youngs_modulus, mat.poisson_ratio, mat.density});
   if (auto rods = root.find("rods")) {
     const auto items = rods->items(1);
     std::map<std::string, std::string> names;  // name -> pointer of its first use
     for (std::size_t i = 0; i < items.size(); ++i) {
-      m.rods.push_back(read_rod(items[i], i, materials));
+      m.rods.push_back(read_rod(items[i], i, materials, m.materials));
       const auto [it, fresh] = names.emplace(m.rods.back().name, items[i].pointer());
       if (!fresh) items[i].fail("rod name \"" + it->first + "\" is already used at " + it->second);
     }

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <vector>
 
-#include "coupling/coupled_simulation.hpp"
 
 namespace coupling {
 
@@ -45,21 +43,6 @@ ContactFindings inspect_contacts(std::span<const CandidatePair> pairs,
     }
   }
   return out;
-}
-
-void CoupledSimulation::note_contacts(const ContactFindings& found, double t) {
-  stats_.pass_through += found.pass_through;
-  stats_.deep_first_contact += found.deep_first_contact;
-  if (found.pass_through > 0 && !warned_pass_through_ && !quiet_)
-    std::cerr << "coupling: warning: at t = " << t << " s a grain's centre crossed the axis of a rod "
-              << "it touches (pass-through; counted in /stats/pass_through): the grain-rod penalty "
-              << "is too soft for the impact speed (see the pass-through speed above)\n";
-  warned_pass_through_ = warned_pass_through_ || found.pass_through > 0;
-  if (found.deep_first_contact > 0 && !warned_deep_contact_ && !quiet_)
-    std::cerr << "coupling: warning: at t = " << t << " s a grain-rod contact was first seen at a "
-              << "penetration of " << found.deepest << " x the smaller radius (missed contact; "
-              << "counted in /stats/deep_first_contact): decrease time.dt\n";
-  warned_deep_contact_ = warned_deep_contact_ || found.deep_first_contact > 0;
 }
 
 }  // namespace coupling

@@ -92,7 +92,10 @@ CoupledSimulation::CoupledSimulation(const ResolvedCase& setup, bool quiet)
   static_ = def_.rods.solver.analysis == giraffe::Analysis::static_analysis && !groups_.empty();
   if (static_ && world_ && world_->particles().size() > 0)
     throw std::runtime_error("a static rod analysis cannot hold grains: use \"analysis\": \"dynamic\"");
-  limits_ = coupled_step_limits(setup, *this);  // judges dt_, the largest step the controller takes
+  HostSteps host{.dt = dt_, .world = world_.get(), .rod_groups = group_count(),
+                 .rod_transit = std::numeric_limits<double>::infinity()};
+  for (const Group& g : groups_) host.rod_transit = std::min(host.rod_transit, g.model->axial_transit_time());
+  limits_ = coupled_step_limits(setup, host);  // judges dt_, the largest step the controller takes
   if (def_.stepping.tolerance > 0.0 && !static_) start_step_control();
 }
 
@@ -584,6 +587,21 @@ std::vector<Eigen::Matrix<double, 6, 1>> CoupledSimulation::support_reactions() 
     }
   }
   return out;
+}
+
+void CoupledSimulation::note_contacts(const ContactFindings& found, double t) {
+  stats_.pass_through += found.pass_through;
+  stats_.deep_first_contact += found.deep_first_contact;
+  if (found.pass_through > 0 && !warned_pass_through_ && !quiet_)
+    std::cerr << "coupling: warning: at t = " << t << " s a grain's centre crossed the axis of a rod "
+              << "it touches (pass-through; counted in /stats/pass_through): the grain-rod penalty "
+              << "is too soft for the impact speed (see the pass-through speed above)\n";
+  warned_pass_through_ = warned_pass_through_ || found.pass_through > 0;
+  if (found.deep_first_contact > 0 && !warned_deep_contact_ && !quiet_)
+    std::cerr << "coupling: warning: at t = " << t << " s a grain-rod contact was first seen at a "
+              << "penetration of " << found.deepest << " x the smaller radius (missed contact; "
+              << "counted in /stats/deep_first_contact): decrease time.dt\n";
+  warned_deep_contact_ = warned_deep_contact_ || found.deep_first_contact > 0;
 }
 
 }  // namespace coupling

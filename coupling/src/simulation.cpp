@@ -5,6 +5,7 @@
 #include "coupling/case_reader.hpp"
 #include "coupling/motion_sampling.hpp"
 #include "coupling/resolved_case.hpp"
+#include "io/case_keys.hpp"
 #include "io/scene_checks.hpp"
 
 namespace coupling {
@@ -22,7 +23,7 @@ std::unique_ptr<CoupledSimulation> make_simulation(const CaseDef& def, bool quie
 
 std::unique_ptr<CoupledSimulation> make_host_simulation(io::CaseInput& in) {
   const CaseDef def = read_case(in.document.root(), in.run);
-  in.document.reject_unread_keys();  // before any expensive set-up
+  reject_unread_keys(in.document);  // before any expensive set-up
   in.run = def.run;
   in.size = case_size(def);
   io::check_memory(in.size, in.run.case_file, "",

@@ -4,7 +4,7 @@
 // A solve space's commit books its increments into the space (SolveSpace::energy_delta); the
 // model merges them in a fixed order (merge), so the totals do not depend on the thread count.
 
-#include "giraffe/model.hpp"
+#include "giraffe/model_types.hpp"
 #include "rod_state.hpp"
 #include "topology.hpp"
 

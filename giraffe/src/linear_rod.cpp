@@ -1,7 +1,6 @@
 // State of a linear rod (linear_rod.hpp).
 #include "linear_rod.hpp"
 
-#include "model_impl.hpp"
 
 #include "rotation.hpp"
 
@@ -125,12 +124,5 @@ template LinearKinematics<2> linear_kinematics<2>(const Topology&, const RodStat
                                                   const NewmarkCoefficients*, const ElementRef&);
 template LinearKinematics<3> linear_kinematics<3>(const Topology&, const RodState&, const StepTrial&,
                                                   const NewmarkCoefficients*, const ElementRef&);
-
-std::string Model::Impl::watch_linear_limits() {
-  bool switched = false;
-  std::string notice = giraffe::watch_linear_limits(topo, state, switched);
-  if (switched) spaces = SpaceCache{};
-  return notice;
-}
 
 }  // namespace giraffe

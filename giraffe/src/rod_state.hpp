@@ -7,7 +7,7 @@
 // the step in progress (StepTrial, SolveSpace).
 
 #include "element.hpp"
-#include "giraffe/model.hpp"
+#include "giraffe/model_types.hpp"
 #include "newmark.hpp"
 #include "topology.hpp"
 

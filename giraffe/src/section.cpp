@@ -24,11 +24,11 @@ SectionDef section_constants(const RodDef& rod, const std::vector<MaterialDef>& 
   const double d = rod.diameter;
   const double area = std::numbers::pi * d * d / 4.0;
   const double inertia = std::numbers::pi * d * d * d * d / 64.0;
-  const double shear_modulus = m.E / (2.0 * (1.0 + m.nu));
+  const double shear_modulus = m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio));
   SectionDef s;
-  s.EA = m.E * area;
+  s.EA = m.youngs_modulus * area;
   s.GA1 = s.GA2 = rod.shear_factor * shear_modulus * area;
-  s.EI1 = s.EI2 = m.E * inertia;
+  s.EI1 = s.EI2 = m.youngs_modulus * inertia;
   s.GJ = shear_modulus * 2.0 * inertia;
   s.rhoA = m.density * area;
   s.rhoI1 = s.rhoI2 = m.density * inertia;

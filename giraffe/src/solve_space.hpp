@@ -2,7 +2,7 @@
 // Solve spaces: the rods solved together in one Newton solve, with their equations, sparsity
 // pattern, colouring and factorisation (solve_space.cpp), and the cache of the spaces of a model.
 
-#include "giraffe/model.hpp"
+#include "giraffe/model_types.hpp"
 #include "linear_solver.hpp"
 #include "newmark.hpp"
 #include "pattern.hpp"

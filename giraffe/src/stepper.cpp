@@ -491,4 +491,11 @@ StepStatus Model::solve_static_to(double factor, const ExternalContribution* ext
   return st;
 }
 
+std::string Model::Impl::watch_linear_limits() {
+  bool switched = false;
+  std::string notice = giraffe::watch_linear_limits(topo, state, switched);
+  if (switched) spaces = SpaceCache{};
+  return notice;
+}
+
 }  // namespace giraffe

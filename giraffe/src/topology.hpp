@@ -4,7 +4,7 @@
 // equations, supports and loads, and the scales of the norm floors. Nothing here changes during
 // a run; the state that does lives in RodState (rod_state.hpp).
 
-#include "giraffe/model.hpp"
+#include "giraffe/model_types.hpp"
 #include "giraffe/rigid_part.hpp"
 #include "giraffe/section.hpp"
 #include "linear_element.hpp"

@@ -2,7 +2,7 @@
 
 #include <numbers>
 
-#include "psy/integrator.hpp"
+#include "psy/quaternion.hpp"
 
 namespace psy {
 

@@ -3,6 +3,7 @@
 #include "case.hpp"
 
 #include "coupling/case_reader.hpp"
+#include "io/case_keys.hpp"
 #include "io/scene_reader.hpp"
 
 namespace granular_rods {
@@ -13,7 +14,7 @@ namespace {
 Case checked(io::Document doc) {
   const io::RunDef run = io::read_run(doc.root(), doc.file());
   (void)coupling::read_case(doc.root(), run);
-  doc.reject_unread_keys();
+  io::reject_unread_keys(doc);
   return {doc.json().dump(), doc.file()};
 }
 

@@ -16,14 +16,15 @@ void bind_definitions(py::module_& m) {
       .value("static_analysis", giraffe::Analysis::static_analysis)
       .value("dynamic", giraffe::Analysis::dynamic);
   py::class_<giraffe::MaterialDef>(m, "MaterialDef", "A rod material.")
-      .def(py::init([](std::string name, double E, double nu, double density) {
-             return giraffe::MaterialDef{std::move(name), E, nu, density};
+      .def(py::init([](std::string name, double E, double nu, double rho) {
+             return giraffe::MaterialDef{std::move(name), E, nu, rho};
            }),
-           py::arg("name") = "", py::arg("E") = 0.0, py::arg("nu") = 0.0, py::arg("density") = 0.0)
+           py::arg("name") = "", py::arg("youngs_modulus") = 0.0, py::arg("poisson_ratio") = 0.0,
+           py::arg("density") = 0.0)
       .def_readwrite("name", &giraffe::MaterialDef::name)
-      .def_readwrite("E", &giraffe::MaterialDef::E, "Young's modulus [Pa]")
-      .def_readwrite("nu", &giraffe::MaterialDef::nu, "Poisson ratio [-]")
-      .def_readwrite("density", &giraffe::MaterialDef::density, "[kg/m^3]");
+      .def_readwrite("youngs_modulus", &giraffe::MaterialDef::youngs_modulus, "E [Pa]")
+      .def_readwrite("poisson_ratio", &giraffe::MaterialDef::poisson_ratio, "nu [-]")
+      .def_readwrite("density", &giraffe::MaterialDef::density, "rho [kg/m^3]");
   py::class_<giraffe::SupportDef>(m, "SupportDef", "A supported node; the default clamps node 0 (all six DOFs).")
       .def(py::init<>())
       .def_readwrite("node", &giraffe::SupportDef::node, "rod-local node index")

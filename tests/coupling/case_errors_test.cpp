@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "coupling/case_reader.hpp"
+#include "io/case_keys.hpp"
 #include "io/scene_reader.hpp"
 
 using io::CaseError;
@@ -24,7 +25,7 @@ Json corpus() {
 void read_whole_case(Document& doc) {
   const io::RunDef run = io::read_run(doc.root(), doc.file());
   coupling::read_case(doc.root(), run);
-  doc.reject_unread_keys();
+  io::reject_unread_keys(doc);
 }
 
 Document make_document(const Json& entry, const Json& bases, const std::string& name) {

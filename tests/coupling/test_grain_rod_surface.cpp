@@ -61,8 +61,8 @@ Mat3 fd_block(const SurfacePair& p, const GrainRodLaw& law, double a, int row, i
 giraffe::ModelDef straight(int elements, giraffe::ElementType type, double length) {
   giraffe::ModelDef def;
   def.materials.push_back({});
-  def.materials[0].E = 210e9;
-  def.materials[0].nu = 0.3;
+  def.materials[0].youngs_modulus = 210e9;
+  def.materials[0].poisson_ratio = 0.3;
   def.materials[0].density = 8000;
   giraffe::RodDef rod;
   rod.name = "rod";

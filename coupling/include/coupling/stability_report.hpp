@@ -24,12 +24,19 @@
 
 #include "coupling/resolved_case.hpp"
 #include "psy/step_limits.hpp"
+#include "psy/world.hpp"
 
 namespace coupling {
 
-class CoupledSimulation;
+// What the limits judge, as the host is built: its step, psy's world (null: no grains) and the
+// smallest axial transit time of its rod models (infinite: no rods).
+struct HostSteps {
+  double dt = 0.0;                 // [s]
+  const psy::World* world = nullptr;
+  int rod_groups = 0;
+  double rod_transit = 0.0;        // [s]
+};
 
-// The limits of `setup` as built into `sim` (its rod models give the transit times).
-std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const CoupledSimulation& sim);
+std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const HostSteps& host);
 
 }  // namespace coupling

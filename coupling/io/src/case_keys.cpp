@@ -94,4 +94,10 @@ std::string unknown_key_message(const std::string& key) {
          (near ? "; did you mean \"" + *near + "\"?" : std::string()) + ")";
 }
 
+void reject_unread_keys(const Document& document) {
+  const std::optional<std::string> first = document.first_unread_key();
+  if (!first) return;
+  throw CaseError(document.file(), *first, unknown_key_message(first->substr(first->rfind('/') + 1)));
+}
+
 }  // namespace io

@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "io/result_file.hpp"
+#include "io/errors.hpp"
 
 namespace io {
 

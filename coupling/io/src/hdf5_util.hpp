@@ -10,7 +10,7 @@
 
 #include <hdf5.h>
 
-#include "io/result_file.hpp"
+#include "io/errors.hpp"
 
 namespace io::detail {
 

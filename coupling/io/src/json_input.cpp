@@ -1,6 +1,5 @@
 #include "io/json_input.hpp"
 
-#include "io/case_keys.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -8,34 +7,6 @@
 #include <sstream>
 
 namespace io {
-
-namespace {
-
-// Control characters (a NUL in a key would cut the printed line) shown as \u00XX.
-std::string printable(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
-CaseError::CaseError(const std::string& file, const std::string& pointer,
-                     const std::string& message)
-    : InputError(printable(file + ": " + (pointer.empty() ? std::string("/") : pointer) +
-                                   ": " + message)),
-      file_(file),
-      pointer_(pointer),
-      message_(message) {}
 
 std::string describe(const Json& v) {
   switch (v.type()) {
@@ -58,6 +29,12 @@ std::string describe(const Json& v) {
     default: return v.dump();
   }
 }
+
+namespace {
+
+
+}  // namespace
+
 
 std::string pointer_token(const std::string& key) {
   std::string out;
@@ -390,13 +367,11 @@ void Document::apply_override(const std::string& assignment) {
   }
 }
 
-void Document::reject_unread_keys() const {
+std::optional<std::string> Document::first_unread_key() const {
   std::string first;
   collect_unread(*json_, "", read_, first);
-  if (!first.empty()) {
-    const auto slash = first.rfind('/');
-    throw CaseError(file_, first, unknown_key_message(first.substr(slash + 1)));
-  }
+  if (first.empty()) return std::nullopt;
+  return first;
 }
 
 }  // namespace io

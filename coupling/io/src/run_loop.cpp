@@ -76,7 +76,7 @@ PreparedRun prepare_run(Document& document, const RunDef& run, bool quiet, bool 
   input.run.quiet = quiet;
   PreparedRun prepared;
   prepared.sim = build_simulation(factory, input);
-  document.reject_unread_keys();
+  reject_unread_keys(document);
   const RunPlan plan = plan_run(input.run, prepared.sim->dt(), input.size, force);
   input.run.output_interval = plan.output_interval;
   if (input.run.checkpoint_auto)

@@ -16,11 +16,13 @@
 namespace giraffe {
 
 /// Linear elastic isotropic material. JSON: materials.<name>.{E, nu, density}.
+/// The elastic constants and density of a rod material (the grains' psy::MaterialDef adds the
+/// contact properties; the libraries stay independent, and the field names are the same).
 struct MaterialDef {
-  std::string name;     ///< key in "materials"
-  double E = 0.0;       ///< Young's modulus [Pa]
-  double nu = 0.0;      ///< Poisson ratio [-]; G = E / (2 (1 + nu))
-  double density = 0.0; ///< [kg/m^3]
+  std::string name;            ///< key in "materials"
+  double youngs_modulus = 0.0; ///< E [Pa]
+  double poisson_ratio = 0.0;  ///< nu [-]; G = E / (2 (1 + nu))
+  double density = 0.0;        ///< [kg/m^3]
 };
 
 /// Explicit section constants (JSON: rods[].section). Principal axes t1, t2; axis along t3.

@@ -10,8 +10,6 @@
 
 namespace psy {
 
-using Quat = Eigen::Quaterniond;
-
 struct ParticleStore {
   // kinematics
   std::vector<Vec3> position;          // x [m]

@@ -22,4 +22,8 @@ std::optional<std::string> first_unknown_key(const Json& doc);
 // "gravity"?)` for the key `key`.
 std::string unknown_key_message(const std::string& key);
 
+// Throws CaseError at the first key of `document` that no reader visited, with
+// unknown_key_message (readers call it once they have read the case).
+void reject_unread_keys(const Document& document);
+
 }  // namespace io

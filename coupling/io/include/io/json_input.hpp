@@ -1,7 +1,7 @@
 #pragma once
 // Reading case files: every value is fetched through a `JsonNode`, which knows its JSON pointer
 // and throws `CaseError` naming the file, the pointer, what was expected and what was found.
-// Every key that is read is recorded; `Document::reject_unread_keys()` then reports the first
+// Every key that is read is recorded; `reject_unread_keys()` (case_keys.hpp) then reports the first
 // key no reader asked for, so a typo is never silently ignored.
 #include <memory>
 #include <optional>
@@ -12,30 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/errors.hpp"
 #include "psy/vec.hpp"
 
 namespace io {
 
 using Json = nlohmann::json;
 
-// Input a run cannot start from (exit status 2): a bad case (CaseError) or a result file that
-// --restart cannot continue (checkpoint_file.hpp).
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// A bad input. what() is the full one-line message: "FILE: POINTER: expected X, found Y".
-class CaseError : public InputError {
- public:
-  CaseError(const std::string& file, const std::string& pointer, const std::string& message);
-  const std::string& file() const { return file_; }
-  const std::string& pointer() const { return pointer_; }
-  const std::string& message() const { return message_; }  // without the file and pointer
-
- private:
-  std::string file_, pointer_, message_;
-};
 
 // Short description of a JSON value for messages: `-3`, `"steel"`, `an object`, ...
 std::string describe(const Json& value);
@@ -136,8 +119,9 @@ class Document {
   void apply_override(const std::string& assignment);
 
   void mark_read(const std::string& pointer) { read_.insert(pointer); }
-  // Throws CaseError for the first object key that no reader visited.
-  void reject_unread_keys() const;
+  // The pointer of the first object key that no reader visited (in file order); nothing when
+  // every key was read.
+  std::optional<std::string> first_unread_key() const;
 
  private:
   Document(std::unique_ptr<Json> json, std::string file) : json_(std::move(json)), file_(std::move(file)) {}

@@ -19,16 +19,11 @@
 #include <hdf5.h>
 
 #include "io/checkpoint_file.hpp"
+#include "io/errors.hpp"
 #include "io/file_lock.hpp"
 #include "io/xdmf.hpp"
 
 namespace io {
-
-// An I/O failure on the result file (exit status 3 in the executables).
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 class ResultFile {
  public:

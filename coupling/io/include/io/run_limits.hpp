@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene_reader.hpp"
+#include "io/run_def.hpp"
 
 namespace io {
 

@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "psy/state_archive.hpp"
-#include "io/energy_guard.hpp"
+#include "io/errors.hpp"
+#include "io/simulation.hpp"
 #include "io/json_input.hpp"
 #include "io/result_file.hpp"
 #include "io/run_limits.hpp"
@@ -17,12 +18,6 @@
 #include "psy/step_limits.hpp"
 
 namespace io {
-
-// A run that cannot go on (divergence, non-convergence): exit status 1, results kept.
-class RunFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // /output/checkpoint_interval "auto": end / 10 rounded to the nearest power of ten,
 // 10^round(log10(end / 10)), i.e. 3 to 32 checkpoints a run (a killed run loses at most about a
@@ -35,53 +30,6 @@ double auto_checkpoint_interval(double end, double dt);
 // The line printed at the start of a run on its checkpoints (cases/README.md, "Restart").
 std::string checkpoint_line(const RunDef& run);
 
-// How many OpenMP threads a run uses by default, and why (printed at the start of the run).
-struct ThreadChoice {
-  int threads = 1;
-  std::string reason;
-};
-
-// The grains' share of the choice: all of `available` where psy's loops have work to share
-// (psy::grains_pay_for_threads), else one.
-ThreadChoice grain_threads(int available, std::size_t grains);
-
-// A simulation as the time loop sees it.
-class Simulation {
- public:
-  virtual ~Simulation() = default;
-  virtual void advance() = 0;  // one step; throws RunFailure when it cannot
-  virtual double time() const = 0;
-  virtual long steps() const = 0;
-  virtual double dt() const = 0;
-  // The next advance() ends at or before t (the next frame time or the run's end): a host that
-  // chooses its steps (/time/tolerance) shortens one to land on it; fixed steps ignore it.
-  virtual void land_on(double t) { (void)t; }
-  // Declares the series of the result file (static datasets, series, XDMF layout).
-  virtual void describe_output(ResultFile& file) const = 0;
-  // Fills every declared series for the current state (not /time).
-  virtual void write_frame(ResultFile& file) const = 0;
-  // One line on what the run cost beyond wall time (solver counters), printed after the run
-  // and stored as the root attribute "cost"; empty: none.
-  virtual std::string cost_summary() const { return {}; }
-  // The threads that pay for this run's work per step, of `available` (used when neither
-  // --threads nor OMP_NUM_THREADS is given; results are bit-identical for any count).
-  virtual ThreadChoice threads_that_pay(int available) const = 0;
-  // Restart checkpoint (cases/README.md, "Restart"): the whole state the next advance() reads. Saving
-  // may drop solver caches that cannot be saved (giraffe's factorisations; both the saving and
-  // the restored run then start the next step without them), hence not const.
-  virtual void save_state(psy::StateArchive& out) = 0;
-  // Into a simulation built from the same case; std::invalid_argument on a mismatch.
-  virtual void restore_state(const psy::StateArchive& in) = 0;
-  // What limits dt (printed before the first step, named by the energy guard); empty: nothing.
-  virtual std::vector<psy::StepLimit> step_limits() const { return {}; }
-  // The energy ledger now (energy_guard.hpp); nothing: the run has none (static analyses).
-  // lower_bound: energies that are never negative and costly to sum (psy's contact energy) may
-  // be left out, so that total is a lower bound, cheap enough for every step.
-  virtual std::optional<EnergyLedger> energy_ledger(bool lower_bound) const {
-    (void)lower_bound;
-    return std::nullopt;
-  }
-};
 
 struct CaseInput {
   Document& document;  // overrides applied; readers mark keys as they go
@@ -93,7 +41,7 @@ struct CaseInput {
 
 // Builds the simulation from the case (also for --check: every check a run makes is made);
 // may print what it derived (auto time step...). It should call
-// input.document.reject_unread_keys() and check_memory() once it has read the case and before
+// reject_unread_keys(input.document) and check_memory() once it has read the case and before
 // any expensive set-up. std::invalid_argument from the solvers' constructors counts as bad input.
 using SimulationFactory = std::function<std::unique_ptr<Simulation>(CaseInput&)>;
 

@@ -9,7 +9,8 @@
 #include "io/energy_guard.hpp"
 #include "io/progress.hpp"
 #include "io/result_file.hpp"
-#include "io/run_loop.hpp"
+#include "io/run_def.hpp"
+#include "io/simulation.hpp"
 #include "psy/state_archive.hpp"
 
 namespace io {
