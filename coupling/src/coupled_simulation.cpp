@@ -383,8 +383,8 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   std::optional<GrainRodSurfaceContribution> on_surface;
   if (surface) on_surface.emplace(law_, motion, g.elements, g.pairs, omega);
   else on_nodes.emplace(law_, motion, g.pairs, omega);
-  const giraffe::ExternalContribution* contribution =
-      surface ? static_cast<const giraffe::ExternalContribution*>(&*on_surface) : &*on_nodes;
+  giraffe::ExternalContribution* contribution =
+      surface ? static_cast<giraffe::ExternalContribution*>(&*on_surface) : &*on_nodes;
   const double h = (t1 - t0) / fem_substeps_;
   for (int k = 0; k < fem_substeps_; ++k) {
     // The last substep lands exactly on t1.

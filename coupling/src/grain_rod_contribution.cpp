@@ -51,7 +51,7 @@ GrainRodPair GrainRodContribution::pair_state(const giraffe::TrialState& s,
 }
 
 void GrainRodContribution::assemble(const giraffe::TrialState& s,
-                                    giraffe::ContributionSink& sink) const {
+                                    giraffe::ContributionSink& sink) {
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const CandidatePair& c = pairs_[k];
     if (!s.solves(c.site)) continue;
@@ -72,7 +72,7 @@ void GrainRodContribution::assemble(const giraffe::TrialState& s,
   }
 }
 
-void GrainRodContribution::converged(const giraffe::TrialState& s) const {
+void GrainRodContribution::converged(const giraffe::TrialState& s) {
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (!s.solves(pairs_[k].site)) continue;
     const DampingOnset how = damped_[k] != 0 ? DampingOnset::held_on : DampingOnset::held_off;

@@ -18,7 +18,7 @@ GrainRodSurfaceContribution::GrainRodSurfaceContribution(GrainRodLaw law, GrainM
 
 SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState& s, std::size_t k,
                                                       DampingOnset how, bool decide_owner,
-                                                      bool with_tangent) const {
+                                                      bool with_tangent) {
   const CandidatePair& c = pairs_[k];
   const int e = c.site;
   const auto ek = static_cast<std::size_t>(e);
@@ -56,7 +56,7 @@ SurfaceResponse GrainRodSurfaceContribution::evaluate(const giraffe::TrialState&
 }
 
 void GrainRodSurfaceContribution::assemble(const giraffe::TrialState& s,
-                                           giraffe::ContributionSink& sink) const {
+                                           giraffe::ContributionSink& sink) {
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const auto e = static_cast<std::size_t>(pairs_[k].site);
     const std::array<int, 3>& nodes = elements_.nodes[e];
@@ -85,7 +85,7 @@ void GrainRodSurfaceContribution::assemble(const giraffe::TrialState& s,
   }
 }
 
-void GrainRodSurfaceContribution::converged(const giraffe::TrialState& s) const {
+void GrainRodSurfaceContribution::converged(const giraffe::TrialState& s) {
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (!s.solves(elements_.nodes[static_cast<std::size_t>(pairs_[k].site)][0])) continue;
     const DampingOnset how = damped_[k] != 0 ? DampingOnset::held_on : DampingOnset::held_off;

@@ -27,7 +27,7 @@ class Assembler {
   /// added from there (one evaluation for both); or added from sp.shortcut.extra, which holds E at
   /// this very state and iteration (the shortcut's last step). The last two without a tangent.
   enum class Extra { evaluate, evaluate_alone, reuse_alone };
-  void assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool with_tangent,
+  void assemble(SolveSpace& sp, Assembly& a, ExternalContribution* extra, int iteration, bool with_tangent,
                 Extra how = Extra::evaluate) const;
   /// The linear shortcut of an all-linear space (LinearShortcut): `form` its element Newton
   /// matrix A for the current step size; `factorised` sets D = F - A after a factorisation of F;
@@ -36,14 +36,14 @@ class Assembler {
   /// energies likewise; the references stay those of the last full assembly).
   void form_linear_shortcut(SolveSpace& sp, double a1) const;
   void linear_shortcut_factorised(SolveSpace& sp, const SparseMatrix& f) const;
-  void start_linear_shortcut(SolveSpace& sp, const ExternalContribution* extra, int iteration) const;
-  void linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
+  void start_linear_shortcut(SolveSpace& sp, ExternalContribution* extra, int iteration) const;
+  void linear_shortcut(SolveSpace& sp, Assembly& a, ExternalContribution* extra, int iteration,
                        const VectorXd& delta) const;
   /// The Newton matrix of `a` (element pattern, or the extended pattern when a has extra blocks);
   /// `key` receives the extra-block key.
   /// A space of rigid parts (rigid_step.cpp): loads, gravity and `extra` at the state `s` (no
   /// elements, no tangent).
-  void assemble_rigid(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, const TrialState& s) const;
+  void assemble_rigid(SolveSpace& sp, Assembly& a, ExternalContribution* extra, const TrialState& s) const;
   const SparseMatrix& newton_matrix(SolveSpace& sp, Assembly& a, std::vector<std::pair<int, int>>& key) const;
   /// The consistent mass M0 on the space's free equations, in its element pattern's matrix.
   const SparseMatrix& mass(SolveSpace& sp) const;
@@ -66,7 +66,7 @@ class Assembler {
   void clear(const SolveSpace& sp, Assembly& a, bool with_tangent) const;
   /// E alone (`e`, an assemble_extra without tangent) into `a` on the space's nodes.
   void add_extra_alone(const SolveSpace& sp, const Assembly& e, Assembly& a) const;
-  void assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const;
+  void assemble_extra(SolveSpace& sp, Assembly& e, ExternalContribution* extra, int iteration) const;
   void add_elements(const SolveSpace& sp, Assembly& a) const;
   void add_loads(const SolveSpace& sp, Assembly& a) const;
   void add_gravity(SolveSpace& sp, Assembly& a) const;

@@ -503,7 +503,7 @@ void Assembler::set_references(const SolveSpace& sp, Assembly& a, double interna
   }
 }
 
-void Assembler::assemble_rigid(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, const TrialState& s) const {
+void Assembler::assemble_rigid(SolveSpace& sp, Assembly& a, ExternalContribution* extra, const TrialState& s) const {
   clear(sp, a, false);
   add_loads(sp, a);
   add_gravity(sp, a);
@@ -512,7 +512,7 @@ void Assembler::assemble_rigid(SolveSpace& sp, Assembly& a, const ExternalContri
   extra->assemble(s, sink);
 }
 
-void Assembler::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
+void Assembler::assemble(SolveSpace& sp, Assembly& a, ExternalContribution* extra, int iteration,
                          bool with_tangent, Extra how) const {
   clear(sp, a, with_tangent);
   add_elements(sp, a);
@@ -553,7 +553,7 @@ void Assembler::add_extra_alone(const SolveSpace& sp, const Assembly& e, Assembl
 
 namespace giraffe {
 
-void Assembler::assemble_extra(SolveSpace& sp, Assembly& e, const ExternalContribution* extra, int iteration) const {
+void Assembler::assemble_extra(SolveSpace& sp, Assembly& e, ExternalContribution* extra, int iteration) const {
   // what a Sink writes, zeroed (clear on first use)
   if (e.residual.size() != trial_.dq.size()) {
     clear(sp, e, false);
@@ -607,11 +607,11 @@ void Assembler::linear_shortcut_factorised(SolveSpace& sp, const SparseMatrix& f
   c.d.setFromTriplets(entries.begin(), entries.end());
 }
 
-void Assembler::start_linear_shortcut(SolveSpace& sp, const ExternalContribution* extra, int iteration) const {
+void Assembler::start_linear_shortcut(SolveSpace& sp, ExternalContribution* extra, int iteration) const {
   assemble_extra(sp, sp.shortcut.extra, extra, iteration);
 }
 
-void Assembler::linear_shortcut(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration,
+void Assembler::linear_shortcut(SolveSpace& sp, Assembly& a, ExternalContribution* extra, int iteration,
                                 const VectorXd& delta) const {
   LinearShortcut& c = sp.shortcut;
   c.extra_before.resize(sp.free_equations);

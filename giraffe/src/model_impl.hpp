@@ -29,11 +29,11 @@ struct Model::Impl {
 
   // stepper.cpp
   /// M a0 = F_ext - R at the start of the first dynamic step (sets acc, wdot and their hats).
-  void initial_acceleration(double h, const ExternalContribution* extra);
+  void initial_acceleration(double h, ExternalContribution* extra);
   /// The forces of the rigid parts' initial state into the ledger (rigid_step.cpp).
-  void rigid_initial_forces(double h, const ExternalContribution* extra);
+  void rigid_initial_forces(double h, ExternalContribution* extra);
   /// `full_newton`: a fresh tangent every iteration whatever NewtonDef::reuse_factorization says
-  bool attempt(SolveSpace& s, double t_old, double t_new, double h, const ExternalContribution* extra, StepStatus& st,
+  bool attempt(SolveSpace& s, double t_old, double t_new, double h, ExternalContribution* extra, StepStatus& st,
                bool full_newton = false);
   /// Adds what the space's commits recorded (energies, active pairs) to the model and clears it.
   void merge(SolveSpace& s);
@@ -43,7 +43,7 @@ struct Model::Impl {
   void size_predictors();
   /// RodModel::rigid: takes the rigid parts of `s` (a space of rigid rods only) to their
   /// prescribed state at t_new in one evaluation, with their reactions (rigid_step.cpp).
-  void rigid_step(SolveSpace& s, double t_old, double t_new, const ExternalContribution* extra, StepStatus& st);
+  void rigid_step(SolveSpace& s, double t_old, double t_new, ExternalContribution* extra, StepStatus& st);
   /// After a converged step: the linear_limit watch (watch_linear_limits); a switch to exact drops
   /// the solve spaces and their factorisations (the Newton matrix changes). Returns the notice.
   std::string watch_linear_limits();
@@ -66,7 +66,7 @@ struct Model::Impl {
   // the state an ExternalContribution sees there; the forces there without elements (sp.work)
   TrialState rigid_trial(SolveSpace& s, const std::vector<int>& parts, double t, double h, std::vector<RigidMotion>& motion);
   void rigid_forces(SolveSpace& s, const TrialState& ts, const std::vector<RigidMotion>& motion,
-                    const ExternalContribution* extra);
+                    ExternalContribution* extra);
 };
 
 }  // namespace giraffe

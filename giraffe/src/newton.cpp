@@ -142,7 +142,7 @@ bool NewtonSolver::shortcut_applies(const SolveSpace& sp, const ConvergenceCheck
   });
 }
 
-bool NewtonSolver::assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
+bool NewtonSolver::assemble(SolveSpace& sp, Assembly& a, ExternalContribution* extra, int iteration, bool reuse,
                             const VectorXd* shortcut_delta, Assembler::Extra how) const {
   if (shortcut_delta != nullptr && reuse) {
     assembler_.linear_shortcut(sp, a, extra, iteration, *shortcut_delta);
@@ -234,7 +234,7 @@ void NewtonSolver::accept(SolveSpace& sp, const Assembly& a, ConvergenceCheck& c
   for (int r : sp.rods) state_.references[static_cast<std::size_t>(r)] = run;
 }
 
-NewtonStatus NewtonSolver::solve(SolveSpace& sp, const ExternalContribution* extra, Assembly& a, bool modified) {
+NewtonStatus NewtonSolver::solve(SolveSpace& sp, ExternalContribution* extra, Assembly& a, bool modified) {
   const NewtonDef& nd = topo_.def.solver.newton;
   NewtonStatus st;
   VectorXd rhs(sp.free_equations), delta(sp.free_equations);

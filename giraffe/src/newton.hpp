@@ -52,7 +52,7 @@ class NewtonSolver {
       : topo_(topo), state_(state), trial_(trial), assembler_(topo, state, trial) {}
   /// Solves the space from the increments in trial.dq; `modified`: reuse the space's
   /// factorisation while it contracts (NewtonDef::reuse_factorization).
-  NewtonStatus solve(SolveSpace& sp, const ExternalContribution* extra, Assembly& a, bool modified);
+  NewtonStatus solve(SolveSpace& sp, ExternalContribution* extra, Assembly& a, bool modified);
   const Assembler& assembler() const { return assembler_; }
 
  private:
@@ -60,7 +60,7 @@ class NewtonSolver {
   /// Assembles R (and K unless the factorisation is reused); returns whether it is. `shortcut`:
   /// R by the linear shortcut after the solve *shortcut_delta where the factorisation is reused
   /// (LinearShortcut); `how`: the contribution's evaluation where no tangent is formed.
-  bool assemble(SolveSpace& sp, Assembly& a, const ExternalContribution* extra, int iteration, bool reuse,
+  bool assemble(SolveSpace& sp, Assembly& a, ExternalContribution* extra, int iteration, bool reuse,
                 const VectorXd* shortcut_delta = nullptr, Assembler::Extra how = Assembler::Extra::evaluate) const;
   /// Whether the space may take the linear shortcut (LinearShortcut's conditions, dynamics).
   bool shortcut_applies(const SolveSpace& sp, const ConvergenceCheck& check, bool modified) const;

@@ -91,7 +91,7 @@ TrialState Model::Impl::rigid_trial(SolveSpace& sp, const std::vector<int>& part
 }
 
 void Model::Impl::rigid_forces(SolveSpace& sp, const TrialState& s, const std::vector<RigidMotion>& motion,
-                               const ExternalContribution* extra) {
+                               ExternalContribution* extra) {
   Assembly& a = sp.work;
   const Assembler assembler(topo, state, trial);
   assembler.assemble_rigid(sp, a, extra, s);
@@ -114,7 +114,7 @@ void Model::Impl::rigid_forces(SolveSpace& sp, const TrialState& s, const std::v
   }
 }
 
-void Model::Impl::rigid_initial_forces(double h, const ExternalContribution* extra) {
+void Model::Impl::rigid_initial_forces(double h, ExternalContribution* extra) {
   // the forces of the initial state, for the trapezoidal works of the first step
   std::vector<RigidMotion> motion;
   for (const RigidRuntime& rt : topo.rigid) {
@@ -131,7 +131,7 @@ void Model::Impl::rigid_initial_forces(double h, const ExternalContribution* ext
   }
 }
 
-void Model::Impl::rigid_step(SolveSpace& sp, double t_old, double t_new, const ExternalContribution* extra,
+void Model::Impl::rigid_step(SolveSpace& sp, double t_old, double t_new, ExternalContribution* extra,
                              StepStatus& st) {
   const std::vector<int> parts = parts_of(topo, sp);
   std::vector<RigidMotion> motion;

@@ -94,7 +94,7 @@ void Model::Impl::set_prescribed(const SolveSpace& sp, double t_old, double t_ne
   }
 }
 
-void Model::Impl::initial_acceleration(double h, const ExternalContribution* extra) {
+void Model::Impl::initial_acceleration(double h, ExternalContribution* extra) {
   // Newmark needs the accelerations of the starting state (note §8): M a0 = F_ext(t0) - R(t0),
   // R = internal + Rayleigh C v0 + gyroscopic (w x J w) forces at q = 0, M = M0 on the free
   // DOFs. Assembled as a dynamic residual whose predictors give v = v0, w~ = w0, a = a~ = 0.
@@ -213,7 +213,7 @@ void Model::Impl::translate_with_supports(const SolveSpace& sp) {
     }
 }
 
-bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, const ExternalContribution* extra,
+bool Model::Impl::attempt(SolveSpace& sp, double t_old, double t_new, double h, ExternalContribution* extra,
                           StepStatus& st, bool full_newton) {
   sp.dt = h;
   sp.t_trial = t_new;
@@ -297,7 +297,7 @@ namespace {
 // Takes space `sp` from time (load factor) t0 to `target` in steps of h0, halving on failure
 // down to min_h; the whole model carries the model clock along.
 bool advance(Model::Impl& m, SolveSpace& sp, double t0, double target, double h0, double min_h,
-             const ExternalContribution* extra, StepStatus& st) {
+             ExternalContribution* extra, StepStatus& st) {
   if (sp.rigid) {  // RodModel::rigid: its prescribed state at the target, one evaluation whatever h0
     m.rigid_step(sp, t0, target, extra, st);
     ++st.substeps;
@@ -343,7 +343,7 @@ bool advance(Model::Impl& m, SolveSpace& sp, double t0, double target, double h0
 }
 
 // The nodes an ExternalContribution acts on at the committed state (empty without one).
-std::vector<char> touched_nodes(const Model::Impl& m, double dt, double target, const ExternalContribution* extra) {
+std::vector<char> touched_nodes(const Model::Impl& m, double dt, double target, ExternalContribution* extra) {
   if (extra == nullptr) return {};
   const NewmarkCoefficients c = newmark_coefficients(m.topo.def.solver.newmark, dt);
   TrialState probe_state;
@@ -363,7 +363,7 @@ std::vector<char> touched_nodes(const Model::Impl& m, double dt, double target, 
 // They share no node, element or pair: they are solved concurrently, each on one thread, and
 // merged in component order, so the result does not depend on the thread count.
 StepStatus solve_components(Model::Impl& m, const std::vector<std::vector<int>>& parts, double dt, double min_h,
-                            const ExternalContribution* extra) {
+                            ExternalContribution* extra) {
   StepStatus st;
   const double t0 = m.state.t, target = m.state.t + dt;
   // One at rest that nothing touches keeps its state exactly: its residual vanishes at a zero increment.
@@ -406,7 +406,7 @@ StepStatus solve_components(Model::Impl& m, const std::vector<std::vector<int>>&
 
 }  // namespace
 
-StepStatus Model::step(double dt, const ExternalContribution* extra) {
+StepStatus Model::step(double dt, ExternalContribution* extra) {
   if (!(dt > 0.0)) throw std::invalid_argument("Model::step: dt must be > 0");
   Impl& m = *impl_;
   if (!m.state.initial_acceleration_done) {
@@ -439,7 +439,7 @@ StepStatus Model::step(double dt, const ExternalContribution* extra) {
   return st;
 }
 
-StepStatus Model::solve_static(int increments, const ExternalContribution* extra) {
+StepStatus Model::solve_static(int increments, ExternalContribution* extra) {
   if (increments < 1) throw std::invalid_argument("Model::solve_static: increments must be >= 1");
   const double start = impl_->state.t, h = (1.0 - start) / increments;
   StepStatus st;
@@ -453,7 +453,7 @@ StepStatus Model::solve_static(int increments, const ExternalContribution* extra
   return st;
 }
 
-StepStatus Model::solve_static_to(double factor, const ExternalContribution* extra) {
+StepStatus Model::solve_static_to(double factor, ExternalContribution* extra) {
   Impl& m = *impl_;
   m.trial.dynamic = false;
   StepStatus st;

@@ -30,7 +30,7 @@ TEST_CASE("a grain resting on a rigid cantilever: the clamp carries rod and grai
   const std::vector<coupling::CandidatePair> pairs{{14, 0}};
   const double dt = 1e-4;
   const coupling::GrainMotion motion{0.0, dt, grain, grain, omega, radius};
-  const coupling::GrainRodContribution contact({eps, 5.0, 0.0}, motion, pairs, {});
+  coupling::GrainRodContribution contact({eps, 5.0, 0.0}, motion, pairs, {});
   const giraffe::StepStatus st = model.step(dt, &contact);
   REQUIRE(st.converged);
   CHECK(st.factorizations == 0);

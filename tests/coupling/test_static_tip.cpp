@@ -24,7 +24,7 @@ TEST_CASE("grain pressed statically onto a cantilever tip", "[coupling]") {
   const std::vector<double> radius{R};
   const std::vector<coupling::CandidatePair> pairs{{tip, 0}};
   const coupling::GrainMotion motion{0.0, 0.0, grain, grain, omega, radius};
-  const coupling::GrainRodContribution contact({eps, 0.0, 0.0}, motion, pairs, {});
+  coupling::GrainRodContribution contact({eps, 0.0, 0.0}, motion, pairs, {});
   const giraffe::StepStatus st = model.solve_static(4, &contact);
   REQUIRE(st.converged);
 

@@ -57,7 +57,7 @@ ModelDef screen() {
 // penetrates (gap g = |x - c| - R - r < 0), with its exact node-diagonal stiffness.
 class PressingSphere final : public ExternalContribution {
  public:
-  void assemble(const TrialState& s, ContributionSink& sink) const override {
+  void assemble(const TrialState& s, ContributionSink& sink) override {
     const Vector3d c = center_ + s.time * velocity_;
     for (std::size_t n = 0; n < s.position->size(); ++n) {
       if (!s.solves(static_cast<int>(n))) continue;
@@ -88,7 +88,7 @@ struct Run {
 
 Run run(const ModelDef& d, int steps, double dt) {
   Model m(d);
-  const PressingSphere sphere;
+  PressingSphere sphere;
   Run r;
   for (int k = 0; k < steps; ++k) {
     const StepStatus st = m.step((k + 1) * dt - m.time(), &sphere);  // as the coupled host steps

@@ -46,7 +46,7 @@ SupportDef pinned(int node) {
 class PointForce final : public ExternalContribution {
  public:
   PointForce(int node, const Vector3d& force) : node_(node), force_(force) {}
-  void assemble(const TrialState& s, ContributionSink& sink) const override {
+  void assemble(const TrialState& s, ContributionSink& sink) override {
     if (s.solves(node_)) sink.add_force(node_, -force_);  // internal-like: minus the physical force
   }
 
@@ -69,7 +69,7 @@ TEST_CASE("rigid cantilever: the clamp carries the weight, the grain and the tip
   const double P = 3.0, W = 2.0;  // [N] tip load along y, grain weight at node 5 (x = 5 L / 16)
   d.loads.push_back({0, 16, Vector3d(0, P, 0), Vector3d::Zero(), {}});
   Model m(d);
-  const PointForce grain(5, Vector3d(0, 0, -W));
+  PointForce grain(5, Vector3d(0, 0, -W));
   const double x5 = 5.0 * kL / 16.0, weight = kRhoA * kL * kG;
   for (int k = 0; k < 3; ++k) {
     const StepStatus st = m.step(1e-3, &grain);
@@ -108,7 +108,7 @@ TEST_CASE("rigid frame on four pinned corners: the least-norm split shares the w
   // an eccentric grain: the reactions balance it, forces and moments (statically indeterminate)
   Model m(d);
   const Vector3d F(0.5, -0.2, -4.0);
-  const PointForce grain(3, F);  // side0, x = 3 L / 16
+  PointForce grain(3, F);  // side0, x = 3 L / 16
   REQUIRE(m.step(1e-3, &grain).converged);
   Vector3d sum_f = Vector3d::Zero(), sum_m = Vector3d::Zero();
   for (std::size_t s = 0; s < 4; ++s) {

@@ -147,7 +147,7 @@ namespace {
 class EndMoment final : public ExternalContribution {
  public:
   EndMoment(int node, const Vector3d& m) : node_(node), m_(m) {}
-  void assemble(const TrialState& s, ContributionSink& sink) const override {
+  void assemble(const TrialState& s, ContributionSink& sink) override {
     REQUIRE(s.angular_velocity != nullptr);
     sink.add_moment(node_, -s.time * m_);
   }
@@ -166,7 +166,7 @@ TEST_CASE("ContributionSink::add_moment acts as a moment load with its stiffness
   loaded.loads.push_back({0, static_cast<int>(loaded.rods[0].nodes.size()) - 1, Vector3d::Zero(), m, {}});
   Model a(loaded), b(d);
   const StepStatus sa = a.solve_static(4);
-  const EndMoment hook(b.node_count() - 1, m);
+  EndMoment hook(b.node_count() - 1, m);
   const StepStatus sb = b.solve_static(4, &hook);
   REQUIRE(sa.converged);
   REQUIRE(sb.converged);

@@ -46,8 +46,8 @@ class GrainRodContribution final : public giraffe::ExternalContribution {
   GrainRodContribution(GrainRodLaw law, GrainMotion grains, std::span<const CandidatePair> pairs,
                        std::span<const Vec3> node_angular_velocity);
 
-  void assemble(const giraffe::TrialState& s, giraffe::ContributionSink& sink) const override;
-  void converged(const giraffe::TrialState& s) const override;
+  void assemble(const giraffe::TrialState& s, giraffe::ContributionSink& sink) override;
+  void converged(const giraffe::TrialState& s) override;
   bool uses_angular_velocity() const override { return false; }  // omega at t0 (see above)
 
   // Results of the last converged (sub)step, one per candidate pair (inactive ones are zero).
@@ -67,8 +67,8 @@ class GrainRodContribution final : public giraffe::ExternalContribution {
   GrainMotion grains_;
   std::span<const CandidatePair> pairs_;
   std::span<const Vec3> node_omega_;
-  mutable std::vector<GrainRodResponse> converged_;  // written by converged()
-  mutable std::vector<char> damped_;  // per pair: the damping term acted at the last evaluation
+  std::vector<GrainRodResponse> converged_;  // written by converged()
+  std::vector<char> damped_;  // per pair: the damping term acted at the last evaluation
 };
 
 }  // namespace coupling

@@ -27,8 +27,8 @@ class GrainRodSurfaceContribution final : public giraffe::ExternalContribution {
                               std::span<const CandidatePair> pairs,
                               std::span<const Vec3> node_angular_velocity);
 
-  void assemble(const giraffe::TrialState& s, giraffe::ContributionSink& sink) const override;
-  void converged(const giraffe::TrialState& s) const override;
+  void assemble(const giraffe::TrialState& s, giraffe::ContributionSink& sink) override;
+  void converged(const giraffe::TrialState& s) override;
   bool uses_angular_velocity() const override { return false; }  // omega at t0, as the node spheres
 
   // The law at the contact point of the last converged (sub)step, one per candidate pair
@@ -43,7 +43,7 @@ class GrainRodSurfaceContribution final : public giraffe::ExternalContribution {
   // decide_owner: the ownership rule decides now (else the held decision, or the rule where
   // none is held: the pair was out of reach when the others were decided).
   SurfaceResponse evaluate(const giraffe::TrialState& s, std::size_t pair, DampingOnset how,
-                           bool decide_owner, bool with_tangent) const;
+                           bool decide_owner, bool with_tangent);
 
   static constexpr int kDampingHeldFrom = 2;  // as GrainRodContribution
 
@@ -52,10 +52,10 @@ class GrainRodSurfaceContribution final : public giraffe::ExternalContribution {
   const RodElements& elements_;
   std::span<const CandidatePair> pairs_;
   std::span<const Vec3> node_omega_;
-  mutable std::vector<GrainRodResponse> converged_;
-  mutable std::vector<CurvePoint> points_;
-  mutable std::vector<char> damped_;
-  mutable std::vector<signed char> owner_;  // per pair: 1 owns, 0 does not, -1 not decided
+  std::vector<GrainRodResponse> converged_;
+  std::vector<CurvePoint> points_;
+  std::vector<char> damped_;
+  std::vector<signed char> owner_;  // per pair: 1 owns, 0 does not, -1 not decided
 };
 
 }  // namespace coupling

@@ -81,16 +81,18 @@ class ContributionSink {
 };
 
 /// A force contribution evaluated at every Newton iteration (once per assembly).
-/// `assemble` must be a pure function of the trial state (and the contribution's own data that
-/// is frozen during the step, or decided at the first iterations of each solve), so a cut-back
-/// step can be retried.
+/// `assemble` must be a function of the trial state and of the contribution's own data, which is
+/// frozen during the step or decided at the first iterations of each solve (TrialState::iteration
+/// 0 and 1: a grain-rod contact's damping onset and element ownership), so that a cut-back step
+/// retried from its start decides again the same way. Both calls may write that state, hence
+/// not const.
 class ExternalContribution {
  public:
   virtual ~ExternalContribution() = default;
-  virtual void assemble(const TrialState& s, ContributionSink& sink) const = 0;
+  virtual void assemble(const TrialState& s, ContributionSink& sink) = 0;
   /// Called once when a (sub)step of a component has converged, with the converged trial state
   /// (valid for the nodes it solves), before giraffe commits it. Default: nothing.
-  virtual void converged(const TrialState& /*s*/) const {}
+  virtual void converged(const TrialState& /*s*/) {}
   /// Whether it reads TrialState::angular_velocity (a rotation per node and evaluation to form);
   /// without it that pointer is null. Default: it does.
   virtual bool uses_angular_velocity() const { return true; }

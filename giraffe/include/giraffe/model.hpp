@@ -34,14 +34,14 @@ class Model {
   /// its start) are solved as independent components, each with its own Newton solve and
   /// cut-backs; a component at rest, unloaded and untouched by `extra` is not solved. If a
   /// component fails, the ones solved before it have already reached the step's end.
-  [[nodiscard]] StepStatus step(double dt, const ExternalContribution* extra = nullptr);
+  [[nodiscard]] StepStatus step(double dt, ExternalContribution* extra = nullptr);
   /// Static solution: the load factor goes from its current value to 1 in `increments` equal
   /// increments (each cut back on failure); loads, gravity and prescribed motion amplitudes are
   /// scaled by the load factor. time() then holds the load factor.
-  [[nodiscard]] StepStatus solve_static(int increments, const ExternalContribution* extra = nullptr);
+  [[nodiscard]] StepStatus solve_static(int increments, ExternalContribution* extra = nullptr);
   /// One static load increment from the current load factor to `factor` (cut back by halving on
   /// failure, down to 1/1024 of the increment).
-  [[nodiscard]] StepStatus solve_static_to(double factor, const ExternalContribution* extra = nullptr);
+  [[nodiscard]] StepStatus solve_static_to(double factor, ExternalContribution* extra = nullptr);
 
   double time() const;
   /// Shortest node spacing over the axial wave speed, l sqrt(rhoA / EA) [s] (the predictor's
