@@ -90,3 +90,13 @@ endif()
 # between modules, at most two functions over 100 lines (scripts/check_layout.py).
 add_test(NAME layout_rules COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layout.py)
 set_tests_properties(layout_rules PROPERTIES LABELS layout)
+
+# ParaView (Debian's paraview, python3-paraview, xvfb: not installed by setup.sh) opens results
+# without an error line and renders them; registered only where it is installed.
+find_program(PVBATCH pvbatch)
+find_program(XVFB_RUN xvfb-run)
+if(PVBATCH AND XVFB_RUN)
+  add_test(NAME cli_paraview
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_paraview.py ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(cli_paraview PROPERTIES LABELS cli RUN_SERIAL TRUE)
+endif()

@@ -93,10 +93,14 @@ void CoupledSimulation::describe_output(io::ResultFile& file) const {
     std::vector<long long> conn;
     for (const std::vector<int>& e : elements_) conn.insert(conn.end(), e.begin(), e.end());
     file.write_static("rods/elements", {static_cast<hsize_t>(elements_.size()), k}, conn.data());
+    std::vector<double> radius(node_map_.size());  // the section's, for tubes in ParaView
+    for (std::size_t n = 0; n < node_map_.size(); ++n)
+      radius[n] = groups_[static_cast<std::size_t>(node_map_[n].group)].model->contact_radius(node_map_[n].node);
+    file.write_static("rods/radius", {m}, radius.data());
     for (const char* name : {"rods/position", "rods/rotation", "rods/velocity"})
       file.add_series(name, {m, 3});
     file.add_xdmf_grid({.name = "rods", .points = node_map_.size(), .elements = elements_.size(),
-                        .nodes_per_element = static_cast<int>(k), .static_scalars = {},
+                        .nodes_per_element = static_cast<int>(k), .static_scalars = {"radius"},
                         .vectors = {"velocity", "rotation"}});
   }
   if (support_count_ > 0) file.add_series("supports/reaction", {static_cast<hsize_t>(support_count_), 6});

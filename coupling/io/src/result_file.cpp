@@ -30,8 +30,9 @@ hid_t result_file_access() {
   cache.decr_mode = H5C_decr__off;
   H5Pset_mdc_config(fapl, &cache);
   // The case JSON of a large scene exceeds the 64 KiB of a compact attribute: the 1.8 format
-  // with dense attribute storage on the root group lifts the limit.
-  H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+  // with dense attribute storage on the root group lifts the limit. The XDMF sidecar's frame
+  // views are virtual datasets, a 1.10 object: everything else stays in the 1.8 format.
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V110);
   // No file lock: ParaView, h5py and the scripts may read a running result (every flush leaves a
   // consistent file; a reader sees the frames up to the last one, /time telling how many).
   H5Pset_file_locking(fapl, false, true);
@@ -268,6 +269,36 @@ void ResultFile::append(const std::string& dataset, const double* data) {
   ++s.written;
 }
 
+void ResultFile::add_frame_views(long frame) {
+  for (const XdmfGrid& g : layout_) {
+    if (g.points == 0) continue;
+    std::vector<std::string> names{"position"};
+    names.insert(names.end(), g.vectors.begin(), g.vectors.end());
+    for (const std::string& name : names) {
+      const std::string view = frame_view_path(g.name, name, static_cast<std::size_t>(frame));
+      if (restart_ && H5Lexists(file_, view.c_str(), H5P_DEFAULT) > 0) continue;  // a frame rewritten
+      const std::string source = "/" + g.name + "/" + name;
+      const hsize_t n = g.points;
+      const hsize_t view_dims[2] = {n, 3}, source_dims[3] = {static_cast<hsize_t>(frame) + 1, n, 3},
+                    source_max[3] = {H5S_UNLIMITED, n, 3}, start[3] = {static_cast<hsize_t>(frame), 0, 0},
+                    count[3] = {1, n, 3};
+      const hid_t view_space = H5Screate_simple(2, view_dims, nullptr);
+      const hid_t source_space = H5Screate_simple(3, source_dims, source_max);
+      H5Sselect_hyperslab(source_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      check(H5Pset_virtual(dcpl, view_space, ".", source.c_str(), source_space), "mapping " + view);
+      const hid_t lcpl = intermediate_groups();
+      const hid_t id = check_id(H5Dcreate2(file_, view.c_str(), H5T_NATIVE_DOUBLE, view_space, lcpl, dcpl,
+                                           H5P_DEFAULT), "creating " + view);
+      H5Dclose(id);
+      H5Pclose(lcpl);
+      H5Pclose(dcpl);
+      H5Sclose(source_space);
+      H5Sclose(view_space);
+    }
+  }
+}
+
 void ResultFile::end_frame(double time) {
   if (discard_) {
     ++frames_;
@@ -276,6 +307,7 @@ void ResultFile::end_frame(double time) {
   for (auto& [name, s] : series_)
     if (name != "time" && s.written != frames_ + 1)
       throw std::logic_error("ResultFile::end_frame: series " + name + " not filled this frame");
+  add_frame_views(frames_);
   pending_times_.push_back(time);
   ++frames_;
   // A flush costs a metadata write of every series: at most once a second (and for the first

@@ -7,38 +7,18 @@ namespace io {
 
 namespace {
 
-// One frame's slice [f, 0:rows, 0:cols] of a [F, rows, cols] dataset (cols = 0: [F, rows]).
-void hyperslab(std::ostringstream& out, const std::string& h5, const std::string& dataset,
-               std::size_t frame, std::size_t frames, std::size_t rows, std::size_t cols) {
-  // XDMF hyperslab: rows of (start, stride, count), one column per dimension.
-  std::ostringstream start, stride, count, dims;
-  start << frame << " 0";
-  stride << "1 1";
-  count << "1 " << rows;
-  dims << rows;
-  if (cols > 0) {
-    start << " 0";
-    stride << " 1";
-    count << " " << cols;
-    dims << " " << cols;
-  }
-  const int rank = cols > 0 ? 3 : 2;
-  out << "        <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << dims.str() << "\">\n"
-      << "          <DataItem Dimensions=\"3 " << rank << "\" Format=\"XML\">" << start.str() << " "
-      << stride.str() << " " << count.str() << "</DataItem>\n"
-      << "          <DataItem Dimensions=\"" << frames << " " << dims.str()
-      << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << dataset
-      << "</DataItem>\n        </DataItem>\n";
-}
-
-void vector_attribute(std::ostringstream& out, const std::string& name, const std::string& h5,
-                      const std::string& dataset, std::size_t f, std::size_t frames, std::size_t rows) {
-  out << "      <Attribute Name=\"" << name << "\" AttributeType=\"Vector\" Center=\"Node\">\n";
-  hyperslab(out, h5, dataset, f, frames, rows, 3);
-  out << "      </Attribute>\n";
+// The view of frame f of the series <group>/<name> (frame_view_path, a [rows, 3] dataset).
+void frame_item(std::ostringstream& out, const std::string& h5, const std::string& group,
+                const std::string& name, std::size_t frame, std::size_t rows) {
+  out << "        <DataItem Dimensions=\"" << rows << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
+      << h5 << ":" << frame_view_path(group, name, frame) << "</DataItem>\n";
 }
 
 }  // namespace
+
+std::string frame_view_path(const std::string& group, const std::string& name, std::size_t frame) {
+  return "/xdmf/" + group + "/" + name + "/" + std::to_string(frame);
+}
 
 std::string xdmf_text(const XdmfLayout& l, const std::string& h5, const std::vector<double>& times) {
   std::ostringstream out;
@@ -70,14 +50,18 @@ std::string xdmf_text(const XdmfLayout& l, const std::string& h5, const std::vec
             << "elements</DataItem>\n      </Topology>\n";
       }
       out << "      <Geometry GeometryType=\"XYZ\">\n";
-      hyperslab(out, h5, group + "position", f, frames, g.points, 3);
+      frame_item(out, h5, g.name, "position", f, g.points);
       out << "      </Geometry>\n";
       for (const std::string& a : g.static_scalars)
         out << "      <Attribute Name=\"" << a << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
             << "        <DataItem Dimensions=\"" << g.points
             << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << group << a
             << "</DataItem>\n      </Attribute>\n";
-      for (const std::string& a : g.vectors) vector_attribute(out, a, h5, group + a, f, frames, g.points);
+      for (const std::string& a : g.vectors) {
+        out << "      <Attribute Name=\"" << a << "\" AttributeType=\"Vector\" Center=\"Node\">\n";
+        frame_item(out, h5, g.name, a, f, g.points);
+        out << "      </Attribute>\n";
+      }
     });
   }
   out << "</Domain>\n</Xdmf>\n";

@@ -89,6 +89,8 @@ class ResultFile {
   // checkpoint's frames (`s`: its layout in this case).
   void reopen_series(const std::string& dataset, Series s);
   void write_xdmf_sidecar();
+  // The XDMF sidecar's views of frame `frame` of every grid's series (xdmf.hpp).
+  void add_frame_views(long frame);
   void write_static_typed(const std::string& dataset, const std::vector<hsize_t>& dims, hid_t type,
                           const void* data);
   // data, then the pending /time entries, then (unless told not to) the sidecar

@@ -1,6 +1,9 @@
 #pragma once
-// XDMF 3 sidecar for ParaView: one temporal collection per grid, each frame read by hyperslab
-// from the HDF5 file written beside it. A grid is a set of points (the particles) or of line
+// XDMF 3 sidecar for ParaView: one temporal collection per grid, each frame read from the HDF5
+// file written beside it through the frame's views: /xdmf/<grid>/<series>/<frame> is a virtual
+// dataset [N, 3] on frame <frame> of /<grid>/<series> (no copy). ParaView's three XDMF readers
+// (XDMF Reader, Xdmf3 Reader S and T) read plain datasets like these without errors; a
+// hyperslab of the [F, N, 3] series makes the first print errors and the other two read nothing. A grid is a set of points (the particles) or of line
 // elements on points (2-node "Polyline" or 3-node "Edge_3", e.g. a host's rods), with per-point
 // scalars written once and per-point vectors written every frame.
 #include <cstddef>
@@ -19,6 +22,9 @@ struct XdmfGrid {
 };
 
 using XdmfLayout = std::vector<XdmfGrid>;
+
+// Where the view of frame `frame` of the series /<group>/<name> lies.
+std::string frame_view_path(const std::string& group, const std::string& name, std::size_t frame);
 
 // The XDMF text for `times.size()` frames of the HDF5 file named `h5_name` (relative to the
 // sidecar).
