@@ -449,8 +449,8 @@ CaseDef read_case(const JsonNode& root, const io::RunDef& run_in) {
       if (c.stepping.fem_substeps > 1) tol->fail("give /time/tolerance or /coupling/fem_substeps, not both");
     }
   if (!c.has_rods && !c.has_particles) root.fail("a case needs \"particles\", \"rods\" or both");
-  if (c.run.dt_auto && c.has_rods && !c.has_particles)
-    root.at("time").at("dt").fail_expected("a number: \"auto\" (Eq. 37) needs grains");
+  // "dt": "auto" without grains: refused where the steps are resolved (resolve_steps), for cases
+  // built in code as for case files
   refuse_initial_grain_rod_overlaps(c, root.document().file());
   return c;
 }

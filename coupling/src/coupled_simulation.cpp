@@ -319,41 +319,8 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
                                     double margin) {
   giraffe::Model& model = *g.model;
   const auto nodes = static_cast<std::size_t>(model.node_count());
-  g.pairs.clear();
-  if (!with_grains) {  // with grains, solve_rods gathered the positions for the broad phase
-    g.scratch.resize(nodes);
-    for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
-  }
-  if (with_grains) {
-    const ScopedSeconds timer(stats_.broad_phase_seconds);
-    broad_.query(g.site_centre, g.site_radius, x_mid_, world_->particles().radius, margin, g.pairs);
-    // an element's ball holds much more than its tube: keep the pairs within the margin of the
-    // centreline itself (the node test of the broad phase is already this one)
-    if (geometry_ == GrainRodGeometry::surface)
-      std::erase_if(g.pairs, [&](const CandidatePair& c) { return !touches(g, c, g.scratch, x_mid_[c.grain], margin); });
-  }
-  stats_.candidate_pairs += static_cast<long>(g.pairs.size());
-
-  auto fail = [&](const giraffe::StepStatus& st) {
-    std::ostringstream msg;
-    msg << "step " << steps_ + 1 << ", t = " << t1 << " s: rod group of rods";
-    for (int r : g.rods) msg << " \"" << def_.rods.rods[static_cast<std::size_t>(r)].name << "\"";
-    msg << " did not converge (" << g.pairs.size() << " grain-rod candidates): " << st.message;
-    throw io::RunFailure(msg.str());
-  };
-  // A group at rest stays exactly at rest when no candidate touches its unmoved nodes at any
-  // (sub)step end: its residual is zero at a zero increment. Such a group needs no solve.
-  bool rest = true;
-  for (std::size_t k = 0; rest && k < g.rods.size(); ++k)
-    rest = model.rod_at_rest(static_cast<int>(k), t1 - model.time());
-  for (std::size_t k = 0; rest && k < g.pairs.size(); ++k) {
-    const CandidatePair& c = g.pairs[k];
-    const Eigen::Vector3d& a = x_start_[c.grain];
-    const Eigen::Vector3d& b = x_end_[c.grain];
-    for (int j = 1; rest && j <= fem_substeps_; ++j)
-      rest = !touches(g, c, g.scratch, a + (static_cast<double>(j) / fem_substeps_) * (b - a));
-  }
-  if (rest) {
+  find_candidates(g, with_grains, margin);
+  if (group_rests(g, t1)) {
     ++stats_.group_skips;
     g.last_travel = 0.0;
     return;
@@ -365,7 +332,7 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     const ScopedSeconds timer(stats_.rod_seconds);
     const giraffe::StepStatus st = model.step(t0 - model.time(), nullptr);
     count_rod_step(st);
-    if (!st.converged) fail(st);
+    if (!st.converged) fail_group(g, t1, st);
   }
   const double m0 = model.time(), m1 = m0 + (t1 - t0);  // the step on the model's clock
   std::vector<Eigen::Vector3d> omega;
@@ -395,10 +362,64 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
       st = model.step(step, g.pairs.empty() ? nullptr : contribution);
     }
     count_rod_step(st);
-    if (!st.converged) fail(st);
+    if (!st.converged) fail_group(g, t1, st);
   }
-  // f_str, m_str (Eq. 2-3) from the converged pair forces.
   const auto responses = surface ? on_surface->responses() : on_nodes->responses();
+  collect_reactions(g, responses, surface ? on_surface->points() : std::span<const CurvePoint>(), t1, with_grains);
+  g.last_travel = 0.0;
+  for (std::size_t n = 0; n < nodes; ++n)
+    g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());
+  if (with_grains) check_search_margin(g, margin, t1);
+}
+
+void CoupledSimulation::find_candidates(Group& g, bool with_grains, double margin) {
+  const giraffe::Model& model = *g.model;
+  const auto nodes = static_cast<std::size_t>(model.node_count());
+  g.pairs.clear();
+  if (!with_grains) {  // with grains, solve_rods gathered the positions for the broad phase
+    g.scratch.resize(nodes);
+    for (std::size_t n = 0; n < nodes; ++n) g.scratch[n] = model.position(static_cast<int>(n));
+  }
+  if (with_grains) {
+    const ScopedSeconds timer(stats_.broad_phase_seconds);
+    broad_.query(g.site_centre, g.site_radius, x_mid_, world_->particles().radius, margin, g.pairs);
+    // an element's ball holds much more than its tube: keep the pairs within the margin of the
+    // centreline itself (the node test of the broad phase is already this one)
+    if (geometry_ == GrainRodGeometry::surface)
+      std::erase_if(g.pairs, [&](const CandidatePair& c) { return !touches(g, c, g.scratch, x_mid_[c.grain], margin); });
+  }
+  stats_.candidate_pairs += static_cast<long>(g.pairs.size());
+}
+
+bool CoupledSimulation::group_rests(const Group& g, double t1) const {
+  // A group at rest stays exactly at rest when no candidate touches its unmoved nodes at any
+  // (sub)step end: its residual is zero at a zero increment. Such a group needs no solve.
+  bool rest = true;
+  for (std::size_t k = 0; rest && k < g.rods.size(); ++k)
+    rest = g.model->rod_at_rest(static_cast<int>(k), t1 - g.model->time());
+  for (std::size_t k = 0; rest && k < g.pairs.size(); ++k) {
+    const CandidatePair& c = g.pairs[k];
+    const Eigen::Vector3d& a = x_start_[c.grain];
+    const Eigen::Vector3d& b = x_end_[c.grain];
+    for (int j = 1; rest && j <= fem_substeps_; ++j)
+      rest = !touches(g, c, g.scratch, a + (static_cast<double>(j) / fem_substeps_) * (b - a));
+  }
+  return rest;
+}
+
+void CoupledSimulation::fail_group(const Group& g, double t1, const giraffe::StepStatus& st) const {
+  std::ostringstream msg;
+  msg << "step " << steps_ + 1 << ", t = " << t1 << " s: rod group of rods";
+  for (int r : g.rods) msg << " \"" << def_.rods.rods[static_cast<std::size_t>(r)].name << "\"";
+  msg << " did not converge (" << g.pairs.size() << " grain-rod candidates): " << st.message;
+  throw io::RunFailure(msg.str());
+}
+
+void CoupledSimulation::collect_reactions(const Group& g, std::span<const GrainRodResponse> responses,
+                                          std::span<const CurvePoint> points, double t1, bool with_grains) {
+  // f_str, m_str (Eq. 2-3) from the converged pair forces.
+  const giraffe::Model& model = *g.model;
+  const bool surface = geometry_ == GrainRodGeometry::surface;
   std::vector<ContactSite> contact_sites(g.pairs.size());
   for (std::size_t k = 0; k < g.pairs.size(); ++k) {
     const GrainRodResponse& r = responses[k];
@@ -410,7 +431,7 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     next_.moment[c.grain] += r.grain_moment;
     ContactSite& site = contact_sites[k];
     if (surface) {
-      const CurvePoint& at = on_surface->points()[k];
+      const CurvePoint& at = points[k];
       site.start = closest_point(g.elements.curve(c.site, g.scratch), x_start_[c.grain]).c;
       site.end = at.c;
       site.axis = at.dc.normalized();
@@ -424,37 +445,37 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
   }
   if (with_grains && !g.pairs.empty())
     note_contacts(inspect_contacts(g.pairs, responses, contact_sites, x_start_, x_end_, world_->particles().radius), t1);
-  g.last_travel = 0.0;
-  for (std::size_t n = 0; n < nodes; ++n)
-    g.last_travel = std::max(g.last_travel, (model.position(static_cast<int>(n)) - g.scratch[n]).norm());
-  if (with_grains) {
-    // A node that moved farther than its share of the margin may have met a grain the broad
-    // phase did not list: only such a grain, within reach of where the node ended, counts.
-    const double budget = margin - half_travel_;
-    std::vector<char> moved(nodes, 0);
-    bool any = false;
-    for (std::size_t n = 0; n < nodes; ++n) {
-      moved[n] = (model.position(static_cast<int>(n)) - g.scratch[n]).norm() > budget ? 1 : 0;
-      any = any || moved[n] != 0;
-    }
-    if (any) {
-      std::vector<Eigen::Vector3d> x(nodes);
-      for (std::size_t n = 0; n < nodes; ++n) x[n] = model.position(static_cast<int>(n));
-      fill_sites(g, x);  // the sites where the step ended
-      for (std::size_t k = 0; k < g.site_centre.size(); ++k) {
-        bool site_moved = !surface && moved[k] != 0;
-        for (int a = 0; surface && a < g.elements.count[k]; ++a)
-          site_moved = site_moved || moved[static_cast<std::size_t>(g.elements.nodes[k][static_cast<std::size_t>(a)])] != 0;
-        if (!site_moved || !unlisted_grain_near(g, static_cast<int>(k), g.site_centre[k], g.site_radius[k])) continue;
-        ++stats_.missed_contact_risk;
-        if (!warned_margin_ && !quiet_)
-          std::cerr << "coupling: warning: at t = " << t1 << " s a rod node moved farther than the "
-                    << "grain search margin (" << budget << " m) towards a grain it was not checked against: "
-                    << "that contact may start a step late; decrease time.dt\n";
-        warned_margin_ = true;
-        break;
-      }
-    }
+}
+
+void CoupledSimulation::check_search_margin(Group& g, double margin, double t1) {
+  // A node that moved farther than its share of the margin may have met a grain the broad
+  // phase did not list: only such a grain, within reach of where the node ended, counts.
+  const giraffe::Model& model = *g.model;
+  const auto nodes = static_cast<std::size_t>(model.node_count());
+  const bool surface = geometry_ == GrainRodGeometry::surface;
+  const double budget = margin - half_travel_;
+  std::vector<char> moved(nodes, 0);
+  bool any = false;
+  for (std::size_t n = 0; n < nodes; ++n) {
+    moved[n] = (model.position(static_cast<int>(n)) - g.scratch[n]).norm() > budget ? 1 : 0;
+    any = any || moved[n] != 0;
+  }
+  if (!any) return;
+  std::vector<Eigen::Vector3d> x(nodes);
+  for (std::size_t n = 0; n < nodes; ++n) x[n] = model.position(static_cast<int>(n));
+  fill_sites(g, x);  // the sites where the step ended
+  for (std::size_t k = 0; k < g.site_centre.size(); ++k) {
+    bool site_moved = !surface && moved[k] != 0;
+    for (int a = 0; surface && a < g.elements.count[k]; ++a)
+      site_moved = site_moved || moved[static_cast<std::size_t>(g.elements.nodes[k][static_cast<std::size_t>(a)])] != 0;
+    if (!site_moved || !unlisted_grain_near(g, static_cast<int>(k), g.site_centre[k], g.site_radius[k])) continue;
+    ++stats_.missed_contact_risk;
+    if (!warned_margin_ && !quiet_)
+      std::cerr << "coupling: warning: at t = " << t1 << " s a rod node moved farther than the "
+                << "grain search margin (" << budget << " m) towards a grain it was not checked against: "
+                << "that contact may start a step late; decrease time.dt\n";
+    warned_margin_ = true;
+    break;
   }
 }
 

@@ -208,6 +208,16 @@ class CoupledSimulation final : public io::Simulation {
   }
   void solve_rods(double t0, double t1, bool with_grains);
   void solve_group(Group& g, double t0, double t1, bool with_grains, double margin);
+  // The passes of solve_group: the group's candidate grains (broad phase, then the centreline
+  // test on the surface); whether it stays at rest untouched; the RunFailure of a group that
+  // did not converge; f_str, m_str of the converged pairs into next_ with the contact findings;
+  // the warning of a node that outran the search margin towards an unlisted grain.
+  void find_candidates(Group& g, bool with_grains, double margin);
+  bool group_rests(const Group& g, double t1) const;
+  [[noreturn]] void fail_group(const Group& g, double t1, const giraffe::StepStatus& st) const;
+  void collect_reactions(const Group& g, std::span<const GrainRodResponse> responses,
+                         std::span<const CurvePoint> points, double t1, bool with_grains);
+  void check_search_margin(Group& g, double margin, double t1);
   // A grain within reach of rod node `node` at x (its position after the step) that the step's
   // broad phase did not pair with it (the node outran the search margin).
   bool unlisted_grain_near(const Group& g, int site, const Eigen::Vector3d& centre, double radius) const;
