@@ -3,6 +3,7 @@
 
 #include "giraffe/model.hpp"
 #include "giraffe/partition.hpp"
+#include "giraffe/section.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -56,6 +57,65 @@ ModelDef static_case(const ModelDef& part, bool with_gravity_and_loads, const st
   return d;
 }
 
+/// The translations of `part` that no support holds (a screen held in x and z only is free
+/// along y): "xyz"'s letters of those axes.
+std::string free_translations(const ModelDef& part) {
+  std::string free;
+  for (int k = 0; k < 3; ++k) {
+    bool held = false;
+    for (const RodDef& rod : part.rods)
+      for (const SupportDef& sup : rod.supports) held = held || sup.fix[static_cast<std::size_t>(k)];
+    if (!held) free += "xyz"[k];
+  }
+  return free;
+}
+
+/// Inertia relief along the free translations of a static case `d` (MSC Nastran Linear Static
+/// Analysis User's Guide, "Inertia relief"): along a translation K0 leaves free a load has no
+/// static equilibrium; it accelerates the part rigidly, a_k = F_k / M, and the part deforms under
+/// the load balanced by the d'Alembert forces -m_n a_k of its nodes (m_n: rhoA times the length
+/// the node stands for). Gravity along the axis is cancelled by its own relief. One node of a
+/// support is then held along the axis: the balanced load leaves it no reaction, and it pins the
+/// rigid translation, which has no rotation or chord strain.
+void relieve_free_translations(ModelDef& d, const std::string& free,
+                               const std::vector<std::vector<double>>& trib) {
+  if (free.empty()) return;
+  std::vector<std::vector<double>> mass;
+  double total = 0.0;
+  for (std::size_t r = 0; r < d.rods.size(); ++r) {
+    const double rho_a = section_constants(d.rods[r], d.materials).rhoA;
+    mass.emplace_back();
+    for (double l : trib[r]) {
+      mass.back().push_back(rho_a * l);
+      total += rho_a * l;
+    }
+  }
+  std::size_t anchor_rod = 0;
+  int anchor_node = 0;
+  for (std::size_t r = d.rods.size(); r-- > 0;)
+    if (!d.rods[r].supports.empty()) {
+      anchor_rod = r;
+      const int node = d.rods[r].supports.front().node;
+      anchor_node = node == kAllNodes ? 0 : node;
+    }
+  for (char axis : free) {
+    const int k = axis - 'x';
+    double force = 0.0;
+    for (const LoadDef& l : d.loads) force += l.force[k];
+    d.gravity[k] = 0.0;
+    if (total > 0.0 && force != 0.0)
+      for (std::size_t r = 0; r < mass.size(); ++r)
+        for (std::size_t n = 0; n < mass[r].size(); ++n)
+          d.loads.push_back({static_cast<int>(r), static_cast<int>(n),
+                             -force * mass[r][n] / total * Vector3d::Unit(k), Vector3d::Zero(), {}});
+    SupportDef pin;
+    pin.node = anchor_node;
+    pin.fix = {false, false, false, false, false, false};
+    pin.fix[static_cast<std::size_t>(k)] = true;
+    d.rods[anchor_rod].supports.push_back(pin);
+  }
+}
+
 struct Solved {
   bool ok = false;
   LinearEstimate measure;
@@ -97,7 +157,12 @@ LinearEstimate estimate_linear_response(const ModelDef& part, const ExpectedCont
   std::vector<std::vector<Vector3d>> f = zero_loads(part);
   for (std::size_t r = 0; r < f.size(); ++r)
     for (std::size_t n = 0; n < f[r].size(); ++n) f[r][n] = contact.weight * trib[r][n] / total * down;
-  const Solved a = solve(static_case(part, true, f));
+  e.free_translations = free_translations(part);
+  const auto relieved = [&](ModelDef d) {
+    relieve_free_translations(d, e.free_translations, trib);
+    return d;
+  };
+  const Solved a = solve(relieved(static_case(part, true, f)));
   if (!a.ok) {
     e.solved = false;
     return e;
@@ -129,7 +194,7 @@ LinearEstimate estimate_linear_response(const ModelDef& part, const ExpectedCont
   for (int k = 0; k < 3; ++k) {
     std::vector<std::vector<Vector3d>> p = zero_loads(part);
     p[hit_rod][hit_node] = contact.impact_force * Vector3d::Unit(k);
-    const Solved b = solve(static_case(part, false, p));
+    const Solved b = solve(relieved(static_case(part, false, p)));
     if (!b.ok) {  // no linear equilibrium under the impact: far beyond any limit
       worst.rotation = worst.strain = std::numeric_limits<double>::infinity();
       break;
@@ -162,7 +227,7 @@ std::vector<std::string> choose_rod_models(ModelDef& def, const ExpectedContact&
     ++parts;
     linear += small ? 1 : 0;
     if (parts > 10) continue;
-    char buf[400];
+    char buf[600];
     const std::string who = "\"" + def.rods[static_cast<std::size_t>(part.rods.front())].name + "\"" +
                             (part.rods.size() > 1 ? " (+" + std::to_string(part.rods.size() - 1) + " welded or touching)" : "");
     if (!e.solved)
@@ -171,9 +236,12 @@ std::vector<std::string> choose_rod_models(ModelDef& def, const ExpectedContact&
     else
       std::snprintf(buf, sizeof buf,
                     "rods.model \"auto\": rod %s %s (linear static estimate: largest rotation %.3g rad, chord strain %.3g %s "
-                    "linear_limit %.3g, under gravity, loads%s)",
+                    "linear_limit %.3g, under gravity, loads%s%s)",
                     who.c_str(), small ? "linear" : "exact", e.rotation, e.strain, small ? "<" : ">=", limit,
-                    contact.source.empty() ? "" : (", " + contact.source).c_str());
+                    contact.source.empty() ? "" : (", " + contact.source).c_str(),
+                    e.free_translations.empty()
+                        ? ""
+                        : ("; inertia relief along " + e.free_translations + ", which no support holds").c_str());
     lines.push_back(buf);
   }
   if (parts > 10)

@@ -26,6 +26,9 @@ struct LinearEstimate {
   double rotation = 0.0;  ///< [rad]
   double strain = 0.0;    ///< [-] chord strain (Model::linear_measure)
   bool solved = true;     ///< false: no static equilibrium (a part without supports)
+  /// Translations no support holds ("y": a screen held in x and z only), estimated with
+  /// inertia relief: the load balanced by the rigid acceleration it gives the part.
+  std::string free_translations;
 };
 LinearEstimate estimate_linear_response(const ModelDef& part, const ExpectedContact& contact);
 
