@@ -1,15 +1,14 @@
 // psy: runs a pure granular case (no rods) with the DEM engine alone.
 #include <cmath>
 #include <iostream>
-#include <sstream>
 
 #include "psy/integrator.hpp"
 #include "io/case_keys.hpp"
+#include "io/grain_health.hpp"
 #include "io/particle_output.hpp"
 #include "io/prescribed_motion.hpp"
 #include "io/run_loop.hpp"
 #include "io/scene_checks.hpp"
-#include "psy/state_check.hpp"
 #include "psy/world.hpp"
 
 namespace {
@@ -20,6 +19,7 @@ using namespace io;
 class GranularSimulation final : public Simulation {
  public:
   GranularSimulation(const SceneDef& scene, bool quiet) : world_(scene) {
+    world_.keep_step_sums(true);  // the guard's and the health check's sums, in the step's pass
     if (!quiet)
       std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason()
                 << "\npsy: " << world_.spatial_order_reason() << "\npsy: " << world_.skin_reason()
@@ -31,7 +31,7 @@ class GranularSimulation final : public Simulation {
 
   void advance() override {
     world_.step();
-    check_state();
+    check_grains(world_, world_.steps(), world_.time());
   }
   std::string cost_summary() const override { return world_.neighbor_summary(); }
   double time() const override { return world_.time(); }
@@ -57,12 +57,16 @@ class GranularSimulation final : public Simulation {
 
   // Balance: kinetic + contact + dissipated - external_work stays at its initial value
   // (external work: gravity and moving walls; drag is not booked, see World).
+  // From the step sums when they are fresh: the same ledger to rounding (World::StepSums).
   std::optional<EnergyLedger> energy_ledger(bool lower_bound) const override {
+    const std::optional<World::StepSums> sums = world_.step_sums();
+    const double kinetic = sums ? sums->kinetic : world_.kinetic_energy();
+    const double potential = sums ? sums->potential : world_.potential_energy();
+    const double shadow = sums ? sums->verlet_shadow : verlet_shadow_term(world_.particles_as_stored(), world_.dt());
     EnergyLedger e;
-    e.stored = world_.kinetic_energy() + (lower_bound ? 0.0 : world_.contact_energy());
-    e.external_work = external_work();
-    e.total = e.stored + world_.dissipated_energy() - e.external_work -
-              verlet_shadow_term(world_.particles_as_stored(), world_.dt());
+    e.stored = kinetic + (lower_bound ? 0.0 : world_.contact_energy());
+    e.external_work = initial_potential_ - potential + world_.wall_work();
+    e.total = e.stored + world_.dissipated_energy() - e.external_work - shadow;
     return e;
   }
 
@@ -83,15 +87,6 @@ class GranularSimulation final : public Simulation {
  private:
   double external_work() const {
     return initial_potential_ - world_.potential_energy() + world_.wall_work();
-  }
-
-  void check_state() const {
-    if (auto problem = find_runaway_particle(world_.particles_as_stored(), world_.dt(),
-                                             world_.stable_ids())) {
-      std::ostringstream msg;
-      msg << "diverged at step " << world_.steps() << ", t = " << world_.time() << " s: " << *problem;
-      throw RunFailure(msg.str());
-    }
   }
 
   World world_;

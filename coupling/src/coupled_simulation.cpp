@@ -13,7 +13,7 @@
 #include "coupling/stability_report.hpp"
 #include "giraffe/partition.hpp"
 #include "coupling/thread_choice.hpp"
-#include "psy/state_check.hpp"
+#include "io/grain_health.hpp"
 
 namespace coupling {
 
@@ -82,6 +82,7 @@ CoupledSimulation::CoupledSimulation(const ResolvedCase& setup, bool quiet)
       quiet_(quiet) {
   if (setup.grains) {
     world_ = std::make_unique<psy::World>(*setup.grains);
+    world_->keep_step_sums(true);  // the health check's and the guard's sums, in the step's pass
     if (!quiet) std::cerr << "psy: " << world_->skin_reason() << "\n";
     const psy::ParticleStore& p = world_->particles();
     for (GrainLoads* l : {&current_, &next_, &previous_, &substep_, &applied_}) l->assign_zero(p.size());
@@ -142,15 +143,6 @@ void CoupledSimulation::build_rods(const giraffe::ModelDef& rods) {
   }
 }
 
-void CoupledSimulation::check_grains() const {
-  // The same health check as psy's own run (finite state, no grain past its radius in a step).
-  if (auto problem = psy::find_runaway_particle(world_->particles(), world_->dt())) {
-    std::ostringstream msg;
-    msg << "diverged at step " << steps_ + 1 << ", t = " << time_ + dt_ << " s: " << *problem;
-    throw io::RunFailure(msg.str());
-  }
-}
-
 void CoupledSimulation::dem_substep(double theta) {
   // The reaction at the substep's end, extrapolated linearly from the last two FEM steps (the
   // rods are solved for the step's end only). A contact that has just started (no previous
@@ -193,7 +185,7 @@ void CoupledSimulation::finish_dem_step(const GrainLoads& loads) {
     work_on_grains_ += 0.5 * (applied_.force[i] + loads.force[i]).dot(p.position[i] - x_before_[i]) +
                        0.5 * (applied_.moment[i] + loads.moment[i]).dot(rotation_[i]);
   applied_ = loads;
-  check_grains();
+  io::check_grains(*world_, steps_ + 1, time_ + dt_);  // psy's own run's check, of the host step
 }
 
 void CoupledSimulation::set_applied_forces(std::span<const Eigen::Vector3d> forces) {
@@ -552,12 +544,13 @@ std::string CoupledSimulation::cost_summary() const {
   return o.str();
 }
 
-SystemEnergy CoupledSimulation::energy(bool grain_contact) const {
+SystemEnergy CoupledSimulation::energy(bool grain_contact, bool step_sums) const {
   SystemEnergy e;
   if (world_) {
-    e.grain_kinetic = world_->kinetic_energy();
+    const std::optional<psy::World::StepSums> sums = step_sums ? world_->step_sums() : std::nullopt;
+    e.grain_kinetic = sums ? sums->kinetic : world_->kinetic_energy();
     e.grain_contact = grain_contact ? world_->contact_energy() : 0.0;
-    e.grain_gravity_work = initial_grain_potential_ - world_->potential_energy();
+    e.grain_gravity_work = initial_grain_potential_ - (sums ? sums->potential : world_->potential_energy());
     e.grain_rod_work_on_grains = work_on_grains_;
     e.grain_drag_dissipated = drag_dissipated_;
     e.grain_dissipated = world_->dissipated_energy();

@@ -79,8 +79,11 @@ std::array<Series, 4> step_series(const StepControl& c) {
 
 std::optional<io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_bound) const {
   if (static_) return std::nullopt;
-  const SystemEnergy e = energy(!lower_bound);
-  const double shadow = world_ ? psy::verlet_shadow_term(world_->particles(), world_->dt()) : 0.0;
+  const SystemEnergy e = energy(!lower_bound, true);
+  const std::optional<psy::World::StepSums> sums = world_ ? world_->step_sums() : std::nullopt;
+  const double shadow = sums    ? sums->verlet_shadow
+                        : world_ ? psy::verlet_shadow_term(world_->particles(), world_->dt())
+                                 : 0.0;
   return io::EnergyLedger{e.total() - shadow, e.kinetic() + e.rod_strain + e.contact(),
                                e.external_work()};
 }

@@ -107,6 +107,7 @@ void World::save_state(psy::StateArchive& out) const {
 }
 
 void World::restore_state(const psy::StateArchive& in) {
+  sums_version_ = -1;  // the step sums are of the next step's state
   ParticleStore& p = particles_;
   const long n = static_cast<long>(p.size());
   if (in.real("dt") != dt_)

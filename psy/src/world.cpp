@@ -272,6 +272,7 @@ void World::finish_stages() {
   time_ += dt_;
   ++steps_;
   ++state_version_;
+  if (keep_sums_) sums_version_ = state_version_;  // load_power took them at the closing kick
 }
 
 void World::run_stage(Stage s) {
@@ -739,54 +740,6 @@ void World::compute_wall_loads() {
   }
 #pragma omp parallel num_threads(threads)
   range(omp_get_thread_num(), omp_get_num_threads());
-}
-
-// The power of the non-elastic loads on the grains, relative to the walls they touch:
-// sum f_d . v + m . omega (every contact moment comes from friction) - f_d,wall . v_wall.
-// half_dt > 0: the closing kick in the same pass (no drag), which sees the same
-// velocities and sums the same terms in the same order as the kick and load_power(0) apart.
-World::LoadPower World::load_power(double half_dt) {
-  // Partial sums over fixed chunks of grains, added in order: the same for any thread count
-  // (one chunk up to 1024 grains: the plain sum).
-  constexpr std::size_t chunk = 1024;
-  const std::size_t n = particles_.size();
-  power_parts_.resize((n + chunk - 1) / chunk);
-  detail::parallel_chunks(n, chunk, [&](std::size_t c) {
-    ParticleStore& p = particles_;
-    const Vec3* fd = dissipative_force_.data();
-    Vec3* v = p.velocity.data();
-    const Vec3* m = p.moment.data();
-    const Vec3* me = external_moment_.data();
-    Vec3* w = p.angular_velocity.data();
-    const Vec3* f = p.force.data();
-    const double* inv_mass = p.inv_mass.data();
-    const double* inv_inertia = p.inv_inertia.data();
-    const bool kick = half_dt > 0.0;
-    // Locals: through the stores to v and w the compiler would reload members every grain.
-    const bool external = external_loads_;
-    const std::size_t begin = c * chunk, end = std::min(n, begin + chunk);
-    double sum = 0.0;
-    if (spin_free_) {  // no moments: only the translation (m . omega is 0)
-      for (std::size_t i = begin; i < end; ++i) {
-        if (kick) v[i] += half_dt * inv_mass[i] * f[i];
-        sum += fd[i].dot(v[i]);
-      }
-    } else {
-      for (std::size_t i = begin; i < end; ++i) {
-        if (kick) kick_particle(v[i], w[i], f[i], m[i], half_dt, inv_mass[i], inv_inertia[i]);
-        // m - 0 is m to the bit: without external moments they are not read.
-        sum += fd[i].dot(v[i]) + (external ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
-      }
-    }
-    power_parts_[c] = sum;
-  });
-  LoadPower power;
-  for (double part : power_parts_) power.nonelastic += part;
-  for (std::uint32_t i : wall_particles_) {
-    power.nonelastic -= wall_dissipative_power_[i];
-    power.wall += wall_power_[i];
-  }
-  return power;
 }
 
 double World::kinetic_energy() const {

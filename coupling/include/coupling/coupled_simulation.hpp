@@ -137,7 +137,9 @@ class CoupledSimulation final : public io::Simulation {
   void restore_state(const psy::StateArchive& in) override;
 
   // grain_contact false: grain_contact left at 0 (the costly sum over psy's pairs).
-  SystemEnergy energy(bool grain_contact = true) const;
+  // step_sums: the grains' kinetic and potential energy from psy's step sums when they are of
+  // the state now (the same up to the order of their additions; the energy guard's).
+  SystemEnergy energy(bool grain_contact = true, bool step_sums = false) const;
   const CouplingStats& stats() const { return stats_; }
   const psy::World* world() const { return world_.get(); }
   // The step controller of /time/tolerance (null: fixed steps).
@@ -229,7 +231,6 @@ class CoupledSimulation final : public io::Simulation {
   // the distance to an element's centreline for the surface (rod_centreline.hpp).
   bool touches(const Group& g, const CandidatePair& c, std::span<const Eigen::Vector3d> nodes,
                const Eigen::Vector3d& x, double slack = 0.0) const;
-  void check_grains() const;
   void count_rod_step(const giraffe::StepStatus& st);  // adds a Model::step result to stats_
   void note_contacts(const ContactFindings& found, double t);  // stats_ and one warning each
   double drag_power() const;  // [W]

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -118,6 +119,28 @@ class World {
   // The applied forces in id order (empty: none).
   std::vector<Vec3> applied_forces() const;
 
+  // Sums of the state after each step, taken in the closing kick's pass over the grains (the
+  // one that already reads v, omega, f, m), for a host's energy guard and health check that
+  // would otherwise make their own passes every step. Off by default (the step as without).
+  // The sums add over fixed chunks of 1024 grains (the same for any thread count), so they
+  // equal kinetic_energy(), potential_energy() and verlet_shadow_term() to rounding (the order
+  // of the additions; the kinetic energy also multiplies by j where kinetic_energy() divides
+  // by 1/j).
+  struct StepSums {
+    double kinetic = 0.0;        // as kinetic_energy() [J]
+    double potential = 0.0;      // as potential_energy() [J]
+    double verlet_shadow = 0.0;  // as verlet_shadow_term(particles(), dt()) [J]
+    // Some grain may be unhealthy (see runaway_particle): |v| dt near or past its radius, or
+    // a sum not finite (a non-finite position, velocity or load makes it so).
+    bool suspect = false;
+  };
+  void keep_step_sums(bool on);
+  // The sums of the state now; nothing when they are off or the state changed since the step.
+  std::optional<StepSums> step_sums() const;
+  // psy::find_runaway_particle of the state now, with the grains' ids; from the step sums when
+  // they are fresh and find nothing suspect (no pass over the grains), else a scan.
+  std::optional<std::string> runaway_particle() const;
+
   double kinetic_energy() const;   // translational + rotational [J]
   double potential_energy() const; // gravity, relative to the origin [J]
   double contact_energy() const;   // elastic Hertz energy of all grain and wall contacts [J]
@@ -197,6 +220,8 @@ class World {
   };
   // half_dt > 0: the closing kick (v += half_dt f/m, omega likewise) fused into the same pass.
   LoadPower load_power(double half_dt);
+  template <bool Spin, bool Sums>
+  double power_chunk(std::size_t begin, std::size_t end, double half_dt, StepSums& sums);
   PairProperties grain_pair(double ri, double mi, int ai, double rj, double mj, int aj) const;
   PairProperties grain_wall(std::size_t i, std::size_t w) const;
 
@@ -260,6 +285,10 @@ class World {
   bool spin_free_ = false;  // see spin_free()
   LoadPower last_power_;    // load_power() after the last closing kick (or at t = 0)
   std::vector<double> power_parts_;  // load_power()'s partial sums, one per chunk of grains
+  bool keep_sums_ = false;            // keep_step_sums
+  std::vector<StepSums> sum_parts_;   // the step sums per chunk of grains
+  StepSums sums_;                     // of the state at sums_version_
+  long sums_version_ = -1;
   double dissipated_ = 0.0;  // [J]
   double wall_work_ = 0.0;   // [J]
   double max_displacement2_ = 0.0;  // since the neighbour list's build, from the drift [m^2]

@@ -21,7 +21,9 @@
 // costly to sum and never negative (psy's Hertz contact energy, a loop over all pairs and walls:
 // +55 % of a step of the 2,800-grain settling column); every kExactEvery steps the whole total.
 // A blow-up throws grains apart, so its kinetic energy alone passes the bound within a step or
-// two of it.
+// two of it. The grains' kinetic and potential energy and the Verlet term come from psy's step
+// sums (psy::World::keep_step_sums), taken in the closing kick's pass, not from passes of
+// their own.
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,0 +1,108 @@
+// World::keep_step_sums: the closing kick's pass gives the energies and the health flag of
+// separate passes to rounding, changes no trajectory bit, and finds the runaway grain.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "psy/integrator.hpp"
+#include "psy/scene_setup.hpp"
+#include "psy/world.hpp"
+#include "scene_helpers.hpp"
+
+using namespace psy;
+
+namespace {
+// 1500 grains (more than one chunk of 1024) falling into a box with friction and random spins.
+SceneDef falling_grains(double drag) {
+  SceneDef def;
+  def.materials = {psy_test::material(1e7, 0.3, 2500)};
+  GenerateDef g;
+  g.region_min = Vec3::Zero();
+  g.region_max = Vec3(0.3, 0.3, 0.3);
+  g.count = 1500;
+  g.radius_mean = 0.006;
+  g.radius_std = 0.001;
+  g.seed = 7;
+  def.generate = g;
+  WallDef box;
+  box.type = WallDef::Type::box;
+  box.min = Vec3::Zero();
+  box.max = Vec3(0.3, 0.3, 0.3);
+  def.walls = {box};
+  def.gravity = Vec3(0.5, 0, -9.81);
+  def.drag = drag;
+  def.grain_grain.friction = def.grain_wall.friction = 0.4;
+  def = resolve_scene(def).def;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (ParticleDef& p : def.particles) {
+    p.velocity = Vec3(u(rng), u(rng), u(rng));
+    p.angular_velocity = 30.0 * Vec3(u(rng), u(rng), u(rng));
+  }
+  return def;
+}
+}  // namespace
+
+TEST_CASE("step sums: the separate passes' energies to rounding, the same trajectory", "[psy][energy]") {
+  for (double drag : {0.0, 0.02}) {
+    const SceneDef def = falling_grains(drag);
+    World with(def), without(def);
+    with.keep_step_sums(true);
+    CHECK_FALSE(with.step_sums());  // none before the first step
+    for (int s = 0; s < 200; ++s) {
+      with.step();
+      without.step();
+    }
+    const std::optional<World::StepSums> sums = with.step_sums();
+    REQUIRE(sums);
+    CHECK_FALSE(sums->suspect);
+    CHECK_FALSE(without.step_sums());
+    INFO("drag " << drag);
+    // different orders of about 1500 additions of positive terms: relative 1e-13 is ~1000 ulp
+    CHECK(sums->kinetic == Approx(with.kinetic_energy()).epsilon(1e-13));
+    CHECK(sums->potential == Approx(with.potential_energy()).epsilon(1e-13));
+    CHECK(sums->verlet_shadow == Approx(verlet_shadow_term(with.particles(), with.dt())).epsilon(1e-13));
+    CHECK(sums->kinetic > 0.0);
+    CHECK(sums->verlet_shadow > 0.0);
+    // kept sums change no bit of the state
+    for (std::size_t i = 0; i < with.particles().size(); ++i) {
+      CHECK(with.particles().position[i] == without.particles().position[i]);
+      CHECK(with.particles().velocity[i] == without.particles().velocity[i]);
+      CHECK(with.particles().angular_velocity[i] == without.particles().angular_velocity[i]);
+    }
+    CHECK(with.dissipated_energy() == without.dissipated_energy());
+    CHECK_FALSE(with.runaway_particle());
+  }
+}
+
+TEST_CASE("step sums: a grain past its radius per step or a non-finite state is found", "[psy][energy]") {
+  SceneDef def = falling_grains(0.0);
+  def.dt = 1e-5;
+  // grain 1200 (in the second chunk) at r / dt: |v| dt = 1.01 r
+  def.particles[1200].velocity = Vec3(0, 1.01 * def.particles[1200].radius / def.dt, 0);
+  World w(def);
+  w.keep_step_sums(true);
+  w.step();
+  REQUIRE(w.step_sums());
+  CHECK(w.step_sums()->suspect);
+  const std::optional<std::string> problem = w.runaway_particle();
+  REQUIRE(problem);
+  CHECK(problem->find("particle 1200 moved") != std::string::npos);
+
+  def = falling_grains(0.0);
+  def.particles[5].angular_velocity.x() = std::numeric_limits<double>::quiet_NaN();
+  World nan(def);
+  nan.keep_step_sums(true);
+  nan.step();
+  REQUIRE(nan.step_sums());
+  CHECK(nan.step_sums()->suspect);
+  REQUIRE(nan.runaway_particle());
+  CHECK(nan.runaway_particle()->find("particle 5 has a non-finite") != std::string::npos);
+  // without the sums the same scan finds the same grain
+  World scan(def);
+  scan.step();
+  REQUIRE(scan.runaway_particle());
+  CHECK(*scan.runaway_particle() == *nan.runaway_particle());
+}
