@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # DEM settling benchmark (/work/shared/bench/dem-settling): psy and LIGGGHTS on the same
 # initial states, in the same invocation, serial (or THREADS: psy on THREADS OpenMP threads,
-# LIGGGHTS on THREADS MPI ranks through Debian's openmpi mpirun). Prints particle-steps/s of both, their ratio
-# and the peak memory of each process (/usr/bin/time -v), in MB and in bytes per grain.
-# Each size runs REPEAT times, psy and LIGGGHTS alternated; the table gives the medians, and
-# the line under each row the CPU ratio of each alternated pair with its median.
+# LIGGGHTS on THREADS MPI ranks through Debian's openmpi mpirun). psy runs twice on each deck:
+# through the benchmark driver (the engine alone) and as the `psy` executable on the deck's
+# case file (to_case.py: case reading, set-up, the energy guard, the health check, the automatic
+# checkpoints and the result file, at the case's defaults). Prints particle-steps/s of each,
+# both ratios against LIGGGHTS, the executable's CPU time over the driver's, and the peak
+# memory of each process (/usr/bin/time -v), in MB and in bytes per grain.
+# Each size runs REPEAT times, driver, executable and LIGGGHTS alternated; the table gives the
+# medians, and the lines under each row the CPU ratio of each alternated triple with its median.
 # Not a CI gate.
 #
 # Usage: scripts/bench_dem_settling.sh [SIZES...]    SIZES from 1k 10k 50k 200k 1M
@@ -15,8 +19,10 @@
 #        many), REPEAT (default 3), BUILD_DIR (default build-psy), LIGGGHTS (default liggghts),
 #        THREADS (default 1), CSV (also write the table to this file), SPATIAL_ORDER (on, off:
 #        psy's grain order in memory; default automatic, see psy/src/reorder.cpp),
-#        NEIGHBOR_SKIN (auto: psy's automatic Verlet skin, or a skin in m; default the deck's
-#        2 mm, LIGGGHTS' skin).
+#        NEIGHBOR_SKIN (the driver's skin: auto, psy's automatic Verlet skin, or a skin in m;
+#        default the deck's 2 mm, LIGGGHTS' skin; the executable runs the case as written,
+#        whose skin is automatic).
+# CSV rows end with the command that made them.
 # With THREADS > 1 the CPU time is that of all threads or ranks together (busy waits included):
 # its rate is per core-second; the wall-time rate is what a user waits, on a loaded machine
 # mostly a measure of the other jobs.
@@ -47,7 +53,9 @@ if [ "$THREADS" -gt 1 ]; then
   [ "$(id -u)" -eq 0 ] && LAUNCH+=(--allow-run-as-root)
 fi
 cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$BUILD_DIR" --target psy -j2 >/dev/null
+cmake --build "$BUILD_DIR" --target psy psy_exe -j2 >/dev/null
+EXE=$BUILD_DIR/bin/psy
+COMMAND="BUILD_DIR=${BUILD_DIR#"$ROOT"/} REPEAT=$REPEAT THREADS=$THREADS${NSTEPS:+ NSTEPS=$NSTEPS}${NEIGHBOR_SKIN:+ NEIGHBOR_SKIN=$NEIGHBOR_SKIN}${SPATIAL_ORDER:+ SPATIAL_ORDER=$SPATIAL_ORDER} scripts/bench_dem_settling.sh $*"
 LIB=$(find "$BUILD_DIR" -name libpsy.a | head -1)
 EIGEN=$(pkg-config --cflags eigen3 2>/dev/null || echo -I/usr/include/eigen3)
 # shellcheck disable=SC2086
@@ -62,14 +70,14 @@ median() { printf '%s\n' "$@" | sort -g | awk '{a[NR] = $1} END {print a[int((NR
 rate() { awk -v n="$1" -v s="$steps" -v t="$2" 'BEGIN {printf "%.3g", n * s / t / 1e6}'; }
 per_grain() { awk -v k="$1" -v n="$2" 'BEGIN {printf "%.0f", k * 1024 / n}'; }
 
-echo "particle-steps/s in millions (median of $REPEAT, psy and LIGGGHTS alternated;" \
+echo "particle-steps/s in millions (median of $REPEAT, psy's driver, psy's executable and LIGGGHTS alternated;" \
   "$THREADS thread(s) / MPI rank(s)); peak RSS of the largest process"
 echo "load average at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
-[ -n "$CSV" ] && echo "N,steps,threads,psy_wall,psy_cpu,psy_MB,psy_B_per_grain,liggghts_wall,liggghts_cpu,liggghts_MB,liggghts_B_per_grain,ratio_wall,ratio_cpu,load" >"$CSV"
-printf "%-8s %5s | %-17s %5s %5s | %-17s %5s %5s | %-11s\n" "" "" "psy [M p-steps/s]" "" "" \
-  "LIGGGHTS" "" "" "psy/LIGGGHTS"
-printf "%-8s %5s | %8s %8s %5s %5s | %8s %8s %5s %5s | %5s %5s\n" N steps wall cpu MB B/gr \
-  wall cpu MB B/gr wall cpu
+[ -n "$CSV" ] && echo "N,steps,threads,psy_wall,psy_cpu,psy_MB,psy_B_per_grain,exe_wall,exe_cpu,exe_MB,liggghts_wall,liggghts_cpu,liggghts_MB,liggghts_B_per_grain,ratio_wall,ratio_cpu,exe_ratio_wall,exe_ratio_cpu,exe_over_driver_cpu,load,command" >"$CSV"
+printf "%-8s %5s | %-23s | %-17s | %-17s %5s %5s | %-23s | %s\n" "" "" "psy driver [M p-st/s]" \
+  "psy executable" "LIGGGHTS" "" "" "ratio driver, exe" "exe/driver"
+printf "%-8s %5s | %8s %8s %5s | %8s %8s | %8s %8s %5s %5s | %5s %5s %5s %5s | %s\n" N steps wall cpu MB \
+  wall cpu wall cpu MB B/gr wall cpu wall cpu cpu
 for size in "${SIZES[@]}"; do
   case $size in
     1k)   dims=(10 10 10);   L=0.12;  default_steps=5000 ;;
@@ -83,35 +91,52 @@ for size in "${SIZES[@]}"; do
   lat=$WORK/lat$size
   /usr/bin/python3 "$BENCH_DIR/gen_lattice.py" "${dims[@]}" "$lat" >/dev/null
   n=$((dims[0] * dims[1] * dims[2]))
-  pw=(); pc=(); pm=(); lw=(); lc=(); lm=()
+  /usr/bin/python3 "$BENCH_DIR/to_case.py" "$lat.txt" $L $L "$steps" "$WORK/case$size.json"
+  pw=(); pc=(); pm=(); ew=(); ec=(); em=(); lw=(); lc=(); lm=()
   for r in $(seq "$REPEAT"); do
     OMP_NUM_THREADS=$THREADS /usr/bin/time -v "$WORK/driver" "$lat.txt" $L $L "$steps" \
       >"$WORK/psy$size.out" 2>"$WORK/psy$size.time"
+    OMP_NUM_THREADS=$THREADS /usr/bin/time -v "$EXE" "$WORK/case$size.json" --threads "$THREADS" \
+      --output "$WORK/result$size.h5" >"$WORK/exe$size.out" 2>"$WORK/exe$size.err" \
+      || { cat "$WORK/exe$size.err" >&2; exit 1; }
+    sed -n '/Command being timed/,$p' "$WORK/exe$size.err" >"$WORK/exe$size.time"
     (cd "$BENCH_DIR" && /usr/bin/time -v "${LAUNCH[@]}" "$LIGGGHTS" -in liggghts/bench.in -var data "$lat.data" \
         -var lx $L -var ly $L -var nsteps "$steps" -var ntail 0 -var thermo "$steps" \
         -var post liggghts/post_none.in -var final "$WORK/final" -log none -screen none \
         -nocite) 2>"$WORK/lig$size.time"
     pw+=("$(wall_s "$WORK/psy$size.time")"); pc+=("$(cpu_s "$WORK/psy$size.time")")
     pm+=("$(peak_kb "$WORK/psy$size.time")")
+    ew+=("$(wall_s "$WORK/exe$size.time")"); ec+=("$(cpu_s "$WORK/exe$size.time")")
+    em+=("$(peak_kb "$WORK/exe$size.time")")
     lw+=("$(wall_s "$WORK/lig$size.time")"); lc+=("$(cpu_s "$WORK/lig$size.time")")
     lm+=("$(peak_kb "$WORK/lig$size.time")")
   done
   pwm=$(median "${pw[@]}"); pcm=$(median "${pc[@]}"); pmm=$(median "${pm[@]}")
   lwm=$(median "${lw[@]}"); lcm=$(median "${lc[@]}"); lmm=$(median "${lm[@]}")
+  ewm=$(median "${ew[@]}"); ecm=$(median "${ec[@]}"); emm=$(median "${em[@]}")
+  ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.2f", a / b}'; }
   row=("$n" "$steps" "$(rate $n "$pwm")" "$(rate $n "$pcm")"
        "$(awk -v k="$pmm" 'BEGIN {printf "%.0f", k / 1024}')" "$(per_grain "$pmm" $n)"
+       "$(rate $n "$ewm")" "$(rate $n "$ecm")" "$(awk -v k="$emm" 'BEGIN {printf "%.0f", k / 1024}')"
        "$(rate $n "$lwm")" "$(rate $n "$lcm")"
        "$(awk -v k="$lmm" 'BEGIN {printf "%.0f", k / 1024}')" "$(per_grain "$lmm" $n)"
-       "$(awk -v a="$lwm" -v b="$pwm" 'BEGIN {printf "%.2f", a / b}')"
-       "$(awk -v a="$lcm" -v b="$pcm" 'BEGIN {printf "%.2f", a / b}')")
-  printf "%-8s %5s | %8s %8s %5s %5s | %8s %8s %5s %5s | %5s %5s\n" "${row[@]}"
+       "$(ratio "$lwm" "$pwm")" "$(ratio "$lcm" "$pcm")" "$(ratio "$lwm" "$ewm")" "$(ratio "$lcm" "$ecm")"
+       "$(awk -v a="$ecm" -v b="$pcm" 'BEGIN {printf "%.3f", a / b}')")
+  printf "%-8s %5s | %8s %8s %5s | %8s %8s | %8s %8s %5s %5s | %5s %5s %5s %5s | %s\n" \
+    "${row[0]}" "${row[1]}" "${row[2]}" "${row[3]}" "${row[4]}" "${row[6]}" "${row[7]}" "${row[9]}" \
+    "${row[10]}" "${row[11]}" "${row[12]}" "${row[13]}" "${row[14]}" "${row[15]}" "${row[16]}" "${row[17]}"
   load=$(cut -d' ' -f1 /proc/loadavg)
-  [ -n "$CSV" ] && (IFS=,; echo "${row[*]:0:2},$THREADS,${row[*]:2},$load") >>"$CSV"
+  [ -n "$CSV" ] && (IFS=,; echo "${row[*]:0:2},$THREADS,${row[*]:2},$load,\"$COMMAND\"") >>"$CSV"
   echo "    load average $load"
-  # each psy run and the LIGGGHTS run right after it share the machine's state of that moment:
-  # the ratio per pair, less sensitive to the machine's drift than the ratio of the medians
-  pairs=(); for r in $(seq 0 $((REPEAT - 1))); do
-    pairs+=("$(awk -v a="${lc[$r]}" -v b="${pc[$r]}" 'BEGIN {printf "%.3f", a / b}')"); done
-  echo "    CPU ratio psy/LIGGGHTS of each alternated pair: ${pairs[*]} (median $(median "${pairs[@]}"))"
+  # each run and the LIGGGHTS run of the same repetition share the machine's state of that
+  # moment: the ratio per repetition, less sensitive to the machine's drift than that of the medians
+  pairs=(); exe_pairs=(); over=(); for r in $(seq 0 $((REPEAT - 1))); do
+    pairs+=("$(awk -v a="${lc[$r]}" -v b="${pc[$r]}" 'BEGIN {printf "%.3f", a / b}')")
+    exe_pairs+=("$(awk -v a="${lc[$r]}" -v b="${ec[$r]}" 'BEGIN {printf "%.3f", a / b}')")
+    over+=("$(awk -v a="${ec[$r]}" -v b="${pc[$r]}" 'BEGIN {printf "%.3f", a / b}')"); done
+  echo "    CPU ratio driver/LIGGGHTS of each repetition: ${pairs[*]} (median $(median "${pairs[@]}"))"
+  echo "    CPU ratio executable/LIGGGHTS of each repetition: ${exe_pairs[*]} (median $(median "${exe_pairs[@]}"))"
+  echo "    CPU time executable/driver of each repetition: ${over[*]} (median $(median "${over[@]}"))"
   sed 's/^/    /' "$WORK/psy$size.out"
+  grep -e 'skin' -e '^cost' "$WORK/exe$size.err" "$WORK/exe$size.out" | sed 's/^[^:]*:/    exe: /' || true
 done
