@@ -1,5 +1,5 @@
-// Driver for scripts/bench_dem_settling.sh: the scene of /work/shared/bench/dem-settling
-// (same as its to_case.py) built directly as a psy::SceneDef from a gen_lattice.py "id x y z"
+// Driver for scripts/bench_dem_settling.sh: the settling deck of scripts/bench/dem_settling
+// (the scene of its case.py) built directly as a psy::SceneDef from a lattice.py "id x y z"
 // file, run for NSTEPS steps. Prints one line: N, steps, wall seconds of the stepping loop,
 // particle-steps/s, listed pairs and contacts at the end, the centre of mass height, the kinetic
 // energy, and the time per stage.

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# DEM settling benchmark (/work/shared/bench/dem-settling): psy and LIGGGHTS on the same
+# DEM settling benchmark (the deck of scripts/bench/dem_settling): psy and LIGGGHTS on the same
 # initial states, in the same invocation, serial (or THREADS: psy on THREADS OpenMP threads,
 # LIGGGHTS on THREADS MPI ranks through Debian's openmpi mpirun). psy runs twice on each deck:
 # through the benchmark driver (the engine alone) and as the `psy` executable on the deck's
-# case file (to_case.py: case reading, set-up, the energy guard, the health check, the automatic
+# case file (case.py: case reading, set-up, the energy guard, the health check, the automatic
 # checkpoints and the result file, at the case's defaults). Prints particle-steps/s of each,
 # both ratios against LIGGGHTS, the executable's CPU time over the driver's, and the peak
 # memory of each process (/usr/bin/time -v), in MB and in bytes per grain.
@@ -13,7 +13,7 @@
 #
 # Usage: scripts/bench_dem_settling.sh [SIZES...]    SIZES from 1k 10k 50k 200k 1M
 #        (default: 1k 10k 50k 200k 1M)
-# Env:   BENCH_DIR (default /work/shared/bench/dem-settling), NSTEPS (default per size: 5000
+# Env:   BENCH_DIR (default scripts/bench/dem_settling), NSTEPS (default per size: 5000
 #        up to 50k, 2000 at 200k, 1000 at 1M: the large beds are then still falling onto
 #        the floor, so they have fewer contacts per grain; the line under each row says how
 #        many), REPEAT (default 3), BUILD_DIR (default build-psy), LIGGGHTS (default liggghts),
@@ -27,14 +27,14 @@
 # its rate is per core-second; the wall-time rate is what a user waits, on a loaded machine
 # mostly a measure of the other jobs.
 # 200k = 100x100x20 grains in a 1.2 m box, 1M = 224x224x20 in 2.688 m (the 50k bed's depth).
-# psy runs through scripts/bench_dem_driver.cpp, which builds the scene of to_case.py as a
+# psy runs through scripts/bench_dem_driver.cpp, which builds the scene of case.py as a
 # SceneDef directly (no case-file parsing or result writing). Rates are N x steps over the
 # whole process of each code (setup included, as in psy/README.md's peer table), once over wall
 # time and once over CPU time (user + sys from /usr/bin/time): on a shared, loaded machine
 # the CPU-time rate is the fairer comparison, the wall-time one what a user waits.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-BENCH_DIR=${BENCH_DIR:-/work/shared/bench/dem-settling}
+BENCH_DIR=${BENCH_DIR:-$ROOT/scripts/bench/dem_settling}
 REPEAT=${REPEAT:-3}
 THREADS=${THREADS:-1}
 CSV=${CSV:-}
@@ -89,9 +89,9 @@ for size in "${SIZES[@]}"; do
   esac
   steps=${NSTEPS:-$default_steps}
   lat=$WORK/lat$size
-  /usr/bin/python3 "$BENCH_DIR/gen_lattice.py" "${dims[@]}" "$lat" >/dev/null
+  /usr/bin/python3 "$BENCH_DIR/lattice.py" "${dims[@]}" "$lat" >/dev/null
   n=$((dims[0] * dims[1] * dims[2]))
-  /usr/bin/python3 "$BENCH_DIR/to_case.py" "$lat.txt" $L $L "$steps" "$WORK/case$size.json"
+  /usr/bin/python3 "$BENCH_DIR/case.py" "$lat.txt" $L $L "$steps" "$WORK/case$size.json"
   pw=(); pc=(); pm=(); ew=(); ec=(); em=(); lw=(); lc=(); lm=()
   for r in $(seq "$REPEAT"); do
     OMP_NUM_THREADS=$THREADS /usr/bin/time -v "$WORK/driver" "$lat.txt" $L $L "$steps" \
@@ -100,9 +100,9 @@ for size in "${SIZES[@]}"; do
       --output "$WORK/result$size.h5" >"$WORK/exe$size.out" 2>"$WORK/exe$size.err" \
       || { cat "$WORK/exe$size.err" >&2; exit 1; }
     sed -n '/Command being timed/,$p' "$WORK/exe$size.err" >"$WORK/exe$size.time"
-    (cd "$BENCH_DIR" && /usr/bin/time -v "${LAUNCH[@]}" "$LIGGGHTS" -in liggghts/bench.in -var data "$lat.data" \
-        -var lx $L -var ly $L -var nsteps "$steps" -var ntail 0 -var thermo "$steps" \
-        -var post liggghts/post_none.in -var final "$WORK/final" -log none -screen none \
+    (cd "$BENCH_DIR" && /usr/bin/time -v "${LAUNCH[@]}" "$LIGGGHTS" -in settling.in -var data "$lat.data" \
+        -var lx $L -var ly $L -var nsteps "$steps" -var thermo "$steps" \
+        -var post post_none.in -var final "$WORK/final" -log none -screen none \
         -nocite) 2>"$WORK/lig$size.time"
     pw+=("$(wall_s "$WORK/psy$size.time")"); pc+=("$(cpu_s "$WORK/psy$size.time")")
     pm+=("$(peak_kb "$WORK/psy$size.time")")
