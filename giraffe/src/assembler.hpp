@@ -1,7 +1,7 @@
 #pragma once
 // Assembly of the residual R and tangent K of one Newton iteration of a solve space (assembly.cpp):
 // elements (internal, inertia, Rayleigh damping), nodal loads with the moment load stiffness
-// (note §5), gravity, rod-rod contact (Sect. 3.2) and the ExternalContribution hook; the Newton
+// (FORMULATION.md §5), gravity, rod-rod contact (Sect. 3.2) and the ExternalContribution hook; the Newton
 // matrix on the element pattern or its extension by extra blocks; the consistent mass M0.
 //
 // An Assembler reads the fixed Topology, the committed RodState and the StepTrial; it writes
@@ -48,7 +48,7 @@ class Assembler {
   /// The consistent mass M0 on the space's free equations, in its element pattern's matrix.
   const SparseMatrix& mass(SolveSpace& sp) const;
   /// Rayleigh C_e = alpha M0 + beta K_t per exact element of the space at the committed state
-  /// (note §8); a linear element's constant alpha M0 + beta K0 is applied in its assembly.
+  /// (FORMULATION.md §8); a linear element's constant alpha M0 + beta K0 is applied in its assembly.
   void form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>& damping) const;
   /// The state handed to an ExternalContribution, filled for the nodes of `sp` (its buffers).
   TrialState trial_state(SolveSpace& sp, int iteration, bool angular_velocity = true, bool tangent = true) const;

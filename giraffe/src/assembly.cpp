@@ -68,7 +68,7 @@ class Sink final : public ContributionSink {
     a_.extra_force.segment<3>(e) += r;
   }
   // Xi^T m on the Rodrigues equations, stiffness d(Xi^T m)/d(Delta alpha) = V(Delta alpha, m)
-  // (the moment-load rule of note §5 with the internal-like sign); the spatial m is kept for
+  // (the moment-load rule of FORMULATION.md §5 with the internal-like sign); the spatial m is kept for
   // the work bookkeeping
   void add_moment(int node, const Vector3d& mo) override {
     if (!here(node)) return;
@@ -108,7 +108,7 @@ void scatter(const SolveSpace& sp, std::size_t index, const M& k, double* values
     }
 }
 
-// Inertia and Rayleigh damping of one exact element (note §8) into r (and k), with the parts into
+// Inertia and Rayleigh damping of one exact element (FORMULATION.md §8) into r (and k), with the parts into
 // a.inertial and a.damping_force.
 template <int NN>
 void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t index, const RodElement<NN>& el,
@@ -137,7 +137,7 @@ void element_dynamics(const Assembler& as, const SolveSpace& sp, std::size_t ind
   const Eigen::MatrixXd& cd = trial.damping[index];
   if (cd.size() == 0) return;
   const Eigen::Map<const Mat> c(cd.data());
-  // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (note §8);
+  // Rayleigh force C v_{i+1} with the exact derivative of v_{i+1} = [v; Q(Da) w~] (FORMULATION.md §8);
   // d v / d q is block diagonal: a4 I on translations, D_n = a4 Q - skew(w) Xi on rotations
   Vec vel;
   for (int n = 0; n < NN; ++n) {
@@ -302,7 +302,7 @@ void Assembler::form_rayleigh(const SolveSpace& sp, std::vector<Eigen::MatrixXd>
       damping[i].resize(0, 0);
       continue;
     }
-    // C = alpha M0 + beta K_t at the committed state (re-formed every step: note §8 pitfall)
+    // C = alpha M0 + beta K_t at the committed state (re-formed every step: FORMULATION.md §8 pitfall)
     if (state_.linear_of(topo_, i) != nullptr) {  // alpha M0 + beta K0, applied by linear_element
       damping[i].resize(0, 0);
       continue;
@@ -489,7 +489,7 @@ void Assembler::add_rod_contact(SolveSpace& sp, Assembly& a) const {
 }
 
 void Assembler::set_references(const SolveSpace& sp, Assembly& a, double internal_force, double internal_moment) const {
-  // references for the relative norms (§10): largest force-like part over all equations
+  // references for the relative norms (FORMULATION.md §10): largest force-like part over all equations
   a.ref_force = internal_force;
   a.ref_moment = internal_moment;
   for (const VectorXd* part : std::array<const VectorXd*, 3>{&a.inertial, &a.load, &a.extra_force}) {

@@ -1,4 +1,4 @@
-// Rod element: strains (note §4), residual (§5), tangent (§6), inertia (§8), initial triad (§11).
+// Rod element: strains (FORMULATION.md §4), residual (§5), tangent (§6), inertia (§8), initial triad (§11).
 #include "element.hpp"
 
 #include "rotation.hpp"
@@ -60,7 +60,7 @@ Vector3d interpolate(const std::array<double, NN>& n, const std::array<Vector3d,
   return s;
 }
 
-// Reference triad field of the element (note §11, step 2): Lambda_r(xi) = Q(beta) Lambda_b,
+// Reference triad field of the element (FORMULATION.md §11, step 2): Lambda_r(xi) = Q(beta) Lambda_b,
 // beta = sum N_a rodrigues(Lambda_a Lambda_b^T); also returns beta' (per unit xi).
 template <int NN>
 void reference_triad(const std::array<Matrix3d, NN>& triads, const Shape<NN>& s, Matrix3d& lambda,
@@ -118,7 +118,7 @@ double RodElement<NN>::internal(const RodSection& section, const ElementTrial<NN
     const Matrix3d xi = xi_matrix(da);
     const Matrix3d dxi = xi_derivative(da, dda);
     const Matrix3d lambda = q * gp.lambda;
-    // strains (note §4): eta_r = Lambda^T z' - Gamma_0, kappa_r = Lambda_i^T Xi^T Delta alpha' + k_i - K_0
+    // strains (FORMULATION.md §4): eta_r = Lambda^T z' - Gamma_0, kappa_r = Lambda_i^T Xi^T Delta alpha' + k_i - K_0
     Vector6d strain;
     strain.head<3>() = lambda.transpose() * dz - gp.gamma0;
     strain.tail<3>() = gp.lambda.transpose() * (xi.transpose() * dda) + gp.k - gp.kappa0;
@@ -127,7 +127,7 @@ double RodElement<NN>::internal(const RodSection& section, const ElementTrial<NN
     const Vector3d n = lambda * resp.stress.head<3>();
     const Vector3d m = lambda * resp.stress.tail<3>();
     const Matrix3d zs = skew(dz);
-    // Psi^T sigma (note §5), blocks (u', alpha', alpha)
+    // Psi^T sigma (FORMULATION.md §5), blocks (u', alpha', alpha)
     const Vector3d s_du = n;
     const Vector3d s_dda = xi.transpose() * m;
     const Vector3d s_da = -xi.transpose() * dz.cross(n) + dxi.transpose() * m;
@@ -147,7 +147,7 @@ double RodElement<NN>::internal(const RodSection& section, const ElementTrial<NN
     rot.block<3, 3>(3, 3) = lambda;
     const Matrix6d ds = rot * resp.tangent * rot.transpose();
     Eigen::Matrix<double, 9, 9> kg = psi.transpose() * (ds * psi).eval();
-    // geometric part G (note §6)
+    // geometric part G (FORMULATION.md §6)
     const Matrix3d nt = skew(n);
     const Matrix3d mt = skew(m);
     const Matrix3d vm = v_matrix(da, m);
@@ -157,7 +157,7 @@ double RodElement<NN>::internal(const RodSection& section, const ElementTrial<NN
     kg.block<3, 3>(6, 3) += vm;
     kg.block<3, 3>(6, 6) += xi.transpose() * zs * nt * xi - v_matrix(da, dz.cross(n)) +
                             v_prime_matrix(da, dda, m) - dxi.transpose() * mt * xi;
-    // K_e += w J Delta N^T kg Delta N, using the block structure of Delta N (note §5): node a's
+    // K_e += w J Delta N^T kg Delta N, using the block structure of Delta N (FORMULATION.md §5): node a's
     // columns are [N_a' I, 0; 0, N_a' I; 0, N_a I] in the rows (u', alpha', alpha)
     for (int a = 0; a < NN; ++a) {
       Eigen::Matrix<double, 6, 9> p;  // Delta N_a^T kg

@@ -1,5 +1,5 @@
 #pragma once
-// Geometrically exact rod element with NN = 2 or 3 nodes (design note §3-§8, §11).
+// Geometrically exact rod element with NN = 2 or 3 nodes (FORMULATION.md §3-§8, §11).
 // Residual + tangent only; the constitutive law comes from a RodSection passed in, the mass
 // data from a SectionInertia: the element holds geometry and Gauss-point state, no constants.
 //
@@ -22,7 +22,7 @@ struct ElementTrial {
   std::array<Eigen::Vector3d, NN> dalpha;  ///< Delta alpha_a (Rodrigues increment)
 };
 
-/// Nodal data for the inertia terms (design note §8), written so the element needs no Newmark
+/// Nodal data for the inertia terms (FORMULATION.md §8), written so the element needs no Newmark
 /// constants: v_{i+1} = c_v Delta u + v_pred, a_{i+1} = c_a Delta u + a_pred, and the same for
 /// the spatial w~ = c_v Delta alpha + w_pred and a~ = c_a Delta alpha + wdot_pred.
 template <int NN>
@@ -36,13 +36,13 @@ template <int NN>
 class RodElement {
  public:
   static constexpr int kNodes = NN;
-  static constexpr int kGauss = NN - 1;  ///< reduced rule for stiffness (note §11)
+  static constexpr int kGauss = NN - 1;  ///< reduced rule for stiffness (FORMULATION.md §11)
   static constexpr int kMassPoints = NN; ///< exact rule for the consistent mass
   static constexpr int kDofs = 6 * NN;
   using Vec = Eigen::Matrix<double, kDofs, 1>;
   using Mat = Eigen::Matrix<double, kDofs, kDofs>;
 
-  /// xr: reference node positions; triads: reference nodal triads (t3 ~ tangent), note §11.
+  /// xr: reference node positions; triads: reference nodal triads (t3 ~ tangent), FORMULATION.md §11.
   RodElement(const std::array<Eigen::Vector3d, NN>& xr, const std::array<Eigen::Matrix3d, NN>& triads);
 
   /// Internal force r (added to `r`) and tangent (added to `*k` if not null); returns the strain
@@ -58,7 +58,7 @@ class RodElement {
   Mat mass_matrix(const SectionInertia& m) const;
   /// Consistent nodal loads of a distributed force f [N/m] (gravity: rhoA g).
   Vec distributed_load(const Eigen::Vector3d& f) const;
-  /// Accept the trial increments (note §7): Lambda_i <- Q(Delta alpha_g) Lambda_i, k_i <- k_{i+1}.
+  /// Accept the trial increments (FORMULATION.md §7): Lambda_i <- Q(Delta alpha_g) Lambda_i, k_i <- k_{i+1}.
   void commit(const ElementTrial<NN>& t);
 
   /// The committed frame state, all that commit changes (a checkpoint saves it): Lambda_i and
@@ -71,7 +71,7 @@ class RodElement {
   Frames frames() const;
   void set_frames(const Frames& f);
 
-  /// max over Gauss points of |Gamma_0 - e3| (triad alignment check, note §12).
+  /// max over Gauss points of |Gamma_0 - e3| (triad alignment check, FORMULATION.md §12).
   double triad_misalignment() const;
 
 

@@ -50,7 +50,7 @@ std::string watch_linear_limits(const Topology& topo, RodState& state, bool& swi
 /// Hands the automatic rods over to their exact elements: each element commits the total
 /// increments from its reference state once (Delta u = x - X, Delta alpha = the Rodrigues vector
 /// of the nodal rotation), so that its updated-Lagrangian frames and curvatures match the
-/// configuration (design note §7).
+/// configuration (FORMULATION.md §7).
 void switch_to_exact(const Topology& topo, RodState& state);
 
 }  // namespace giraffe

@@ -30,7 +30,7 @@ std::vector<double> Model::natural_frequencies(int count) const {
   assembler.assemble(space, a, nullptr, 0, true);
   std::vector<std::pair<int, int>> key;
   Eigen::MatrixXd k = Eigen::MatrixXd(assembler.newton_matrix(space, a, key));
-  k = 0.5 * (k + k.transpose());  // symmetric at zero load stiffness (note §6)
+  k = 0.5 * (k + k.transpose());  // symmetric at zero load stiffness (FORMULATION.md §6)
   const Eigen::MatrixXd mass = Eigen::MatrixXd(assembler.mass(space));
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(k, mass);
   if (eig.info() != Eigen::Success) throw std::runtime_error("natural_frequencies: eigen solve failed");

@@ -1,4 +1,4 @@
-// Newmark and generalized-alpha constants (design note §8).
+// Newmark and generalized-alpha constants (FORMULATION.md §8).
 #include "newmark.hpp"
 
 #include <stdexcept>

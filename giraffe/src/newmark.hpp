@@ -1,5 +1,5 @@
 #pragma once
-// Newmark / generalized-alpha constants (design note §8; Chung & Hulbert 1993 in the
+// Newmark / generalized-alpha constants (FORMULATION.md §8; Chung & Hulbert 1993 in the
 // Arnold & Bruls 2007 form: Newmark formulas on pseudo-accelerations a, with
 // (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) acc_{n+1} + alpha_f acc_n).
 
@@ -11,7 +11,7 @@ namespace giraffe {
 
 struct NewmarkCoefficients {
   double beta = 0.25, gamma = 0.5, alpha_m = 0.0, alpha_f = 0.0;
-  double a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0;  ///< note §8 constants
+  double a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0;  ///< FORMULATION.md §8 constants
   double c1 = 1.0;  ///< d acc / d a = (1 - alpha_m) / (1 - alpha_f)
 
   /// Increment form: for a field with velocity v, pseudo-acceleration ah and acceleration acc at n,

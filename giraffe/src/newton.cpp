@@ -1,5 +1,5 @@
 // Newton solve of one solve space: assemble -> convergence check -> (factorise) -> solve ->
-// update, with modified Newton and the re-solve for changed rod-rod node rules (design note §10).
+// update, with modified Newton and the re-solve for changed rod-rod node rules (FORMULATION.md §10).
 #include "newton.hpp"
 
 #include <algorithm>
@@ -53,7 +53,7 @@ ConvergenceCheck::ConvergenceCheck(const NewtonDef& nd, const Topology& topo, co
 }
 
 bool ConvergenceCheck::measure_residual(const Assembly& a, double rf2, double rm2, NewtonStatus& st) {
-  // references (§10): force and moment parts, each floored by the other times the model size
+  // references (FORMULATION.md §10): force and moment parts, each floored by the other times the model size
   // and by 1e-3 of the largest reference met so far in the run (a decaying motion keeps its scale)
   const double ref_f = std::max({a.ref_force, nd_.reference_force_min, a.ref_moment / model_size_, 1e-3 * run_.force});
   const double ref_m = std::max({a.ref_moment, nd_.reference_moment_min, a.ref_force * model_size_, 1e-3 * run_.moment});
@@ -65,7 +65,7 @@ bool ConvergenceCheck::measure_residual(const Assembly& a, double rf2, double rm
 }
 
 bool ConvergenceCheck::passes(const NewtonStatus& st) const {
-  // A norm that sits at its round-off floor (EA / load ~ 1e7, note §10) is accepted through the
+  // A norm that sits at its round-off floor (EA / load ~ 1e7, FORMULATION.md §10) is accepted through the
   // energy norm |dq . R|, which converges quadratically: |dq_k . R_k| <= tol^2 |dq_1 . R_0|.
   const double energy_rel = have_increment_ ? st.energy_norm / std::max({energy0_, 1e-3 * run_.energy, 1e-300}) : 1.0;
   const double eps = std::numeric_limits<double>::epsilon();

@@ -1,5 +1,5 @@
 #pragma once
-// Newton solve of one solve space (design note §10), with its convergence check and modified
+// Newton solve of one solve space (FORMULATION.md §10), with its convergence check and modified
 // Newton (NewtonDef::reuse_factorization): newton.cpp.
 
 #include "assembler.hpp"
@@ -9,7 +9,7 @@
 
 namespace giraffe {
 
-/// The §10 test of one Newton solve: relative force and moment residuals against floored
+/// The FORMULATION.md §10 test of one Newton solve: relative force and moment residuals against floored
 /// references, the energy norm |dq . R| where a residual sits at its round-off floor, and the
 /// increment norms of the corrections relative to the step increment.
 class ConvergenceCheck {

@@ -1,4 +1,4 @@
-// Reference nodes and nodal triads (design note §11).
+// Reference nodes and nodal triads (FORMULATION.md §11).
 #include "giraffe/reference_geometry.hpp"
 
 #include <Eigen/Geometry>

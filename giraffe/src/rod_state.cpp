@@ -24,7 +24,7 @@ void RodState::commit_node(std::size_t i, const Vector3d& d_u, const Vector3d& d
   triad[i] = retract_by(triad[i], q);
   theta_known[i] = 0;
   if (!trial.dynamic) return;
-  // note §8: translations, then rotations transported by Q(Delta alpha)
+  // FORMULATION.md §8: translations, then rotations transported by Q(Delta alpha)
   const Vector3d v_new = nm.a4 * d_u + trial.v_pred[i];
   const Vector3d ah_new = nm.a1 * d_u - nm.a2 * v[i] - nm.a3 * acc_hat[i];
   acc[i] = nm.c1 * nm.a1 * d_u + trial.a_pred[i];

@@ -18,7 +18,7 @@
 
 namespace giraffe {
 
-/// Running maxima of the Newton references per rod (§10 floors); a solve uses the largest over its rods.
+/// Running maxima of the Newton references per rod (FORMULATION.md §10 floors); a solve uses the largest over its rods.
 struct RunningReferences {
   double force = 0.0, moment = 0.0, du = 0.0, da = 0.0, energy = 0.0;
 };
@@ -81,7 +81,7 @@ struct RodState {
 
   /// The rods marked in `in_rod` are motionless: |v|, |omega|, |a|, |omega dot| <= tol.
   bool motionless(const Topology& topo, const std::vector<char>& in_rod, double tol) const;
-  /// Commits node i (note §7, §8): x += Delta u, triad by retract, and in dynamics the Newmark
+  /// Commits node i (FORMULATION.md §7, §8): x += Delta u, triad by retract, and in dynamics the Newmark
   /// update of v, a and (transported by Q(Delta alpha)) w, wdot.
   void commit_node(std::size_t i, const Vector3d& du, const Vector3d& dalpha, const StepTrial& trial,
                    const NewmarkCoefficients& nm);

@@ -1,4 +1,4 @@
-// Rodrigues utilities that are not one-liners (design note §2, §7).
+// Rodrigues utilities that are not one-liners (FORMULATION.md §2, §7).
 #include "rotation.hpp"
 
 #include <algorithm>

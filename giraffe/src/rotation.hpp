@@ -1,5 +1,5 @@
 #pragma once
-// Rodrigues rotation utilities (design note §2). alpha = 2 tan(theta/2) e, A = skew(alpha),
+// Rodrigues rotation utilities (FORMULATION.md §2). alpha = 2 tan(theta/2) e, A = skew(alpha),
 // g = 4 / (4 + alpha.alpha) (paper Eq. 17 with the erratum applied).
 
 #include <cmath>
@@ -54,7 +54,7 @@ inline Matrix3d v_matrix(const Vector3d& alpha, const Vector3d& v) {
   return -0.5 * g * (xi_matrix(alpha).transpose() * v) * alpha.transpose() + 0.5 * g * skew(v);
 }
 
-/// V'(v) = d(V(v) alpha')/d alpha  (design note §2).
+/// V'(v) = d(V(v) alpha')/d alpha  (FORMULATION.md §2).
 inline Matrix3d v_prime_matrix(const Vector3d& alpha, const Vector3d& dalpha, const Vector3d& v) {
   const double g = rodrigues_g(alpha);
   const double ad = alpha.dot(dalpha);
@@ -80,7 +80,7 @@ inline Vector3d rotation_vector_of_rodrigues(const Vector3d& alpha) {
 /// Rotation vector theta e of a rotation matrix (log map), valid up to and including pi.
 Vector3d rotation_vector(const Matrix3d& q);
 
-/// The one rotation update of a committed frame (design note §7): Lambda <- Q(Delta alpha) Lambda,
+/// The one rotation update of a committed frame (FORMULATION.md §7): Lambda <- Q(Delta alpha) Lambda,
 /// with one Newton step of the polar decomposition, L (3 I - L^T L) / 2, so the product stays
 /// orthonormal to round-off over any number of steps. Used for the Gauss-point, mass-point and
 /// nodal triads alike.

@@ -1,4 +1,4 @@
-// Linear elastic rod section and the circular-section constants (design note §4).
+// Linear elastic rod section and the circular-section constants (FORMULATION.md §4).
 #include "giraffe/section.hpp"
 
 #include <numbers>

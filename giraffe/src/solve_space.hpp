@@ -44,7 +44,7 @@ struct Assembly {
   std::vector<double> element_contact_power;   ///< rod-rod damping power, per first element of a pair
   std::vector<double> node_extra_energy;       ///< ExternalContribution potential per node (add_energy)
   std::vector<double> node_extra_power;        ///< ExternalContribution power per node
-  double ref_force = 0.0, ref_moment = 0.0;  ///< norms of the force parts (for §10 references)
+  double ref_force = 0.0, ref_moment = 0.0;  ///< norms of the force parts (for FORMULATION.md §10 references)
   VectorXd inertial;                   ///< inertia forces (all equations)
   VectorXd extra_force;                ///< ExternalContribution forces and spatial moments (all equations)
   VectorXd load;                       ///< external loads incl. gravity (all equations)

@@ -1,5 +1,5 @@
 // Time stepping and load stepping: predict -> Newton (newton.cpp) -> commit per solve space,
-// with cut-back by halving (design note §7, §8, §10); independent components of a step are
+// with cut-back by halving (FORMULATION.md §7, §8, §10); independent components of a step are
 // solved concurrently.
 #include "model_impl.hpp"
 
@@ -95,7 +95,7 @@ void Model::Impl::set_prescribed(const SolveSpace& sp, double t_old, double t_ne
 }
 
 void Model::Impl::initial_acceleration(double h, ExternalContribution* extra) {
-  // Newmark needs the accelerations of the starting state (note §8): M a0 = F_ext(t0) - R(t0),
+  // Newmark needs the accelerations of the starting state (FORMULATION.md §8): M a0 = F_ext(t0) - R(t0),
   // R = internal + Rayleigh C v0 + gyroscopic (w x J w) forces at q = 0, M = M0 on the free
   // DOFs. Assembled as a dynamic residual whose predictors give v = v0, w~ = w0, a = a~ = 0.
   // Rigid rods have no free DOF: their forces come from their prescribed state (no assembly).
@@ -262,7 +262,7 @@ void Model::Impl::compute_reactions(const SolveSpace& sp, const Assembly& a) {
     const std::size_t s = static_cast<std::size_t>(si);
     const SupportEntry& sup = topo.supports[s];
     const Vector3d ru = a.residual.segment<3>(topo.eq(sup.node, 0));
-    // physical moment Xi^{-T} r_alpha (note §9)
+    // physical moment Xi^{-T} r_alpha (FORMULATION.md §9)
     const Vector3d rm = xi_inverse(trial.dalpha(topo, sup.node)).transpose() * a.residual.segment<3>(topo.eq(sup.node, 3));
     for (int k = 0; k < 6; ++k)
       state.reactions[s].values[k] = sup.fix[static_cast<std::size_t>(k)] ? (k < 3 ? ru[k] : rm[k - 3]) : 0.0;

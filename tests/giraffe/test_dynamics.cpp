@@ -65,7 +65,7 @@ TEST_CASE("natural_frequencies leaves the model's state and its next steps uncha
 }
 
 TEST_CASE("undamped free vibration conserves energy with trapezoidal Newmark", "[giraffe][dynamics]") {
-  // design note §13: 8 x 3-node, EI = 1, EA = GA = 1e4, rhoA = 1, v(s) = 5 s^2 (0, 1, 0.6)
+  // giraffe/FORMULATION.md §13 (6): 8 x 3-node, EI = 1, EA = GA = 1e4, rhoA = 1, v(s) = 5 s^2 (0, 1, 0.6)
   ModelDef d;
   RodDef rod = test::section_beam(Vector3d::Zero(), Vector3d(1, 0, 0), 8, 1.0, 0.0, 1e-3);
   rod.supports.push_back(SupportDef{});
@@ -86,7 +86,7 @@ TEST_CASE("undamped free vibration conserves energy with trapezoidal Newmark", "
   }
   INFO("max |E - E0| / E0 = " << worst << ", tip excursion " << excursion);
   CHECK(excursion > 1.0);  // large motion (note: 1.27 L)
-  CHECK(worst < 3e-3);     // note §13: 8.7e-4 (its rotary inertia is not stated)
+  CHECK(worst < 3e-3);     // giraffe/FORMULATION.md §13 (6): 8.7e-4 (its rotary inertia is not stated)
 }
 
 TEST_CASE("generalized-alpha dissipates, trapezoidal does not", "[giraffe][dynamics]") {
@@ -163,7 +163,7 @@ TEST_CASE("high-intensity impulse of the paper (Fig. 10): overdamped large motio
           "[giraffe][dynamics][damping]") {
   // Same rod and beta as the calibration above, tip force 10^4 x larger (0.05 N -> 500 N; 50 N
   // of the case 13 README stays within 7 % of L, still linear): the tip swings out 0.39 L. beta K_t is re-formed at the deformed
-  // state each step (note §8), and the large-amplitude motion is damped harder than xi = 0.2 (the
+  // state each step (giraffe/FORMULATION.md §8), and the large-amplitude motion is damped harder than xi = 0.2 (the
   // paper: "overdamping ... approximately until 0.01 s"). Once the motion is small again the log
   // decrement must give back the calibrated ratio.
   ModelDef d = nylon_rod(10);

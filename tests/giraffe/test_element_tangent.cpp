@@ -1,5 +1,5 @@
 // Element tangents vs central finite differences of the residual, and residual vs energy
-// (design note §13 (4)): curved 3-node and straight 2-node elements at a random committed and
+// (giraffe/FORMULATION.md §13 (4)): curved 3-node and straight 2-node elements at a random committed and
 // trial state, internal and inertia parts.
 #include "element.hpp"
 #include "giraffe/reference_geometry.hpp"
@@ -102,7 +102,7 @@ void check_element(bool curved) {
     INFO("nodes " << NN << " curved " << curved << " inertia " << with_inertia);
     CHECK((k - kfd).norm() / k.norm() < 1e-8);
     if (!with_inertia) {
-      // internal tangent symmetric (note §6) and r = dW/dq
+      // internal tangent symmetric (giraffe/FORMULATION.md §6) and r = dW/dq
       CHECK((k - k.transpose()).norm() / k.norm() < 1e-12);
       typename E::Vec rfd;
       for (int j = 0; j < E::kDofs; ++j) {

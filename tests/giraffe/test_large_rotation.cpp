@@ -1,4 +1,4 @@
-// Rigid multi-turn rotation (zero internal force, design note §13 (3)), the 45-degree bend of
+// Rigid multi-turn rotation (zero internal force, giraffe/FORMULATION.md §13 (3)), the 45-degree bend of
 // Bathe & Bolourchi (1979), gravity, welds, mesh-convergence rates of both element types.
 #include "element.hpp"
 #include "giraffe/model.hpp"
@@ -70,7 +70,7 @@ TEST_CASE("45-degree bend of Bathe and Bolourchi", "[giraffe][static]") {
   REQUIRE(st.converged);
   const Vector3d tip = m.position(16);
   INFO("tip " << tip.transpose());
-  CHECK(tip.x() == Approx(47.15).margin(0.05));  // design note §13 (same J, k_s)
+  CHECK(tip.x() == Approx(47.15).margin(0.05));  // giraffe/FORMULATION.md §13 (5), same J, k_s
   CHECK(tip.y() == Approx(15.68).margin(0.05));
   CHECK(tip.z() == Approx(53.47).margin(0.05));
   CHECK((tip - Vector3d(47.2, 15.8, 53.4)).norm() < 0.3);  // published scatter (Simo & Vu-Quoc 1986)

@@ -1,5 +1,5 @@
 // The one rotation update retract(Lambda, Delta alpha) = Q(Delta alpha) Lambda kept orthonormal
-// (design note §7), used for the Gauss-point, mass-point and nodal triads.
+// (giraffe/FORMULATION.md §7), used for the Gauss-point, mass-point and nodal triads.
 #include "rotation.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
 // Newton solver paths: thread-count independence of the parallel assembly, modified Newton
 // (NewtonDef::reuse_factorization) against full Newton, and the starting accelerations
-// M a0 = F_ext(0) - R(0) of the first dynamic step (design note §8).
+// M a0 = F_ext(0) - R(0) of the first dynamic step (giraffe/FORMULATION.md §8).
 #include "giraffe/model.hpp"
 
 #include <catch2/catch.hpp>
@@ -113,7 +113,7 @@ TEST_CASE("starting accelerations: a free-falling rod starts at a0 = g and follo
   const Vector3d g(0.3, -1.0, -9.81);
   d.gravity = g;
   // a rigid translation has round-off rotation increments, so the relative rotation-increment
-  // norm (note §10) is noise over noise: convergence is judged on the residual norms here
+  // norm (giraffe/FORMULATION.md §10) is noise over noise: convergence is judged on the residual norms here
   d.solver.newton.increment_tolerance = 1.0;
   SECTION("trapezoidal Newmark") {}
   SECTION("generalized-alpha") { d.solver.newmark.rho_inf = 0.5; }

@@ -1,5 +1,5 @@
 // Static verification: elastica (elliptic integrals), roll-up into a circle, 45-degree bend
-// (Bathe & Bolourchi 1979), reactions (design note §9), mesh-convergence rates.
+// (Bathe & Bolourchi 1979), reactions (giraffe/FORMULATION.md §9), mesh-convergence rates.
 #include "giraffe/model.hpp"
 
 #include <catch2/catch.hpp>
@@ -12,7 +12,7 @@ using Eigen::Vector3d;
 
 namespace {
 
-// Cantilever along x from the origin, clamped at x = 0; EI = 1, EA = GA = 1e7 EI / L^2 (note §13).
+// Cantilever along x from the origin, clamped at x = 0; EI = 1, EA = GA = 1e7 EI / L^2 (giraffe/FORMULATION.md §13 (1)).
 ModelDef cantilever(int elements, ElementType type, double length = 1.0) {
   ModelDef d;
   RodDef rod;
@@ -53,7 +53,7 @@ void elastica(double a, double& shortening, double& deflection) {
 TEST_CASE("elastica: cantilever under a tip force over a range of loads", "[giraffe][static]") {
   double s3, d3;
   elastica(3.0, s3, d3);
-  CHECK(s3 == Approx(0.25442).margin(2e-5));  // reference numbers of design note §13
+  CHECK(s3 == Approx(0.25442).margin(2e-5));  // reference numbers of giraffe/FORMULATION.md §13
   CHECK(d3 == Approx(0.60325).margin(2e-5));
   for (double load : {1.0, 3.0, 10.0}) {
     ModelDef d = cantilever(10, ElementType::quadratic);
@@ -93,7 +93,7 @@ TEST_CASE("roll-up: an end moment 2 pi EI / L bends the cantilever into a full c
     // tip triad rotated by kappa L about z: t3 = (cos, sin, 0)
     CHECK(m.triad(20).col(2).x() == Approx(std::cos(kappa * length)).margin(1e-4));
     if (fraction == 0.75) {
-      CHECK(m.position(20).x() == Approx(-2.12204).margin(2e-4));  // note §13 (2)
+      CHECK(m.position(20).x() == Approx(-2.12204).margin(2e-4));  // giraffe/FORMULATION.md §13 (2)
       CHECK(m.position(20).y() == Approx(2.12204).margin(2e-4));
     }
   }

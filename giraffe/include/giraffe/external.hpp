@@ -11,7 +11,7 @@
 //    adds r = eps_n g n (Eq. 25-28): the physical force on the rod, -r, pushes the node away.
 //  * add_moment(node, m) ADDS the internal-like SPATIAL moment m [N m] (MINUS the physical
 //    moment on the rod, as for add_force) at the rotational equations of `node`. giraffe's
-//    rotational unknowns are the Rodrigues increments Delta alpha (design note §5), not angles, so
+//    rotational unknowns are the Rodrigues increments Delta alpha (FORMULATION.md §5), not angles, so
 //    the sink adds Xi(Delta alpha)^T m to R and, for m held fixed in space during the call, its
 //    stiffness V(Delta alpha, m) to K (exactly as a moment load, with the opposite sign).
 //    Reactions on fixed rotations report the physical moment.

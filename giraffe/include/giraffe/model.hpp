@@ -90,7 +90,7 @@ class Model {
 
   /// Restart checkpoint (checkpoint.cpp): nodal positions, triads, velocities, accelerations
   /// and the Newmark hat terms; the elements' Gauss-point state; clock and step count; the
-  /// running Newton references (§10 floors); the rod-rod pairs in contact; the energy ledger
+  /// running Newton references (FORMULATION.md §10 floors); the rod-rod pairs in contact; the energy ledger
   /// with the forces of its trapezoidal rule; the reactions. Saving also drops the solver caches
   /// (solve spaces, patterns, factorisations), which cannot be saved: the run that saved and
   /// one restored from the archive then both form a fresh factorisation at the next step and
@@ -104,7 +104,7 @@ class Model {
   void keep_state(StateCopy& into) const;
   void return_to(const StateCopy& copy);
   /// Local error estimate of the steps since `before` (one step of h = time() - before's time
-  /// without cut-backs), with beta of SolverDef::newmark (design note §8).
+  /// without cut-backs), with beta of SolverDef::newmark (FORMULATION.md §8).
   StepError step_error(const StateCopy& before) const;
 
   struct Impl;  ///< implementation detail (src/model_impl.hpp), not part of the API

@@ -80,14 +80,14 @@ struct SupportDef {
   std::optional<MotionDef> motion; ///< drives the fixed translations instead of holding them at 0
 };
 
-/// Rayleigh damping C = alpha M + beta K_t (design note §8). JSON: rods[].rayleigh.{alpha, beta}.
+/// Rayleigh damping C = alpha M + beta K_t (FORMULATION.md §8). JSON: rods[].rayleigh.{alpha, beta}.
 struct RayleighDef {
   double alpha = 0.0; ///< mass multiplier [1/s]
   double beta = 0.0;  ///< stiffness multiplier [s]
 };
 
 /// How a rod is solved. JSON: rods[].model.
-/// exact: the geometrically exact formulation (Sect. 2, design note §3-§8).
+/// exact: the geometrically exact formulation (Sect. 2, FORMULATION.md §3-§8).
 /// linear: linear Timoshenko elements about the reference configuration, K0 and M0 of the exact
 /// element at the reference (linear_element.hpp): the same section constants, mass and Rayleigh
 /// damping; the Newmark matrix is constant while the step is (one factorisation, one
@@ -114,7 +114,7 @@ struct RodDef {
   ElementType element = ElementType::quadratic; ///< "element": "linear" | "quadratic"
   int material = -1;      ///< index into ModelDef::materials ("material" name); -1 with `section`
   double diameter = 0.0;  ///< "diameter" [m], circular solid section from the material
-  double shear_factor = 1.0; ///< "shear_factor": k_s in GA = k_s G A (GIRAFFE uses 1; note §12)
+  double shear_factor = 1.0; ///< "shear_factor": k_s in GA = k_s G A (GIRAFFE uses 1; FORMULATION.md §12)
   std::optional<SectionDef> section; ///< "section": explicit constants, overrides material+diameter
   std::optional<Eigen::Vector3d> triad_hint; ///< "triad_hint": direction of t1 (projected normal
                                              ///< to the axis); default: a global axis far from t3
@@ -191,7 +191,7 @@ struct NewmarkDef {
 /// tangent far more (the 45-degree bend: 61 -> 128 iterations and 17 cut-backs when reused).
 enum class ReuseFactorization { never, always, automatic };
 
-/// JSON: solver.newton.{..}. Convergence (design note §10): relative force AND moment residual
+/// JSON: solver.newton.{..}. Convergence (FORMULATION.md §10): relative force AND moment residual
 /// norms, AND relative displacement AND rotation increment norms. The force reference is the
 /// largest of the internal, inertial, external and coupling force norms (moments alike), floored
 /// by the other one divided (multiplied) by the model size and by 1e-3 of the largest reference of
@@ -239,7 +239,7 @@ struct SolverDef {
   NewmarkDef newmark;
   NewtonDef newton;
   double min_dt = 0.0;           ///< [s] smallest cut-back step; 0 -> dt / 1024
-  double max_rotation_increment = 2.0; ///< |Delta alpha| per step above which the step is cut (note §7)
+  double max_rotation_increment = 2.0; ///< |Delta alpha| per step above which the step is cut (FORMULATION.md §7)
   /// Newton's starting point in dynamics (JSON "predictor": "auto" | "zero" | "extrapolated").
   Predictor predictor = Predictor::automatic;
   LinearSolverType linear_solver = LinearSolverType::klu;

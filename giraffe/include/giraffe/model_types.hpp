@@ -11,7 +11,7 @@
 
 namespace giraffe {
 
-/// Result of one Newton solve (design note §10 norms, all relative, at the last iteration).
+/// Result of one Newton solve (FORMULATION.md §10 norms, all relative, at the last iteration).
 struct NewtonStatus {
   bool converged = false;
   int iterations = 0;             ///< number of linear solves performed
@@ -61,7 +61,7 @@ struct Energies {
   double external_contribution_dissipated = 0.0; ///< time-integrated reported power
 };
 
-/// Reaction at one supported node (design note §9): force [N] and moment [N m], spatial,
+/// Reaction at one supported node (FORMULATION.md §9): force [N] and moment [N m], spatial,
 /// exerted by the support on the rod (zero for free DOFs of the support's mask).
 struct SupportReaction {
   int rod = 0;

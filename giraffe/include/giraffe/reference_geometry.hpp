@@ -1,5 +1,5 @@
 #pragma once
-// Stress-free reference geometry of a rod: nodal triads from the nodes (design note §11, step 1).
+// Stress-free reference geometry of a rod: nodal triads from the nodes (FORMULATION.md §11, step 1).
 
 #include "giraffe/model_def.hpp"
 

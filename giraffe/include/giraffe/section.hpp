@@ -1,7 +1,7 @@
 #pragma once
 // Section law, kept apart from the elements (STYLE.md item 5): strains -> stresses + tangent.
 // Strain ordering [eta1, eta2, eta3, kappa1, kappa2, kappa3], material (back-rotated) components,
-// axis along t3 (design note §4, §12).
+// axis along t3 (FORMULATION.md §4, §12).
 
 #include "giraffe/model_def.hpp"
 
