@@ -87,7 +87,7 @@ struct RayleighDef {
 };
 
 /// How a rod is solved. JSON: rods[].model.
-/// exact: the geometrically exact formulation (Sect. 2, FORMULATION.md §3-§8).
+/// exact: the geometrically exact formulation (Sect. 3, FORMULATION.md §3-§8).
 /// linear: linear Timoshenko elements about the reference configuration, K0 and M0 of the exact
 /// element at the reference (linear_element.hpp): the same section constants, mass and Rayleigh
 /// damping; the Newmark matrix is constant while the step is (one factorisation, one
