@@ -1,4 +1,4 @@
-// Driver for scripts/bench_dem_settling.sh: the scene of /work/shared/bench/dem-settling
+// Driver for scripts/bench_dem_settling.sh: the scene of the settling benchmark deck
 // (same as its to_case.py) built directly as a psy::SceneDef from a gen_lattice.py "id x y z"
 // file, run for NSTEPS steps. Prints one line: N, steps, wall seconds of the stepping loop,
 // particle-steps/s, listed pairs and contacts at the end, the centre of mass height, the kinetic
