@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Cost of each shipped case on this machine at its defaults: CPU seconds (user + sys), wall
 # seconds, status and the run's cost line (paper: 6.1 took ~20 s on a desktop).
-# Targets: 6.1 < 0.5 s, 6.2 < 2 min, each 10 s sieving run < 120 s on one core (issue 11).
+# Targets: 6.1 < 0.5 s, 6.2 < 2 min, each 10 s sieving run < 120 s on one core.
 #
 # Usage: scripts/bench_paper_cases.sh [--threads N] [--set PTR=VALUE]... [case...]
 #   case: a folder under cases/ (e.g. paper/6.1_elastic, 14_cantilever_vibration) or a paper

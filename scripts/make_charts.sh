@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate the speed-against-accuracy charts (issue 10), each beside its case: NAME.csv (the
+# Regenerate the speed-against-accuracy charts, each beside its case: NAME.csv (the
 # rows scripts/study.py wrote), NAME_work_precision.png, NAME_convergence.png. Not run in CI.
 #
 # Usage: scripts/make_charts.sh [CHART...]   CHART from: hertz elastica bend vibration 6.1 6.2 6.3 linear

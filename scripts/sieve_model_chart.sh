@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sieve with its screen exact, linear and rigid (issue 11's chart): retained fraction over
+# The sieve with its screen exact, linear and rigid (the chart of cases/paper/README.md): retained fraction over
 # time and the cost of each, one thread. Runs the case three times with every rod's /model set,
 # then writes model_full.csv (model, CPU s, Newton iterations, factorisations, retained at the
 # end, the time all grains had passed), model_full_retained.csv (every 0.5 s) and model_full_retained.png into the case folder.

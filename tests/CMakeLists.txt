@@ -34,7 +34,7 @@ foreach(check usage broken_cases psy_refuses_rods sigkill xdmf divergence lock e
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py ${CMAKE_BINARY_DIR}/bin ${check})
   set_tests_properties(cli_${check} PROPERTIES LABELS cli)
 endforeach()
-# The guards of issue 10 and the stability boundaries against theory (coarse grids, seconds).
+# The guards (cases/README.md, Guards) and the stability boundaries against theory (coarse grids, seconds).
 foreach(check silent_failures guard_setting hertz_boundary spring_boundary pass_through)
   add_test(NAME cli_guards_${check}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_guards.py ${CMAKE_BINARY_DIR}/bin ${check})

@@ -1,5 +1,5 @@
 #pragma once
-// Disjoint sets (union-find with path halving) over 0..n-1: the one partition helper of giraffe
+// Disjoint sets (union-find with path halving) over 0..n-1: the one partition structure of giraffe
 // (welded nodes into equation nodes, rods into solve spaces and into independent parts).
 
 #include <algorithm>

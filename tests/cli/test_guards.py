@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The guards of issue 10 end to end, and the stability boundaries measured against theory.
+"""The guards (cases/README.md, Guards) end to end, and the stability boundaries measured against theory.
 
 Run by CTest (label `cli`) as: test_guards.py BIN_DIR TEST_NAME
   silent_failures   the two runs that used to finish silently (tests/data/unstable_*.json,

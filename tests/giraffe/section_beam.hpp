@@ -1,5 +1,5 @@
 #pragma once
-// Test rods given by their section constants, and support helpers: a straight rod with bending stiffness EI, axial and
+// Test rods given by their section constants, and support functions: a straight rod with bending stiffness EI, axial and
 // shear stiffness EA = GA = `axial` EI (nearly inextensible), rhoA = 1 and the given rotary inertia.
 #include "giraffe/model.hpp"
 #include "giraffe/model_def.hpp"

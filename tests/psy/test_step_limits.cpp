@@ -46,7 +46,7 @@ TEST_CASE("Hertz stiffness limit is 0.496 t_c of Eq. (37) undamped", "[psy][step
   const std::vector<StepLimit> limits = granular_step_limits(def, 3e-5, impact_speed(def));
   REQUIRE(limits.size() == 3);
   const double t_c = limits[0].limit, dt_max = limits[1].limit;
-  CHECK(t_c == Approx(5.42338e-5).epsilon(1e-5));  // issue 10: "about 54 us"
+  CHECK(t_c == Approx(5.42338e-5).epsilon(1e-5));  // about 54 us
   // omega_max t_c = 4.032 whatever the pair (Johnson 1985 with Eq. 37's 2.87)
   CHECK(dt_max / t_c == Approx(0.4959).epsilon(1e-3));
   CHECK(limits[1].exceeded());

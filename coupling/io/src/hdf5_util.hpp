@@ -1,5 +1,5 @@
 #pragma once
-// Small HDF5 helpers of the result file (result_file.cpp, checkpoint_file.cpp); errors become
+// Small HDF5 functions of the result file (result_file.cpp, checkpoint_file.cpp); errors become
 // OutputError with the operating system's reason, or HDF5's where the system gives none.
 #include <algorithm>
 #include <cerrno>
