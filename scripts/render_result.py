@@ -93,6 +93,8 @@ def outer(args):
            "--frame", str(args.frame)] + (["--png", args.png] if args.png else [])
     try:
         run = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+        if "bad X server connection" in run.stderr:  # the virtual display was not up yet: once more
+            run = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     except FileNotFoundError:
         print("render_result: needs xvfb-run and pvbatch (apt-get install paraview python3-paraview xvfb)")
         return 2
