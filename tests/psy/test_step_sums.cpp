@@ -18,13 +18,8 @@ namespace {
 SceneDef falling_grains(double drag) {
   SceneDef def;
   def.materials = {psy_test::material(1e7, 0.3, 2500)};
-  GenerateDef g;
-  g.region_min = Vec3::Zero();
-  g.region_max = Vec3(0.3, 0.3, 0.3);
+  GenerateDef g = psy_test::generator(Vec3::Zero(), Vec3(0.3, 0.3, 0.3), 0.006, 0.001, 7);
   g.count = 1500;
-  g.radius_mean = 0.006;
-  g.radius_std = 0.001;
-  g.seed = 7;
   def.generate = g;
   WallDef box;
   box.type = WallDef::Type::box;
