@@ -144,7 +144,7 @@ def test_checkpoint_integrity():
     # A checkpoint without a digest (another version): refused, not read.
     with h5py.File(edited, "r+") as f:
         slot = f["checkpoint"].attrs["current"]
-        del f["checkpoint"][slot.decode() if isinstance(slot, bytes) else slot].attrs["fnv1a64"]
+        del f["checkpoint"][slot.decode() if isinstance(slot, bytes) else slot].attrs["fnv1a64_lanes"]
     rc, err = run("psy", "--quiet", "--restart", edited)
     expect(rc == 2 and "carries no checksum" in err, "unsealed: %d %s" % (rc, err))
     # A truncated file: HDF5's reason in one line.

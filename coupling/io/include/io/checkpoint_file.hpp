@@ -3,8 +3,8 @@
 //   /checkpoint/a, /checkpoint/b   two slots, each one psy::StateArchive: every entry a 1-D
 //                                  dataset (double, or int64 for counters, indices and flags)
 //                                  named by its archive name; attributes time [s], steps,
-//                                  frames (the frames written when it was taken), fnv1a64
-//                                  (the FNV-1a digest of the whole checkpoint); every
+//                                  frames (the frames written when it was taken), fnv1a64_lanes
+//                                  (its FNV-1a digest, checkpoint_file.cpp); every
 //                                  non-empty entry chunked with HDF5's Fletcher-32 filter
 //   /checkpoint  attribute current: the slot of the newest complete checkpoint
 // A checkpoint is written into the other slot and named current only once it is on disk, so a

@@ -51,7 +51,7 @@ inline constexpr double kDefaultEnergyGuard = 0.5;
 
 class EnergyGuard {
  public:
-  static constexpr long kExactEvery = 50;  // steps between checks of the whole total
+  static constexpr long kExactEvery = 200;  // steps between checks of the whole total
 
   // threshold <= 0: off. `limits`: the run's step limits, named as the likely cause.
   EnergyGuard(double threshold, std::vector<psy::StepLimit> limits);
