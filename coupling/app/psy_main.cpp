@@ -23,7 +23,7 @@ class GranularSimulation final : public Simulation {
     if (!quiet)
       std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason()
                 << "\npsy: " << world_.spatial_order_reason() << "\npsy: " << world_.skin_reason()
-                << "\n";
+                << "\npsy: " << world_.sleep_thresholds().reason << "\n";
     if (!quiet && world_.spin_free())
       std::cerr << "psy: no friction anywhere: no moment acts, the angular velocities stay as given and "
                    "their update is skipped\n";
@@ -33,7 +33,9 @@ class GranularSimulation final : public Simulation {
     world_.step();
     check_grains(world_, world_.steps(), world_.time());
   }
-  std::string cost_summary() const override { return world_.neighbor_summary(); }
+  std::string cost_summary() const override {
+    return world_.neighbor_summary() + "; " + world_.sleep_summary();
+  }
   double time() const override { return world_.time(); }
   long steps() const override { return world_.steps(); }
   double dt() const override { return world_.dt(); }

@@ -83,7 +83,7 @@ CoupledSimulation::CoupledSimulation(const ResolvedCase& setup, bool quiet)
   if (setup.grains) {
     world_ = std::make_unique<psy::World>(*setup.grains);
     world_->keep_step_sums(true);  // the health check's and the guard's sums, in the step's pass
-    if (!quiet) std::cerr << "psy: " << world_->skin_reason() << "\n";
+    if (!quiet) std::cerr << "psy: " << world_->skin_reason() << "\npsy: " << world_->sleep_thresholds().reason << "\n";
     const psy::ParticleStore& p = world_->particles();
     for (GrainLoads* l : {&current_, &next_, &previous_, &substep_, &applied_}) l->assign_zero(p.size());
     for (double r : p.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
@@ -537,7 +537,7 @@ std::string CoupledSimulation::cost_summary() const {
   if (c.full_newton_retries > 0) o << ", " << c.full_newton_retries << " modified-Newton solves redone with full Newton";
   if (stats_.active_contacts > 0) o << "; first grain-rod contact at t = " << stats_.first_contact_time << " s";
   if (control_) o << "; " << control_->summary();
-  if (world_) o << "; psy " << world_->neighbor_summary();
+  if (world_) o << "; psy " << world_->neighbor_summary() << "; " << world_->sleep_summary();
   if (world_ && steps_ > 0)
     o << "; grain-rod: " << static_cast<double>(c.candidate_pairs) / static_cast<double>(steps_) << " candidate pairs and "
       << static_cast<double>(c.active_contacts) / static_cast<double>(steps_) << " contacts per step";

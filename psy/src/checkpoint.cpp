@@ -104,6 +104,76 @@ void World::save_state(psy::StateArchive& out) const {
                                              max_displacement2_, position_time_, time_});
   out.put("dt", dt_);
   out.put_integer("steps", steps_);
+  save_sleep_state(out);
+}
+
+// Sleeping grains (sleep_stage.cpp): only when on, so that other checkpoints are unchanged.
+void World::save_sleep_state(psy::StateArchive& out) const {
+  if (!sleep_.enabled) return;
+  out.put_integers("sleep/asleep", asleep_);
+  out.put_all("sleep/quiet_since", quiet_since_);
+  out.put_all("sleep/rest_force", rest_force_);
+  out.put_all("sleep/quiet_position", quiet_position_);
+  out.put_all("sleep/check_velocity", check_velocity_);
+  out.put_all("sleep/unbalance", unbalance_);
+  std::vector<std::uint32_t> pairs;
+  std::vector<Vec3> force;
+  std::vector<double> energy;
+  for (const FrozenPair& e : frozen_) {
+    pairs.push_back(e.i), pairs.push_back(e.j);
+    force.push_back(e.force), energy.push_back(e.energy);
+  }
+  out.put_integers("sleep/frozen_pairs", pairs);
+  out.put_all("sleep/frozen_force", force);
+  out.put_all("sleep/frozen_energy", energy);
+  out.put_all("sleep/scalars", std::vector<double>{frozen_energy_, grain_steps_asleep_});
+  out.put_integers("sleep/counts", std::vector<std::int64_t>{sleep_events_, wake_events_, sleep_changed_ ? 1 : 0,
+                                                             wakes_by_contact_, wakes_by_force_});
+}
+
+void World::restore_sleep_state(const psy::StateArchive& in) {
+  const long n = static_cast<long>(particles_.size());
+  const bool saved = in.integers.count("sleep/asleep") != 0;
+  if (saved && !sleep_.enabled)
+    throw mismatch("it holds sleeping grains, and sleep is off in this case");
+  frozen_.clear();
+  asleep_.assign(particles_.size(), 0);
+  sleepers_ = 0;
+  if (!saved) {  // written with sleep off: every grain awake, at rest since now
+    quiet_since_.assign(particles_.size(), time_);
+    quiet_position_ = particles_.position;
+    check_velocity_ = particles_.velocity;
+    unbalance_.assign(particles_.size(), Vec3::Zero());
+    list_sleep_boundary();
+    return;
+  }
+  in.get_integers_in("sleep/asleep", asleep_, n, 0, 1);
+  in.get_all("sleep/quiet_since", quiet_since_, n);
+  in.get_all("sleep/rest_force", rest_force_, n);
+  in.get_all("sleep/quiet_position", quiet_position_, n);
+  in.get_all("sleep/check_velocity", check_velocity_, n);
+  in.get_all("sleep/unbalance", unbalance_, n);
+  std::vector<std::uint32_t> pairs;
+  in.get_integers_in("sleep/frozen_pairs", pairs, -1, 0, n - 1);
+  const long count = static_cast<long>(pairs.size() / 2);
+  std::vector<Vec3> force;
+  std::vector<double> energy, scalars;
+  in.get_all("sleep/frozen_force", force, count);
+  in.get_all("sleep/frozen_energy", energy, count);
+  for (long k = 0; k < count; ++k) frozen_.push_back({pairs[2 * k], pairs[2 * k + 1], force[k], energy[k]});
+  in.get_all("sleep/scalars", scalars, 2);
+  frozen_energy_ = scalars[0], grain_steps_asleep_ = scalars[1];
+  std::vector<std::int64_t> counts;
+  in.get_integers("sleep/counts", counts, 5);
+  sleep_events_ = static_cast<long>(counts[0]), wake_events_ = static_cast<long>(counts[1]);
+  wakes_by_contact_ = static_cast<long>(counts[3]), wakes_by_force_ = static_cast<long>(counts[4]);
+  awake_.clear();
+  for (long i = 0; i < n; ++i) {
+    if (asleep_[i]) ++sleepers_;
+    else awake_.push_back(static_cast<std::uint32_t>(i));
+  }
+  list_sleep_boundary();
+  sleep_changed_ = counts[2] != 0;
 }
 
 void World::restore_state(const psy::StateArchive& in) {
@@ -164,6 +234,7 @@ void World::restore_state(const psy::StateArchive& in) {
   in.get_all("scalars", v, 7);
   last_power_ = {v[0], v[1]};
   dissipated_ = v[2], wall_work_ = v[3], max_displacement2_ = v[4], position_time_ = v[5], time_ = v[6];
+  restore_sleep_state(in);
 }
 
 }  // namespace psy

@@ -86,10 +86,7 @@ World::LoadPower World::load_power(double half_dt) {
   });
   LoadPower power;
   for (double part : power_parts_) power.nonelastic += part;
-  for (std::uint32_t i : wall_particles_) {
-    power.nonelastic -= wall_dissipative_power_[i];
-    power.wall += wall_power_[i];
-  }
+  add_wall_power(power);
   if (keep_sums_) {
     sums_ = StepSums{};
     double shadow = 0.0;
@@ -104,6 +101,13 @@ World::LoadPower World::load_power(double half_dt) {
                     !std::isfinite(sums_.verlet_shadow);
   }
   return power;
+}
+
+void World::add_wall_power(LoadPower& power) const {
+  for (std::uint32_t i : wall_particles_) {
+    power.nonelastic -= wall_dissipative_power_[i];
+    power.wall += wall_power_[i];
+  }
 }
 
 void World::keep_step_sums(bool on) {

@@ -40,7 +40,8 @@ inline std::uint32_t fetch_increment(std::uint32_t& counter, bool shared) {
 // of every pair that was listed before (old and new rows are both ascending: one merge per
 // row). The list does not depend on the order the pairs were found in, hence not on threads.
 void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius, double skin,
-                         double near_field_cutoff) {
+                         double near_field_cutoff, std::span<const unsigned char> asleep) {
+  const unsigned char* sleeping = asleep.empty() ? nullptr : asleep.data();
   const std::size_t n = x.size();
   double r_max = 0.0, r_min = n > 0 ? radius[0] : 0.0;
   for (double r : radius) r_max = std::max(r_max, r), r_min = std::min(r_min, r);
@@ -112,6 +113,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
         std::uint64_t* o = out.data();
         const double ax = px[a].x(), ay = px[a].y(), az = px[a].z();
         const std::uint64_t ia = id[a];
+        const bool sleeping_a = sleeping && sleeping[ia];
         // Branch-free: every candidate is written, kept when within reach.
         auto scan = [&](auto one_radius) {
           const double ar = one_radius ? r_max : pr[a];
@@ -122,7 +124,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> radius
                   one_radius ? reach : std::max(ar + pr[b], near_field_cutoff) + skin;
               const std::uint64_t ib = id[b];
               o[len] = ia < ib ? ia << 32 | ib : ib << 32 | ia;
-              len += dx * dx + dy * dy + dz * dz < cut * cut;
+              len += (dx * dx + dy * dy + dz * dz < cut * cut) & !(sleeping_a && sleeping[ib]);
             }
         };
         if (uniform) scan(std::true_type{}); else scan(std::false_type{});

@@ -160,7 +160,7 @@ void World::stop_spatial_order() {
 // follows, and a Morton order measured slower there (1M-grain lattice: pair stage 8.2 ->
 // 14.4 s) but faster on the same grains in random order (50k: 3.5-4.1 -> 2.7-3.0 CPU s).
 bool World::spatial_order_due() {
-  if (!spatial_order_) return false;
+  if (!spatial_order_ || sleepers_ > 0) return false;  // waits while grains sleep (frozen pairs by slot)
   if (++rebuilds_since_order_ < rebuilds_per_sort) return false;
   rebuilds_since_order_ = 0;
   if (def_.spatial_order == SpatialOrder::on) return true;
@@ -192,6 +192,8 @@ void World::apply_spatial_order() {
   if (!applied_force_.empty()) gather(applied_force_, order);
   gather(dissipative_force_, order);
   gather(wall_dissipative_power_, order), gather(wall_power_, order);
+  if (sleep_.enabled)  // no sleepers now (spatial_order_due): the rest checks' state only
+    gather(quiet_since_, order), gather(quiet_position_, order), gather(check_velocity_, order);
   neighbors_.renumber(new_of_old);
 
   // Wall candidates: row k is the old row of order[k]; each candidate keeps its history.

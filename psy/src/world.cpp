@@ -28,6 +28,7 @@ const char* stage_name(Stage s) {
     case Stage::body_loads: return "body_loads";
     case Stage::pair_forces: return "pair_forces";
     case Stage::wall_loads: return "wall_loads";
+    case Stage::sleep: return "sleep";
     case Stage::closing_kick: return "closing_kick";
   }
   return "?";
@@ -86,6 +87,8 @@ World::World(ResolvedScene scene)
   dissipative_force_.assign(n, Vec3::Zero());
   wall_dissipative_power_.assign(n, 0.0);
   wall_power_.assign(n, 0.0);
+  for (const PlaneWall& w : walls_) moving_walls_ = moving_walls_ || w.motion.type != MotionDef::Type::none;
+  choose_sleep();
 
   run_stage(Stage::neighbours);
   if (auto_skin_) {
@@ -180,10 +183,11 @@ void World::build_wall_candidates() {
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t old = carry ? old_wall_row_[i] : 0;
     const std::uint32_t old_end = carry ? old_wall_row_[i + 1] : 0;
+    const bool asleep = sleepers_ > 0 && asleep_[i];  // its static planes' loads are frozen
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (walls_[w].motion.type != MotionDef::Type::none ||
-          (p.position[i] - walls_[w].point - offset[w]).dot(walls_[w].normal) <
-              p.radius[i] + skin_) {
+          (!asleep && (p.position[i] - walls_[w].point - offset[w]).dot(walls_[w].normal) <
+                          p.radius[i] + skin_)) {
         while (old < old_end && old_wall_candidates_[old] < w) ++old;
         const bool kept = old < old_end && old_wall_candidates_[old] == w;
         wall_candidates_.push_back(static_cast<std::uint16_t>(w));
@@ -217,13 +221,32 @@ void World::set_applied_forces(std::span<const Vec3> forces) {
     throw std::invalid_argument("psy::World::set_applied_forces: one force per particle expected");
   if (applied_force_.empty() && forces.empty()) return;
   if (applied_force_.empty()) applied_force_.assign(n, Vec3::Zero());
+  std::vector<std::uint32_t>& changed = sleep_woken_;  // sleepers whose applied force changes
+  changed.clear();
   for (std::size_t k = 0; k < n; ++k) {  // ids to slots; the held loads take the difference
     const Vec3 f = forces.empty() ? Vec3::Zero() : forces[stable_id_.empty() ? k : stable_id_[k]];
-    particles_.force[k] += f - applied_force_[k];
+    if (sleepers_ > 0 && asleep_[k]) {
+      if (f != applied_force_[k]) rest_force_[k] += f - applied_force_[k], changed.push_back(static_cast<std::uint32_t>(k));
+    } else {
+      particles_.force[k] += f - applied_force_[k];
+    }
     applied_force_[k] = f;
   }
   if (forces.empty()) applied_force_.clear();
+  if (!changed.empty()) {
+    const std::vector<std::uint32_t> slots = changed;
+    wake(slots);
+    awake_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (!asleep_[i]) awake_.push_back(static_cast<std::uint32_t>(i));
+  }
   ++state_version_;  // particles().force
+}
+
+std::vector<unsigned char> World::asleep() const {
+  std::vector<unsigned char> out(asleep_.size());
+  for (std::size_t k = 0; k < asleep_.size(); ++k) out[stable_id_.empty() ? k : stable_id_[k]] = asleep_[k];
+  return out;
 }
 
 std::vector<Vec3> World::applied_forces() const {
@@ -272,7 +295,8 @@ void World::finish_stages() {
   time_ += dt_;
   ++steps_;
   ++state_version_;
-  if (keep_sums_) sums_version_ = state_version_;  // load_power took them at the closing kick
+  // load_power took them at the closing kick (not the pass over the awake grains)
+  if (keep_sums_ && sleepers_ == 0) sums_version_ = state_version_;
 }
 
 void World::run_stage(Stage s) {
@@ -280,12 +304,14 @@ void World::run_stage(Stage s) {
   const std::size_t n = particles_.size();
   switch (s) {
     case Stage::opening_kick:
-      kick_half(particles_, dt_, 0, n, !spin_free_);
+      if (sleepers_ > 0) kick_awake(0.5 * dt_);
+      else kick_half(particles_, dt_, 0, n, !spin_free_);
       dissipated_ -= 0.5 * dt_ * last_power_.nonelastic;
       wall_work_ += 0.5 * dt_ * last_power_.wall;
       break;
     case Stage::drift:
-      max_displacement2_ = drift_positions(particles_, dt_, neighbors_.build_positions(), 0, n);
+      max_displacement2_ = sleepers_ > 0 ? drift_awake()
+                                         : drift_positions(particles_, dt_, neighbors_.build_positions(), 0, n);
       if (!applied_force_.empty()) {  // in slot order on one thread: the same bits for any count
         double power = 0.0;
         for (std::size_t i = 0; i < n; ++i) power += applied_force_[i].dot(particles_.velocity[i]);
@@ -294,7 +320,7 @@ void World::run_stage(Stage s) {
       if (def_.track_orientation) rotate(particles_, dt_, 0, n);
       break;
     case Stage::neighbours:
-      if (neighbors_.needs_rebuild(max_displacement2_, n)) {
+      if (neighbors_.needs_rebuild(max_displacement2_, n) || sleep_changed_) {
         if (auto_skin_ && neighbors_.builds() > 0) {
           skin_ = next_skin();
           skin_stats_[0] += 1.0, skin_stats_[1] += skin_;
@@ -304,11 +330,18 @@ void World::run_stage(Stage s) {
         rebuild_lists();
       }
       break;
-    case Stage::body_loads: compute_body_loads(); break;
+    case Stage::body_loads:
+      if (sleepers_ > 0) body_loads_awake();
+      else compute_body_loads();
+      break;
     case Stage::pair_forces: compute_pair_forces(); break;
     case Stage::wall_loads: compute_wall_loads(); break;
+    case Stage::sleep: run_sleep_stage(); break;
     case Stage::closing_kick:
-      if (def_.drag == 0.0) {
+      if (sleepers_ > 0) {
+        last_power_ = {closing_kick_awake(0.5 * dt_), 0.0};
+        add_wall_power(last_power_);
+      } else if (def_.drag == 0.0) {
         last_power_ = load_power(0.5 * dt_);
       } else {
         kick_half_with_drag(particles_, dt_, def_.drag, def_.fluid_velocity, 0, n, !spin_free_);
@@ -322,7 +355,8 @@ void World::run_stage(Stage s) {
 }
 
 void World::rebuild_lists() {
-  neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_);
+  neighbors_.build(particles_.position, particles_.radius, skin_, near_field_cutoff_,
+                   sleepers_ > 0 ? std::span<const unsigned char>(asleep_) : std::span<const unsigned char>{});
   built_at_step_ = steps_;
   pair_blocks_->clear();
   // A carried-over history marks a pair that touched last step: it must be cleared
@@ -333,6 +367,7 @@ void World::rebuild_lists() {
                           ? 0
                           : detail::pair_touching | detail::pair_interacting;
   build_wall_candidates();
+  list_sleep_boundary();
 }
 
 double World::max_velocity2() const {
@@ -774,7 +809,7 @@ double World::contact_energy() const {
       const double overlap = p.radius[i] - plane_distance(walls_[w], p.position[i], time_);
       if (overlap > 0.0) e += hertz_energy(grain_wall(i, w), overlap);
     }
-  return e;
+  return e + frozen_energy_;  // the frozen pairs of sleepers (sleep_stage.cpp) are not listed
 }
 
 Vec3 World::linear_momentum() const {
@@ -792,6 +827,7 @@ std::size_t World::pair_contacts() const {
     const double s = p.radius[i] + p.radius[j];
     if ((p.position[j] - p.position[i]).squaredNorm() < s * s) ++c;
   }
+  for (const FrozenPair& e : frozen_) c += e.energy > 0.0;  // touching frozen pairs
   return c;
 }
 

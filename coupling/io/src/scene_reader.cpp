@@ -267,6 +267,25 @@ std::size_t generated_count_estimate(const psy::GenerateDef& g) {
   return n < 1e18 ? static_cast<std::size_t>(n) + 1 : static_cast<std::size_t>(1e18);
 }
 
+// /solver/sleep: false (also the default), "auto", true, or an object of thresholds.
+psy::SleepDef read_sleep(const JsonNode& node) {
+  psy::SleepDef d;
+  if (node.is_string()) {
+    node.one_of({"auto"});
+    d.mode = psy::SleepDef::Mode::automatic;
+  } else if (node.raw().is_boolean()) {
+    d.mode = node.boolean() ? psy::SleepDef::Mode::on : psy::SleepDef::Mode::off;
+  } else if (node.raw().is_object()) {
+    d.mode = psy::SleepDef::Mode::on;
+    d.speed = node.positive_or("speed", 0.0);
+    d.acceleration = node.positive_or("acceleration", 0.0);
+    d.time = node.positive_or("time", 0.0);
+  } else {
+    node.fail_expected("\"auto\", true, false or an object of thresholds (speed, acceleration, time)");
+  }
+  return d;
+}
+
 }  // namespace
 
 psy::SceneDef read_scene(const JsonNode& root, const std::vector<psy::MaterialDef>& materials,
@@ -278,6 +297,8 @@ psy::SceneDef read_scene(const JsonNode& root, const std::vector<psy::MaterialDe
   s.gravity = root.acceleration_or("gravity", psy::Vec3::Zero());
   s.impact_velocity = run.impact_velocity;
   if (auto neighbor = root.find("neighbor")) s.neighbor_skin = neighbor->at("skin").positive();
+  if (auto solver = root.find("solver"))
+    if (auto sleep = solver->find("sleep")) s.sleep = read_sleep(*sleep);
   if (auto fluid = root.find("fluid")) {
     s.drag = fluid->non_negative_or("drag", 0.0);
     s.fluid_velocity = fluid->vec3_or("velocity", psy::Vec3::Zero());

@@ -21,9 +21,10 @@ namespace psy {
 class NeighborList {
  public:
   // Rebuilds the list around the current positions and carries over, for every pair present
-  // before and after, its history vector (zero for new pairs).
+  // before and after, its history vector (zero for new pairs). With `asleep` (one flag per
+  // particle), pairs of two flagged particles are left out (sleeping grains, psy/sleep.hpp).
   void build(std::span<const Vec3> x, std::span<const double> radius, double skin,
-             double near_field_cutoff);
+             double near_field_cutoff, std::span<const unsigned char> asleep = {});
 
   // Renames particle i to new_of_old[i] (a permutation): every listed pair and its history
   // stay (a pair whose order flips gets -h: h is the tangential spring of first against

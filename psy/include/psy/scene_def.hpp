@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "psy/sleep.hpp"
 #include "psy/vec.hpp"
 
 namespace psy {
@@ -109,6 +110,8 @@ struct SceneDef {
   // automatic: sorts when the grains' pair-stage data exceed the L2 cache, their stored order
   // has lost its locality and no external loads are set; on: sorts every 20 rebuilds.
   SpatialOrder spatial_order = SpatialOrder::automatic;
+  // Sleeping grains (psy/sleep.hpp): automatic thresholds unless given; off, or on.
+  SleepDef sleep;
 };
 
 }  // namespace psy

@@ -12,6 +12,9 @@
 //                  threads: each owns a block of particles and adds in that same order,
 //                  src/pair_blocks.hpp, so the sums do not depend on the thread count)
 //   wall_loads     rigid walls (Eq. 12) with their prescribed motion
+//   sleep          sleeping grains (psy/sleep.hpp): the wake rules, and at every rest check
+//                  the islands at rest fall asleep; the other stages then run over the awake
+//                  grains and the pairs with one at least (src/sleep_stage.cpp)
 //   closing_kick   v += dt/2 f/m with the drag of Eq. (4) taken implicitly; then the energy
 //                  ledger (see dissipated_energy) takes the power of this step's loads
 // Every stage runs over an index range with OpenMP; no stage allocates once the lists are warm.
@@ -41,11 +44,11 @@ struct PairBlocks;    // psy/src/pair_blocks.hpp
 }
 
 enum class Stage {
-  opening_kick, drift, neighbours, body_loads, pair_forces, wall_loads, closing_kick
+  opening_kick, drift, neighbours, body_loads, pair_forces, wall_loads, sleep, closing_kick
 };
-inline constexpr std::array<Stage, 7> step_stages = {
-    Stage::opening_kick, Stage::drift,      Stage::neighbours,  Stage::body_loads,
-    Stage::pair_forces,  Stage::wall_loads, Stage::closing_kick};
+inline constexpr std::array<Stage, 8> step_stages = {
+    Stage::opening_kick, Stage::drift,      Stage::neighbours, Stage::body_loads,
+    Stage::pair_forces,  Stage::wall_loads, Stage::sleep,      Stage::closing_kick};
 const char* stage_name(Stage s);
 
 class World {
@@ -101,6 +104,13 @@ class World {
   const std::string& dt_reason() const { return dt_reason_; }
   // No friction and no external moment so far: omega is constant, and its update is skipped.
   bool spin_free() const { return spin_free_; }
+  // Sleeping grains: the thresholds with their reasons (reason empty-free: says "off" and why),
+  // the grains asleep now (in id order: 1 asleep), and the grain-steps spent asleep so far.
+  const SleepThresholds& sleep_thresholds() const { return sleep_; }
+  std::size_t sleeping_grains() const { return sleepers_; }
+  std::vector<unsigned char> asleep() const;
+  double grain_steps_asleep() const { return grain_steps_asleep_; }
+  std::string sleep_summary() const;  // one line for the run's cost report
   // v_rel of Eq. (37) for this scene (scene_setup.hpp).
   const ImpactSpeed& impact_speed() const { return impact_; }
 
@@ -222,6 +232,26 @@ class World {
   LoadPower load_power(double half_dt);
   template <bool Spin, bool Sums>
   double power_chunk(std::size_t begin, std::size_t end, double half_dt, StepSums& sums);
+  // Sleeping grains (sleep_stage.cpp).
+  struct FrozenPair {
+    std::uint32_t i = 0, j = 0;  // slots, i < j
+    Vec3 force = Vec3::Zero();   // elastic load on i from j at rest [N] (on j: minus it)
+    double energy = 0.0;         // Hertz energy [J]
+  };
+  void choose_sleep();
+  FrozenPair frozen_pair(std::uint32_t i, std::uint32_t j, double* normal = nullptr) const;
+  void run_sleep_stage();
+  void sleep_check();
+  void wake_check();
+  void wake(std::span<const std::uint32_t> slots);  // asleep ones of `slots`, between stages
+  void list_sleep_boundary();
+  void kick_awake(double half_dt);
+  double drift_awake();
+  void body_loads_awake();
+  double closing_kick_awake(double half_dt);
+  void add_wall_power(LoadPower& power) const;
+  void save_sleep_state(psy::StateArchive& out) const;
+  void restore_sleep_state(const psy::StateArchive& in);
   PairProperties grain_pair(double ri, double mi, int ai, double rj, double mj, int aj) const;
   PairProperties grain_wall(std::size_t i, std::size_t w) const;
 
@@ -291,6 +321,26 @@ class World {
   long sums_version_ = -1;
   double dissipated_ = 0.0;  // [J]
   double wall_work_ = 0.0;   // [J]
+  SleepThresholds sleep_;
+  std::vector<unsigned char> asleep_;   // per slot: 1 asleep
+  std::vector<double> quiet_since_;     // per slot: end of the last step it was not at rest [s]
+  std::vector<Vec3> quiet_position_;    // per slot: its position when it came to rest [m]
+  std::vector<Vec3> check_velocity_;    // per slot: its velocity at the last rest check [m/s]
+  std::vector<Vec3> unbalance_;         // per sleeper: its net force summed since the last check [N]
+  std::vector<Vec3> rest_force_;        // per sleeper: its frozen force at rest, weight included [N]
+  std::vector<FrozenPair> frozen_;      // interacting pairs of two sleepers, not in the list
+  std::vector<std::uint32_t> awake_;    // awake slots ascending, while sleepers_ > 0
+  std::vector<std::uint32_t> mixed_pairs_;  // listed pairs of a sleeper and an awake grain
+  std::vector<std::uint32_t> boundary_;     // sleepers of mixed pairs or with moving planes
+  std::size_t sleepers_ = 0;
+  bool sleep_changed_ = false;  // the lists exclude another set of frozen pairs: rebuild
+  bool moving_walls_ = false;   // a plane has a prescribed motion
+  double frozen_energy_ = 0.0;  // Hertz energy of frozen_ [J]
+  double grain_steps_asleep_ = 0.0;
+  long sleep_events_ = 0, wake_events_ = 0, wakes_by_contact_ = 0, wakes_by_force_ = 0;
+  std::vector<unsigned char> sleep_scratch_, sleep_blocked_;
+  std::vector<double> sleep_cone_;  // per grain at a check: sum of |f_n| of its live pairs [N]
+  std::vector<std::uint32_t> sleep_woken_;
   double max_displacement2_ = 0.0;  // since the neighbour list's build, from the drift [m^2]
   double position_time_ = 0.0;  // time the positions refer to while the stages run [s]
   double dt_ = 0.0;
