@@ -4,6 +4,7 @@
 
 #include "psy/integrator.hpp"
 #include "io/case_keys.hpp"
+#include "io/energy_guard.hpp"
 #include "io/grain_health.hpp"
 #include "io/particle_output.hpp"
 #include "io/prescribed_motion.hpp"
@@ -19,7 +20,9 @@ using namespace io;
 class GranularSimulation final : public Simulation {
  public:
   GranularSimulation(const SceneDef& scene, bool quiet) : world_(scene) {
-    world_.keep_step_sums(true);  // the guard's and the health check's sums, in the step's pass
+    // the health check's flag every step and the guard's energies on the steps it checks, in
+    // the step's pass
+    world_.keep_step_sums(true, EnergyGuard::kLowerEvery);
     if (!quiet)
       std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason()
                 << "\npsy: " << world_.spatial_order_reason() << "\npsy: " << world_.skin_reason()

@@ -177,7 +177,7 @@ void World::restore_sleep_state(const psy::StateArchive& in) {
 }
 
 void World::restore_state(const psy::StateArchive& in) {
-  sums_version_ = -1;  // the step sums are of the next step's state
+  sums_version_ = health_version_ = -1;  // the step sums are of the next step's state
   ParticleStore& p = particles_;
   const long n = static_cast<long>(p.size());
   if (in.real("dt") != dt_)

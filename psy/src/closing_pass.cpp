@@ -3,6 +3,7 @@
 // potential, velocity-Verlet's shadow term, the health flag) in the same pass.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "parallel.hpp"
 #include "psy/integrator.hpp"
@@ -15,11 +16,13 @@ namespace {
 constexpr std::size_t kChunk = 1024;  // grains per partial sum: the same for any thread count
 }
 
-// One chunk of load_power: the kick (half_dt > 0), the power sum, and with Sums the step sums
-// of the kicked state: the terms of potential_energy() and verlet_shadow_term() as they form
-// them, kinetic_energy()'s with j = 2/5 m r^2 (particle_store.cpp) for 1/(1/j), and a
-// superset of find_runaway_particle()'s grains.
-template <bool Spin, bool Sums>
+// One chunk of load_power: the kick (half_dt > 0), the power sum, and the step sums of the
+// kicked state. Pass health: a superset of find_runaway_particle()'s grains (|v| dt near r;
+// a non-finite velocity or angular velocity, which a non-finite load or position makes). Pass
+// energies: besides, the terms of potential_energy() and verlet_shadow_term() as they form
+// them and kinetic_energy()'s with j = 2/5 m r^2 (particle_store.cpp) for 1/(1/j), whose sums
+// are not finite where a term is not.
+template <bool Spin, World::SumsPass Pass>
 double World::power_chunk(std::size_t begin, std::size_t end, double half_dt, StepSums& sums) {
   ParticleStore& p = particles_;
   const Vec3* fd = dissipative_force_.data();
@@ -52,15 +55,19 @@ double World::power_chunk(std::size_t begin, std::size_t end, double half_dt, St
       if (kick) v[i] += half_dt * inv_mass[i] * f[i];
       sum += fd[i].dot(v[i]);
     }
-    if constexpr (Sums) {
+    if constexpr (Pass != SumsPass::none) {
       const double v2 = v[i].squaredNorm(), r2 = radius[i] * radius[i];
-      kinetic += mass[i] * (v2 + 0.4 * r2 * w[i].squaredNorm());  // j = 2/5 m r^2: no division
-      potential -= mass[i] * g.dot(x[i]);
-      shadow += f[i].squaredNorm() * inv_mass[i] + m[i].squaredNorm() * inv_inertia[i];
       suspect |= !(v2 * dt2 <= margin * r2);
+      if constexpr (Pass == SumsPass::energies) {
+        kinetic += mass[i] * (v2 + 0.4 * r2 * w[i].squaredNorm());  // j = 2/5 m r^2: no division
+        potential -= mass[i] * g.dot(x[i]);
+        shadow += f[i].squaredNorm() * inv_mass[i] + m[i].squaredNorm() * inv_inertia[i];
+      } else if constexpr (Spin) {
+        suspect |= !std::isfinite(w[i].sum());
+      }
     }
   }
-  if constexpr (Sums) sums = {0.5 * kinetic, potential, shadow, suspect};
+  if constexpr (Pass != SumsPass::none) sums = {0.5 * kinetic, potential, shadow, suspect};
   return sum;
 }
 
@@ -74,15 +81,24 @@ World::LoadPower World::load_power(double half_dt) {
   const std::size_t n = particles_.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   power_parts_.resize(chunks);
+  // The step being closed is number steps_ + 1.
+  const SumsPass pass = !keep_sums_                          ? SumsPass::none
+                        : (steps_ + 1) % sums_every_ == 0 ? SumsPass::energies
+                                                             : SumsPass::health;
+  last_pass_ = pass;
   if (keep_sums_) sum_parts_.resize(chunks);
+  using Chunk = double (World::*)(std::size_t, std::size_t, double, StepSums&);
+  static constexpr Chunk kChunks[2][3] = {
+      {&World::power_chunk<false, SumsPass::none>, &World::power_chunk<false, SumsPass::health>,
+       &World::power_chunk<false, SumsPass::energies>},
+      {&World::power_chunk<true, SumsPass::none>, &World::power_chunk<true, SumsPass::health>,
+       &World::power_chunk<true, SumsPass::energies>}};
+  const Chunk chunk = kChunks[spin_free_ ? 0 : 1][static_cast<int>(pass)];
   detail::parallel_chunks(n, kChunk, [&](std::size_t c) {
     const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
     StepSums unused;
     StepSums& s = keep_sums_ ? sum_parts_[c] : unused;
-    power_parts_[c] = spin_free_ ? (keep_sums_ ? power_chunk<false, true>(begin, end, half_dt, s)
-                                               : power_chunk<false, false>(begin, end, half_dt, s))
-                                 : (keep_sums_ ? power_chunk<true, true>(begin, end, half_dt, s)
-                                               : power_chunk<true, false>(begin, end, half_dt, s));
+    power_parts_[c] = (this->*chunk)(begin, end, half_dt, s);
   });
   LoadPower power;
   for (double part : power_parts_) power.nonelastic += part;
@@ -110,9 +126,11 @@ void World::add_wall_power(LoadPower& power) const {
   }
 }
 
-void World::keep_step_sums(bool on) {
+void World::keep_step_sums(bool on, long energies_every) {
+  if (energies_every < 1) throw std::invalid_argument("psy::World::keep_step_sums: energies_every must be >= 1");
   keep_sums_ = on;
-  sums_version_ = -1;  // from the next step on
+  sums_every_ = energies_every;
+  sums_version_ = health_version_ = -1;  // from the next step on
 }
 
 std::optional<World::StepSums> World::step_sums() const {
@@ -121,7 +139,7 @@ std::optional<World::StepSums> World::step_sums() const {
 }
 
 std::optional<std::string> World::runaway_particle() const {
-  if (const std::optional<StepSums> s = step_sums(); s && !s->suspect) return std::nullopt;
+  if (keep_sums_ && health_version_ == state_version_ && !sums_.suspect) return std::nullopt;
   return find_runaway_particle(particles_, dt_, stable_id_);
 }
 

@@ -296,7 +296,10 @@ void World::finish_stages() {
   ++steps_;
   ++state_version_;
   // load_power took them at the closing kick (not the pass over the awake grains)
-  if (keep_sums_ && sleepers_ == 0) sums_version_ = state_version_;
+  if (keep_sums_ && sleepers_ == 0) {
+    health_version_ = state_version_;
+    if (last_pass_ == SumsPass::energies) sums_version_ = state_version_;
+  }
 }
 
 void World::run_stage(Stage s) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "psy/integrator.hpp"
 #include "psy/scene_setup.hpp"
@@ -100,4 +101,38 @@ TEST_CASE("step sums: a grain past its radius per step or a non-finite state is 
   scan.step();
   REQUIRE(scan.runaway_particle());
   CHECK(*scan.runaway_particle() == *nan.runaway_particle());
+}
+
+TEST_CASE("step sums: energies on the due steps only, the health flag on every step", "[psy][energy]") {
+  const SceneDef def = falling_grains(0.0);
+  World every(def), sparse(def);
+  every.keep_step_sums(true);
+  sparse.keep_step_sums(true, 10);
+  for (int s = 1; s <= 20; ++s) {
+    every.step();
+    sparse.step();
+    INFO("step " << s);
+    REQUIRE(every.step_sums());
+    CHECK(sparse.step_sums().has_value() == (s % 10 == 0));
+    if (s % 10 == 0) {  // the same pass, so the same bits
+      CHECK(sparse.step_sums()->kinetic == every.step_sums()->kinetic);
+      CHECK(sparse.step_sums()->potential == every.step_sums()->potential);
+      CHECK(sparse.step_sums()->verlet_shadow == every.step_sums()->verlet_shadow);
+    }
+    CHECK_FALSE(sparse.runaway_particle());
+  }
+  CHECK(sparse.particles().velocity[700] == every.particles().velocity[700]);
+  CHECK_THROWS_AS(sparse.keep_step_sums(true, 0), std::invalid_argument);
+
+  // a grain past its radius per step between two due steps: flagged, and found
+  SceneDef fast = def;
+  fast.dt = 1e-5;
+  fast.particles[1200].velocity = Vec3(0, 1.01 * fast.particles[1200].radius / fast.dt, 0);
+  World w(fast);
+  w.keep_step_sums(true, 10);
+  w.step();
+  CHECK_FALSE(w.step_sums());
+  const std::optional<std::string> problem = w.runaway_particle();
+  REQUIRE(problem);
+  CHECK(problem->find("particle 1200 moved") != std::string::npos);
 }

@@ -16,8 +16,9 @@ std::string EnergyGuard::describe() const {
   std::snprintf(buf, sizeof buf,
                 "energy guard: stops the run when the total energy exceeds its initial value by "
                 "%.3g x (initial kinetic + strain + contact energy + largest |external work| so "
-                "far); checked every step (/solver/energy_guard: a number, or false)",
-                threshold_);
+                "far); checked every %ld steps, with psy's contact energy every %ld "
+                "(/solver/energy_guard: a number, or false)",
+                threshold_, kLowerEvery, kExactEvery);
   return buf;
 }
 

@@ -50,7 +50,7 @@ void TimeLoop::step(double stop) {
   sim_.advance();
   const long steps = sim_.steps();
   if (guard_.active() && steps == 1) guard_.start(*sim_.energy_ledger(false));
-  if (guard_.active())
+  if (guard_.active() && EnergyGuard::due(steps))
     if (auto blow_up = guard_.check(*sim_.energy_ledger(!guard_.exact_due(steps)), steps, sim_.time())) {
       write_frame();  // the state that tripped the guard
       throw RunFailure(*blow_up);

@@ -144,8 +144,11 @@ class World {
     // a sum not finite (a non-finite position, velocity or load makes it so).
     bool suspect = false;
   };
-  void keep_step_sums(bool on);
-  // The sums of the state now; nothing when they are off or the state changed since the step.
+  // on: the health flag after every step, the energies after the steps whose count (steps())
+  // is a multiple of energies_every.
+  void keep_step_sums(bool on, long energies_every = 1);
+  // The sums of the state now; nothing when they are off, were not due at this step, or the
+  // state changed since the step.
   std::optional<StepSums> step_sums() const;
   // psy::find_runaway_particle of the state now, with the grains' ids; from the step sums when
   // they are fresh and find nothing suspect (no pass over the grains), else a scan.
@@ -230,7 +233,8 @@ class World {
   };
   // half_dt > 0: the closing kick (v += half_dt f/m, omega likewise) fused into the same pass.
   LoadPower load_power(double half_dt);
-  template <bool Spin, bool Sums>
+  enum class SumsPass { none, health, energies };  // what the closing pass sums besides the power
+  template <bool Spin, SumsPass Pass>
   double power_chunk(std::size_t begin, std::size_t end, double half_dt, StepSums& sums);
   // Sleeping grains (sleep_stage.cpp).
   struct FrozenPair {
@@ -316,9 +320,12 @@ class World {
   LoadPower last_power_;    // load_power() after the last closing kick (or at t = 0)
   std::vector<double> power_parts_;  // load_power()'s partial sums, one per chunk of grains
   bool keep_sums_ = false;            // keep_step_sums
+  long sums_every_ = 1;               // keep_step_sums' energies_every
+  SumsPass last_pass_ = SumsPass::none;  // of the last load_power
   std::vector<StepSums> sum_parts_;   // the step sums per chunk of grains
-  StepSums sums_;                     // of the state at sums_version_
+  StepSums sums_;                     // energies of the state at sums_version_, health at health_version_
   long sums_version_ = -1;
+  long health_version_ = -1;
   double dissipated_ = 0.0;  // [J]
   double wall_work_ = 0.0;   // [J]
   SleepThresholds sleep_;

@@ -17,13 +17,15 @@
 // the ledger, e.g. psy's drag) never trips it. While S = 0 (nothing moves, nothing loads) there
 // is nothing to compare with and the guard waits.
 //
-// Cost: every step the guard checks a lower bound of the total that leaves out the energies
-// costly to sum and never negative (psy's Hertz contact energy, a loop over all pairs and walls:
-// +55 % of a step of the 2,800-grain settling column); every kExactEvery steps the whole total.
-// A blow-up throws grains apart, so its kinetic energy alone passes the bound within a step or
-// two of it. The grains' kinetic and potential energy and the Verlet term come from psy's step
-// sums (psy::World::keep_step_sums), taken in the closing kick's pass, not from passes of
-// their own.
+// Cost: every kLowerEvery steps the guard checks a lower bound of the total that leaves out the
+// energies costly to sum and never negative (psy's Hertz contact energy, a loop over all pairs
+// and walls: +55 % of a step of the 2,800-grain settling column); every kExactEvery steps the
+// whole total. A blow-up throws grains apart, so its kinetic energy alone passes the bound
+// within a step or two of it: the run stops at most kLowerEvery steps later, while the grains'
+// health check (io::check_grains, every step) stops one whose grain moves a radius in a step.
+// The grains' kinetic and potential energy and the Verlet term come from psy's step sums
+// (psy::World::keep_step_sums), taken in the closing kick's pass on the steps the guard
+// checks, not from passes of their own.
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,13 +53,17 @@ inline constexpr double kDefaultEnergyGuard = 0.5;
 
 class EnergyGuard {
  public:
+  static constexpr long kLowerEvery = 10;   // steps between checks of the lower bound
   static constexpr long kExactEvery = 200;  // steps between checks of the whole total
+  static_assert(kExactEvery % kLowerEvery == 0);
 
   // threshold <= 0: off. `limits`: the run's step limits, named as the likely cause.
   EnergyGuard(double threshold, std::vector<psy::StepLimit> limits);
 
   bool active() const { return threshold_ > 0.0; }
-  // Whether the check after step `step` needs the whole total (else a lower bound will do).
+  // Whether the guard checks after step `step`, and whether with the whole total (else a lower
+  // bound will do).
+  static bool due(long step) { return step % kLowerEvery == 0; }
   static bool exact_due(long step) { return step % kExactEvery == 0; }
   // The line printed before the first step (what the guard does, or that it is off).
   std::string describe() const;
