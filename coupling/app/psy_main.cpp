@@ -24,7 +24,7 @@ class GranularSimulation final : public Simulation {
     // the step's pass
     world_.keep_step_sums(true, EnergyGuard::kLowerEvery);
     if (!quiet)
-      std::cerr << "psy: " << world_.particles().size() << " particles; " << world_.dt_reason()
+      std::cerr << "psy: " << world_.particles_as_stored().size() << " particles; " << world_.dt_reason()
                 << "\npsy: " << world_.spatial_order_reason() << "\npsy: " << world_.skin_reason()
                 << "\npsy: " << world_.sleep_thresholds().reason << "\n";
     if (!quiet && world_.spin_free())
@@ -43,14 +43,14 @@ class GranularSimulation final : public Simulation {
   long steps() const override { return world_.steps(); }
   double dt() const override { return world_.dt(); }
   ThreadChoice threads_that_pay(int available) const override {
-    return grain_threads(available, world_.particles().size());
+    return grain_threads(available, world_.particles_as_stored().size());
   }
 
   void save_state(psy::StateArchive& out) override { world_.save_state(out); }
   void restore_state(const psy::StateArchive& in) override { world_.restore_state(in); }
 
   void describe_output(ResultFile& file) const override {
-    describe_particle_output(file, world_.particles());
+    describe_particle_output(file, world_.particle_snapshot());
     for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
                              "energy/external_work", "energy/total"})
       file.add_series(name, {});
@@ -76,7 +76,7 @@ class GranularSimulation final : public Simulation {
   }
 
   void write_frame(ResultFile& file) const override {
-    write_particle_frame(file, world_.particles());
+    write_particle_frame(file, world_.particle_snapshot());
     const double kinetic = world_.kinetic_energy();
     const double contact = world_.contact_energy();
     const double dissipated = world_.dissipated_energy();

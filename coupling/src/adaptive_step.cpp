@@ -89,12 +89,11 @@ double CoupledSimulation::step_error() const {
   // (the central-difference analogue of Zienkiewicz-Xie, beta = 0). Without it a first grain-rod
   // contact whose rod error was small (the rod feels only the end penetration) was kept at
   // 5 times the penalty spring's stability step (cases/15_grain_on_steel_rod at dt 1e-4 s).
-  const psy::ParticleStore& p = world_->particles();
   const double h = last_step_taken_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < grain_inv_mass_.size(); ++i) {
     const double jump = (current_.force[i] - previous_.force[i]).norm();
     if (jump > 0.0) err = std::max(err, control_->error({.displacement = 0.0, .rotation = 0.0,
-                                                          .surface = h * h * jump * p.inv_mass[i] / 6.0}));
+                                                          .surface = h * h * jump * grain_inv_mass_[i] / 6.0}));
   }
   return err;
 }

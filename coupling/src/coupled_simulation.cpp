@@ -84,14 +84,15 @@ CoupledSimulation::CoupledSimulation(const ResolvedCase& setup, bool quiet)
     world_ = std::make_unique<psy::World>(*setup.grains);
     world_->keep_step_sums(true);  // the health check's and the guard's sums, in the step's pass
     if (!quiet) std::cerr << "psy: " << world_->skin_reason() << "\npsy: " << world_->sleep_thresholds().reason << "\n";
-    const psy::ParticleStore& p = world_->particles();
-    for (GrainLoads* l : {&current_, &next_, &previous_, &substep_, &applied_}) l->assign_zero(p.size());
-    for (double r : p.radius) grain_radius_max_ = std::max(grain_radius_max_, r);
+    world_->snapshot_field(&psy::ParticleStore::radius, grain_radius_);
+    world_->snapshot_field(&psy::ParticleStore::inv_mass, grain_inv_mass_);
+    for (GrainLoads* l : {&current_, &next_, &previous_, &substep_, &applied_}) l->assign_zero(grain_radius_.size());
+    for (double r : grain_radius_) grain_radius_max_ = std::max(grain_radius_max_, r);
     initial_grain_potential_ = world_->potential_energy();
   }
   if (def_.has_rods && !def_.rods.rods.empty()) build_rods(def_.rods);
   static_ = def_.rods.solver.analysis == giraffe::Analysis::static_analysis && !groups_.empty();
-  if (static_ && world_ && world_->particles().size() > 0)
+  if (static_ && world_ && !grain_radius_.empty())
     throw std::runtime_error("a static rod analysis cannot hold grains: use \"analysis\": \"dynamic\"");
   HostSteps host{.dt = dt_, .world = world_.get(), .rod_groups = group_count(),
                  .rod_transit = std::numeric_limits<double>::infinity()};
@@ -161,28 +162,28 @@ void CoupledSimulation::dem_substep(double theta) {
 }
 
 void CoupledSimulation::begin_dem_step() {
-  const psy::ParticleStore& p = world_->particles();
-  x_before_ = p.position;
+  world_->snapshot_field(&psy::ParticleStore::position, x_before_);
   drag_power_before_ = drag_power();
   {
     const ScopedSeconds timer(stats_.dem_seconds);
     world_->begin_step();
   }
+  world_->snapshot_field(&psy::ParticleStore::position, x_after_);
+  world_->snapshot_field(&psy::ParticleStore::angular_velocity, omega_);  // omega_{n+1/2}
   const double h = world_->dt();
-  rotation_.resize(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) rotation_[i] = h * p.angular_velocity[i];  // omega_{n+1/2}
+  rotation_.resize(omega_.size());
+  for (std::size_t i = 0; i < omega_.size(); ++i) rotation_[i] = h * omega_[i];
 }
 
 void CoupledSimulation::finish_dem_step(const GrainLoads& loads) {
-  const psy::ParticleStore& p = world_->particles();
   {
     const ScopedSeconds timer(stats_.dem_seconds);
     world_->finish_step(loads.force, loads.moment);
   }
   drag_dissipated_ += 0.5 * world_->dt() * (drag_power_before_ + drag_power());
   // trapezoidal work of the grain-rod loads: applied_ at the step's start, loads at its end
-  for (std::size_t i = 0; i < p.size(); ++i)
-    work_on_grains_ += 0.5 * (applied_.force[i] + loads.force[i]).dot(p.position[i] - x_before_[i]) +
+  for (std::size_t i = 0; i < x_after_.size(); ++i)
+    work_on_grains_ += 0.5 * (applied_.force[i] + loads.force[i]).dot(x_after_[i] - x_before_[i]) +
                        0.5 * (applied_.moment[i] + loads.moment[i]).dot(rotation_[i]);
   applied_ = loads;
   io::check_grains(*world_, steps_ + 1, time_ + dt_);  // psy's own run's check, of the host step
@@ -197,14 +198,14 @@ std::vector<Eigen::Vector3d> CoupledSimulation::applied_forces() const {
   return world_ ? world_->applied_forces() : std::vector<Eigen::Vector3d>{};
 }
 
-double CoupledSimulation::drag_power() const {
+double CoupledSimulation::drag_power() {
   // Eq. (4): c_F |v - v_F|^2 summed over grains [W]; psy takes the drag trapezoidally (implicit
   // closing half-kick), so the trapezoidal rule on this power is its discrete dissipation.
   const double c = def_.scene.drag;
   if (c == 0.0) return 0.0;
-  const psy::ParticleStore& p = world_->particles();
+  world_->snapshot_field(&psy::ParticleStore::velocity, velocity_);
   double P = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) P += c * (p.velocity[i] - def_.scene.fluid_velocity).squaredNorm();
+  for (const Eigen::Vector3d& v : velocity_) P += c * (v - def_.scene.fluid_velocity).squaredNorm();
   return P;
 }
 
@@ -238,9 +239,9 @@ void CoupledSimulation::advance() {
 }
 
 void CoupledSimulation::take_step(double t0, double t1) {
-  const bool grains = world_ && world_->particles().size() > 0;
+  const bool grains = !grain_radius_.empty();
   if (world_) {
-    x_start_ = world_->particles().position;
+    world_->snapshot_field(&psy::ParticleStore::position, x_start_);
     if (control_) {
       // as many psy steps as fit: the substeps follow the host step (step_control.hpp); the
       // extrapolation of the reactions runs over the previous host step
@@ -251,7 +252,7 @@ void CoupledSimulation::take_step(double t0, double t1) {
       for (int k = 1; k < dem_substeps_; ++k) dem_substep(static_cast<double>(k) / dem_substeps_);
     }
     begin_dem_step();
-    x_end_ = world_->particles().position;  // x(t1): psy's drift of its last (sub)step
+    x_end_ = x_after_;  // x(t1): psy's drift of its last (sub)step
   }
   if (!groups_.empty()) solve_rods(t0, t1, grains);
   if (world_) {
@@ -333,10 +334,7 @@ void CoupledSimulation::solve_group(Group& g, double t0, double t1, bool with_gr
     for (std::size_t n = 0; n < nodes; ++n) omega[n] = model.angular_velocity(static_cast<int>(n));
   }
   GrainMotion motion;
-  if (with_grains) {
-    const psy::ParticleStore& p = world_->particles();
-    motion = {m0, m1, x_start_, x_end_, p.angular_velocity, p.radius};
-  }
+  if (with_grains) motion = {m0, m1, x_start_, x_end_, omega_, grain_radius_};
   const bool surface = geometry_ == GrainRodGeometry::surface;
   std::optional<GrainRodContribution> on_nodes;
   std::optional<GrainRodSurfaceContribution> on_surface;
@@ -374,7 +372,7 @@ void CoupledSimulation::find_candidates(Group& g, bool with_grains, double margi
   }
   if (with_grains) {
     const ScopedSeconds timer(stats_.broad_phase_seconds);
-    broad_.query(g.site_centre, g.site_radius, x_mid_, world_->particles().radius, margin, g.pairs);
+    broad_.query(g.site_centre, g.site_radius, x_mid_, grain_radius_, margin, g.pairs);
     // an element's ball holds much more than its tube: keep the pairs within the margin of the
     // centreline itself (the node test of the broad phase is already this one)
     if (geometry_ == GrainRodGeometry::surface)
@@ -436,7 +434,7 @@ void CoupledSimulation::collect_reactions(const Group& g, std::span<const GrainR
     }
   }
   if (with_grains && !g.pairs.empty())
-    note_contacts(inspect_contacts(g.pairs, responses, contact_sites, x_start_, x_end_, world_->particles().radius), t1);
+    note_contacts(inspect_contacts(g.pairs, responses, contact_sites, x_start_, x_end_, grain_radius_), t1);
 }
 
 void CoupledSimulation::check_search_margin(Group& g, double margin, double t1) {
@@ -472,12 +470,12 @@ void CoupledSimulation::check_search_margin(Group& g, double margin, double t1) 
 }
 
 bool CoupledSimulation::unlisted_grain_near(const Group& g, int site, const Eigen::Vector3d& centre,
-                                            double radius) const {
+                                            double radius) {
   // grains within touch + their half travel of the site's end sphere (the bins are at the
   // grains' mid-step positions), against the step's candidates of that site (sorted by site, grain)
   std::vector<CandidatePair> near;
   broad_.query(std::span<const Eigen::Vector3d>(&centre, 1), std::span<const double>(&radius, 1), x_mid_,
-               world_->particles().radius, half_travel_, near);
+               grain_radius_, half_travel_, near);
   std::vector<Eigen::Vector3d> x;  // where the step ended (the element's centreline)
   if (geometry_ == GrainRodGeometry::surface)
     for (int n = 0; n < g.model->node_count(); ++n) x.push_back(g.model->position(n));
@@ -510,7 +508,7 @@ void CoupledSimulation::fill_sites(Group& g, std::span<const Eigen::Vector3d> x)
 
 bool CoupledSimulation::touches(const Group& g, const CandidatePair& c, std::span<const Eigen::Vector3d> nodes,
                                 const Eigen::Vector3d& x, double slack) const {
-  const double grain = world_->particles().radius[c.grain];
+  const double grain = grain_radius_[c.grain];
   const auto k = static_cast<std::size_t>(c.site);
   if (geometry_ == GrainRodGeometry::node_spheres) {
     const double touch = g.radius[k] + grain + slack;
@@ -520,7 +518,7 @@ bool CoupledSimulation::touches(const Group& g, const CandidatePair& c, std::spa
 }
 
 io::ThreadChoice CoupledSimulation::threads_that_pay(int available) const {
-  return coupling::threads_that_pay(available, world_ ? world_->particles().size() : 0, def_.rods);
+  return coupling::threads_that_pay(available, grain_radius_.size(), def_.rods);
 }
 
 std::string CoupledSimulation::cost_summary() const {

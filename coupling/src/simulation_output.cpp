@@ -82,14 +82,14 @@ std::optional<io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_boun
   const SystemEnergy e = energy(!lower_bound, true);
   const std::optional<psy::World::StepSums> sums = world_ ? world_->step_sums() : std::nullopt;
   const double shadow = sums    ? sums->verlet_shadow
-                        : world_ ? psy::verlet_shadow_term(world_->particles(), world_->dt())
+                        : world_ ? psy::verlet_shadow_term(world_->particle_snapshot(), world_->dt())
                                  : 0.0;
   return io::EnergyLedger{e.total() - shadow, e.kinetic() + e.rod_strain + e.contact(),
                                e.external_work()};
 }
 
 void CoupledSimulation::describe_output(io::ResultFile& file) const {
-  if (world_) io::describe_particle_output(file, world_->particles());
+  if (world_) io::describe_particle_output(file, world_->particle_snapshot());
   const auto m = static_cast<hsize_t>(node_map_.size());
   if (m > 0) {
     const std::size_t k = elements_.empty() ? 2 : elements_.front().size();
@@ -114,7 +114,7 @@ void CoupledSimulation::describe_output(io::ResultFile& file) const {
 }
 
 void CoupledSimulation::write_frame(io::ResultFile& file) const {
-  if (world_) io::write_particle_frame(file, world_->particles());
+  if (world_) io::write_particle_frame(file, world_->particle_snapshot());
   if (!node_map_.empty()) {
     std::vector<double> x(3 * node_map_.size()), r(x.size()), v(x.size());
     for (std::size_t n = 0; n < node_map_.size(); ++n) {

@@ -133,7 +133,7 @@ std::vector<psy::StepLimit> coupled_step_limits(const ResolvedCase& setup, const
   std::vector<psy::StepLimit> out;
   if (setup.def.rods.solver.analysis == giraffe::Analysis::static_analysis && host.rod_groups > 0)
     return out;
-  const bool grains = host.world && host.world->particles().size() > 0;
+  const bool grains = host.world && host.world->particles_as_stored().size() > 0;
   if (grains) out = psy::granular_step_limits(host.world->definition(), host.world->dt(), host.world->impact_speed());
   if (setup.grain_rod && grains && host.rod_groups > 0) add_grain_rod_limits(setup, *host.world, host.dt, out);
   add_rod_limits(setup, host.dt, host.rod_transit, out);

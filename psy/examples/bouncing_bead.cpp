@@ -22,9 +22,9 @@ int main() {
   bool bounced = false;
   while (world.time() < 0.3) {
     world.step();
-    const psy::Vec3& v = world.particles().velocity[0];
-    bounced = bounced || v.z() > 0.0;
-    if (bounced) top = std::max(top, world.particles().position[0].z());
+    const psy::ParticleStore now = world.particle_snapshot();
+    bounced = bounced || now.velocity[0].z() > 0.0;
+    if (bounced) top = std::max(top, now.position[0].z());
   }
   std::printf("dropped from 0.05 m, rebounds to %.4f m: restitution %.3f\n", top,
               std::sqrt((top - bead.radius) / (0.05 - bead.radius)));

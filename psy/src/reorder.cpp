@@ -1,8 +1,8 @@
 // Spatial order of the grains in memory: at neighbour-list rebuilds the slots are re-sorted
 // along a Morton (Z-order) curve of cells one neighbour reach wide, so that the grains a pair
 // loop touches together sit close in every per-particle array. Behind stable ids
-// (World::stable_id_): particles(), set_external_loads, the result file and every index a
-// user sees stay in id order; pair and wall histories move with their grains.
+// (World::stable_id_): particle_snapshot(), set_external_loads, the result file and every
+// index a user sees stay in id order; pair and wall histories move with their grains.
 // The sums over a particle's contacts then run in another order than without the sort: the
 // results agree to rounding, not to the bit (tests/psy/test_spatial_order.cpp).
 #include <unistd.h>
@@ -84,13 +84,6 @@ void gather(ParticleStore& p, std::span<const std::uint32_t> order) {
   gather(p.inv_inertia, order), gather(p.material, order);
 }
 
-// dst[ids[k]] = src[k] for every field.
-template <class T>
-void scatter(std::vector<T>& dst, const std::vector<T>& src, std::span<const std::uint32_t> ids) {
-  dst.resize(src.size());
-  for (std::size_t k = 0; k < src.size(); ++k) dst[ids[k]] = src[k];
-}
-
 }  // namespace
 
 void World::choose_spatial_order() {
@@ -141,8 +134,8 @@ void World::choose_spatial_order() {
 }
 
 // External loads are set by index every step by their owner (the coupling), which reads the
-// grains by index every step too: the id-order copy of particles() would then be made every
-// step. The grains stay in their present order from then on.
+// grains by index every step too: the id-order copy of particle_snapshot() would then be made
+// every step. The grains stay in their present order from then on.
 void World::stop_spatial_order() {
   if (!spatial_order_) return;
   spatial_order_ = false;
@@ -238,22 +231,22 @@ void World::restore_slot_order(const std::vector<std::uint32_t>& ids) {
   ++state_version_;
 }
 
-const ParticleStore& World::particles() const {
-  if (stable_id_.empty()) return particles_;
-#pragma omp critical(psy_world_id_view)
-  if (id_view_version_ != state_version_) {
-    const ParticleStore& p = particles_;
-    ParticleStore& v = id_view_;
-    const std::span<const std::uint32_t> ids = stable_id_;
-    scatter(v.position, p.position, ids), scatter(v.velocity, p.velocity, ids);
-    scatter(v.angular_velocity, p.angular_velocity, ids);
-    scatter(v.orientation, p.orientation, ids), scatter(v.force, p.force, ids);
-    scatter(v.moment, p.moment, ids), scatter(v.radius, p.radius, ids);
-    scatter(v.mass, p.mass, ids), scatter(v.inv_mass, p.inv_mass, ids);
-    scatter(v.inv_inertia, p.inv_inertia, ids), scatter(v.material, p.material, ids);
-    id_view_version_ = state_version_;
-  }
-  return id_view_;
+ParticleStore World::particle_snapshot() const {
+  ParticleStore out;
+  snapshot_particles(out);
+  return out;
+}
+
+void World::snapshot_particles(ParticleStore& out) const {
+  snapshot_field(&ParticleStore::position, out.position);
+  snapshot_field(&ParticleStore::velocity, out.velocity);
+  snapshot_field(&ParticleStore::angular_velocity, out.angular_velocity);
+  snapshot_field(&ParticleStore::orientation, out.orientation);
+  snapshot_field(&ParticleStore::force, out.force), snapshot_field(&ParticleStore::moment, out.moment);
+  snapshot_field(&ParticleStore::radius, out.radius), snapshot_field(&ParticleStore::mass, out.mass);
+  snapshot_field(&ParticleStore::inv_mass, out.inv_mass);
+  snapshot_field(&ParticleStore::inv_inertia, out.inv_inertia);
+  snapshot_field(&ParticleStore::material, out.material);
 }
 
 }  // namespace psy

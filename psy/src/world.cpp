@@ -240,7 +240,7 @@ void World::set_applied_forces(std::span<const Vec3> forces) {
     for (std::size_t i = 0; i < n; ++i)
       if (!asleep_[i]) awake_.push_back(static_cast<std::uint32_t>(i));
   }
-  ++state_version_;  // particles().force
+  ++state_version_;  // the forces the step sums' shadow term reads
 }
 
 std::vector<unsigned char> World::asleep() const {
@@ -279,7 +279,7 @@ void World::begin_step() {
   run_stage(Stage::opening_kick);
   run_stage(Stage::drift);
   mid_step_ = true;
-  ++state_version_;  // particles() of a host mid-step: the drifted positions
+  ++state_version_;  // the drifted positions of a host mid-step
 }
 
 void World::finish_step(std::span<const Vec3> forces, std::span<const Vec3> moments) {

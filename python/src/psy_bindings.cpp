@@ -10,10 +10,18 @@ namespace granular_rods {
 
 namespace {
 
-// world.particles: the particles of one World in id order (World::particles), kept alive.
+// psy.World: a World with the id-order copy of its particles that the numpy views show
+// (World::snapshot_particles), rewritten in place by every step.
+struct ViewedWorld {
+  explicit ViewedWorld(const psy::SceneDef& scene) : world(scene) { world.snapshot_particles(particles); }
+  psy::World world;
+  psy::ParticleStore particles;
+};
+
+// world.particles: the particles of one World in id order, kept alive.
 struct Particles {
   py::object owner;
-  const psy::ParticleStore& store() const { return owner.cast<const psy::World&>().particles(); }
+  const psy::ParticleStore& store() const { return owner.cast<const ViewedWorld&>().particles; }
 };
 
 using Vec3s = std::vector<Eigen::Vector3d>;
@@ -72,43 +80,51 @@ void bind_definitions(py::module_& m) {
 void bind_world(py::module_& m) {
   py::class_<Particles> particles(m, "Particles",
                                   "The particles of a World in id order: read-only numpy views "
-                                  "on psy's memory (owndata False), updated in place by step().");
+                                  "(owndata False) on the world's id-order copy, rewritten in "
+                                  "place by step().");
   bind_particle_arrays(particles);
-  py::class_<psy::World>(m, "World",
-                         "The DEM system of Sect. 2 advanced by velocity-Verlet: resolves the "
-                         "scene (generated grains, dt of Eq. 37), then steps it.")
+  using W = ViewedWorld;
+  py::class_<W>(m, "World",
+                "The DEM system of Sect. 2 advanced by velocity-Verlet: resolves the "
+                "scene (generated grains, dt of Eq. 37), then steps it.")
       .def(py::init<const psy::SceneDef&>(), py::arg("scene"))
       .def(
           "step",
-          [](psy::World& w) {
+          [](W& w) {
             {
               py::gil_scoped_release nogil;
-              w.step();
+              w.world.step();
             }
-            w.particles();  // the id-order arrays the views show, as of this step
+            w.world.snapshot_particles(w.particles);  // the views, as of this step
           },
           "One step of dt (the GIL released).")
-      .def_property_readonly("time", &psy::World::time, "[s]")
-      .def_property_readonly("dt", &psy::World::dt, "[s]")
-      .def_property_readonly("steps", &psy::World::steps)
-      .def("dt_reason", &psy::World::dt_reason, "How dt was chosen.")
+      .def_property_readonly("time", [](const W& w) { return w.world.time(); }, "[s]")
+      .def_property_readonly("dt", [](const W& w) { return w.world.dt(); }, "[s]")
+      .def_property_readonly("steps", [](const W& w) { return w.world.steps(); })
+      .def("dt_reason", [](const W& w) { return w.world.dt_reason(); }, "How dt was chosen.")
       .def_property_readonly("particles", [](py::object self) { return Particles{self}; })
       .def(
           "set_external_loads",
-          [](psy::World& w, const Vec3s& forces, const Vec3s& moments) { w.set_external_loads(forces, moments); },
+          [](W& w, const Vec3s& forces, const Vec3s& moments) { w.world.set_external_loads(forces, moments); },
           py::arg("forces"), py::arg("moments"),
           "f_str, m_str of Eq. (2-3), one per particle in id order, held until replaced.")
       .def(
-          "set_applied_forces", [](psy::World& w, const Vec3s& forces) { w.set_applied_forces(forces); },
+          "set_applied_forces",
+          [](W& w, const Vec3s& forces) {
+            w.world.set_applied_forces(forces);
+            w.world.snapshot_particles(w.particles);  // the held forces take them at once
+          },
           py::arg("forces"),
           "Forces of your own, one per particle in id order [N], acting from now on and held "
           "until replaced ([] removes them); their work is applied_work.")
-      .def_property_readonly("applied_work", &psy::World::applied_work, "[J]")
-      .def("kinetic_energy", &psy::World::kinetic_energy, "translational + rotational [J]")
-      .def("potential_energy", &psy::World::potential_energy, "gravity, relative to the origin [J]")
-      .def("contact_energy", &psy::World::contact_energy, "elastic Hertz energy of all contacts [J]")
-      .def("dissipated_energy", &psy::World::dissipated_energy, "[J] since t = 0")
-      .def("wall_work", &psy::World::wall_work, "work of moving walls [J] since t = 0");
+      .def_property_readonly("applied_work", [](const W& w) { return w.world.applied_work(); }, "[J]")
+      .def("kinetic_energy", [](const W& w) { return w.world.kinetic_energy(); }, "translational + rotational [J]")
+      .def("potential_energy", [](const W& w) { return w.world.potential_energy(); },
+           "gravity, relative to the origin [J]")
+      .def("contact_energy", [](const W& w) { return w.world.contact_energy(); },
+           "elastic Hertz energy of all contacts [J]")
+      .def("dissipated_energy", [](const W& w) { return w.world.dissipated_energy(); }, "[J] since t = 0")
+      .def("wall_work", [](const W& w) { return w.world.wall_work(); }, "work of moving walls [J] since t = 0");
   m.def("damping_ratio_for_restitution", &psy::damping_ratio_for_restitution, py::arg("e"),
         "xi of Eq. (10) that gives the coefficient of restitution e.");
 }

@@ -68,6 +68,7 @@ Simulation::Simulation(const Case& c, const std::optional<std::string>& output, 
     end_run(RunEnd::stopped);
     throw;
   }
+  refresh_grains();
 }
 
 Simulation::~Simulation() {
@@ -127,13 +128,15 @@ void Simulation::drive(KeepGoing keep_going, double stop, const py::object& self
       if (due && !call_back(self)) break;
     }
   } catch (const io::RunFailure&) {
+    refresh_grains();
     end_run(RunEnd::stopped);
     throw;
   } catch (py::error_already_set& e) {  // from a callback: Ctrl-C may land in its Python code
+    refresh_grains();
     if (e.matches(PyExc_KeyboardInterrupt)) end_run(RunEnd::interrupted);
     throw;
   }
-  if (host_->world()) host_->world()->particles();  // psy's id-order arrays, as of this step
+  refresh_grains();
   if (interrupted) {
     end_run(RunEnd::interrupted);
     throw py::error_already_set();
@@ -142,7 +145,7 @@ void Simulation::drive(KeepGoing keep_going, double stop, const py::object& self
 }
 
 bool Simulation::call_back(const py::object& self) {
-  if (host_->world()) host_->world()->particles();
+  refresh_grains();
   bool go_on = true;
   for (const Callback& c : callbacks_)
     if (host_->steps() % c.every == 0) {
@@ -150,6 +153,10 @@ bool Simulation::call_back(const py::object& self) {
       go_on = go_on && !(py::isinstance<py::bool_>(answer) && !answer.cast<bool>());
     }
   return go_on;
+}
+
+void Simulation::refresh_grains() {
+  if (host_->world()) host_->world()->snapshot_particles(grains_);
 }
 
 void Simulation::on_step(py::function callback, long every) {
@@ -181,7 +188,7 @@ std::vector<Eigen::Vector3d>& Simulation::external_force() {
   if (!host_->world()) throw std::logic_error("external_force: the case has no grains");
   if (!external_force_used_) {
     external_force_ = host_->applied_forces();  // those of a checkpoint continued from
-    external_force_.resize(host_->world()->particles().size(), Eigen::Vector3d::Zero());
+    external_force_.resize(host_->world()->particles_as_stored().size(), Eigen::Vector3d::Zero());
     external_force_used_ = true;
   }
   return external_force_;

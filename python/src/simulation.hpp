@@ -44,6 +44,9 @@ class Simulation {
   const std::vector<std::string>& stability() const { return stability_; }
   py::dict energy() const;
 
+  // The grains in id order (empty without grains) as of the last step the Python side saw
+  // (psy::World::snapshot_particles): sim.grains' views, rewritten in place.
+  const psy::ParticleStore& grain_state() const { return grains_; }
   // The writable (N, 3) array of forces on the grains [N] (CoupledSimulation::set_applied_forces),
   // made on first use from those the state holds.
   std::vector<Eigen::Vector3d>& external_force();
@@ -63,6 +66,7 @@ class Simulation {
   void drive(KeepGoing keep_going, double stop, const py::object& self);
   bool call_back(const py::object& self);  // false: a callback asked to stop
   void end_run(io::RunEnd end);
+  void refresh_grains();  // grains_ from psy
   void require_open() const;
 
   io::Document document_;
@@ -79,6 +83,7 @@ class Simulation {
   long generation_ = 0;  // bumped by every step
   int threads_ = 1;      // OpenMP threads of this run's steps
   RodState rods_;
+  psy::ParticleStore grains_;
 };
 
 }  // namespace granular_rods

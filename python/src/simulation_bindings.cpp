@@ -13,11 +13,7 @@ namespace {
 struct Grains {
   py::object owner;
   Simulation& sim() const { return owner.cast<Simulation&>(); }
-  const psy::ParticleStore& store() const {
-    static const psy::ParticleStore none;
-    const psy::World* world = sim().host().world();
-    return world ? world->particles() : none;
-  }
+  const psy::ParticleStore& store() const { return sim().grain_state(); }
 };
 
 struct Rods {
@@ -39,8 +35,9 @@ void bind_grains(py::module_& m) {
   py::class_<Grains> grains(m, "Grains",
                      "The grains of a Simulation, in id order (the case's particles, then the "
                      "generated ones), as the result file holds them. Each array is a read-only "
-                     "numpy view on psy's memory (no copy, owndata False), updated in place by "
-                     "every step and valid while the simulation lives; copy it to keep a value.");
+                     "numpy view (owndata False) on the simulation's id-order copy of psy's "
+                     "grains, updated in place by every step and valid while the simulation "
+                     "lives; copy it to keep a value.");
   bind_particle_arrays(grains);
   grains.def_property(
           "external_force",

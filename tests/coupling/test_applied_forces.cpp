@@ -17,15 +17,15 @@
 TEST_CASE("coupling: an applied force on a grain follows the closed form and is booked", "[applied_forces]") {
   const coupling::CaseDef def = coupling_test::paper_6_1_elastic(1e-6, 0.0005);
   const auto sim = coupling::make_simulation(def, true);
-  const double m = sim->world()->particles().mass[0], c = def.scene.drag, F = 0.5;  // [kg], [N s/m], [N]
-  const double x0 = sim->world()->particles().position[0].x();
+  const double m = sim->world()->particle_snapshot().mass[0], c = def.scene.drag, F = 0.5;  // [kg], [N s/m], [N]
+  const double x0 = sim->world()->particle_snapshot().position[0].x();
   const double total0 = sim->energy().total();
   sim->set_applied_forces(std::vector<Eigen::Vector3d>{Eigen::Vector3d(F, 0, 0)});
   for (int k = 0; k < 500; ++k) sim->advance();
   const double t = sim->time();
   const double vx = F / c * (1.0 - std::exp(-c * t / m));
   const double x = x0 + F / c * (t - m / c * (1.0 - std::exp(-c * t / m)));
-  const psy::ParticleStore& p = sim->world()->particles();
+  const psy::ParticleStore p = sim->world()->particle_snapshot();
   CHECK(p.velocity[0].x() == Approx(vx).epsilon(1e-6));
   CHECK(p.position[0].x() == Approx(x).epsilon(1e-6));
   const coupling::SystemEnergy e = sim->energy();
@@ -40,7 +40,7 @@ TEST_CASE("coupling: applied forces of zero leave the run's bits as they were", 
   const auto zero = coupling::make_simulation(def, true);
   zero->set_applied_forces(std::vector<Eigen::Vector3d>(1, Eigen::Vector3d::Zero()));
   for (int k = 0; k < 400; ++k) plain->advance(), zero->advance();  // through the contact
-  CHECK(zero->world()->particles().position[0] == plain->world()->particles().position[0]);
-  CHECK(zero->world()->particles().velocity[0] == plain->world()->particles().velocity[0]);
+  CHECK(zero->world()->particle_snapshot().position[0] == plain->world()->particle_snapshot().position[0]);
+  CHECK(zero->world()->particle_snapshot().velocity[0] == plain->world()->particle_snapshot().velocity[0]);
   CHECK(zero->rod_position(20) == plain->rod_position(20));
 }

@@ -42,8 +42,8 @@ TEST_CASE("coupling checkpoint: 6.1 restored during the contact takes the same s
   }
   CHECK(a->steps() == b->steps());
   CHECK(a->time() == b->time());
-  CHECK(same_bits(ca.world()->particles().position[0], cb.world()->particles().position[0]));
-  CHECK(same_bits(ca.world()->particles().velocity[0], cb.world()->particles().velocity[0]));
+  CHECK(same_bits(ca.world()->particle_snapshot().position[0], cb.world()->particle_snapshot().position[0]));
+  CHECK(same_bits(ca.world()->particle_snapshot().velocity[0], cb.world()->particle_snapshot().velocity[0]));
   CHECK(same_bits(ca.grain_rod_loads().force[0], cb.grain_rod_loads().force[0]));
   for (int n = 0; n < ca.rod_node_count(); ++n) {
     CHECK(same_bits(ca.rod_position(n), cb.rod_position(n)));

@@ -37,7 +37,7 @@ Vector3d rod_momentum(const CoupledSimulation& sim, double rhoA) {
 }
 
 Vector3d grain_momentum(const CoupledSimulation& sim) {
-  const psy::ParticleStore& p = sim.world()->particles();
+  const psy::ParticleStore p = sim.world()->particle_snapshot();
   Vector3d q = Vector3d::Zero();
   for (std::size_t i = 0; i < p.size(); ++i) q += p.mass[i] * p.velocity[i];
   return q;
@@ -101,7 +101,7 @@ TEST_CASE("a grain passes between two rods only when the gap is large enough", "
     auto sim = make(c);
     REQUIRE(sim->group_count() == 2);  // independent rods: one model each
     run(*sim, 1e-3);
-    return std::pair(sim->world()->particles().velocity[0], sim->stats());
+    return std::pair(sim->world()->particle_snapshot().velocity[0], sim->stats());
   };
   const auto [v_free, s_free] = pass(0.0125 * 1.002);
   CHECK(s_free.active_contacts == 0);

@@ -31,7 +31,7 @@ Outcome run(double dt, int dem_substeps, int fem_substeps, double end) {
     o.worst_energy = std::max(o.worst_energy, std::abs(sim->energy().total() - e0) / e0);
     o.tip_peak = std::max(o.tip_peak, std::abs(sim->rod_position(tip).y()));
   }
-  o.grain_velocity = sim->world()->particles().velocity[0];
+  o.grain_velocity = sim->world()->particle_snapshot().velocity[0];
   return o;
 }
 

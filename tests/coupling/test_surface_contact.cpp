@@ -53,7 +53,7 @@ History history(coupling::CaseDef c, int steps) {
   const double vx = c.scene.particles[0].velocity.x();
   for (int k = 0; k < steps; ++k) {
     sim->advance();
-    const psy::ParticleStore& p = sim->world()->particles();
+    const psy::ParticleStore p = sim->world()->particle_snapshot();
     h.z.push_back(p.position[0].z());
     h.force.push_back(sim->grain_rod_loads().force[0].z());
     h.worst_vx = std::max(h.worst_vx, std::abs(p.velocity[0].x() - vx));
@@ -93,7 +93,7 @@ TEST_CASE("surface contact: a grain slides along a coarse rod across its joints 
   double lowest = 1.0;
   while (spheres->time() < 0.25 - 1e-9) {
     spheres->advance();
-    lowest = std::min(lowest, spheres->world()->particles().position[0].z());
+    lowest = std::min(lowest, spheres->world()->particle_snapshot().position[0].z());
   }
   CHECK(lowest < rest.z.front() - 0.002);
 }
@@ -110,7 +110,7 @@ TEST_CASE("surface contact: a grain dropped between two nodes of a coarse rod re
     c.scene.particles[0].velocity = {0.0, 0.0, -1.0};
     auto sim = coupling::make_simulation(c, true);
     while (sim->time() < 0.05 - 1e-9) sim->advance();
-    const psy::ParticleStore& p = sim->world()->particles();
+    const psy::ParticleStore p = sim->world()->particle_snapshot();
     INFO("landing at x = " << x);
     CHECK(p.velocity[0].z() == Approx(1.0).epsilon(1e-3));  // elastic: the speed back (O(dt^2))
     CHECK(std::abs(p.velocity[0].x()) < 1e-12);
@@ -122,7 +122,7 @@ TEST_CASE("surface contact: a grain dropped between two nodes of a coarse rod re
   c.scene.particles[0].velocity = {0.0, 0.0, -1.0};
   auto spheres = coupling::make_simulation(c, true);
   while (spheres->time() < 0.05 - 1e-9) spheres->advance();
-  CHECK(spheres->world()->particles().position[0].z() < -0.005);
+  CHECK(spheres->world()->particle_snapshot().position[0].z() < -0.005);
   CHECK(spheres->stats().active_contacts == 0);
 }
 
@@ -147,8 +147,8 @@ TEST_CASE("surface contact: one contact per rod at a welded crossing", "[couplin
   for (int k = 0; k < 400; ++k) {
     crossing->advance();
     single->advance();
-    worst = std::max(worst, std::abs(crossing->world()->particles().position[0].z() -
-                                     single->world()->particles().position[0].z()));
+    worst = std::max(worst, std::abs(crossing->world()->particle_snapshot().position[0].z() -
+                                     single->world()->particle_snapshot().position[0].z()));
   }
   CHECK(crossing->stats().active_contacts == 2 * crossing->steps());
   CHECK(worst < 1e-15);
@@ -207,7 +207,7 @@ TEST_CASE("surface contact: 6.1's rebound converges with the rod's mesh", "[coup
     rod.nodes = giraffe::straight_nodes(rod.nodes.front(), rod.nodes.back(), elements, rod.element);
     auto sim = coupling::make_simulation(c, true);
     while (sim->time() < 4e-3 - 0.5e-6) sim->advance();
-    return sim->world()->particles().velocity[0].norm();
+    return sim->world()->particle_snapshot().velocity[0].norm();
   };
   const double v10 = rebound(10), v20 = rebound(20), v40 = rebound(40);
   INFO("rebound speed " << v10 << ", " << v20 << ", " << v40 << " m/s");

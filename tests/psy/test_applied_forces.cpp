@@ -32,13 +32,13 @@ TEST_CASE("a constant applied force follows the closed form and books its work",
   World world(free_grains());
   const std::vector<Vec3> forces = {Vec3(2e-3, -1e-3, 5e-4), Vec3(0, 0, 0)};
   world.set_applied_forces(forces);
-  const ParticleStore& p0 = world.particles();
+  const ParticleStore p0 = world.particle_snapshot();
   const Vec3 x0 = p0.position[0], v0 = p0.velocity[0];
   const double m = p0.mass[0];
   const double kinetic0 = world.kinetic_energy();
   for (int s = 0; s < 1000; ++s) world.step();
   const double t = world.time();
-  const ParticleStore& p = world.particles();
+  const ParticleStore p = world.particle_snapshot();
   const Vec3 x = x0 + v0 * t + 0.5 * forces[0] / m * t * t;
   const Vec3 v = v0 + forces[0] / m * t;
   CHECK((p.position[0] - x).norm() <= 1e-12 * x.norm());
@@ -55,12 +55,13 @@ TEST_CASE("applied forces removed stop pushing; zero forces change no bit", "[ap
   zero.set_applied_forces(std::vector<Vec3>(2, Vec3::Zero()));
   for (int s = 0; s < 100; ++s) pushed.step(), plain.step(), zero.step();
   pushed.set_applied_forces({});
-  const Vec3 v = pushed.particles().velocity[1];
+  const Vec3 v = pushed.particle_snapshot().velocity[1];
   for (int s = 0; s < 100; ++s) pushed.step(), plain.step(), zero.step();
-  CHECK(pushed.particles().velocity[1] == v);
+  CHECK(pushed.particle_snapshot().velocity[1] == v);
+  const ParticleStore z = zero.particle_snapshot(), p = plain.particle_snapshot();
   for (std::size_t i = 0; i < 2; ++i) {
-    CHECK(zero.particles().position[i] == plain.particles().position[i]);
-    CHECK(zero.particles().velocity[i] == plain.particles().velocity[i]);
+    CHECK(z.position[i] == p.position[i]);
+    CHECK(z.velocity[i] == p.velocity[i]);
   }
   CHECK(zero.applied_work() == 0.0);
 }
@@ -73,7 +74,7 @@ TEST_CASE("applied forces and their work survive a checkpoint", "[applied_forces
   a.save_state(saved);
   b.restore_state(saved);
   for (int s = 0; s < 50; ++s) a.step(), b.step();
-  CHECK(b.particles().position[0] == a.particles().position[0]);
-  CHECK(b.particles().velocity[1] == a.particles().velocity[1]);
+  CHECK(b.particle_snapshot().position[0] == a.particle_snapshot().position[0]);
+  CHECK(b.particle_snapshot().velocity[1] == a.particle_snapshot().velocity[1]);
   CHECK(b.applied_work() == a.applied_work());
 }

@@ -94,7 +94,7 @@ TEST_CASE("automatic skin: the same choices and trajectory on 1 and 2 threads",
     for (int s = 0; s < 200; ++s) w.step();
     REQUIRE(w.neighbors().builds() > 5);
     summary[t - 1] = w.neighbor_summary();
-    end[t - 1] = w.particles();
+    end[t - 1] = w.particle_snapshot();
   }
   omp_set_num_threads(saved);
   CHECK(summary[1] == summary[0]);

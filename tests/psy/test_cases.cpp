@@ -18,9 +18,9 @@ TEST_CASE("case 03: bouncing particle, first impact and apex", "[psy][cases]") {
   bool bounced = false;
   while (w.time() < 0.28) {
     w.step();
-    const double z = w.particles().position[0].z();
+    const double z = w.particle_snapshot().position[0].z();
     if (t_impact == 0.0 && z < 0.01) t_impact = w.time();
-    if (t_impact > 0.0 && w.particles().velocity[0].z() > 0.0) bounced = true;
+    if (t_impact > 0.0 && w.particle_snapshot().velocity[0].z() > 0.0) bounced = true;
     if (bounced) apex = std::max(apex, z - 0.01);
   }
   CHECK(t_impact == Approx(std::sqrt(0.2 / 9.81)).epsilon(1e-3));

@@ -67,10 +67,10 @@ TEST_CASE("psy checkpoint: a restored world takes the same steps to the bit", "[
   CHECK(a.wall_contacts() > 0);
   CHECK(a.steps() == b.steps());
   CHECK(a.time() == b.time());
-  CHECK(same_bits(a.particles().position, b.particles().position));
-  CHECK(same_bits(a.particles().velocity, b.particles().velocity));
-  CHECK(same_bits(a.particles().angular_velocity, b.particles().angular_velocity));
-  CHECK(same_bits(a.particles().force, b.particles().force));
+  CHECK(same_bits(a.particle_snapshot().position, b.particle_snapshot().position));
+  CHECK(same_bits(a.particle_snapshot().velocity, b.particle_snapshot().velocity));
+  CHECK(same_bits(a.particle_snapshot().angular_velocity, b.particle_snapshot().angular_velocity));
+  CHECK(same_bits(a.particle_snapshot().force, b.particle_snapshot().force));
   CHECK(same_bits(a.neighbors().history(), b.neighbors().history()));
   CHECK(a.dissipated_energy() == b.dissipated_energy());
   CHECK(a.wall_work() == b.wall_work());

@@ -91,8 +91,8 @@ TEST_CASE("momentum conservation in pair interactions", "[psy][conservation]") {
   World w(def);
   const Vec3 q0 = w.linear_momentum();
   double scale = 0.0;
-  for (std::size_t i = 0; i < w.particles().size(); ++i)
-    scale += w.particles().mass[i] * w.particles().velocity[i].norm();
+  const ParticleStore p0 = w.particle_snapshot();
+  for (std::size_t i = 0; i < p0.size(); ++i) scale += p0.mass[i] * p0.velocity[i].norm();
   std::size_t contacts = 0;
   for (int s = 0; s < 2000; ++s) {
     w.step();
@@ -124,7 +124,7 @@ TEST_CASE("same trajectory with 1, 2 and 3 threads, to the bit", "[psy][conserva
     pairs = w.neighbors().size();
     dissipated[threads - 1] = w.dissipated_energy();
     wall_work[threads - 1] = w.wall_work();
-    return w.particles();
+    return w.particle_snapshot();
   };
   const int saved = omp_get_max_threads();
   const ParticleStore a = run(1), b = run(2), c = run(3);

@@ -45,7 +45,7 @@ TEST_CASE("oblique impact on a wall in the sliding regime", "[psy][friction]") {
   def.dt = tc / 2000;
   World w(def);
   for (int s = 0; s < 3000; ++s) w.step();
-  const ParticleStore& p = w.particles();
+  const ParticleStore p = w.particle_snapshot();
   REQUIRE(p.position[0].z() > kR);  // left the wall
   CHECK(p.velocity[0].z() == Approx(vn).epsilon(1e-4));
   CHECK(p.velocity[0].x() == Approx(vt - 2 * mu * vn).epsilon(1e-4));
@@ -61,8 +61,8 @@ TEST_CASE("oblique impact, stick-slip law in gross sliding", "[psy][friction]") 
                                  SlidingVelocity::contact_point, TangentialLaw::stick_slip);
   def.dt = 2e-7;  // ~4000 steps per contact
   World w(def);
-  while (w.particles().position[0].z() < kR + 2e-7) w.step();  // until it has left the wall
-  const ParticleStore& p = w.particles();
+  while (w.particle_snapshot().position[0].z() < kR + 2e-7) w.step();  // until it has left the wall
+  const ParticleStore p = w.particle_snapshot();
   CHECK(p.velocity[0].x() == Approx(vt - 2 * mu * vn).epsilon(1e-3));
   CHECK(p.angular_velocity[0].y() == Approx(2.5 * mu * 2 * vn / kR).epsilon(1e-3));
 }
@@ -83,14 +83,15 @@ TEST_CASE("sphere sliding then rolling on a plane", "[psy][friction]") {
   World w(def);
   const double t_star = 2 * v0 / (7 * mu * g);
   while (w.time() < 0.5 * t_star) w.step();
-  const ParticleStore& p = w.particles();
+  const ParticleStore p = w.particle_snapshot();
   // Mid-slide: the friction force is mu m g to the vertical oscillation's damping (<0.5 %).
   CHECK(p.velocity[0].x() == Approx(v0 - mu * g * w.time()).epsilon(5e-3));
   while (w.time() < 2.0 * t_star) w.step();
-  CHECK(p.velocity[0].x() == Approx(5.0 / 7.0 * v0).epsilon(2e-3));
-  const double slip = p.velocity[0].x() - p.angular_velocity[0].y() * kR;
+  const ParticleStore rolling = w.particle_snapshot();
+  CHECK(rolling.velocity[0].x() == Approx(5.0 / 7.0 * v0).epsilon(2e-3));
+  const double slip = rolling.velocity[0].x() - rolling.angular_velocity[0].y() * kR;
   CHECK(std::abs(slip) < 1e-5 * v0);
-  CHECK(p.angular_velocity[0].allFinite());
+  CHECK(rolling.angular_velocity[0].allFinite());
 }
 
 // The paper's Eq. (15) uses centre velocities only: against a wall at rest it sees the
@@ -108,11 +109,12 @@ TEST_CASE("sliding on a plane with the centres' sliding velocity (Eq. 15)", "[ps
   World w(def);
   const double t_stop = v0 / (mu * g);
   while (w.time() < 0.5 * t_stop) w.step();
-  const ParticleStore& p = w.particles();
+  const ParticleStore p = w.particle_snapshot();
   CHECK(p.velocity[0].x() == Approx(v0 - mu * g * w.time()).epsilon(5e-3));
   while (w.time() < 1.5 * t_stop) w.step();
-  CHECK(std::abs(p.velocity[0].x()) < 1e-6);
-  CHECK(p.angular_velocity[0].y() * kR == Approx(2.5 * v0).epsilon(5e-3));
+  const ParticleStore stopped = w.particle_snapshot();
+  CHECK(std::abs(stopped.velocity[0].x()) < 1e-6);
+  CHECK(stopped.angular_velocity[0].y() * kR == Approx(2.5 * v0).epsilon(5e-3));
 }
 
 // The stick-slip spring of a grain-wall contact lives with the grain's wall candidates, which
@@ -131,12 +133,12 @@ TEST_CASE("grain-wall stick-slip history survives neighbour-list rebuilds", "[ps
     def.neighbor_skin = 0.001;
     def.dt = 1e-5;
     World w(def);
-    const double m = w.particles().mass[0];
+    const double m = w.particle_snapshot().mass[0];
     w.set_external_loads(std::vector<Vec3>{Vec3(0.3 * m * 9.81, 0, -m * 9.81), Vec3::Zero()},
                          std::vector<Vec3>(2, Vec3::Zero()));
     for (int s = 0; s < 5000; ++s) w.step();
     CHECK(w.wall_contacts() == 1);
-    return std::pair(w.particles().position[0], w.neighbors().builds());
+    return std::pair(w.particle_snapshot().position[0], w.neighbors().builds());
   };
   const auto [still, builds_still] = run(false);
   const auto [moved, builds_moved] = run(true);

@@ -35,7 +35,7 @@ ImpactResult run_impact(SceneDef def, bool wall, double tc, int steps_per_contac
   bool touched = false;
   for (int s = 0; s < 4 * steps_per_contact; ++s) {
     w.step();
-    const ParticleStore& p = w.particles();
+    const ParticleStore p = w.particle_snapshot();
     const double overlap = wall ? p.radius[0] - p.position[0].z()
                                 : p.radius[0] + p.radius[1] - (p.position[1] - p.position[0]).norm();
     if (overlap > 0.0) {
@@ -47,7 +47,7 @@ ImpactResult run_impact(SceneDef def, bool wall, double tc, int steps_per_contac
       break;
     }
   }
-  const ParticleStore& p = w.particles();
+  const ParticleStore p = w.particle_snapshot();
   out.rebound_speed = wall ? p.velocity[0].z() : (p.velocity[0] - p.velocity[1]).norm();
   return out;
 }

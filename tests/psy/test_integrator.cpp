@@ -30,7 +30,7 @@ double position_error(double dt, double c, double tau) {
   for (long s = 0; s < n; ++s) w.step();
   const double t = w.time();
   const double exact = -9.81 * tau * (t - tau * (1 - std::exp(-t / tau)));
-  return std::abs(w.particles().position[0].z() - exact);
+  return std::abs(w.particle_snapshot().position[0].z() - exact);
 }
 }  // namespace
 
@@ -39,7 +39,7 @@ TEST_CASE("terminal velocity under drag", "[psy][integrator]") {
   const double tau = m / c;
   World w(falling_in_fluid(c, tau / 100));
   for (int s = 0; s < 1500; ++s) w.step();  // 15 tau: exp(-15) = 3e-7
-  CHECK(w.particles().velocity[0].z() == Approx(-m * 9.81 / c).epsilon(1e-5));
+  CHECK(w.particle_snapshot().velocity[0].z() == Approx(-m * 9.81 / c).epsilon(1e-5));
 }
 
 // Second order: the global error at t = tau scales as dt^2, ratio 4 per halving (3.8-4.2
@@ -97,14 +97,14 @@ TEST_CASE("rotation vector update composes the increments", "[psy][integrator]")
   def.track_orientation = true;
   World w(def);
   for (int s = 0; s < 1000; ++s) w.step();
-  CHECK(w.particles().rotation(0).z() == Approx(2.0).epsilon(1e-12));
-  CHECK(w.particles().orientation[0].norm() == Approx(1.0).epsilon(1e-15));
+  CHECK(w.particle_snapshot().rotation(0).z() == Approx(2.0).epsilon(1e-12));
+  CHECK(w.particle_snapshot().orientation[0].norm() == Approx(1.0).epsilon(1e-15));
   // Not asked for: not integrated, the trajectory the same.
   def.track_orientation = false;
   World plain(def);
   for (int s = 0; s < 1000; ++s) plain.step();
-  CHECK(plain.particles().orientation[0].coeffs() == Quat::Identity().coeffs());
-  CHECK(plain.particles().angular_velocity[0] == w.particles().angular_velocity[0]);
+  CHECK(plain.particle_snapshot().orientation[0].coeffs() == Quat::Identity().coeffs());
+  CHECK(plain.particle_snapshot().angular_velocity[0] == w.particle_snapshot().angular_velocity[0]);
 }
 
 // Without friction no contact law exerts a moment (Eq. 5, 7-12 act along the centre line), so
@@ -130,7 +130,8 @@ TEST_CASE("frictionless grains keep their spin, and a host's moment turns the up
     contact_steps += world.pair_contacts() + world.wall_contacts();
   }
   CHECK(contact_steps > 20);  // both impacts resolved over several steps
-  for (const psy::Vec3& w : world.particles().angular_velocity) CHECK(w == psy::Vec3(10.0, -20.0, 30.0));
+  const psy::ParticleStore after = world.particle_snapshot();
+  for (const psy::Vec3& w : after.angular_velocity) CHECK(w == psy::Vec3(10.0, -20.0, 30.0));
   const std::vector<psy::Vec3> forces(2, psy::Vec3::Zero());
   std::vector<psy::Vec3> moments(2, psy::Vec3::Zero());
   moments[1] = {0.0, 0.0, 1e-6};
@@ -138,7 +139,7 @@ TEST_CASE("frictionless grains keep their spin, and a host's moment turns the up
   CHECK_FALSE(world.spin_free());
   world.step();
   world.step();
-  CHECK(world.particles().angular_velocity[1].z() > 30.0);
+  CHECK(world.particle_snapshot().angular_velocity[1].z() > 30.0);
   def.grain_wall.friction = 0.3;
   CHECK_FALSE(psy::World(def).spin_free());
 }

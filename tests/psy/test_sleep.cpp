@@ -48,7 +48,7 @@ double ledger(const World& w, double potential0) {
 }
 
 bool same_bits(const World& a, const World& b) {
-  const ParticleStore &p = a.particles(), &q = b.particles();
+  const ParticleStore p = a.particle_snapshot(), q = b.particle_snapshot();
   return std::memcmp(p.position.data(), q.position.data(), p.size() * sizeof(Vec3)) == 0 &&
          std::memcmp(p.velocity.data(), q.velocity.data(), p.size() * sizeof(Vec3)) == 0;
 }
@@ -110,10 +110,12 @@ TEST_CASE("sleep: grains of a settling bed fall asleep and stay put, the ledger 
   CHECK(on.grain_steps_asleep() > 0.0);
   // Sleepers do not move.
   const std::vector<unsigned char> asleep = on.asleep();
-  const std::vector<Vec3> x = on.particles().position;
+  const std::vector<Vec3> x = on.particle_snapshot().position;
   on.step();
+  const std::vector<Vec3> moved = on.particle_snapshot().position;
+  const std::vector<unsigned char> still_asleep = on.asleep();
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (asleep[i] && on.asleep()[i]) CHECK(on.particles().position[i] == x[i]);
+    if (asleep[i] && still_asleep[i]) CHECK(moved[i] == x[i]);
   // The ledger: the kinetic energy dropped is booked as dissipated; the contact energy of the
   // frozen pairs still counts.
   const double scale = p0 - on.potential_energy();
@@ -133,19 +135,22 @@ DropResponse drop_response(SleepDef::Mode mode, int threads = 1) {
   SceneDef s = small_bed(mode);
   s.particles.push_back(psy_test::particle(Vec3(0.0205, 0.0205, 0.065), Vec3::Zero(), 0.005));
   World w(s);
-  const std::size_t drop = w.particles().size() - 1;
+  const ParticleStore start = w.particle_snapshot();
+  const std::size_t drop = start.size() - 1;
   std::vector<Vec3> hold(drop + 1, Vec3::Zero());
-  hold[drop] = -w.particles().mass[drop] * s.gravity;
+  hold[drop] = -start.mass[drop] * s.gravity;
   w.set_applied_forces(hold);
   run_to(w, 0.8);
   DropResponse r;
   r.asleep_before = w.sleeping_grains();
-  const std::vector<Vec3> x0 = w.particles().position;
+  const std::vector<Vec3> x0 = w.particle_snapshot().position;
   const double d0 = w.dissipated_energy();
+  std::vector<Vec3> x;
   w.set_applied_forces({});
   while (w.time() < 1.0) {
     w.step();
-    for (std::size_t i = 0; i < drop; ++i) r.peak = std::max(r.peak, (w.particles().position[i] - x0[i]).norm());
+    w.snapshot_field(&ParticleStore::position, x);
+    for (std::size_t i = 0; i < drop; ++i) r.peak = std::max(r.peak, (x[i] - x0[i]).norm());
   }
   r.asleep_after_impact = w.sleeping_grains();
   r.dissipated = w.dissipated_energy() - d0;

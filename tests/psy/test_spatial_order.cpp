@@ -55,7 +55,7 @@ TEST_CASE("spatial order: the same run per id as without it, ids and loads follo
   const int saved_threads = omp_get_max_threads();
   omp_set_num_threads(1);  // 800 grains: one thread is faster
   World sorted(settling_bed(SpatialOrder::on)), plain(settling_bed(SpatialOrder::off));
-  const std::size_t n = plain.particles().size();
+  const std::size_t n = plain.particle_snapshot().size();
   REQUIRE(n == 800);
   CHECK(plain.stable_ids().empty());
   // 0.07 s: falling and colliding. The two runs part like any two runs of a granular gas a
@@ -76,16 +76,16 @@ TEST_CASE("spatial order: the same run per id as without it, ids and loads follo
   std::vector<std::uint32_t> iota(n);
   std::iota(iota.begin(), iota.end(), 0u);
   CHECK(ids == iota);
-  for (std::size_t i = 0; i < n; ++i)
-    CHECK(sorted.particles().radius[i] == sorted.definition().particles[i].radius);
+  const ParticleStore s = sorted.particle_snapshot();
+  for (std::size_t i = 0; i < n; ++i) CHECK(s.radius[i] == sorted.definition().particles[i].radius);
 
   // Per id to rounding: the sums over each grain's contacts run in another order.
   // Measured: positions 9e-14 m, velocities 1e-10 m/s, spins 3e-8 rad/s apart (grains 4 mm,
   // up to 0.74 m/s; 194 grain and 67 wall contacts).
-  CHECK(largest_gap(sorted.particles().position, plain.particles().position) < 1e-10);
-  CHECK(largest_gap(sorted.particles().velocity, plain.particles().velocity) < 1e-7);
-  CHECK(largest_gap(sorted.particles().angular_velocity, plain.particles().angular_velocity) <
-        1e-4);
+  const ParticleStore ps = plain.particle_snapshot();
+  CHECK(largest_gap(s.position, ps.position) < 1e-10);
+  CHECK(largest_gap(s.velocity, ps.velocity) < 1e-7);
+  CHECK(largest_gap(s.angular_velocity, ps.angular_velocity) < 1e-4);
   CHECK(sorted.pair_contacts() == plain.pair_contacts());
   CHECK(sorted.wall_contacts() == plain.wall_contacts());
   CHECK(sorted.dissipated_energy() == Approx(plain.dissipated_energy()).epsilon(1e-9));
@@ -93,11 +93,11 @@ TEST_CASE("spatial order: the same run per id as without it, ids and loads follo
 
   // External loads are given by id: the same push on grain 17 moves it the same in both runs.
   std::vector<Vec3> f(n, Vec3::Zero()), m(n, Vec3::Zero());
-  f[17] = Vec3(0.0, 0.0, 2.0 * 9.81 * sorted.particles().mass[17]);
+  f[17] = Vec3(0.0, 0.0, 2.0 * 9.81 * sorted.particle_snapshot().mass[17]);
   sorted.set_external_loads(f, m), plain.set_external_loads(f, m);
-  const double before = plain.particles().velocity[17].z();
+  const double before = plain.particle_snapshot().velocity[17].z();
   for (int s = 0; s < 250; ++s) sorted.step(), plain.step();
-  CHECK(plain.particles().velocity[17].z() - before > 0.02);  // net g upwards for 5 ms: 0.049
-  CHECK(largest_gap(sorted.particles().position, plain.particles().position) < 1e-10);
+  CHECK(plain.particle_snapshot().velocity[17].z() - before > 0.02);  // net g upwards for 5 ms: 0.049
+  CHECK(largest_gap(sorted.particle_snapshot().position, plain.particle_snapshot().position) < 1e-10);
   omp_set_num_threads(saved_threads);
 }

@@ -59,14 +59,15 @@ TEST_CASE("step sums: the separate passes' energies to rounding, the same trajec
     // different orders of about 1500 additions of positive terms: relative 1e-13 is ~1000 ulp
     CHECK(sums->kinetic == Approx(with.kinetic_energy()).epsilon(1e-13));
     CHECK(sums->potential == Approx(with.potential_energy()).epsilon(1e-13));
-    CHECK(sums->verlet_shadow == Approx(verlet_shadow_term(with.particles(), with.dt())).epsilon(1e-13));
+    CHECK(sums->verlet_shadow == Approx(verlet_shadow_term(with.particle_snapshot(), with.dt())).epsilon(1e-13));
     CHECK(sums->kinetic > 0.0);
     CHECK(sums->verlet_shadow > 0.0);
     // kept sums change no bit of the state
-    for (std::size_t i = 0; i < with.particles().size(); ++i) {
-      CHECK(with.particles().position[i] == without.particles().position[i]);
-      CHECK(with.particles().velocity[i] == without.particles().velocity[i]);
-      CHECK(with.particles().angular_velocity[i] == without.particles().angular_velocity[i]);
+    const ParticleStore a = with.particle_snapshot(), b = without.particle_snapshot();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CHECK(a.position[i] == b.position[i]);
+      CHECK(a.velocity[i] == b.velocity[i]);
+      CHECK(a.angular_velocity[i] == b.angular_velocity[i]);
     }
     CHECK(with.dissipated_energy() == without.dissipated_energy());
     CHECK_FALSE(with.runaway_particle());

@@ -54,7 +54,7 @@ TEST_CASE("moving wall launches a sphere at twice its speed", "[psy][walls]") {
   def.dt = 1e-6;  // t_c ~ 2e-4 s at 0.5 m/s: 200 steps per contact
   World w(def);
   while (w.time() < 0.01) w.step();
-  CHECK(w.particles().velocity[0].z() == Approx(1.0).epsilon(1e-3));
+  CHECK(w.particle_snapshot().velocity[0].z() == Approx(1.0).epsilon(1e-3));
 }
 
 TEST_CASE("dt auto is t_c/20 of Eq. 37 for the stiffest pair", "[psy][time_step]") {

@@ -52,7 +52,7 @@ def test_the_state_is_read_only_views_updated_by_each_step():
         x[0, 0] = 1.0
     before = x.copy()
     sim.step(5)
-    # psy's own memory: the same array, moved by 5 steps at 60 m/s along -y (the drag aside)
+    # the same array, rewritten in place: moved by 5 steps at 60 m/s along -y (the drag aside)
     assert np.shares_memory(x, sim.grains.position)
     assert x[0, 1] == pytest.approx(before[0, 1] - 5 * sim.dt * 60.0, rel=1e-7)
     assert np.shares_memory(r, sim.rods.position)

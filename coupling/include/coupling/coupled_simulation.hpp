@@ -222,7 +222,7 @@ class CoupledSimulation final : public io::Simulation {
   void check_search_margin(Group& g, double margin, double t1);
   // A grain within reach of rod node `node` at x (its position after the step) that the step's
   // broad phase did not pair with it (the node outran the search margin).
-  bool unlisted_grain_near(const Group& g, int site, const Eigen::Vector3d& centre, double radius) const;
+  bool unlisted_grain_near(const Group& g, int site, const Eigen::Vector3d& centre, double radius);
   // The broad phase's spheres of a group's sites at the node positions x (g.site_centre,
   // g.site_radius): each node's contact sphere, or each element's ball grown by its radius.
   void fill_sites(Group& g, std::span<const Eigen::Vector3d> x) const;
@@ -233,7 +233,7 @@ class CoupledSimulation final : public io::Simulation {
                const Eigen::Vector3d& x, double slack = 0.0) const;
   void count_rod_step(const giraffe::StepStatus& st);  // adds a Model::step result to stats_
   void note_contacts(const ContactFindings& found, double t);  // stats_ and one warning each
-  double drag_power() const;  // [W]
+  double drag_power();  // [W] (velocity_: the grains' velocities now)
 
   CaseDef def_;
   std::unique_ptr<psy::World> world_;  // null: rods only
@@ -251,10 +251,14 @@ class CoupledSimulation final : public io::Simulation {
   int support_count_ = 0;
 
   GrainRodBroadPhase broad_;
-  // Grain positions at the host step's start and end, at its middle (binning), and before the
-  // psy step under way [m]
-  std::vector<Eigen::Vector3d> x_start_, x_end_, x_mid_, x_before_;
+  // Per grain in id order (psy::World::snapshot_field): radius [m] and 1/m [1/kg], constant
+  std::vector<double> grain_radius_, grain_inv_mass_;
+  // Grain positions at the host step's start and end, at its middle (binning), and before and
+  // after the drift of the psy step under way [m]
+  std::vector<Eigen::Vector3d> x_start_, x_end_, x_mid_, x_before_, x_after_;
+  std::vector<Eigen::Vector3d> omega_;     // grain angular velocities omega_{n+1/2} of the psy step under way [rad/s]
   std::vector<Eigen::Vector3d> rotation_;  // grain rotations over the psy step under way [rad]
+  std::vector<Eigen::Vector3d> velocity_;  // drag_power's: grain velocities [m/s]
   double drag_power_before_ = 0.0;         // drag power at the psy step's start [W]
   GrainLoads current_;   // f_str, m_str of the last host step: the reaction at x(t0)
   GrainLoads next_;      // this host step's, from the rod solve: the reaction at x(t1)

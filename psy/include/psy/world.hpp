@@ -82,10 +82,14 @@ class World {
   double dt() const { return dt_; }
   long steps() const { return steps_; }
   // The particles in id order: id i is the i-th particle of the definition (generated ones
-  // after the listed ones), as the result file and set_external_loads see them. While the
-  // grains are stored in spatial order (see stable_ids) this is a copy refreshed by the first
-  // call after each step: hold no reference to it across step().
-  const ParticleStore& particles() const;
+  // after the listed ones), as the result file and set_external_loads see them. A copy: the
+  // state now, which later steps leave as it is.
+  ParticleStore particle_snapshot() const;
+  // The same into `out`, whose storage it reuses (for a host that reads the grains every step).
+  void snapshot_particles(ParticleStore& out) const;
+  // One array of the snapshot into `out`, e.g. snapshot_field(&ParticleStore::position, x).
+  template <class T>
+  void snapshot_field(std::vector<T> ParticleStore::*field, std::vector<T>& out) const;
   // The particles as stored: slot k holds id stable_ids()[k] (slot k is id k while
   // stable_ids() is empty). For sums and scans that do not care about the order.
   const ParticleStore& particles_as_stored() const { return particles_; }
@@ -115,7 +119,7 @@ class World {
   const ImpactSpeed& impact_speed() const { return impact_; }
 
   // f_str and m_str of Eq. (2-3): loads from neighbouring structures, one per particle,
-  // held until replaced. Sizes must equal particles().size().
+  // held until replaced. One per particle, in id order.
   void set_external_loads(std::span<const Vec3> forces, std::span<const Vec3> moments);
   // Forces a user applies to the grains (a drag from their own field, a push), one per
   // particle in id order [N], added to f at body_loads of every later step and held until
@@ -139,7 +143,7 @@ class World {
   struct StepSums {
     double kinetic = 0.0;        // as kinetic_energy() [J]
     double potential = 0.0;      // as potential_energy() [J]
-    double verlet_shadow = 0.0;  // as verlet_shadow_term(particles(), dt()) [J]
+    double verlet_shadow = 0.0;  // as verlet_shadow_term(particle_snapshot(), dt()) [J]
     // Some grain may be unhealthy (see runaway_particle): |v| dt near or past its radius, or
     // a sum not finite (a non-finite position, velocity or load makes it so).
     bool suspect = false;
@@ -291,7 +295,7 @@ class World {
   std::vector<std::uint16_t> old_wall_candidates_;
   std::vector<Vec3> old_wall_history_;
   std::vector<unsigned char> old_wall_touching_;
-  // Stable ids: stable_id_[k] is the id (see particles()) of the particle in slot k of
+  // Stable ids: stable_id_[k] is the id (see particle_snapshot()) of the particle in slot k of
   // particles_ and of every per-particle array here; empty while slot k holds id k.
   std::vector<std::uint32_t> stable_id_;
   bool spatial_order_ = false;       // re-sort the slots at rebuilds (choose_spatial_order)
@@ -299,9 +303,7 @@ class World {
   long rebuilds_since_order_ = 0;    // neighbour-list rebuilds since the last check
   std::string spatial_order_reason_;
   std::string prefetch_reason_;      // its part on the prefetch
-  mutable ParticleStore id_view_;    // particles() while stable_id_ is not empty
-  mutable long id_view_version_ = -1;
-  long state_version_ = 0;           // bumped by every step
+  long state_version_ = 0;           // bumped by every change of the state the step sums are of
   std::vector<PairMaterial> grain_materials_;  // [a * M + b]
   std::vector<PairMaterial> wall_materials_;   // [w * M + a]
   std::array<double, step_stages.size()> stage_seconds_{};
@@ -354,5 +356,16 @@ class World {
   double time_ = 0.0;
   long steps_ = 0;
 };
+
+template <class T>
+void World::snapshot_field(std::vector<T> ParticleStore::*field, std::vector<T>& out) const {
+  const std::vector<T>& stored = particles_.*field;
+  if (stable_id_.empty()) {
+    out.assign(stored.begin(), stored.end());
+    return;
+  }
+  out.resize(stored.size());
+  for (std::size_t k = 0; k < stored.size(); ++k) out[stable_id_[k]] = stored[k];
+}
 
 }  // namespace psy
