@@ -47,7 +47,7 @@ void GrainRodBroadPhase::query(std::span<const Eigen::Vector3d> nodes,
                                std::span<const double> node_radius,
                                std::span<const Eigen::Vector3d> grains,
                                std::span<const double> grain_radius, double margin,
-                               std::vector<CandidatePair>& out) const {
+                               std::vector<CandidatePair>& out) {
   if (grains.empty()) return;
   const std::size_t first = out.size();
   const auto test = [&](std::size_t a, std::uint32_t j) {

@@ -157,7 +157,7 @@ void Model::restore_state(const StateArrays& in) {
   RodState& s = impl_->state;
   EnergyLedger& l = impl_->ledger;
   each_array(s, l, [&](const char* name, auto& v) { get(in, name, v); });
-  s.theta_known.assign(s.triad.size(), 0);
+  s.set_rotations(impl_->topo.reference_triad);
   const long per2 = RodElement<2>::kGauss * 12 + RodElement<2>::kMassPoints * 9;
   const long per3 = RodElement<3>::kGauss * 12 + RodElement<3>::kMassPoints * 9;
   const double* p = reals(in, "element_frames", static_cast<long>(s.el2.size()) * per2 +

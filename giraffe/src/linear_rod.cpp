@@ -10,21 +10,12 @@
 
 namespace giraffe {
 
-Vector3d committed_rotation(const Topology& topo, const RodState& state, int node) {
-  const std::size_t i = static_cast<std::size_t>(node);
-  if (!state.theta_known[i]) {
-    state.theta[i] = rotation_vector(state.triad[i] * topo.reference_triad[i].transpose());
-    state.theta_known[i] = 1;
-  }
-  return state.theta[i];
-}
-
 void linear_rotations(const Topology& topo, const RodState& state, const std::vector<int>& elements, StepTrial& trial) {
   trial.committed_theta.resize(state.x.size());
   for (int ei : elements) {
     const std::size_t e = static_cast<std::size_t>(ei);
     if (state.linear_of(topo, e) == nullptr) continue;
-    for (int g : topo.elements[e].nodes) trial.committed_theta[static_cast<std::size_t>(g)] = committed_rotation(topo, state, g);
+    for (int g : topo.elements[e].nodes) trial.committed_theta[static_cast<std::size_t>(g)] = state.theta[static_cast<std::size_t>(g)];
   }
 }
 
@@ -55,7 +46,8 @@ std::vector<LinearMeasure> linear_measures(const Topology& topo, const RodState&
     LinearMeasure& r = m[static_cast<std::size_t>(el.rod)];
     const int na = el.nodes.front(), nb = el.nodes.back();
     const std::size_t a = static_cast<std::size_t>(na), b = static_cast<std::size_t>(nb);
-    const Vector3d ta = committed_rotation(topo, state, na), tb = committed_rotation(topo, state, nb);
+    const Vector3d& ta = state.theta[a];
+    const Vector3d& tb = state.theta[b];
     const Vector3d dx = topo.reference_x[b] - topo.reference_x[a];
     const Vector3d du = (state.x[b] - topo.reference_x[b]) - (state.x[a] - topo.reference_x[a]);
     r.rotation = std::max({r.rotation, ta.norm(), tb.norm()});

@@ -14,11 +14,7 @@
 
 namespace giraffe {
 
-/// Total rotation vector of node i's committed triad from its reference triad [rad] (formed once
-/// per committed triad, RodState::theta).
-Vector3d committed_rotation(const Topology& topo, const RodState& state, int node);
-
-/// trial.committed_theta at the nodes of the linear ones among `elements` (committed_rotation:
+/// trial.committed_theta at the nodes of the linear ones among `elements` (RodState::theta:
 /// once per attempt, not per element and iteration).
 void linear_rotations(const Topology& topo, const RodState& state, const std::vector<int>& elements, StepTrial& trial);
 

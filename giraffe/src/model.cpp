@@ -29,7 +29,7 @@ bool Model::solved_linear(int rod) const { return impl_->state.solved_linear.at(
 
 Vector3d Model::rotation(int node) const {
   if (node < 0 || node >= node_count()) throw std::out_of_range("giraffe::Model::rotation: node out of range");
-  return committed_rotation(impl_->topo, impl_->state, node);
+  return impl_->state.theta[static_cast<std::size_t>(node)];
 }
 const Matrix3d& Model::triad(int node) const { return impl_->state.triad.at(static_cast<std::size_t>(node)); }
 const Vector3d& Model::velocity(int node) const { return impl_->state.v.at(static_cast<std::size_t>(node)); }

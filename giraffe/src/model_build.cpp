@@ -250,8 +250,7 @@ Model::Impl::Impl(const ModelDef& d) {
   trial.damping.resize(topo.elements.size());
   state.references.assign(def.rods.size(), RunningReferences{});
   state.linear_limit_passed.assign(def.rods.size(), 0);
-  state.theta.assign(state.triad.size(), Vector3d::Zero());
-  state.theta_known.assign(state.triad.size(), 0);
+  state.set_rotations(topo.reference_triad);
   for (const RodDef& rod : def.rods)
     state.solved_linear.push_back(rod.model == RodModel::linear || rod.model == RodModel::automatic ? 1 : 0);
   // a rigid part starts with the velocity and acceleration of its prescribed motion

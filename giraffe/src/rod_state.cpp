@@ -17,12 +17,17 @@ bool RodState::motionless(const Topology& topo, const std::vector<char>& in_rod,
   return true;
 }
 
-void RodState::commit_node(std::size_t i, const Vector3d& d_u, const Vector3d& d_a, const StepTrial& trial,
-                           const NewmarkCoefficients& nm) {
+void RodState::set_rotations(const std::vector<Matrix3d>& reference_triad) {
+  theta.resize(triad.size());
+  for (std::size_t i = 0; i < triad.size(); ++i) theta[i] = rotation_vector(triad[i] * reference_triad[i].transpose());
+}
+
+void RodState::commit_node(std::size_t i, const Vector3d& d_u, const Vector3d& d_a, const Matrix3d& reference_triad,
+                           const StepTrial& trial, const NewmarkCoefficients& nm) {
   x[i] += d_u;
   const Matrix3d q = rotation_matrix(d_a);
   triad[i] = retract_by(triad[i], q);
-  theta_known[i] = 0;
+  theta[i] = rotation_vector(triad[i] * reference_triad.transpose());
   if (!trial.dynamic) return;
   // FORMULATION.md §8: translations, then rotations transported by Q(Delta alpha)
   const Vector3d v_new = nm.a4 * d_u + trial.v_pred[i];

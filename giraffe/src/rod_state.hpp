@@ -30,7 +30,7 @@ struct StepTrial {
   std::vector<Vector3d> v_pred, a_pred, w_pred, wdot_pred;  ///< Newmark predictors of the step, per node
   std::vector<Eigen::MatrixXd> damping;  ///< Rayleigh C_e per element, formed each attempt (empty if none)
   /// Per node of a linear element: the rotation vector of its committed triad from its reference
-  /// triad (committed_rotation), formed at the start of each attempt (linear_kinematics).
+  /// triad (RodState::theta), formed at the start of each attempt (linear_kinematics).
   std::vector<Vector3d> committed_theta;
 
   Vector3d du(const Topology& topo, int node) const { return dq.segment<3>(topo.eq(node, 0)); }
@@ -53,12 +53,9 @@ struct RodState {
   std::vector<char> linear_limit_passed;         ///< per rod: a linear rod passed its linear_limit (said once)
   std::vector<char> solved_linear;               ///< per rod: solved by its linear elements now (RodModel::linear,
                                                  ///< automatic until it passes its linear_limit)
-  /// Per node: the rotation vector of its triad from its reference triad (committed_rotation),
-  /// formed on first use after the triad changed: a linear rod's step start and its
-  /// linear_limit watch read it at the same committed state. Whoever writes triads other than
-  /// commit_node clears theta_known (model build, restore).
-  mutable std::vector<Vector3d> theta;
-  mutable std::vector<char> theta_known;
+  /// Per node: the rotation vector of its triad from its reference triad [rad], written with
+  /// the triad (commit_node; set_rotations where the triads are set whole: build, restore).
+  std::vector<Vector3d> theta;
 
   /// The linear element of element e while its rod is solved linear, else null.
   const LinearElement* linear_of(const Topology& topo, std::size_t e) const {
@@ -81,10 +78,12 @@ struct RodState {
 
   /// The rods marked in `in_rod` are motionless: |v|, |omega|, |a|, |omega dot| <= tol.
   bool motionless(const Topology& topo, const std::vector<char>& in_rod, double tol) const;
-  /// Commits node i (FORMULATION.md §7, §8): x += Delta u, triad by retract, and in dynamics the Newmark
-  /// update of v, a and (transported by Q(Delta alpha)) w, wdot.
-  void commit_node(std::size_t i, const Vector3d& du, const Vector3d& dalpha, const StepTrial& trial,
-                   const NewmarkCoefficients& nm);
+  /// theta of every node from its triad now.
+  void set_rotations(const std::vector<Matrix3d>& reference_triad);
+  /// Commits node i (FORMULATION.md §7, §8): x += Delta u, triad by retract (theta with it), and
+  /// in dynamics the Newmark update of v, a and (transported by Q(Delta alpha)) w, wdot.
+  void commit_node(std::size_t i, const Vector3d& du, const Vector3d& dalpha, const Matrix3d& reference_triad,
+                   const StepTrial& trial, const NewmarkCoefficients& nm);
 };
 
 /// Element trial (committed positions and the increments) of element e.

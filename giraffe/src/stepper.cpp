@@ -279,7 +279,8 @@ void Model::Impl::commit(SolveSpace& sp, const Assembly& a, double h) {
     });
   }
   for (int g : sp.nodes)
-    state.commit_node(static_cast<std::size_t>(g), trial.du(topo, g), trial.dalpha(topo, g), trial, sp.nm);
+    state.commit_node(static_cast<std::size_t>(g), trial.du(topo, g), trial.dalpha(topo, g),
+                      topo.reference_triad[static_cast<std::size_t>(g)], trial, sp.nm);
   sp.active_pairs.clear();
   if (a.contacts > 0) sp.active_pairs = sp.contact_pairs;
   for (int en : sp.equation_nodes) trial.dq.segment<6>(6 * en).setZero();

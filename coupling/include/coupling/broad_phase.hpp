@@ -33,10 +33,10 @@ class GrainRodBroadPhase {
   // Appends to `out` every (node, grain) whose centres are closer than r_node + r_grain + margin.
   // `grains`/`grain_radius` must be the arrays given to bin(); a node outside the binned box
   // (grown by the reach less the margin) is checked against every grain. Nodes in ascending
-  // order, grains ascending per node (deterministic).
+  // order, grains ascending per node (deterministic). Not const: it reuses the scratch below.
   void query(std::span<const Eigen::Vector3d> nodes, std::span<const double> node_radius,
              std::span<const Eigen::Vector3d> grains, std::span<const double> grain_radius,
-             double margin, std::vector<CandidatePair>& out) const;
+             double margin, std::vector<CandidatePair>& out);
 
   bool empty() const { return binned_.empty(); }
 
@@ -46,9 +46,9 @@ class GrainRodBroadPhase {
   Eigen::AlignedBox3d box_;            // the nodes' box given to bin()
   std::vector<std::uint32_t> binned_;  // grain of each binned point (ascending)
   std::vector<Eigen::Vector3d> binned_x_;
-  mutable psy::CellGrid node_grid_;  // query's scratch: the asking nodes, where they outnumber the grains
-  mutable std::vector<std::uint32_t> node_slot_;     // query's scratch: the counting sort by node
-  mutable std::vector<CandidatePair> pair_scratch_;  // and its output
+  psy::CellGrid node_grid_;  // query's scratch: the asking nodes, where they outnumber the grains
+  std::vector<std::uint32_t> node_slot_;     // query's scratch: the counting sort by node
+  std::vector<CandidatePair> pair_scratch_;  // and its output
 };
 
 }  // namespace coupling
