@@ -37,95 +37,101 @@ double model_size(const giraffe::ModelDef& rods) {
   return (hi - lo).norm();
 }
 
-}  // namespace
-
-void CoupledSimulation::start_step_control() {
-  if (groups_.empty())
-    throw std::invalid_argument("/time/tolerance: the step error is the rods' (Zienkiewicz-Xie): a case without rods has none");
-  const double h_min = def_.rods.solver.min_dt > 0.0 ? def_.rods.solver.min_dt : dt_ / 1024.0;
-  control_.emplace(def_.stepping.tolerance, model_size(def_.rods), dt_, h_min, world_ ? world_->dt() : 0.0);
-  stop_ = std::numeric_limits<double>::infinity();
-  if (!quiet_) std::cerr << "coupling: " << control_->describe() << "\n";
-  for (const psy::StepLimit& l : limits_)
-    if (l.key == "grain_rod_spring") contact_cap_ = kContactCapShare * l.limit;
-  if (contact_cap_ < dt_ && !quiet_)
-    std::cerr << "coupling: time.tolerance: steps with grain-rod candidates at most " << contact_cap_
-              << " s, half the grain-rod penalty spring's stability limit (the error of a first contact "
-              << "is seen only at the step's end)\n";
-}
-
-void CoupledSimulation::keep_for_undo() {
-  for (Group& g : groups_) {
+// Copies of the state the step under way changes (rod groups: RodGroup::undo).
+void keep_for_undo(const GrainSide& grains, const GrainRodReactions& reactions, RodSide& rods, StepUndo& undo) {
+  for (RodGroup& g : rods.groups) {
     g.model->keep_state(g.undo);
     g.undo_travel = g.last_travel;
   }
-  if (!world_) return;
-  world_->save_state(undo_grains_);
-  undo_loads_ = {current_, previous_, applied_};
-  undo_work_ = work_on_grains_;
-  undo_drag_ = drag_dissipated_;
+  if (!grains.world) return;
+  grains.world->save_state(undo.world);
+  undo.reactions = reactions;
+  undo.books = grains.books;
 }
 
-void CoupledSimulation::undo() {
-  for (Group& g : groups_) {
+// The state back to those copies.
+void return_to(const StepUndo& undo, RodSide& rods, GrainSide& grains, GrainRodReactions& reactions) {
+  for (RodGroup& g : rods.groups) {
     g.model->return_to(g.undo);
     g.last_travel = g.undo_travel;
   }
-  if (!world_) return;
-  world_->restore_state(undo_grains_);
-  current_ = undo_loads_[0];
-  previous_ = undo_loads_[1];
-  applied_ = undo_loads_[2];
-  work_on_grains_ = undo_work_;
-  drag_dissipated_ = undo_drag_;
+  if (!grains.world) return;
+  grains.world->restore_state(undo.world);
+  reactions = undo.reactions;
+  grains.books = undo.books;
 }
 
-double CoupledSimulation::step_error() const {
+// The error of the step of length h just taken, over the rods and the grains.
+double step_error(const StepControl& control, const RodSide& rods, const GrainSide& grains,
+                  const GrainRodReactions& reactions, double h) {
   double err = 0.0;
-  for (const Group& g : groups_) err = std::max(err, control_->error(g.model->step_error(g.undo)));
-  if (!world_) return err;
+  for (const RodGroup& g : rods.groups) err = std::max(err, control.error(g.model->step_error(g.undo)));
+  if (!grains.world) return err;
   // The grains' side of the exchange: psy integrates f_str as held over the step and takes the
   // new one only at its end, so a grain's position is off by about h^2 |f_str,n+1 - f_str,n| / (6 m)
   // (the central-difference analogue of Zienkiewicz-Xie, beta = 0). Without it a first grain-rod
   // contact whose rod error was small (the rod feels only the end penetration) was kept at
   // 5 times the penalty spring's stability step (cases/15_grain_on_steel_rod at dt 1e-4 s).
-  const double h = last_step_taken_;
-  for (std::size_t i = 0; i < grain_inv_mass_.size(); ++i) {
-    const double jump = (current_.force[i] - previous_.force[i]).norm();
-    if (jump > 0.0) err = std::max(err, control_->error({.displacement = 0.0, .rotation = 0.0,
-                                                          .surface = h * h * jump * grain_inv_mass_[i] / 6.0}));
+  const GrainLoads& now = reactions.at_step_start;
+  const GrainLoads& before = reactions.at_previous_step_start;
+  for (std::size_t i = 0; i < grains.inv_mass.size(); ++i) {
+    const double jump = (now.force[i] - before.force[i]).norm();
+    if (jump > 0.0) err = std::max(err, control.error({.displacement = 0.0, .rotation = 0.0,
+                                                        .surface = h * h * jump * grains.inv_mass[i] / 6.0}));
   }
   return err;
 }
 
+}  // namespace
+
+void CoupledSimulation::start_step_control() {
+  if (rods_.groups.empty())
+    throw std::invalid_argument("/time/tolerance: the step error is the rods' (Zienkiewicz-Xie): a case without rods has none");
+  const CaseDef& def = setup_.def;
+  const double dt = setup_.dt;
+  const double h_min = def.rods.solver.min_dt > 0.0 ? def.rods.solver.min_dt : dt / 1024.0;
+  adaptive_.control.emplace(def.stepping.tolerance, model_size(def.rods), dt, h_min,
+                            grains_.world ? grains_.world->dt() : 0.0);
+  adaptive_.stop = std::numeric_limits<double>::infinity();
+  if (!setup_.quiet) std::cerr << "coupling: " << adaptive_.control->describe() << "\n";
+  for (const psy::StepLimit& l : setup_.limits)
+    if (l.key == "grain_rod_spring") adaptive_.contact_cap = kContactCapShare * l.limit;
+  if (adaptive_.contact_cap < dt && !setup_.quiet)
+    std::cerr << "coupling: time.tolerance: steps with grain-rod candidates at most " << adaptive_.contact_cap
+              << " s, half the grain-rod penalty spring's stability limit (the error of a first contact "
+              << "is seen only at the step's end)\n";
+}
+
 void CoupledSimulation::advance_adaptive() {
-  const double t0 = time_;
+  StepControl& control = *adaptive_.control;
+  const double t0 = ledger_.time;
   for (;;) {
-    const double t1 = control_->next_end(t0, world_ ? world_->steps() : 0, stop_);
-    keep_for_undo();
+    const double t1 = control.next_end(t0, grains_.world ? grains_.world->steps() : 0, adaptive_.stop);
+    keep_for_undo(grains_, reactions_, rods_, adaptive_.undo);
     take_step(t0, t1);
-    last_step_taken_ = t1 - t0;
+    adaptive_.last_step_taken = t1 - t0;
     bool near = false;
-    for (const Group& g : groups_) near = near || !g.pairs.empty();
-    if (near && t1 - t0 > contact_cap_ * (1.0 + 1e-9)) {
-      undo();
-      control_->redo_at(contact_cap_);
+    for (const RodGroup& g : rods_.groups) near = near || !g.pairs.empty();
+    if (near && t1 - t0 > adaptive_.contact_cap * (1.0 + 1e-9)) {
+      return_to(adaptive_.undo, rods_, grains_, reactions_);
+      control.redo_at(adaptive_.contact_cap);
       continue;
     }
-    const double err = step_error();
-    const StepControl::Verdict v = control_->judge(t0, t1, err);
+    const double err = step_error(control, rods_, grains_, reactions_, adaptive_.last_step_taken);
+    const StepControl::Verdict v = control.judge(t0, t1, err);
     if (v == StepControl::Verdict::redo) {
-      undo();
+      return_to(adaptive_.undo, rods_, grains_, reactions_);
       continue;
     }
-    if (v == StepControl::Verdict::keep_at_min && !warned_min_step_ && !quiet_)
+    bool& warned = ledger_.warned.min_step;
+    if (v == StepControl::Verdict::keep_at_min && !warned && !setup_.quiet)
       std::cerr << "coupling: warning: at t = " << t1 << " s a step of " << t1 - t0 << " s (the smallest, "
                 << "/solver/min_dt) was kept with an error of " << err << ", above 2x /time/tolerance\n";
-    warned_min_step_ = warned_min_step_ || v == StepControl::Verdict::keep_at_min;
-    if (near) control_->cap(contact_cap_);
-    last_h_ = t1 - t0;
-    ++steps_;
-    time_ = t1;
+    warned = warned || v == StepControl::Verdict::keep_at_min;
+    if (near) control.cap(adaptive_.contact_cap);
+    adaptive_.last_h = t1 - t0;
+    ++ledger_.steps;
+    ledger_.time = t1;
     return;
   }
 }

@@ -78,48 +78,51 @@ std::array<Series, 4> step_series(const StepControl& c) {
 }  // namespace
 
 std::optional<io::EnergyLedger> CoupledSimulation::energy_ledger(bool lower_bound) const {
-  if (static_) return std::nullopt;
+  if (setup_.static_rods) return std::nullopt;
   const SystemEnergy e = energy(!lower_bound, true);
-  const std::optional<psy::World::StepSums> sums = world_ ? world_->step_sums() : std::nullopt;
+  const psy::World* world = grains_.world.get();
+  const std::optional<psy::World::StepSums> sums = world ? world->step_sums() : std::nullopt;
   const double shadow = sums    ? sums->verlet_shadow
-                        : world_ ? psy::verlet_shadow_term(world_->particle_snapshot(), world_->dt())
-                                 : 0.0;
+                        : world ? psy::verlet_shadow_term(world->particle_snapshot(), world->dt())
+                                : 0.0;
   return io::EnergyLedger{e.total() - shadow, e.kinetic() + e.rod_strain + e.contact(),
                                e.external_work()};
 }
 
 void CoupledSimulation::describe_output(io::ResultFile& file) const {
-  if (world_) io::describe_particle_output(file, world_->particle_snapshot());
-  const auto m = static_cast<hsize_t>(node_map_.size());
+  if (grains_.world) io::describe_particle_output(file, grains_.world->particle_snapshot());
+  const RodNumbering& num = rods_.numbering;
+  const auto m = static_cast<hsize_t>(num.nodes.size());
   if (m > 0) {
-    const std::size_t k = elements_.empty() ? 2 : elements_.front().size();
+    const std::size_t k = num.elements.empty() ? 2 : num.elements.front().size();
     std::vector<long long> conn;
-    for (const std::vector<int>& e : elements_) conn.insert(conn.end(), e.begin(), e.end());
-    file.write_static("rods/elements", {static_cast<hsize_t>(elements_.size()), k}, conn.data());
-    std::vector<double> radius(node_map_.size());  // the section's, for tubes in ParaView
-    for (std::size_t n = 0; n < node_map_.size(); ++n)
-      radius[n] = groups_[static_cast<std::size_t>(node_map_[n].group)].model->contact_radius(node_map_[n].node);
+    for (const std::vector<int>& e : num.elements) conn.insert(conn.end(), e.begin(), e.end());
+    file.write_static("rods/elements", {static_cast<hsize_t>(num.elements.size()), k}, conn.data());
+    std::vector<double> radius(num.nodes.size());  // the section's, for tubes in ParaView
+    for (std::size_t n = 0; n < num.nodes.size(); ++n)
+      radius[n] = rods_.groups[static_cast<std::size_t>(num.nodes[n].group)].model->contact_radius(num.nodes[n].node);
     file.write_static("rods/radius", {m}, radius.data());
     for (const char* name : {"rods/position", "rods/rotation", "rods/velocity"})
       file.add_series(name, {m, 3});
-    file.add_xdmf_grid({.name = "rods", .points = node_map_.size(), .elements = elements_.size(),
+    file.add_xdmf_grid({.name = "rods", .points = num.nodes.size(), .elements = num.elements.size(),
                         .nodes_per_element = static_cast<int>(k), .static_scalars = {"radius"},
                         .vectors = {"velocity", "rotation"}});
   }
-  if (support_count_ > 0) file.add_series("supports/reaction", {static_cast<hsize_t>(support_count_), 6});
+  if (num.support_count > 0) file.add_series("supports/reaction", {static_cast<hsize_t>(num.support_count), 6});
   for (const Series& s : energy_series(SystemEnergy{})) file.add_series(s.first, {});
   for (const Series& s : stats_series(CouplingStats{})) file.add_series(s.first, {});
-  if (control_)
-    for (const Series& s : step_series(*control_)) file.add_series(s.first, {});
+  if (adaptive_.control)
+    for (const Series& s : step_series(*adaptive_.control)) file.add_series(s.first, {});
 }
 
 void CoupledSimulation::write_frame(io::ResultFile& file) const {
-  if (world_) io::write_particle_frame(file, world_->particle_snapshot());
-  if (!node_map_.empty()) {
-    std::vector<double> x(3 * node_map_.size()), r(x.size()), v(x.size());
-    for (std::size_t n = 0; n < node_map_.size(); ++n) {
-      const giraffe::Model& model = *groups_[static_cast<std::size_t>(node_map_[n].group)].model;
-      const int i = node_map_[n].node;
+  if (grains_.world) io::write_particle_frame(file, grains_.world->particle_snapshot());
+  const RodNumbering& num = rods_.numbering;
+  if (!num.nodes.empty()) {
+    std::vector<double> x(3 * num.nodes.size()), r(x.size()), v(x.size());
+    for (std::size_t n = 0; n < num.nodes.size(); ++n) {
+      const giraffe::Model& model = *rods_.groups[static_cast<std::size_t>(num.nodes[n].group)].model;
+      const int i = num.nodes[n].node;
       const Eigen::Vector3d rot = model.rotation(i);
       for (int c = 0; c < 3; ++c) {
         x[3 * n + c] = model.position(i)[c];
@@ -131,7 +134,7 @@ void CoupledSimulation::write_frame(io::ResultFile& file) const {
     file.append("rods/rotation", r.data());
     file.append("rods/velocity", v.data());
   }
-  if (support_count_ > 0) {
+  if (num.support_count > 0) {
     const auto reactions = support_reactions();
     std::vector<double> s(6 * reactions.size());
     for (std::size_t k = 0; k < reactions.size(); ++k)
@@ -139,9 +142,9 @@ void CoupledSimulation::write_frame(io::ResultFile& file) const {
     file.append("supports/reaction", s.data());
   }
   for (const Series& s : energy_series(energy())) file.append(s.first, &s.second);
-  for (const Series& s : stats_series(stats_)) file.append(s.first, &s.second);
-  if (control_)
-    for (const Series& s : step_series(*control_)) file.append(s.first, &s.second);
+  for (const Series& s : stats_series(ledger_.stats)) file.append(s.first, &s.second);
+  if (adaptive_.control)
+    for (const Series& s : step_series(*adaptive_.control)) file.append(s.first, &s.second);
 }
 
 }  // namespace coupling
