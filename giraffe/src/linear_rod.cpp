@@ -15,7 +15,10 @@ void linear_rotations(const Topology& topo, const RodState& state, const std::ve
   for (int ei : elements) {
     const std::size_t e = static_cast<std::size_t>(ei);
     if (state.linear_of(topo, e) == nullptr) continue;
-    for (int g : topo.elements[e].nodes) trial.committed_theta[static_cast<std::size_t>(g)] = state.theta[static_cast<std::size_t>(g)];
+    for (int g : topo.elements[e].nodes) {
+      const auto i = static_cast<std::size_t>(g);
+      trial.committed_theta[i] = state.theta[i];
+    }
   }
 }
 
