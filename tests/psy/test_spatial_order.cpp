@@ -66,7 +66,7 @@ TEST_CASE("spatial order: the same run per id as without it, ids and loads follo
   REQUIRE(plain.pair_contacts() > 150);
   REQUIRE(plain.wall_contacts() > 30);
 
-  // Stable ids: a permutation that moved most grains; particles() is in id order.
+  // Stable ids: a permutation that moved most grains; particle_snapshot() is in id order.
   std::vector<std::uint32_t> ids(sorted.stable_ids().begin(), sorted.stable_ids().end());
   REQUIRE(ids.size() == n);
   std::size_t moved = 0;

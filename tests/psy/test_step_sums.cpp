@@ -122,7 +122,7 @@ TEST_CASE("step sums: energies on the due steps only, the health flag on every s
     }
     CHECK_FALSE(sparse.runaway_particle());
   }
-  CHECK(sparse.particles().velocity[700] == every.particles().velocity[700]);
+  CHECK(sparse.particle_snapshot().velocity[700] == every.particle_snapshot().velocity[700]);
   CHECK_THROWS_AS(sparse.keep_step_sums(true, 0), std::invalid_argument);
 
   // a grain past its radius per step between two due steps: flagged, and found
