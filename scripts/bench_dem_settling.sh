@@ -45,6 +45,13 @@ SIZES=("$@")
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 
+if ! command -v "$LIGGGHTS" >/dev/null && [ "$LIGGGHTS" = liggghts ] && command -v apt-get >/dev/null; then
+  echo "bench_dem_settling: installing Debian's liggghts" >&2  # the peer, as setup.sh installs the rest
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends liggghts >/dev/null
+fi
 command -v "$LIGGGHTS" >/dev/null || { echo "LIGGGHTS not found ($LIGGGHTS)" >&2; exit 1; }
 LAUNCH=()
 if [ "$THREADS" -gt 1 ]; then
