@@ -39,6 +39,16 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# MPI domain decomposition of psy (psy/include/psy/domain/): on when an MPI is found (Debian's
+# openmpi-bin and libopenmpi-dev, scripts/setup.sh); without it the executables are serial.
+option(GRANULAR_RODS_MPI "Build psy's MPI domain decomposition when MPI is found" ON)
+if(GRANULAR_RODS_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: psy and giraffe are built without domain decomposition")
+    set(GRANULAR_RODS_MPI OFF)
+  endif()
+endif()
 # SuiteSparse 5 on Debian 12 ships neither CMake configs nor pkg-config files.
 find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 foreach(lib umfpack klu cholmod amd colamd btf suitesparseconfig)

@@ -27,6 +27,10 @@ target_link_libraries(coupling PUBLIC psy app_io giraffe)
 add_executable(psy_exe app/psy_main.cpp)
 set_target_properties(psy_exe PROPERTIES OUTPUT_NAME psy RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(psy_exe PRIVATE app_io)
+if(GRANULAR_RODS_MPI)  # psy on MPI ranks
+  target_sources(psy_exe PRIVATE app/distributed_granular.cpp)
+  target_link_libraries(psy_exe PRIVATE psy_mpi)
+endif()
 
 add_executable(giraffe_exe app/giraffe_main.cpp)
 set_target_properties(giraffe_exe PROPERTIES OUTPUT_NAME giraffe RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

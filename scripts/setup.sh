@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make git libeigen3-dev libsuitesparse-dev nlohmann-json3-dev catch2 libhdf5-dev
           python3-h5py python3-numpy python3-matplotlib python3-jsonschema
-          pybind11-dev python3-pybind11 python3-dev python3-pytest)
+          pybind11-dev python3-pybind11 python3-dev python3-pytest
+          openmpi-bin libopenmpi-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

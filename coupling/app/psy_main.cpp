@@ -12,6 +12,12 @@
 #include "io/scene_checks.hpp"
 #include "psy/world.hpp"
 
+#ifdef GRANULAR_RODS_MPI
+#include <mpi.h>
+
+#include "distributed_granular.hpp"
+#endif
+
 namespace {
 
 using namespace psy;
@@ -51,6 +57,7 @@ class GranularSimulation final : public Simulation {
 
   void describe_output(ResultFile& file) const override {
     describe_particle_output(file, world_.particle_snapshot());
+    file.set_attribute("ranks", "1");
     for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
                              "energy/external_work", "energy/total"})
       file.add_series(name, {});
@@ -101,8 +108,15 @@ class GranularSimulation final : public Simulation {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return run_program(argc, argv, "psy", "Runs a pure granular case (particles, walls; no rods) with the DEM engine.",
-                     [](CaseInput& in) -> std::unique_ptr<Simulation> {
+  RankRole role;
+#ifdef GRANULAR_RODS_MPI
+  // Under mpirun with more than one rank: domain decomposition; one rank runs the serial code.
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  role = world_rank_role();
+#endif
+  const int status = run_program(argc, argv, "psy", "Runs a pure granular case (particles, walls; no rods) with the DEM engine.",
+                     [&role](CaseInput& in) -> std::unique_ptr<Simulation> {
                        JsonNode root = in.document.root();
                        root.at("time");  // a granular run needs its duration
                        if (auto rods = root.find("rods"))
@@ -116,10 +130,21 @@ int main(int argc, char** argv) {
                        check_memory(in.size, in.run.case_file, "/particles",
                                     std::to_string(in.size.grains) + " grains");
                        in.warnings = scene_warnings(scene);
-                       auto sim = std::make_unique<GranularSimulation>(scene, in.quiet);
+                       std::unique_ptr<Simulation> sim;
+#ifdef GRANULAR_RODS_MPI
+                       if (role.ranks > 1) sim = make_distributed_granular(scene, in.quiet);
+#endif
+                       if (!sim) sim = std::make_unique<GranularSimulation>(scene, in.quiet);
                        for (std::string& w : check_prescribed_frequencies(wall_frequencies(scene, sim->dt()),
                                                                           in.run.case_file))
                          in.warnings.push_back(std::move(w));
                        return sim;
-                     });
+                     },
+                     role);
+#ifdef GRANULAR_RODS_MPI
+  // A rank that fails may leave the others waiting in a collective call: it ends them all.
+  if (status != 0 && role.ranks > 1) MPI_Abort(MPI_COMM_WORLD, status);
+  MPI_Finalize();
+#endif
+  return status;
 }

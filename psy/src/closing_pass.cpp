@@ -21,8 +21,9 @@ constexpr std::size_t kChunk = 1024;  // grains per partial sum: the same for an
 // a non-finite velocity or angular velocity, which a non-finite load or position makes). Pass
 // energies: besides, the terms of potential_energy() and verlet_shadow_term() as they form
 // them and kinetic_energy()'s with j = 2/5 m r^2 (particle_store.cpp) for 1/(1/j), whose sums
-// are not finite where a term is not.
-template <bool Spin, World::SumsPass Pass>
+// are not finite where a term is not. Ghosts (a world of a decomposition): kicked, but left
+// out of the power and the sums (their owners book them).
+template <bool Spin, World::SumsPass Pass, bool Ghosts>
 double World::power_chunk(std::size_t begin, std::size_t end, double half_dt, StepSums& sums) {
   ParticleStore& p = particles_;
   const Vec3* fd = dissipative_force_.data();
@@ -36,6 +37,7 @@ double World::power_chunk(std::size_t begin, std::size_t end, double half_dt, St
   const double* radius = p.radius.data();
   const double* inv_mass = p.inv_mass.data();
   const double* inv_inertia = p.inv_inertia.data();
+  const unsigned char* ghost = ghost_.data();
   const bool kick = half_dt > 0.0;
   // Locals: through the stores to v and w the compiler would reload members every grain.
   const bool external = external_loads_;
@@ -49,10 +51,16 @@ double World::power_chunk(std::size_t begin, std::size_t end, double half_dt, St
   for (std::size_t i = begin; i < end; ++i) {
     if constexpr (Spin) {
       if (kick) kick_particle(v[i], w[i], f[i], m[i], half_dt, inv_mass[i], inv_inertia[i]);
-      // m - 0 is m to the bit: without external moments they are not read.
-      sum += fd[i].dot(v[i]) + (external ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
     } else {  // no moments: only the translation (m . omega is 0)
       if (kick) v[i] += half_dt * inv_mass[i] * f[i];
+    }
+    if constexpr (Ghosts) {
+      if (ghost[i]) continue;
+    }
+    if constexpr (Spin) {
+      // m - 0 is m to the bit: without external moments they are not read.
+      sum += fd[i].dot(v[i]) + (external ? Vec3(m[i] - me[i]) : m[i]).dot(w[i]);
+    } else {
       sum += fd[i].dot(v[i]);
     }
     if constexpr (Pass != SumsPass::none) {
@@ -87,13 +95,17 @@ World::LoadPower World::load_power(double half_dt) {
                                                              : SumsPass::health;
   last_pass_ = pass;
   if (keep_sums_) sum_parts_.resize(chunks);
+  // power_chunk<Spin, Pass, Ghosts>, indexed so; ghosts: a world of a decomposition
   using Chunk = double (World::*)(std::size_t, std::size_t, double, StepSums&);
-  static constexpr Chunk kChunks[2][3] = {
-      {&World::power_chunk<false, SumsPass::none>, &World::power_chunk<false, SumsPass::health>,
-       &World::power_chunk<false, SumsPass::energies>},
-      {&World::power_chunk<true, SumsPass::none>, &World::power_chunk<true, SumsPass::health>,
-       &World::power_chunk<true, SumsPass::energies>}};
-  const Chunk chunk = kChunks[spin_free_ ? 0 : 1][static_cast<int>(pass)];
+  using P = SumsPass;
+  static constexpr Chunk kChunks[2][3][2] = {
+      {{&World::power_chunk<false, P::none, false>, &World::power_chunk<false, P::none, true>},
+       {&World::power_chunk<false, P::health, false>, &World::power_chunk<false, P::health, true>},
+       {&World::power_chunk<false, P::energies, false>, &World::power_chunk<false, P::energies, true>}},
+      {{&World::power_chunk<true, P::none, false>, &World::power_chunk<true, P::none, true>},
+       {&World::power_chunk<true, P::health, false>, &World::power_chunk<true, P::health, true>},
+       {&World::power_chunk<true, P::energies, false>, &World::power_chunk<true, P::energies, true>}}};
+  const Chunk chunk = kChunks[spin_free_ ? 0 : 1][static_cast<int>(pass)][ghost_.empty() ? 0 : 1];
   detail::parallel_chunks(n, kChunk, [&](std::size_t c) {
     const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
     StepSums unused;
@@ -121,6 +133,7 @@ World::LoadPower World::load_power(double half_dt) {
 
 void World::add_wall_power(LoadPower& power) const {
   for (std::uint32_t i : wall_particles_) {
+    if (!ghost_.empty() && ghost_[i]) continue;  // its owner books it
     power.nonelastic -= wall_dissipative_power_[i];
     power.wall += wall_power_[i];
   }
@@ -140,7 +153,9 @@ std::optional<World::StepSums> World::step_sums() const {
 
 std::optional<std::string> World::runaway_particle() const {
   if (keep_sums_ && health_version_ == state_version_ && !sums_.suspect) return std::nullopt;
-  return find_runaway_particle(particles_, dt_, stable_id_);
+  // grains named by id: in spatial order, or a world of a decomposition (the two exclude each other)
+  const std::vector<std::uint32_t>& ids = global_id_.empty() ? stable_id_ : global_id_;
+  return find_runaway_particle(particles_, dt_, ids);
 }
 
 }  // namespace psy

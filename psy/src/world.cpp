@@ -784,15 +784,17 @@ double World::kinetic_energy() const {
   const ParticleStore& p = particles_;
   double e = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
-         0.5 / p.inv_inertia[i] * p.angular_velocity[i].squaredNorm();
+    if (ghost_.empty() || !ghost_[i])
+      e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
+           0.5 / p.inv_inertia[i] * p.angular_velocity[i].squaredNorm();
   return e;
 }
 
 double World::potential_energy() const {
   const ParticleStore& p = particles_;
   double e = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) e -= p.mass[i] * def_.gravity.dot(p.position[i]);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (ghost_.empty() || !ghost_[i]) e -= p.mass[i] * def_.gravity.dot(p.position[i]);
   return e;
 }
 
@@ -801,6 +803,7 @@ double World::contact_energy() const {
   double e = 0.0;
   for (std::size_t k = 0; k < neighbors_.size(); ++k) {
     const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+    if (!ghost_.empty() && ghost_[i]) continue;  // the pair's owner books it
     const double overlap = p.radius[i] + p.radius[j] - (p.position[j] - p.position[i]).norm();
     if (overlap > 0.0)
       e += hertz_energy(grain_pair(p.radius[i], p.mass[i], p.material[i], p.radius[j], p.mass[j],
@@ -809,6 +812,7 @@ double World::contact_energy() const {
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!ghost_.empty() && ghost_[i]) continue;
       const double overlap = p.radius[i] - plane_distance(walls_[w], p.position[i], time_);
       if (overlap > 0.0) e += hertz_energy(grain_wall(i, w), overlap);
     }
@@ -818,7 +822,7 @@ double World::contact_energy() const {
 Vec3 World::linear_momentum() const {
   Vec3 q = Vec3::Zero();
   for (std::size_t i = 0; i < particles_.size(); ++i)
-    q += particles_.mass[i] * particles_.velocity[i];
+    if (ghost_.empty() || !ghost_[i]) q += particles_.mass[i] * particles_.velocity[i];
   return q;
 }
 
@@ -827,6 +831,7 @@ std::size_t World::pair_contacts() const {
   std::size_t c = 0;
   for (std::size_t k = 0; k < neighbors_.size(); ++k) {
     const std::uint32_t i = neighbors_.first(k), j = neighbors_.second(k);
+    if (!ghost_.empty() && ghost_[i]) continue;
     const double s = p.radius[i] + p.radius[j];
     if ((p.position[j] - p.position[i]).squaredNorm() < s * s) ++c;
   }
@@ -838,7 +843,9 @@ std::size_t World::wall_contacts() const {
   std::size_t c = 0;
   for (const PlaneWall& w : walls_)
     for (std::size_t i = 0; i < particles_.size(); ++i)
-      if (plane_distance(w, particles_.position[i], time_) < particles_.radius[i]) ++c;
+      if ((ghost_.empty() || !ghost_[i]) &&
+          plane_distance(w, particles_.position[i], time_) < particles_.radius[i])
+        ++c;
   return c;
 }
 

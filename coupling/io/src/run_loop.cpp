@@ -58,8 +58,8 @@ std::unique_ptr<Simulation> build_simulation(const SimulationFactory& factory, C
 }  // namespace
 
 void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet,
-                const psy::StateArchive* resume) {
-  TimeLoop loop(sim, run, &file, quiet, resume);
+                const psy::StateArchive* resume, bool summary) {
+  TimeLoop loop(sim, run, &file, quiet, resume, summary);
   try {
     loop.begin();
     while (!loop.done()) loop.step(run.end);
@@ -90,8 +90,18 @@ PreparedRun prepare_run(Document& document, const RunDef& run, bool quiet, bool 
 }
 
 OpenedResult open_result(Simulation& sim, const RunDef& run, const Document& document,
-                         const std::string& case_file, bool restart) {
+                         const std::string& case_file, bool restart, const RankRole& role) {
   OpenedResult opened;
+  if (!role.root()) {  // the same calls as rank 0 makes into the simulation, without the file
+    opened.file = std::make_unique<ResultFile>(ResultFile::Discard{});
+    if (restart) {
+      sim.restore_state(psy::StateArchive{});
+      opened.resume.emplace();
+      role.share(*opened.resume);
+    }
+    sim.describe_output(*opened.file);
+    return opened;
+  }
   // The case the file records, read before the file is opened for the run (HDF5 opens a file
   // once): the note of a checkpoint that does not fit.
   const StoredCase stored = restart ? read_stored_case(run.output_file) : StoredCase{};
@@ -108,6 +118,7 @@ OpenedResult open_result(Simulation& sim, const RunDef& run, const Document& doc
                          recorded_case_note(stored, document.json()));
     }
     opened.resume = c.state.under("run/");
+    if (role.ranks > 1) role.share(*opened.resume);
     std::ostringstream line;
     line.precision(17);
     line << "continued from the checkpoint at t = " << c.time << " s (step " << c.steps << ", "
@@ -161,7 +172,7 @@ ThreadChoice grain_threads(int available, std::size_t grains) {
 }
 
 int run_program(int argc, const char* const* argv, const std::string& program,
-                const std::string& purpose, const SimulationFactory& factory) {
+                const std::string& purpose, const SimulationFactory& factory, const RankRole& role) {
   CommandLine cl;
   try {
     cl = parse_command_line(argc, argv);
@@ -178,11 +189,14 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     return exit_ok;
   }
   if (cl.threads > 0) omp_set_num_threads(cl.threads);
+  const bool root = role.root();
+  if (!root) cl.quiet = true;
 
   try {
     const bool restart = !cl.restart.empty();
     StoredCase stored;
     if (restart) stored = read_stored_case(cl.restart);
+    if (role.ranks > 1) role.barrier();  // every rank has read it before rank 0 opens the file
     const bool stored_case = restart && cl.case_file.empty();  // the case as the file records it
     if (stored_case) cl.case_file = stored.case_file.empty() ? cl.restart : stored.case_file;
     Document doc = stored_case ? Document::from_text(stored.json, cl.case_file) : Document::from_file(cl.case_file);
@@ -192,19 +206,19 @@ int run_program(int argc, const char* const* argv, const std::string& program,
     if (restart) run.output_file = cl.restart;
     const bool discard = cl.no_output || (!restart && is_null_device(run.output_file));
     if (discard) run.output_file.clear();
-    else if (!restart) check_output_target(run.output_file);  // before any set-up
+    else if (!restart && root) check_output_target(run.output_file);  // before any set-up
     PreparedRun prepared = prepare_run(doc, run, cl.quiet, cl.force, factory);
     if (!cl.quiet) {
       for (const std::string& w : prepared.warnings) std::cerr << program << ": warning: " << w << "\n";
       for (const std::string& n : prepared.notes) std::cerr << program << ": " << n << "\n";
     }
     if (cl.check) {
-      std::cout << cl.case_file << ": valid\n";
+      if (root) std::cout << cl.case_file << ": valid\n";
       return exit_ok;
     }
 
     Simulation& sim = *prepared.sim;
-    OpenedResult opened = open_result(sim, prepared.run, doc, cl.case_file, restart);
+    OpenedResult opened = open_result(sim, prepared.run, doc, cl.case_file, restart, role);
     ResultFile& file = *opened.file;
     if (restart && !cl.quiet) std::cerr << program << ": restart: " << opened.restart_line << "\n";
     if (const std::optional<ThreadChoice> choice = choose_threads(sim, cl.threads); choice && !cl.quiet)
@@ -220,7 +234,7 @@ int run_program(int argc, const char* const* argv, const std::string& program,
       std::cerr << program << ": " << cl.case_file << " -> " << prepared.run.output_file
                 << " (open " << xmf.string() << " in ParaView)\n";
     }
-    run_to_end(sim, prepared.run, file, cl.quiet, opened.resume ? &*opened.resume : nullptr);
+    run_to_end(sim, prepared.run, file, cl.quiet, opened.resume ? &*opened.resume : nullptr, root);
     return exit_ok;
   } catch (const InputError& e) {  // a bad case, or a file --restart cannot continue
     std::cerr << program << ": error: " << e.what() << "\n";

@@ -26,6 +26,12 @@ class NeighborList {
   void build(std::span<const Vec3> x, std::span<const double> radius, double skin,
              double near_field_cutoff, std::span<const unsigned char> asleep = {});
 
+  // The list as given, as if built from `build_positions` with `skin`: CSR rows by first
+  // index with ascending seconds, one history per pair (World::import_grains). The next build
+  // carries the histories over as after a build.
+  void assign(std::vector<std::uint32_t> row, std::vector<std::uint32_t> second,
+              std::vector<Vec3> history, std::vector<Vec3> build_positions, double skin,
+              long builds);
   // Renames particle i to new_of_old[i] (a permutation): every listed pair and its history
   // stay (a pair whose order flips gets -h: h is the tangential spring of first against
   // second), rows stay ascending, and the next build carries them over as before.

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "psy/grain_states.hpp"
 #include "psy/state_archive.hpp"
 #include "psy/neighbor_list.hpp"
 #include "psy/pair_properties.hpp"
@@ -77,6 +78,33 @@ class World {
   // saved run.
   void save_state(psy::StateArchive& out) const;
   void restore_state(const psy::StateArchive& in);
+
+  // The seam of domain decomposition (psy/include/psy/domain/, grain_exchange.cpp); a serial
+  // run never calls these. The world then holds a subset of the grains, in ascending global id
+  // (so every grain's loads are summed in the serial order: partners by ascending id), some of
+  // them ghosts: copies of another world's grains whose kinematics the caller sets each step.
+  // export_grains: the state of every slot that is no ghost, in slot order.
+  GrainStates export_grains() const;
+  // Replaces the grains by `grains` (ascending id, ids of definition().particles), `ghost[k]`
+  // != 0 for copies. Their listed pairs become the Verlet list (pairs to grains absent here
+  // are dropped: they are out of reach) and their build positions its reference; loads,
+  // ledger, clock and skin are kept. Requires spatial order off and no applied forces.
+  void import_grains(const GrainStates& grains, std::vector<unsigned char> ghost);
+  // Between begin_step() and finish_step(): the positions, v_{n+1/2} and omega_{n+1/2} of
+  // `slots` (the ghosts, from their owners).
+  void set_kinematics(std::span<const std::uint32_t> slots, std::span<const Vec3> x,
+                      std::span<const Vec3> v, std::span<const Vec3> w);
+  // Between begin_step() and finish_step(): the rebuild test of this step reads `d2` as the
+  // largest squared displacement since the build (the largest over all worlds; infinity: rebuild).
+  void set_rebuild_displacement(double d2) { max_displacement2_ = d2; }
+  // finish_step with the external loads held (those of the last set_external_loads, or none).
+  void finish_step();
+  // A fixed Verlet skin from now on (the automatic one is chosen per world from its own counts).
+  void fix_skin(double skin);
+  LedgerState ledger() const { return {last_power_.nonelastic, last_power_.wall, dissipated_, wall_work_}; }
+  void set_ledger(const LedgerState& s);
+  // Per slot, 1 for a ghost (empty: none).
+  std::span<const unsigned char> ghosts() const { return ghost_; }
 
   double time() const { return time_; }
   double dt() const { return dt_; }
@@ -238,7 +266,7 @@ class World {
   // half_dt > 0: the closing kick (v += half_dt f/m, omega likewise) fused into the same pass.
   LoadPower load_power(double half_dt);
   enum class SumsPass { none, health, energies };  // what the closing pass sums besides the power
-  template <bool Spin, SumsPass Pass>
+  template <bool Spin, SumsPass Pass, bool Ghosts>
   double power_chunk(std::size_t begin, std::size_t end, double half_dt, StepSums& sums);
   // Sleeping grains (sleep_stage.cpp).
   struct FrozenPair {
@@ -298,6 +326,9 @@ class World {
   // Stable ids: stable_id_[k] is the id (see particle_snapshot()) of the particle in slot k of
   // particles_ and of every per-particle array here; empty while slot k holds id k.
   std::vector<std::uint32_t> stable_id_;
+  // Per slot, 1 for a ghost (import_grains): left out of the ledger and the energies here.
+  std::vector<unsigned char> ghost_;
+  std::vector<std::uint32_t> global_id_;  // per slot after import_grains (empty: none)
   bool spatial_order_ = false;       // re-sort the slots at rebuilds (choose_spatial_order)
   bool pair_prefetch_ = false;       // the pair loop prefetches second grains (likewise)
   long rebuilds_since_order_ = 0;    // neighbour-list rebuilds since the last check

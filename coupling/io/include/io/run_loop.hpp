@@ -45,9 +45,20 @@ struct CaseInput {
 // any expensive set-up. std::invalid_argument from the solvers' constructors counts as bad input.
 using SimulationFactory = std::function<std::unique_ptr<Simulation>(CaseInput&)>;
 
+// The process's part in a run on MPI ranks (the executables' main fills it; a serial run has
+// one rank). Rank 0 reads and writes the result file, takes its lock and prints; the others
+// run the same time loop, quiet, on a discarded file, and receive through `share` what rank 0
+// read (the time loop's part of a restart checkpoint). The simulation does its own messages.
+struct RankRole {
+  int rank = 0, ranks = 1;
+  std::function<void(psy::StateArchive&)> share;  // rank 0's archive to every rank (collective)
+  std::function<void()> barrier;
+  bool root() const { return rank == 0; }
+};
 // The whole program: returns the exit status (see command_line.hpp).
 int run_program(int argc, const char* const* argv, const std::string& program,
-                const std::string& purpose, const SimulationFactory& factory);
+                const std::string& purpose, const SimulationFactory& factory,
+                const RankRole& role = {});
 
 // The steps of run_program, for a host that runs cases itself (the Python module):
 
@@ -73,7 +84,7 @@ struct OpenedResult {
   std::string restart_line;                 // restart: where and by what the run goes on
 };
 OpenedResult open_result(Simulation& sim, const RunDef& run, const Document& document,
-                         const std::string& case_file, bool restart);
+                         const std::string& case_file, bool restart, const RankRole& role = {});
 
 // Sets the OpenMP threads of a run that gives no count (neither --threads nor
 // OMP_NUM_THREADS) to those that pay for `sim` (Simulation::threads_that_pay), and returns that
@@ -87,7 +98,8 @@ std::string definition_error(const std::string& case_file, const std::exception&
 // Advances `sim` to `end`, writing a frame at t = 0 and every `interval`, and a checkpoint
 // every run.checkpoint_interval (time_loop.hpp). `resume`: the time loop's part ("run/...") of
 // the checkpoint a restored `sim` continues from (its frames are in `file` already).
+// summary: print the cost and summary lines at the end (rank 0 of an MPI run).
 void run_to_end(Simulation& sim, const RunDef& run, ResultFile& file, bool quiet,
-                const psy::StateArchive* resume = nullptr);
+                const psy::StateArchive* resume = nullptr, bool summary = true);
 
 }  // namespace io

@@ -1,0 +1,135 @@
+#include "distributed_granular.hpp"
+
+#include <mpi.h>
+
+#include <iostream>
+#include <sstream>
+
+#include "psy/domain/archive_broadcast.hpp"
+#include "psy/domain/distributed_world.hpp"
+#include "psy/integrator.hpp"
+#include "io/particle_output.hpp"
+#include "io/scene_checks.hpp"
+#include "psy/state_check.hpp"
+
+namespace {
+
+using namespace psy;
+using namespace io;
+
+class DistributedGranular final : public Simulation {
+ public:
+  DistributedGranular(const SceneDef& scene, bool quiet)
+      : world_(resolve_scene(scene), MPI_COMM_WORLD) {
+    const SceneDef& def = world_.local().definition();
+    for (const ParticleDef& p : def.particles)  // the constants, as World's store holds them
+      constants_.add(p.position, p.velocity, p.angular_velocity, p.radius,
+                     def.materials.at(p.material).density, p.material);
+    initial_potential_ = world_.energies(false).potential;
+    if (!quiet && world_.rank() == 0)
+      std::cerr << "psy: " << world_.grains() << " particles on " << world_.ranks()
+                << " MPI ranks, slabs along " << "xyz"[world_.slabs().axis] << " (" << world_.owned()
+                << " on rank 0); " << world_.local().dt_reason()
+                << "\npsy: grains stored in id order on each rank\npsy: Verlet skin "
+                << 1e3 * world_.skin() << " mm, fixed (the serial world's first choice)\n";
+  }
+
+  void advance() override {
+    world_.step();
+    check_state();
+  }
+  std::string cost_summary() const override { return world_.cost_line(); }
+  double time() const override { return world_.time(); }
+  long steps() const override { return world_.steps(); }
+  double dt() const override { return world_.dt(); }
+  ThreadChoice threads_that_pay(int available) const override {
+    return grain_threads(available, world_.local().particles_as_stored().size());
+  }
+  void save_state(psy::StateArchive& out) override { world_.save_state(out); }
+  void restore_state(const psy::StateArchive& in) override { world_.restore_state(in); }
+
+  void describe_output(ResultFile& file) const override {
+    describe_particle_output(file, constants_);
+    for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
+                             "energy/external_work", "energy/total"})
+      file.add_series(name, {});
+    file.set_attribute("ranks", std::to_string(world_.ranks()));
+  }
+
+  std::vector<StepLimit> step_limits() const override {
+    const World& w = world_.local();
+    return granular_step_limits(w.definition(), w.dt(), w.impact_speed());
+  }
+
+  // As the serial run's; every term summed per rank and then over the ranks (the same value
+  // on every rank, so that every rank's guard decides alike).
+  std::optional<EnergyLedger> energy_ledger(bool lower_bound) const override {
+    const domain::GlobalEnergies e = world_.energies(!lower_bound);
+    EnergyLedger l;
+    l.stored = e.kinetic + e.contact;
+    l.external_work = initial_potential_ - e.potential + e.wall_work;
+    l.total = l.stored + e.dissipated - l.external_work - e.shadow;
+    return l;
+  }
+
+  // Kinematics gathered in id order; kinetic and potential energy summed over them in id
+  // order as the serial world does (the same bits), the other energies over the ranks.
+  void write_frame(ResultFile& file) const override {
+    world_.gather_kinematics(x_, v_, w_);
+    const domain::GlobalEnergies e = world_.energies(true);
+    if (world_.rank() != 0) return;
+    if (!x_.empty()) {
+      file.append("particles/position", x_.data()->data());
+      file.append("particles/velocity", v_.data()->data());
+      file.append("particles/angular_velocity", w_.data()->data());
+    }
+    const SceneDef& def = world_.local().definition();
+    double kinetic = 0.0, potential = 0.0;
+    for (std::size_t i = 0; i < x_.size(); ++i)
+      kinetic += 0.5 * constants_.mass[i] * v_[i].squaredNorm() +
+                 0.5 / constants_.inv_inertia[i] * w_[i].squaredNorm();
+    for (std::size_t i = 0; i < x_.size(); ++i) potential -= constants_.mass[i] * def.gravity.dot(x_[i]);
+    const double contact = e.contact, dissipated = e.dissipated;
+    const double external = initial_potential_ - potential + e.wall_work;
+    const double total = kinetic + contact + dissipated - external;
+    file.append("energy/kinetic", &kinetic);
+    file.append("energy/contact", &contact);
+    file.append("energy/dissipated", &dissipated);
+    file.append("energy/external_work", &external);
+    file.append("energy/total", &total);
+  }
+
+ private:
+  // A runaway grain on any rank stops every rank.
+  void check_state() const {
+    const World& w = world_.local();
+    const std::optional<std::string> problem = find_runaway_particle(w.particles_as_stored(), w.dt(), world_.ids());
+    int any = problem ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (!any) return;
+    std::ostringstream msg;
+    msg << "diverged at step " << w.steps() << ", t = " << w.time() << " s: "
+        << (problem ? *problem : std::string("a grain of another rank ran away"));
+    throw RunFailure(msg.str());
+  }
+
+  domain::DistributedWorld world_;
+  ParticleStore constants_;  // every grain's mass and inertia, in id order
+  double initial_potential_ = 0.0;
+  mutable std::vector<Vec3> x_, v_, w_;
+};
+
+}  // namespace
+
+std::unique_ptr<Simulation> make_distributed_granular(const SceneDef& scene, bool quiet) {
+  return std::make_unique<DistributedGranular>(scene, quiet);
+}
+
+RankRole world_rank_role() {
+  RankRole role;
+  MPI_Comm_rank(MPI_COMM_WORLD, &role.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &role.ranks);
+  role.share = [](psy::StateArchive& a) { psy::domain::broadcast_archive(a, 0, MPI_COMM_WORLD); };
+  role.barrier = [] { MPI_Barrier(MPI_COMM_WORLD); };
+  return role;
+}

@@ -1,0 +1,12 @@
+#pragma once
+// The psy executable's simulation on MPI ranks (psy/include/psy/domain/distributed_world.hpp):
+// the same result file as the serial one, written by rank 0 from the gathered grains in id
+// order, with the root attribute `ranks`.
+#include <memory>
+
+#include "io/run_loop.hpp"
+#include "psy/scene_def.hpp"
+
+std::unique_ptr<io::Simulation> make_distributed_granular(const psy::SceneDef& scene, bool quiet);
+// The rank's role for run_program (share and barrier on MPI_COMM_WORLD).
+io::RankRole world_rank_role();
