@@ -132,7 +132,7 @@ def check_wall_shear():
 def check_crossing_cut():
     """A fast grain through the bed and across the cuts (along x, the longest extent)."""
     grains = deck(18, 4, 2)
-    grains["list"].append({"position": [0.001, 0.008, 0.012], "radius": 0.002, "velocity": [8.0, 0.0, 0.0]})
+    grains["list"].append({"position": [0.003, 0.008, 0.012], "radius": 0.002, "velocity": [8.0, 0.0, 0.0]})
     serial_and_parallel(base_case(0.01, grains), "crossing_cut")
 
 
