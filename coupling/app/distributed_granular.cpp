@@ -31,7 +31,10 @@ class DistributedGranular final : public Simulation {
                 << " MPI ranks, slabs along " << "xyz"[world_.slabs().axis] << " (" << world_.owned()
                 << " on rank 0); " << world_.local().dt_reason()
                 << "\npsy: grains stored in id order on each rank\npsy: Verlet skin "
-                << 1e3 * world_.skin() << " mm, fixed (the serial world's first choice)\n";
+                << 1e3 * world_.skin() << " mm now"
+                << (scene.neighbor_skin > 0.0 ? " (/neighbor/skin)"
+                                              : ", automatic: the largest of the ranks' choices at each rebuild")
+                << "\n";
   }
 
   void advance() override {

@@ -101,6 +101,9 @@ class World {
   void finish_step();
   // A fixed Verlet skin from now on (the automatic one is chosen per world from its own counts).
   void fix_skin(double skin);
+  // The automatic skin's choice for a build now, from this world's list and velocities
+  // (skin_choice.hpp); a decomposition takes the largest over its worlds.
+  double automatic_skin() const { return next_skin(); }
   LedgerState ledger() const { return {last_power_.nonelastic, last_power_.wall, dissipated_, wall_work_}; }
   void set_ledger(const LedgerState& s);
   // Per slot, 1 for a ghost (empty: none).

@@ -34,8 +34,9 @@ DistributedWorld::DistributedWorld(ResolvedScene scene, MPI_Comm comm)
     : comm_(comm), scene_(in_id_order(std::move(scene))), world_(scene_) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &ranks_);
-  // The serial world's first skin (automatic or the case's), then fixed: every rank must test
-  // and rebuild with the same one.
+  // The serial world's first skin (automatic or the case's); every rank tests and rebuilds
+  // with the same one, the automatic one re-chosen at every migration.
+  automatic_skin_ = !(scene_.def.neighbor_skin > 0.0) && world_.particles().size() > 0;
   skin_ = world_.neighbors().skin();
   world_.fix_skin(skin_);
   reach_ = reach_of(scene_.def, skin_);
@@ -136,6 +137,7 @@ void DistributedWorld::step() {
   MPI_Allreduce(MPI_IN_PLACE, &d2, 1, MPI_DOUBLE, MPI_MAX, comm_);
   cost_.communication_seconds += MPI_Wtime() - tc;
   if (rebuild_due_ || built.size() != p.size() || !(d2 <= 0.25 * skin_ * skin_)) {
+    world_.set_rebuild_displacement(d2);  // the automatic skin reads it
     migrate();
     world_.set_rebuild_displacement(inf);
     rebuild_due_ = false;
@@ -143,7 +145,7 @@ void DistributedWorld::step() {
     world_.set_rebuild_displacement(d2);
   }
   world_.finish_step();
-  cost_.step_seconds += MPI_Wtime() - t0;
+  cost_.busy_seconds += MPI_Wtime() - t0;
 }
 
 void DistributedWorld::rebalance(const GrainStates& mine) {
@@ -174,6 +176,12 @@ void DistributedWorld::rebalance(const GrainStates& mine) {
 // Every grain to its owner, its copies to the ranks within reach; the worlds rebuilt.
 void DistributedWorld::migrate() {
   const double t0 = MPI_Wtime();
+  if (automatic_skin_) {  // the largest of the worlds' choices, for all
+    skin_ = world_.automatic_skin();
+    MPI_Allreduce(MPI_IN_PLACE, &skin_, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    world_.fix_skin(skin_);
+    reach_ = reach_of(scene_.def, skin_);
+  }
   const GrainStates mine = world_.export_grains();
   rebalance(mine);
   std::vector<std::vector<double>> out(ranks_);
@@ -239,9 +247,11 @@ void DistributedWorld::gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>
     }
   }
   cost_.communication_seconds += MPI_Wtime() - t0;
+  cost_.busy_seconds += MPI_Wtime() - t0;
 }
 
 GlobalEnergies DistributedWorld::energies(bool with_contact) const {
+  const double start = MPI_Wtime();
   // velocity-Verlet's shadow term (integrator.hpp, verlet_shadow_term) over the owned grains
   const ParticleStore& p = world_.particles_as_stored();
   const std::span<const unsigned char> ghost = world_.ghosts();
@@ -255,6 +265,7 @@ GlobalEnergies DistributedWorld::energies(bool with_contact) const {
   const double t0 = MPI_Wtime();
   MPI_Allreduce(MPI_IN_PLACE, e, 6, MPI_DOUBLE, MPI_SUM, comm_);
   cost_.communication_seconds += MPI_Wtime() - t0;
+  cost_.busy_seconds += MPI_Wtime() - start;
   return {e[0], e[1], e[2], e[3], e[4], e[5]};
 }
 
@@ -313,7 +324,7 @@ void DistributedWorld::restore_state(const psy::StateArchive& in) {
 }
 
 std::string DistributedWorld::cost_line() const {
-  double mine[2] = {cost_.communication_seconds, cost_.step_seconds};
+  double mine[2] = {cost_.communication_seconds, cost_.busy_seconds};
   std::vector<double> all(2 * static_cast<std::size_t>(ranks_));
   MPI_Gather(mine, 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, 0, comm_);
   if (rank_ != 0) return {};
@@ -325,9 +336,10 @@ std::string DistributedWorld::cost_line() const {
   const double mean_compute = (step - comm) / ranks_;
   char line[400];
   std::snprintf(line, sizeof line,
-                "%d ranks (slabs along %c): communication %.1f %% of the step time, load imbalance "
-                "%.3f in compute time (slowest rank over the mean) and %.3f in grains at the last "
-                "migration, %ld migrations, %ld cut moves; ",
+                "%d ranks (slabs along %c): communication %.1f %% of the ranks' time (waits for "
+                "slower ranks included), load imbalance %.3f in compute time (slowest rank over "
+                "the mean) and %.3f in grains at the last migration, %ld migrations, %ld cut "
+                "moves; ",
                 ranks_, "xyz"[slabs_.axis], step > 0.0 ? 100.0 * comm / step : 0.0,
                 mean_compute > 0.0 ? slowest / mean_compute : 0.0, cost_.imbalance, cost_.migrations,
                 cost_.rebalances);

@@ -16,8 +16,8 @@
 // so the Verlet list (pairs by first then second slot) sums each grain's pair loads over its
 // partners in ascending id, as the serial world in id order does, whatever the slab; walls
 // come in plane order, and every pair's law sees the same two states. The rebuild times and the
-// skin (fixed: the serial world's first choice) change which pairs are listed, never which
-// interact. Only the sums over all grains (the energy ledger, the contact energy) are added
+// skin (the case's, or the automatic one as the largest of the ranks' choices at each
+// migration) change which pairs are listed, never which interact. Only the sums over all grains (the energy ledger, the contact energy) are added
 // per rank and then across ranks: their rounding differs from serial's (relative 1e-15).
 #include <mpi.h>
 
@@ -39,8 +39,8 @@ struct GlobalEnergies {
 
 // What the decomposition cost, per rank and over the ranks.
 struct DomainCost {
-  double communication_seconds = 0.0;  // this rank: ghost exchange, reductions, migration
-  double step_seconds = 0.0;           // this rank: whole steps
+  double communication_seconds = 0.0;  // this rank: ghost exchange, reductions, migration, gathers
+  double busy_seconds = 0.0;           // this rank: steps, energy sums and gathers, whole
   long migrations = 0, rebalances = 0;
   double imbalance = 0.0;  // largest over mean owned grains at the last migration
 };
@@ -93,6 +93,7 @@ class DistributedWorld {
   World world_;
   Slabs slabs_;
   double skin_ = 0.0, reach_ = 0.0;
+  bool automatic_skin_ = false;  // no skin in the case
   std::size_t owned_ = 0, grains_ = 0;
   bool rebuild_due_ = false;
   std::vector<std::uint32_t> ids_;  // per local slot
