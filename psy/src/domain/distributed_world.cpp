@@ -248,6 +248,8 @@ void DistributedWorld::gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>
   }
   cost_.communication_seconds += MPI_Wtime() - t0;
   cost_.busy_seconds += MPI_Wtime() - t0;
+  cost_.gather_seconds += MPI_Wtime() - t0;
+  ++cost_.gathers;
 }
 
 GlobalEnergies DistributedWorld::energies(bool with_contact) const {
@@ -327,6 +329,10 @@ std::string DistributedWorld::cost_line() const {
   double mine[2] = {cost_.communication_seconds, cost_.busy_seconds};
   std::vector<double> all(2 * static_cast<std::size_t>(ranks_));
   MPI_Gather(mine, 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, 0, comm_);
+  char gathers[160] = "";
+  if (cost_.gathers > 0)
+    std::snprintf(gathers, sizeof gathers, "frames gathered to rank 0 in %.3g s each (%ld); ",
+                  cost_.gather_seconds / static_cast<double>(cost_.gathers), cost_.gathers);
   if (rank_ != 0) return {};
   double comm = 0.0, step = 0.0, slowest = 0.0;
   for (int r = 0; r < ranks_; ++r) {
@@ -343,7 +349,7 @@ std::string DistributedWorld::cost_line() const {
                 ranks_, "xyz"[slabs_.axis], step > 0.0 ? 100.0 * comm / step : 0.0,
                 mean_compute > 0.0 ? slowest / mean_compute : 0.0, cost_.imbalance, cost_.migrations,
                 cost_.rebalances);
-  return line + world_.neighbor_summary();
+  return line + std::string(gathers) + world_.neighbor_summary();
 }
 
 }  // namespace psy::domain

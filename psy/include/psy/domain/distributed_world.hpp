@@ -41,6 +41,8 @@ struct GlobalEnergies {
 struct DomainCost {
   double communication_seconds = 0.0;  // this rank: ghost exchange, reductions, migration, gathers
   double busy_seconds = 0.0;           // this rank: steps, energy sums and gathers, whole
+  double gather_seconds = 0.0;          // this rank: gathers of the frames and checkpoints to the root
+  long gathers = 0;
   long migrations = 0, rebalances = 0;
   double imbalance = 0.0;  // largest over mean owned grains at the last migration
 };
