@@ -5,9 +5,11 @@
 # medians of wall and CPU time (/usr/bin/time), the speed-up of 2 ranks over 1 and psy's cost
 # line of the last 2-rank run (communication share, load imbalance). Not a CI gate.
 #
-# Usage: scripts/bench_mpi_settling.sh [SIZES...]    SIZES from 10k 50k 200k (default 50k 200k)
+# Usage: scripts/bench_mpi_settling.sh [SIZES...]    SIZES from 10k 50k 200k 648k (default 50k 200k)
 # Env:   BENCH_DIR (default /work/shared/bench/dem-settling), NSTEPS (default 1000),
-#        REPEAT (default 3), BUILD_DIR (default build), RANKS (default 2)
+#        REPEAT (default 3), BUILD_DIR (default build), RANKS (default 2), FRAMES (1: the runs
+#        write a result file with a frame every 5 steps, and the cost line gives the time of
+#        each frame's gather to rank 0; default 0: no result file)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BENCH_DIR=${BENCH_DIR:-/work/shared/bench/dem-settling}
@@ -20,7 +22,8 @@ SIZES=("$@")
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 PSY=$BUILD_DIR/bin/psy
-LAUNCH=(mpirun -np "$RANKS" --bind-to none)
+# ranks waiting in MPI yield their core instead of spinning on it (Open MPI's mpi_yield_when_idle)
+LAUNCH=(mpirun -np "$RANKS" --bind-to none --mca mpi_yield_when_idle 1)
 [ "$(id -u)" -eq 0 ] && LAUNCH+=(--allow-run-as-root)
 [ "$RANKS" -gt "$(nproc)" ] && LAUNCH+=(--oversubscribe)
 
@@ -37,15 +40,18 @@ for size in "${SIZES[@]}"; do
     10k)  dims=(25 25 16);   L=0.30 ;;
     50k)  dims=(50 50 20);   L=0.60 ;;
     200k) dims=(100 100 20); L=1.2 ;;
+    648k) dims=(180 180 20); L=2.16 ;;
     *) echo "unknown size $size" >&2; exit 2 ;;
   esac
   /usr/bin/python3 "$BENCH_DIR/gen_lattice.py" "${dims[@]}" "$WORK/lat$size" >/dev/null
   /usr/bin/python3 "$BENCH_DIR/to_case.py" "$WORK/lat$size.txt" $L $L "$NSTEPS" "$WORK/case$size.json"
+  out=(--no-output)
+  [ "${FRAMES:-0}" = 1 ] && out=(-o "$WORK/out.h5" --set /time/output_interval=2.5e-4)
   sw=(); sc=(); mw=(); mc=()
   for r in $(seq "$REPEAT"); do
-    /usr/bin/time -v "$PSY" --threads 1 --quiet --no-output "$WORK/case$size.json" \
+    /usr/bin/time -v "$PSY" --threads 1 --quiet "${out[@]}" "$WORK/case$size.json" \
       >/dev/null 2>"$WORK/one.time"
-    /usr/bin/time -v "${LAUNCH[@]}" "$PSY" --threads 1 --quiet --no-output "$WORK/case$size.json" \
+    /usr/bin/time -v "${LAUNCH[@]}" "$PSY" --threads 1 --quiet "${out[@]}" "$WORK/case$size.json" \
       >"$WORK/many.out" 2>"$WORK/many.time"
     sw+=("$(wall_s "$WORK/one.time")"); sc+=("$(cpu_s "$WORK/one.time")")
     mw+=("$(wall_s "$WORK/many.time")"); mc+=("$(cpu_s "$WORK/many.time")")

@@ -110,4 +110,7 @@ if(GRANULAR_RODS_MPI)
       set_tests_properties(mpi_${check}_${ranks} PROPERTIES LABELS mpi TIMEOUT 600)
     endforeach()
   endforeach()
+  add_test(NAME mpi_coupled_host_refuses
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.py ${CMAKE_BINARY_DIR}/bin coupled_host_refuses 2)
+  set_tests_properties(mpi_coupled_host_refuses PROPERTIES LABELS mpi)
 endif()

@@ -16,6 +16,7 @@
 #include <mpi.h>
 
 #include "distributed_granular.hpp"
+#include "io/launcher.hpp"
 #endif
 
 namespace {
@@ -110,10 +111,14 @@ class GranularSimulation final : public Simulation {
 int main(int argc, char** argv) {
   RankRole role;
 #ifdef GRANULAR_RODS_MPI
-  // Under mpirun with more than one rank: domain decomposition; one rank runs the serial code.
-  int provided = 0;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
-  role = world_rank_role();
+  // Under mpirun with more than one rank: domain decomposition; one rank, or a plain run,
+  // runs the serial code (and a plain run never starts MPI).
+  const bool mpi = io::launched_ranks() > 1;
+  if (mpi) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    role = world_rank_role();
+  }
 #endif
   const int status = run_program(argc, argv, "psy", "Runs a pure granular case (particles, walls; no rods) with the DEM engine.",
                      [&role](CaseInput& in) -> std::unique_ptr<Simulation> {
@@ -143,8 +148,8 @@ int main(int argc, char** argv) {
                      role);
 #ifdef GRANULAR_RODS_MPI
   // A rank that fails may leave the others waiting in a collective call: it ends them all.
-  if (status != 0 && role.ranks > 1) MPI_Abort(MPI_COMM_WORLD, status);
-  MPI_Finalize();
+  if (mpi && status != 0) MPI_Abort(MPI_COMM_WORLD, status);
+  if (mpi) MPI_Finalize();
 #endif
   return status;
 }

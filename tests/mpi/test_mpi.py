@@ -169,4 +169,17 @@ def check_restart():
         print(f"restart: checkpointed on {RANKS} ranks, continued on {max(later, 1)}: bit-identical")
 
 
+def check_coupled_host_refuses():
+    """The coupled host is one process: under mpirun it refuses (exit 2) instead of running the
+    case once per rank into one file."""
+    cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(RANKS), os.path.join(BIN, "giraffe"),
+           "--quiet", os.path.join(ROOT, "cases", "03_bouncing_particle", "case.json"), "-o",
+           os.path.join(WORK, "host.h5")]
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=WORK, timeout=120)
+    expect(p.returncode == 2, f"giraffe under mpirun exited {p.returncode}:\n{p.stderr}")
+    expect("runs on one process" in p.stderr, f"giraffe under mpirun said:\n{p.stderr}")
+    expect(not os.path.exists(os.path.join(WORK, "host.h5")), "giraffe under mpirun wrote a result file")
+    print("giraffe under mpirun: refused, no result file")
+
+
 globals()["check_" + CHECK]()

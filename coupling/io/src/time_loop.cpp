@@ -26,7 +26,9 @@ TimeLoop::TimeLoop(Simulation& sim, const RunDef& run, ResultFile* file, bool qu
       next_checkpoint_(run.checkpoint_interval), summary_(summary) {
   checkpoints_ = file_ && run.checkpoint_interval > 0.0;
   if (file_ && !limits_.empty()) file_->set_attribute("step_limits", step_limits_json(limits_));
-  if (!quiet && (!limits_.empty() || sim.energy_ledger(false))) print_step_report(std::cerr, limits_, guard_);
+  // asked on every rank of an MPI run alike (the ledger sums over the ranks)
+  const bool ledger = sim.energy_ledger(false).has_value();
+  if (!quiet && (!limits_.empty() || ledger)) print_step_report(std::cerr, limits_, guard_);
   first_frame_due_ = resume == nullptr;
   if (resume) {
     checkpointed_ = sim.steps();

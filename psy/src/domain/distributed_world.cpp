@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include "psy/domain/archive_broadcast.hpp"
 #include "psy/domain/grain_pack.hpp"
@@ -146,6 +147,7 @@ void DistributedWorld::step() {
   }
   world_.finish_step();
   cost_.busy_seconds += MPI_Wtime() - t0;
+  energies(false);  // the energy guard's sums, in the step's last collective call
 }
 
 void DistributedWorld::rebalance(const GrainStates& mine) {
@@ -253,6 +255,7 @@ void DistributedWorld::gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>
 }
 
 GlobalEnergies DistributedWorld::energies(bool with_contact) const {
+  if (!with_contact && energies_at_step_ == world_.steps()) return energies_;  // step()'s
   const double start = MPI_Wtime();
   // velocity-Verlet's shadow term (integrator.hpp, verlet_shadow_term) over the owned grains
   const ParticleStore& p = world_.particles_as_stored();
@@ -268,7 +271,9 @@ GlobalEnergies DistributedWorld::energies(bool with_contact) const {
   MPI_Allreduce(MPI_IN_PLACE, e, 6, MPI_DOUBLE, MPI_SUM, comm_);
   cost_.communication_seconds += MPI_Wtime() - t0;
   cost_.busy_seconds += MPI_Wtime() - start;
-  return {e[0], e[1], e[2], e[3], e[4], e[5]};
+  const GlobalEnergies sums{e[0], e[1], e[2], e[3], e[4], e[5]};
+  if (!with_contact) energies_ = sums, energies_at_step_ = world_.steps();
+  return sums;
 }
 
 void DistributedWorld::save_state(psy::StateArchive& out) const {
@@ -314,6 +319,10 @@ void DistributedWorld::restore_state(const psy::StateArchive& in) {
   psy::StateArchive a;
   if (rank_ == 0) a = in;
   broadcast_archive(a, 0, comm_);
+  const auto order = a.integers.find("stable_id");
+  if (order != a.integers.end() && !order->second.empty())
+    throw std::invalid_argument("the checkpoint keeps its grains in spatial order (a serial run's "
+                                "choice): continue it without mpirun");
   World whole(scene_);
   whole.restore_state(a);
   whole.fix_skin(skin_);
@@ -323,6 +332,7 @@ void DistributedWorld::restore_state(const psy::StateArchive& in) {
   slabs_ = balanced_slabs(all.position, ranks_);
   distribute(all, ledger);
   rebuild_due_ = true;  // the checkpoint's list may have another skin
+  energies_at_step_ = -1;
 }
 
 std::string DistributedWorld::cost_line() const {

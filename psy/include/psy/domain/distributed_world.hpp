@@ -69,7 +69,8 @@ class DistributedWorld {
 
   // Collective: on the root (rank 0) the kinematics of every grain in id order; empty elsewhere.
   void gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<Vec3>& w) const;
-  // Collective: the energies, on every rank. Kinetic and potential are summed per rank.
+  // Collective: the energies, on every rank. Kinetic and potential are summed per rank. Those
+  // without the contact energy are summed once per step, at its end (the guard reads them).
   GlobalEnergies energies(bool with_contact) const;
   // Collective: the checkpoint of the serial world in id order, filled on the root only (the
   // same entries World::save_state writes, so that 1 rank, N ranks or a build without MPI
@@ -105,6 +106,8 @@ class DistributedWorld {
   std::vector<std::vector<double>> send_buf_, recv_buf_;
   std::vector<Vec3> ghost_x_, ghost_v_, ghost_w_;
   mutable DomainCost cost_;
+  mutable GlobalEnergies energies_;     // energies(false) at step energies_at_step_
+  mutable long energies_at_step_ = -1;
 };
 
 }  // namespace psy::domain
