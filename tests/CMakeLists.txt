@@ -104,7 +104,7 @@ endif()
 # psy on MPI ranks against the serial run, bit for bit (tests/mpi/test_mpi.py), on 2 and 4 ranks.
 if(GRANULAR_RODS_MPI)
   foreach(ranks 2 4)
-    foreach(check settling_deck settling_column wall_shear crossing_cut on_cut empty_rank restart)
+    foreach(check settling_deck settling_column wall_shear crossing_cut on_cut empty_rank restart threads)
       add_test(NAME mpi_${check}_${ranks}
                COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.py ${CMAKE_BINARY_DIR}/bin ${check} ${ranks})
       set_tests_properties(mpi_${check}_${ranks} PROPERTIES LABELS mpi TIMEOUT 600)

@@ -29,11 +29,13 @@ EXACT_ENERGIES = {"energy/kinetic"}
 LEDGER_TOLERANCE = 1e-10
 
 
-def psy(args, ranks):
-    cmd = [os.path.join(BIN, "psy"), "--quiet", "--threads", "1", *args]
+def psy(args, ranks, threads=1):
+    cmd = [os.path.join(BIN, "psy"), "--quiet", "--threads", str(threads), *args]
     if ranks > 0:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks), *cmd]
-    p = subprocess.run(cmd, capture_output=True, text=True, cwd=WORK, timeout=600)
+    # threads that wait sleep: more threads and ranks than cores share them
+    env = dict(os.environ, OMP_WAIT_POLICY="passive")
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=WORK, timeout=600, env=env)
     expect(p.returncode == 0, f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
     return p
 
@@ -71,11 +73,11 @@ def compare(serial, parallel, what):
               f"within {LEDGER_TOLERANCE:g})")
 
 
-def serial_and_parallel(case, name, extra=()):
+def serial_and_parallel(case, name, extra=(), threads=1):
     path = write_case(name, case)
     serial, parallel = os.path.join(WORK, name + "_1.h5"), os.path.join(WORK, name + f"_{RANKS}.h5")
     psy([path, "-o", serial, *extra], 0)
-    psy([path, "-o", parallel, *extra], RANKS)
+    psy([path, "-o", parallel, *extra], RANKS, threads)
     compare(serial, parallel, name)
     return path, serial, parallel
 
@@ -111,6 +113,13 @@ def deck(nx, ny, nz, r=0.002, gap=1.02, jitter=0.0):
 
 def check_settling_deck():
     serial_and_parallel(base_case(0.02, deck(18, 9, 10, jitter=0.05)), "settling_deck")
+
+
+def check_threads():
+    """MPI x OpenMP: 2 threads on each rank (psy is bit-identical for any thread count)."""
+    case = base_case(0.004, deck(40, 16, 8, jitter=0.05))  # enough grains per rank for threads
+    case["walls"][0]["max"] = [0.17, 0.07, 0.2]
+    serial_and_parallel(case, "threads", threads=2)
 
 
 def check_settling_column():

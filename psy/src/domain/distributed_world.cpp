@@ -88,10 +88,12 @@ void DistributedWorld::adopt(const GrainStates& grains, const std::vector<unsign
   recv_buf_.resize(ranks_);
 }
 
-void DistributedWorld::exchange_ghosts() {
+void DistributedWorld::exchange_ghosts(double& d2) {
   const double t0 = MPI_Wtime();
   const ParticleStore& p = world_.particles_as_stored();
-  std::vector<MPI_Request> requests;
+  std::vector<MPI_Request> requests(1);
+  // the rebuild test's reduction in flight with the ghosts: one wait for both
+  MPI_Iallreduce(MPI_IN_PLACE, &d2, 1, MPI_DOUBLE, MPI_MAX, comm_, &requests[0]);
   for (int r = 0; r < ranks_; ++r) {
     if (recv_slots_[r].empty()) continue;
     recv_buf_[r].resize(9 * recv_slots_[r].size());
@@ -126,18 +128,16 @@ void DistributedWorld::exchange_ghosts() {
 void DistributedWorld::step() {
   const double t0 = MPI_Wtime();
   world_.begin_step();
-  exchange_ghosts();
+  // the largest displacement of the owned grains since the build (the ghosts' are their owners')
   const ParticleStore& p = world_.particles_as_stored();
   const std::span<const Vec3> built = world_.neighbors().build_positions();
   const std::span<const unsigned char> ghost = world_.ghosts();
-  double d2 = 0.0;
+  double d2 = built.size() == p.size() ? 0.0 : inf;  // no list yet: rebuild
   if (built.size() == p.size())
     for (std::size_t k = 0; k < p.size(); ++k)
       if (!ghost[k]) d2 = std::max(d2, (p.position[k] - built[k]).squaredNorm());
-  const double tc = MPI_Wtime();
-  MPI_Allreduce(MPI_IN_PLACE, &d2, 1, MPI_DOUBLE, MPI_MAX, comm_);
-  cost_.communication_seconds += MPI_Wtime() - tc;
-  if (rebuild_due_ || built.size() != p.size() || !(d2 <= 0.25 * skin_ * skin_)) {
+  exchange_ghosts(d2);  // d2 becomes the largest over all ranks
+  if (rebuild_due_ || !(d2 <= 0.25 * skin_ * skin_)) {
     world_.set_rebuild_displacement(d2);  // the automatic skin reads it
     migrate();
     world_.set_rebuild_displacement(inf);

@@ -7,8 +7,8 @@
 //   1. the opening kick and drift of the local world;
 //   2. the owners send x_{n+1}, v_{n+1/2}, omega_{n+1/2} of their grains to the ranks that hold
 //      them as ghosts (point to point, the neighbours of the slab);
-//   3. the rebuild test on the largest displacement over all ranks (an all-reduce), so that all
-//      ranks rebuild together; at a rebuild the cuts move when the grains are out of balance,
+//   3. the rebuild test on the largest displacement over all ranks (an all-reduce in flight
+//      with the ghosts' messages), so that all ranks rebuild together; at a rebuild the cuts move when the grains are out of balance,
 //      every grain goes to its owner and its copies to the ranks within reach (one all-to-all)
 //      and each rank's world is rebuilt around its new grains (World::import_grains);
 //   4. the rest of the step in the local world.
@@ -85,7 +85,7 @@ class DistributedWorld {
  private:
   void distribute(const GrainStates& all, const LedgerState& ledger);
   void adopt(const GrainStates& grains, const std::vector<unsigned char>& ghost);
-  void exchange_ghosts();
+  void exchange_ghosts(double& d2);  // and d2 reduced to the largest over the ranks
   void migrate();
   void rebalance(const GrainStates& mine);
   bool in_reach_of_others(double c, int& first, int& last) const;
