@@ -15,7 +15,7 @@
 #ifdef GRANULAR_RODS_MPI
 #include <mpi.h>
 
-#include "distributed_granular.hpp"
+#include "io/distributed_granular.hpp"
 #include "io/launcher.hpp"
 #endif
 

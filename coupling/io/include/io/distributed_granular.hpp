@@ -7,6 +7,10 @@
 #include "io/run_loop.hpp"
 #include "psy/scene_def.hpp"
 
-std::unique_ptr<io::Simulation> make_distributed_granular(const psy::SceneDef& scene, bool quiet);
+namespace io {
+
+std::unique_ptr<Simulation> make_distributed_granular(const psy::SceneDef& scene, bool quiet);
 // The rank's role for run_program (share and barrier on MPI_COMM_WORLD).
-io::RankRole world_rank_role();
+RankRole world_rank_role();
+
+}  // namespace io

@@ -1,4 +1,4 @@
-#include "distributed_granular.hpp"
+#include "io/distributed_granular.hpp"
 
 #include <mpi.h>
 
@@ -124,6 +124,8 @@ class DistributedGranular final : public Simulation {
 
 }  // namespace
 
+namespace io {
+
 std::unique_ptr<Simulation> make_distributed_granular(const SceneDef& scene, bool quiet) {
   return std::make_unique<DistributedGranular>(scene, quiet);
 }
@@ -136,3 +138,5 @@ RankRole world_rank_role() {
   role.barrier = [] { MPI_Barrier(MPI_COMM_WORLD); };
   return role;
 }
+
+}  // namespace io
