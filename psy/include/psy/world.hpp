@@ -88,7 +88,8 @@ class World {
   // Replaces the grains by `grains` (ascending id, ids of definition().particles), `ghost[k]`
   // != 0 for copies. Their listed pairs become the Verlet list (pairs to grains absent here
   // are dropped: they are out of reach) and their build positions its reference; loads,
-  // ledger, clock and skin are kept. Requires spatial order off and no applied forces.
+  // ledger, clock and skin are kept, and the grains stay in id order. Requires the grains in
+  // id order now (stable_ids() empty) and no applied forces.
   void import_grains(const GrainStates& grains, std::vector<unsigned char> ghost);
   // Between begin_step() and finish_step(): the positions, v_{n+1/2} and omega_{n+1/2} of
   // `slots` (the ghosts, from their owners).
