@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # psy on 1 and on 2 MPI ranks (psy/include/psy/domain/distributed_world.hpp) on the DEM
-# settling deck (/work/shared/bench/dem-settling: gen_lattice.py, to_case.py), the psy
+# settling deck (scripts/bench/dem_settling: lattice.py, case.py), the psy
 # executable with one OpenMP thread per rank and no result file, REPEAT runs alternated;
 # medians of wall and CPU time (/usr/bin/time), the speed-up of 2 ranks over 1 and psy's cost
 # line of the last 2-rank run (communication share, load imbalance). Not a CI gate.
 #
 # Usage: scripts/bench_mpi_settling.sh [SIZES...]    SIZES from 10k 50k 200k 648k (default 50k 200k)
-# Env:   BENCH_DIR (default /work/shared/bench/dem-settling), NSTEPS (default 1000),
+# Env:   NSTEPS (default 1000),
 #        REPEAT (default 3), BUILD_DIR (default build), RANKS (default 2), FRAMES (1: the runs
 #        write a result file with a frame every 5 steps, and the cost line gives the time of
 #        each frame's gather to rank 0; default 0: no result file)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-BENCH_DIR=${BENCH_DIR:-/work/shared/bench/dem-settling}
+DECK=$ROOT/scripts/bench/dem_settling
 REPEAT=${REPEAT:-3}
 NSTEPS=${NSTEPS:-1000}
 RANKS=${RANKS:-2}
@@ -43,8 +43,8 @@ for size in "${SIZES[@]}"; do
     648k) dims=(180 180 20); L=2.16 ;;
     *) echo "unknown size $size" >&2; exit 2 ;;
   esac
-  /usr/bin/python3 "$BENCH_DIR/gen_lattice.py" "${dims[@]}" "$WORK/lat$size" >/dev/null
-  /usr/bin/python3 "$BENCH_DIR/to_case.py" "$WORK/lat$size.txt" $L $L "$NSTEPS" "$WORK/case$size.json"
+  /usr/bin/python3 "$DECK/lattice.py" "${dims[@]}" "$WORK/lat$size" >/dev/null
+  /usr/bin/python3 "$DECK/case.py" "$WORK/lat$size.txt" $L $L "$NSTEPS" "$WORK/case$size.json"
   out=(--no-output)
   [ "${FRAMES:-0}" = 1 ] && out=(-o "$WORK/out.h5" --set /time/output_interval=2.5e-4)
   sw=(); sc=(); mw=(); mc=()
