@@ -104,12 +104,16 @@ endif()
 # psy on MPI ranks against the serial run, bit for bit (tests/mpi/test_mpi.py), on 2 and 4 ranks.
 if(GRANULAR_RODS_MPI)
   foreach(ranks 2 4)
-    foreach(check settling_deck settling_column wall_shear crossing_cut on_cut empty_rank restart threads)
+    foreach(check settling_deck settling_column wall_shear crossing_cut on_cut empty_rank restart threads
+                  runaway)
       add_test(NAME mpi_${check}_${ranks}
                COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.py ${CMAKE_BINARY_DIR}/bin ${check} ${ranks})
       set_tests_properties(mpi_${check}_${ranks} PROPERTIES LABELS mpi TIMEOUT 600)
     endforeach()
   endforeach()
+  add_test(NAME mpi_sleep_refused
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.py ${CMAKE_BINARY_DIR}/bin sleep_refused 2)
+  set_tests_properties(mpi_sleep_refused PROPERTIES LABELS mpi)
   add_test(NAME mpi_coupled_host_refuses
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi.py ${CMAKE_BINARY_DIR}/bin coupled_host_refuses 2)
   set_tests_properties(mpi_coupled_host_refuses PROPERTIES LABELS mpi)

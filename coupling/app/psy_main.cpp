@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
                        in.warnings = scene_warnings(scene);
                        std::unique_ptr<Simulation> sim;
 #ifdef GRANULAR_RODS_MPI
-                       if (role.ranks > 1) sim = make_distributed_granular(scene, in.quiet);
+                       if (role.ranks > 1) sim = make_distributed_granular(scene, in.quiet, in.run.case_file);
 #endif
                        if (!sim) sim = std::make_unique<GranularSimulation>(scene, in.quiet);
                        for (std::string& w : check_prescribed_frequencies(wall_frequencies(scene, sim->dt()),

@@ -29,14 +29,14 @@ EXACT_ENERGIES = {"energy/kinetic"}
 LEDGER_TOLERANCE = 1e-10
 
 
-def psy(args, ranks, threads=1):
+def psy(args, ranks, threads=1, status=0):
     cmd = [os.path.join(BIN, "psy"), "--quiet", "--threads", str(threads), *args]
     if ranks > 0:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks), *cmd]
     # threads that wait sleep: more threads and ranks than cores share them
     env = dict(os.environ, OMP_WAIT_POLICY="passive")
     p = subprocess.run(cmd, capture_output=True, text=True, cwd=WORK, timeout=600, env=env)
-    expect(p.returncode == 0, f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
+    expect(p.returncode == status, f"{' '.join(cmd)} exited {p.returncode}, not {status}:\n{p.stdout}\n{p.stderr}")
     return p
 
 
@@ -176,6 +176,36 @@ def check_restart():
                 expect(a[name][()].tobytes() == b[name][()].tobytes(),
                        f"restart from {RANKS} ranks on {max(later, 1)}: {name} differs from the uninterrupted run")
         print(f"restart: checkpointed on {RANKS} ranks, continued on {max(later, 1)}: bit-identical")
+
+
+def check_runaway():
+    """A grain that moves farther than its radius in one step stops every rank (exit 1) with the
+    serial run's message: the grain named by its id."""
+    grains = {"material": "glass", "list": [
+        {"position": [0.01 * (1 + 2 * k), 0.02, 0.01], "radius": 0.002, "velocity": [0, 0, 0]} for k in range(4)]}
+    grains["list"][2]["velocity"] = [150.0, 0.0, 0.0]  # 3 mm in a step of 2e-5 s
+    path = write_case("runaway", base_case(0.002, grains))
+    serial = psy([path, "-o", os.path.join(WORK, "runaway_1.h5")], 0, status=1)
+    parallel = psy([path, "-o", os.path.join(WORK, f"runaway_{RANKS}.h5")], RANKS, status=1)
+    line = next(l for l in serial.stderr.splitlines() if "diverged at step" in l)
+    expect("particle 2 moved" in line, f"serial run: {line}")
+    expect(line in parallel.stderr, f"on {RANKS} ranks rank 0 did not say\n{line}\n:\n{parallel.stderr}")
+    expect("another rank" not in parallel.stderr, f"on {RANKS} ranks:\n{parallel.stderr}")
+    print(f"runaway grain: stopped on {RANKS} ranks at the serial run's step, named as serial")
+
+
+def check_sleep_refused():
+    """Sleeping grains run on one process: under mpirun psy refuses them (exit 2, the pointer)."""
+    case = base_case(0.002, deck(4, 2, 2))
+    for law in ("grain_grain", "grain_wall"):
+        case["contact"][law]["tangential"] = "sliding"
+    case["solver"] = {"sleep": True}
+    path = write_case("sleep", case)
+    psy([path, "--check"], 0)
+    p = psy([path, "-o", os.path.join(WORK, "sleep.h5")], RANKS, status=2)
+    expect("/solver/sleep" in p.stderr and "one process" in p.stderr, f"psy under mpirun said:\n{p.stderr}")
+    expect(not os.path.exists(os.path.join(WORK, "sleep.h5")), "a refused run wrote a result file")
+    print(f"sleeping grains on {RANKS} ranks: refused, no result file")
 
 
 def check_coupled_host_refuses():

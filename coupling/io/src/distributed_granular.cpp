@@ -7,10 +7,10 @@
 
 #include "psy/domain/archive_broadcast.hpp"
 #include "psy/domain/distributed_world.hpp"
-#include "psy/integrator.hpp"
+#include "io/energy_guard.hpp"
+#include "io/errors.hpp"
 #include "io/particle_output.hpp"
 #include "io/scene_checks.hpp"
-#include "psy/state_check.hpp"
 
 namespace {
 
@@ -19,8 +19,14 @@ using namespace io;
 
 class DistributedGranular final : public Simulation {
  public:
-  DistributedGranular(const SceneDef& scene, bool quiet)
+  DistributedGranular(const SceneDef& scene, bool quiet, const std::string& case_file)
       : world_(resolve_scene(scene), MPI_COMM_WORLD) {
+    if (world_.local().sleep_thresholds().enabled)  // every rank alike
+      throw CaseError(case_file, "/solver/sleep",
+                      "sleeping grains run on one process: set it false, or run psy without mpirun");
+    // the health check's flag every step and the guard's energies on the steps it checks, in
+    // the step's pass
+    world_.keep_step_sums(EnergyGuard::kLowerEvery);
     const SceneDef& def = world_.local().definition();
     for (const ParticleDef& p : def.particles)  // the constants, as World's store holds them
       constants_.add(p.position, p.velocity, p.angular_velocity, p.radius,
@@ -103,16 +109,12 @@ class DistributedGranular final : public Simulation {
   }
 
  private:
-  // A runaway grain on any rank stops every rank.
+  // A runaway grain on any rank stops every rank, with the same message (rank 0 prints it).
   void check_state() const {
-    const World& w = world_.local();
-    const std::optional<std::string> problem = find_runaway_particle(w.particles_as_stored(), w.dt(), world_.ids());
-    int any = problem ? 1 : 0;
-    MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    if (!any) return;
+    const std::optional<std::string> problem = world_.runaway_grain();
+    if (!problem) return;
     std::ostringstream msg;
-    msg << "diverged at step " << w.steps() << ", t = " << w.time() << " s: "
-        << (problem ? *problem : std::string("a grain of another rank ran away"));
+    msg << "diverged at step " << world_.steps() << ", t = " << world_.time() << " s: " << *problem;
     throw RunFailure(msg.str());
   }
 
@@ -126,8 +128,9 @@ class DistributedGranular final : public Simulation {
 
 namespace io {
 
-std::unique_ptr<Simulation> make_distributed_granular(const SceneDef& scene, bool quiet) {
-  return std::make_unique<DistributedGranular>(scene, quiet);
+std::unique_ptr<Simulation> make_distributed_granular(const SceneDef& scene, bool quiet,
+                                                     const std::string& case_file) {
+  return std::make_unique<DistributedGranular>(scene, quiet, case_file);
 }
 
 RankRole world_rank_role() {

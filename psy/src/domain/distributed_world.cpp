@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "psy/domain/archive_broadcast.hpp"
@@ -40,6 +41,7 @@ DistributedWorld::DistributedWorld(ResolvedScene scene, MPI_Comm comm)
   automatic_skin_ = !(scene_.def.neighbor_skin > 0.0) && world_.particles().size() > 0;
   skin_ = world_.neighbors().skin();
   world_.fix_skin(skin_);
+  world_.keep_step_sums(true, sums_every_);
   reach_ = reach_of(scene_.def, skin_);
   grains_ = world_.particles().size();
   const GrainStates all = world_.export_grains();
@@ -147,7 +149,29 @@ void DistributedWorld::step() {
   }
   world_.finish_step();
   cost_.busy_seconds += MPI_Wtime() - t0;
-  energies(false);  // the energy guard's sums, in the step's last collective call
+}
+
+void DistributedWorld::keep_step_sums(long energies_every) {
+  world_.keep_step_sums(true, energies_every);
+  sums_every_ = energies_every;
+}
+
+std::optional<std::string> DistributedWorld::runaway_grain() const {
+  const double start = MPI_Wtime();
+  std::string problem = world_.runaway_particle().value_or("");  // the grain named by its id
+  int finder = problem.empty() ? ranks_ : rank_;
+  const double t0 = MPI_Wtime();
+  MPI_Allreduce(MPI_IN_PLACE, &finder, 1, MPI_INT, MPI_MIN, comm_);
+  if (finder < ranks_) {
+    int length = static_cast<int>(problem.size());
+    MPI_Bcast(&length, 1, MPI_INT, finder, comm_);
+    problem.resize(static_cast<std::size_t>(length));
+    MPI_Bcast(problem.data(), length, MPI_CHAR, finder, comm_);
+  }
+  cost_.communication_seconds += MPI_Wtime() - t0;
+  cost_.busy_seconds += MPI_Wtime() - start;
+  if (finder == ranks_) return std::nullopt;
+  return problem;
 }
 
 void DistributedWorld::rebalance(const GrainStates& mine) {
@@ -255,18 +279,21 @@ void DistributedWorld::gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>
 }
 
 GlobalEnergies DistributedWorld::energies(bool with_contact) const {
-  if (!with_contact && energies_at_step_ == world_.steps()) return energies_;  // step()'s
+  if (!with_contact && energies_at_step_ == world_.steps()) return energies_;  // this step's
   const double start = MPI_Wtime();
-  // velocity-Verlet's shadow term (integrator.hpp, verlet_shadow_term) over the owned grains
-  const ParticleStore& p = world_.particles_as_stored();
-  const std::span<const unsigned char> ghost = world_.ghosts();
-  double s = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!ghost[i])
-      s += p.force[i].squaredNorm() * p.inv_mass[i] + p.moment[i].squaredNorm() * p.inv_inertia[i];
-  double e[6] = {world_.kinetic_energy(), world_.potential_energy(),
-                 with_contact ? world_.contact_energy() : 0.0, world_.dissipated_energy(),
-                 world_.wall_work(), 0.125 * world_.dt() * world_.dt() * s};
+  std::optional<World::StepSums> step = world_.step_sums();  // the owned grains' (ghosts left out)
+  if (!step) {  // their own passes: velocity-Verlet's shadow term (verlet_shadow_term) likewise
+    const ParticleStore& p = world_.particles_as_stored();
+    const std::span<const unsigned char> ghost = world_.ghosts();
+    double s = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!ghost[i])
+        s += p.force[i].squaredNorm() * p.inv_mass[i] + p.moment[i].squaredNorm() * p.inv_inertia[i];
+    step = World::StepSums{world_.kinetic_energy(), world_.potential_energy(),
+                           0.125 * world_.dt() * world_.dt() * s, false};
+  }
+  double e[6] = {step->kinetic, step->potential, with_contact ? world_.contact_energy() : 0.0,
+                 world_.dissipated_energy(), world_.wall_work(), step->verlet_shadow};
   const double t0 = MPI_Wtime();
   MPI_Allreduce(MPI_IN_PLACE, e, 6, MPI_DOUBLE, MPI_SUM, comm_);
   cost_.communication_seconds += MPI_Wtime() - t0;
@@ -329,6 +356,7 @@ void DistributedWorld::restore_state(const psy::StateArchive& in) {
   const GrainStates all = whole.export_grains();
   const LedgerState ledger = whole.ledger();
   world_ = std::move(whole);
+  world_.keep_step_sums(true, sums_every_);
   slabs_ = balanced_slabs(all.position, ranks_);
   distribute(all, ledger);
   rebuild_due_ = true;  // the checkpoint's list may have another skin

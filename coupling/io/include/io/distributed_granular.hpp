@@ -3,13 +3,16 @@
 // the same result file as the serial one, written by rank 0 from the gathered grains in id
 // order, with the root attribute `ranks`.
 #include <memory>
+#include <string>
 
 #include "io/run_loop.hpp"
 #include "psy/scene_def.hpp"
 
 namespace io {
 
-std::unique_ptr<Simulation> make_distributed_granular(const psy::SceneDef& scene, bool quiet);
+// Sleeping grains (/solver/sleep) are refused (CaseError naming `case_file`).
+std::unique_ptr<Simulation> make_distributed_granular(const psy::SceneDef& scene, bool quiet,
+                                                     const std::string& case_file);
 // The rank's role for run_program (share and barrier on MPI_COMM_WORLD).
 RankRole world_rank_role();
 

@@ -22,6 +22,8 @@
 #include <mpi.h>
 
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "psy/domain/slabs.hpp"
@@ -69,9 +71,17 @@ class DistributedWorld {
 
   // Collective: on the root (rank 0) the kinematics of every grain in id order; empty elsewhere.
   void gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<Vec3>& w) const;
-  // Collective: the energies, on every rank. Kinetic and potential are summed per rank. Those
-  // without the contact energy are summed once per step, at its end (the guard reads them).
+  // The local worlds keep their step sums (World::keep_step_sums): the health flag after every
+  // step, the energies after the steps whose count is a multiple of `energies_every` (1 unless
+  // set; kept across restore_state).
+  void keep_step_sums(long energies_every);
+  // Collective: the energies, on every rank, summed per rank (kinetic, potential and the shadow
+  // term from the step sums where they are of this state) and then over the ranks.
   GlobalEnergies energies(bool with_contact) const;
+  // Collective: a grain that ran away in the last step (psy::find_runaway_particle, from the
+  // step sums' health flag without a pass where no grain is suspect), named by its id, on every
+  // rank alike: the lowest rank's that found one.
+  std::optional<std::string> runaway_grain() const;
   // Collective: the checkpoint of the serial world in id order, filled on the root only (the
   // same entries World::save_state writes, so that 1 rank, N ranks or a build without MPI
   // continue it).
@@ -106,6 +116,7 @@ class DistributedWorld {
   std::vector<std::vector<double>> send_buf_, recv_buf_;
   std::vector<Vec3> ghost_x_, ghost_v_, ghost_w_;
   mutable DomainCost cost_;
+  long sums_every_ = 1;                 // keep_step_sums
   mutable GlobalEnergies energies_;     // energies(false) at step energies_at_step_
   mutable long energies_at_step_ = -1;
 };
