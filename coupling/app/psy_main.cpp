@@ -59,9 +59,7 @@ class GranularSimulation final : public Simulation {
   void describe_output(ResultFile& file) const override {
     describe_particle_output(file, world_.particle_snapshot());
     file.set_attribute("ranks", "1");
-    for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
-                             "energy/external_work", "energy/total"})
-      file.add_series(name, {});
+    describe_granular_energies(file);
   }
 
   std::vector<StepLimit> step_limits() const override {
@@ -85,16 +83,8 @@ class GranularSimulation final : public Simulation {
 
   void write_frame(ResultFile& file) const override {
     write_particle_frame(file, world_.particle_snapshot());
-    const double kinetic = world_.kinetic_energy();
-    const double contact = world_.contact_energy();
-    const double dissipated = world_.dissipated_energy();
-    const double external = external_work();
-    const double total = kinetic + contact + dissipated - external;
-    file.append("energy/kinetic", &kinetic);
-    file.append("energy/contact", &contact);
-    file.append("energy/dissipated", &dissipated);
-    file.append("energy/external_work", &external);
-    file.append("energy/total", &total);
+    write_granular_energies(file, world_.kinetic_energy(), world_.contact_energy(),
+                            world_.dissipated_energy(), external_work());
   }
 
  private:

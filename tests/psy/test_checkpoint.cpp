@@ -6,7 +6,6 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <cstring>
 
 #include "scene_helpers.hpp"
 
@@ -14,36 +13,14 @@ using namespace psy;
 
 namespace {
 
-// A column of grains of two sizes poured onto a shaken floor, stick-slip friction everywhere.
+// psy_test::shaken_column with the grains' orientation tracked (it is part of the state).
 SceneDef shaken_column(int layers) {
-  SceneDef s;
-  s.materials.push_back(psy_test::material(1e7, 0.3, 2500));
-  s.gravity = Vec3(0, 0, -9.81);
-  for (int k = 0; k < layers; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) {
-        const double r = (i + j + k) % 2 ? 0.010 : 0.008;
-        s.particles.push_back(psy_test::particle(Vec3(0.021 * i + 0.001 * k, 0.021 * j, 0.011 + 0.021 * k),
-                                                 Vec3(0.1 * (j - 1.5), 0.05 * i, 0), r));
-      }
-  WallDef floor = psy_test::floor_wall();
-  floor.motion.type = MotionDef::Type::sine;
-  floor.motion.amplitude = Vec3(0.001, 0, 0.0005);
-  floor.motion.frequency = 20;
-  s.walls.push_back(floor);
-  s.grain_grain.tangential = TangentialLaw::stick_slip;
-  s.grain_grain.friction = 0.4;
-  s.grain_grain.damping_ratio = 0.3;
-  s.grain_wall = s.grain_grain;
+  SceneDef s = psy_test::shaken_column(layers);
   s.track_orientation = true;
-  s.dt = 2e-5;
   return s;
 }
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
+using psy_test::same_bits;
 
 }  // namespace
 

@@ -4,7 +4,6 @@
 // leave the trajectories unchanged to the bit. The runs on MPI ranks are tests/mpi.
 #include <catch2/catch.hpp>
 
-#include <cstring>
 #include <limits>
 
 #include "psy/domain/grain_pack.hpp"
@@ -19,34 +18,14 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// A stick-slip column of 4 x 4 x layers grains of two sizes on a shaken floor, in id order.
+// psy_test::shaken_column in id order.
 SceneDef column(int layers) {
-  SceneDef s;
-  s.materials.push_back(psy_test::material(1e7, 0.3, 2500));
-  s.gravity = Vec3(0, 0, -9.81);
-  for (int k = 0; k < layers; ++k)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j)
-        s.particles.push_back(psy_test::particle(Vec3(0.021 * i + 0.001 * k, 0.021 * j, 0.011 + 0.021 * k),
-                                                 Vec3(0.1 * (j - 1.5), 0.05 * i, 0),
-                                                 (i + j + k) % 2 ? 0.010 : 0.008));
-  WallDef floor = psy_test::floor_wall();
-  floor.motion.type = MotionDef::Type::sine;
-  floor.motion.amplitude = Vec3(0.001, 0, 0.0005);
-  floor.motion.frequency = 20;
-  s.walls.push_back(floor);
-  s.grain_grain.tangential = TangentialLaw::stick_slip;
-  s.grain_grain.friction = 0.4;
-  s.grain_grain.damping_ratio = 0.3;
-  s.grain_wall = s.grain_grain;
-  s.dt = 2e-5;
+  SceneDef s = psy_test::shaken_column(layers);
   s.spatial_order = SpatialOrder::off;
   return s;
 }
 
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
-}
+using psy_test::same_bits;
 
 }  // namespace
 

@@ -59,9 +59,7 @@ class DistributedGranular final : public Simulation {
 
   void describe_output(ResultFile& file) const override {
     describe_particle_output(file, constants_);
-    for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
-                             "energy/external_work", "energy/total"})
-      file.add_series(name, {});
+    describe_granular_energies(file);
     file.set_attribute("ranks", std::to_string(world_.ranks()));
   }
 
@@ -98,14 +96,8 @@ class DistributedGranular final : public Simulation {
       kinetic += 0.5 * constants_.mass[i] * v_[i].squaredNorm() +
                  0.5 / constants_.inv_inertia[i] * w_[i].squaredNorm();
     for (std::size_t i = 0; i < x_.size(); ++i) potential -= constants_.mass[i] * def.gravity.dot(x_[i]);
-    const double contact = e.contact, dissipated = e.dissipated;
-    const double external = initial_potential_ - potential + e.wall_work;
-    const double total = kinetic + contact + dissipated - external;
-    file.append("energy/kinetic", &kinetic);
-    file.append("energy/contact", &contact);
-    file.append("energy/dissipated", &dissipated);
-    file.append("energy/external_work", &external);
-    file.append("energy/total", &total);
+    write_granular_energies(file, kinetic, e.contact, e.dissipated,
+                            initial_potential_ - potential + e.wall_work);
   }
 
  private:

@@ -21,4 +21,20 @@ void write_particle_frame(ResultFile& file, const psy::ParticleStore& p) {
   file.append("particles/angular_velocity", p.angular_velocity.data()->data());
 }
 
+void describe_granular_energies(ResultFile& file) {
+  for (const char* name : {"energy/kinetic", "energy/contact", "energy/dissipated",
+                           "energy/external_work", "energy/total"})
+    file.add_series(name, {});
+}
+
+void write_granular_energies(ResultFile& file, double kinetic, double contact, double dissipated,
+                             double external_work) {
+  const double total = kinetic + contact + dissipated - external_work;
+  file.append("energy/kinetic", &kinetic);
+  file.append("energy/contact", &contact);
+  file.append("energy/dissipated", &dissipated);
+  file.append("energy/external_work", &external_work);
+  file.append("energy/total", &total);
+}
+
 }  // namespace io

@@ -30,6 +30,24 @@ double reach_of(const SceneDef& def, double skin) {
   return std::max(2.0 * r_max, def.grain_grain.near_field.cutoff) + skin;
 }
 
+// Collective: every rank's `buf` concatenated in rank order on rank 0 (empty elsewhere).
+std::vector<double> gather_to_root(const std::vector<double>& buf, MPI_Comm comm) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  const int count = static_cast<int>(buf.size());
+  std::vector<int> counts(ranks), at(ranks);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  std::vector<double> all;
+  if (rank == 0) {
+    int total = 0;
+    for (int r = 0; r < ranks; ++r) at[r] = total, total += counts[r];
+    all.resize(static_cast<std::size_t>(total));
+  }
+  MPI_Gatherv(buf.data(), count, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, 0, comm);
+  return all;
+}
+
 }  // namespace
 
 DistributedWorld::DistributedWorld(ResolvedScene scene, MPI_Comm comm)
@@ -252,16 +270,7 @@ void DistributedWorld::gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>
     buf.insert(buf.end(), {static_cast<double>(ids_[k]), a.x(), a.y(), a.z(), b.x(), b.y(), b.z(),
                            c.x(), c.y(), c.z()});
   }
-  const int count = static_cast<int>(buf.size());
-  std::vector<int> counts(ranks_), at(ranks_);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
-  std::vector<double> all;
-  if (rank_ == 0) {
-    int total = 0;
-    for (int r = 0; r < ranks_; ++r) at[r] = total, total += counts[r];
-    all.resize(static_cast<std::size_t>(total));
-  }
-  MPI_Gatherv(buf.data(), count, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, 0, comm_);
+  const std::vector<double> all = gather_to_root(buf, comm_);
   x.clear(), v.clear(), w.clear();
   if (rank_ == 0) {
     x.resize(grains_), v.resize(grains_), w.resize(grains_);
@@ -310,16 +319,7 @@ void DistributedWorld::save_state(psy::StateArchive& out) const {
   const LedgerState own = world_.ledger();
   double ledger[4] = {own.last_nonelastic_power, own.last_wall_power, own.dissipated, own.wall_work};
   MPI_Reduce(rank_ == 0 ? MPI_IN_PLACE : ledger, ledger, 4, MPI_DOUBLE, MPI_SUM, 0, comm_);
-  const int count = static_cast<int>(buf.size());
-  std::vector<int> counts(ranks_), at(ranks_);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
-  std::vector<double> all;
-  if (rank_ == 0) {
-    int total = 0;
-    for (int r = 0; r < ranks_; ++r) at[r] = total, total += counts[r];
-    all.resize(static_cast<std::size_t>(total));
-  }
-  MPI_Gatherv(buf.data(), count, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, 0, comm_);
+  const std::vector<double> all = gather_to_root(buf, comm_);
   if (rank_ != 0) return;
   // The serial world of all grains, written as World::save_state writes it; the clock, the
   // list's counters and the skin are the local world's (the same on every rank).

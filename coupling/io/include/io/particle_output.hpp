@@ -10,4 +10,10 @@ namespace io {
 void describe_particle_output(ResultFile& file, const psy::ParticleStore& particles);
 void write_particle_frame(ResultFile& file, const psy::ParticleStore& particles);
 
+// The /energy series of a granular run: kinetic, contact, dissipated, external_work and
+// total = kinetic + contact + dissipated - external_work [F].
+void describe_granular_energies(ResultFile& file);
+void write_granular_energies(ResultFile& file, double kinetic, double contact, double dissipated,
+                             double external_work);
+
 }  // namespace io
