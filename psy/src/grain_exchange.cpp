@@ -66,8 +66,9 @@ GrainStates World::export_grains() const {
 }
 
 void World::import_grains(const GrainStates& g, std::vector<unsigned char> ghost) {
-  if (!stable_id_.empty() || !applied_force_.empty())
-    throw std::logic_error("psy::World::import_grains: needs the grains in id order and no applied forces");
+  if (!stable_id_.empty() || !applied_force_.empty() || sleep_.enabled)
+    throw std::logic_error(
+        "psy::World::import_grains: needs the grains in id order, no applied forces and no sleeping grains");
   spatial_order_ = false;  // the grains stay in ascending id from now on
   const std::size_t n = g.size();
   if (ghost.size() != n) throw std::invalid_argument("psy::World::import_grains: one ghost flag per grain");

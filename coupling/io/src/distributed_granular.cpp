@@ -17,13 +17,18 @@ namespace {
 using namespace psy;
 using namespace io;
 
+// Every rank alike, before any set-up: sleeping grains run on one process.
+const SceneDef& refuse_sleep(const SceneDef& scene, const std::string& case_file) {
+  if (scene.sleep.mode != SleepDef::Mode::off)
+    throw CaseError(case_file, "/solver/sleep",
+                    "sleeping grains run on one process: set it false, or run psy without mpirun");
+  return scene;
+}
+
 class DistributedGranular final : public Simulation {
  public:
   DistributedGranular(const SceneDef& scene, bool quiet, const std::string& case_file)
-      : world_(resolve_scene(scene), MPI_COMM_WORLD) {
-    if (world_.local().sleep_thresholds().enabled)  // every rank alike
-      throw CaseError(case_file, "/solver/sleep",
-                      "sleeping grains run on one process: set it false, or run psy without mpirun");
+      : world_(resolve_scene(refuse_sleep(scene, case_file)), MPI_COMM_WORLD) {
     // the health check's flag every step and the guard's energies on the steps it checks, in
     // the step's pass
     world_.keep_step_sums(EnergyGuard::kLowerEvery);

@@ -89,7 +89,7 @@ class World {
   // != 0 for copies. Their listed pairs become the Verlet list (pairs to grains absent here
   // are dropped: they are out of reach) and their build positions its reference; loads,
   // ledger, clock and skin are kept, and the grains stay in id order. Requires the grains in
-  // id order now (stable_ids() empty) and no applied forces.
+  // id order now (stable_ids() empty), no applied forces and sleeping grains off.
   void import_grains(const GrainStates& grains, std::vector<unsigned char> ghost);
   // Between begin_step() and finish_step(): the positions, v_{n+1/2} and omega_{n+1/2} of
   // `slots` (the ghosts, from their owners).

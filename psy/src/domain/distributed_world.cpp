@@ -54,6 +54,8 @@ DistributedWorld::DistributedWorld(ResolvedScene scene, MPI_Comm comm)
     : comm_(comm), scene_(in_id_order(std::move(scene))), world_(scene_) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &ranks_);
+  if (world_.sleep_thresholds().enabled)
+    throw std::invalid_argument("psy::domain::DistributedWorld: sleeping grains run on one process");
   // The serial world's first skin (automatic or the case's); every rank tests and rebuilds
   // with the same one, the automatic one re-chosen at every migration.
   automatic_skin_ = !(scene_.def.neighbor_skin > 0.0) && world_.particles().size() > 0;

@@ -52,7 +52,7 @@ struct DomainCost {
 class DistributedWorld {
  public:
   // Every rank passes the same resolved scene; spatial order is turned off (the slab is the
-  // locality). Collective.
+  // locality). Collective. Throws std::invalid_argument for a scene with sleeping grains.
   DistributedWorld(ResolvedScene scene, MPI_Comm comm);
   ~DistributedWorld();
 
