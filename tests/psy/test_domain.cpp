@@ -94,11 +94,11 @@ TEST_CASE("a world rebuilt from its own grains goes on to the bit", "[domain]") 
   const SceneDef def = column(4);
   World a(def), b(def);
   for (int k = 0; k < 1500; ++k) a.step(), b.step();
-  b.import_grains(b.export_grains(), std::vector<unsigned char>(b.particles().size(), 0));
+  b.import_grains(b.export_grains(), std::vector<unsigned char>(b.particles_as_stored().size(), 0));
   for (int k = 0; k < 3000; ++k) a.step(), b.step();
-  CHECK(same_bits(a.particles().position, b.particles().position));
-  CHECK(same_bits(a.particles().velocity, b.particles().velocity));
-  CHECK(same_bits(a.particles().angular_velocity, b.particles().angular_velocity));
+  CHECK(same_bits(a.particle_snapshot().position, b.particle_snapshot().position));
+  CHECK(same_bits(a.particle_snapshot().velocity, b.particle_snapshot().velocity));
+  CHECK(same_bits(a.particle_snapshot().angular_velocity, b.particle_snapshot().angular_velocity));
   CHECK(a.dissipated_energy() == b.dissipated_energy());
 }
 
@@ -111,7 +111,7 @@ TEST_CASE("the skin and the rebuild times never change which pairs interact", "[
   World b(def);
   for (int k = 0; k < 4000; ++k) a.step(), b.step();
   REQUIRE(a.neighbors().builds() > b.neighbors().builds());
-  CHECK(same_bits(a.particles().position, b.particles().position));
-  CHECK(same_bits(a.particles().velocity, b.particles().velocity));
-  CHECK(same_bits(a.particles().angular_velocity, b.particles().angular_velocity));
+  CHECK(same_bits(a.particle_snapshot().position, b.particle_snapshot().position));
+  CHECK(same_bits(a.particle_snapshot().velocity, b.particle_snapshot().velocity));
+  CHECK(same_bits(a.particle_snapshot().angular_velocity, b.particle_snapshot().angular_velocity));
 }

@@ -87,20 +87,21 @@ class DistributedGranular final : public Simulation {
   // Kinematics gathered in id order; kinetic and potential energy summed over them in id
   // order as the serial world does (the same bits), the other energies over the ranks.
   void write_frame(ResultFile& file) const override {
-    world_.gather_kinematics(x_, v_, w_);
+    std::vector<Vec3> x, v, w;
+    world_.gather_kinematics(x, v, w);
     const domain::GlobalEnergies e = world_.energies(true);
     if (world_.rank() != 0) return;
-    if (!x_.empty()) {
-      file.append("particles/position", x_.data()->data());
-      file.append("particles/velocity", v_.data()->data());
-      file.append("particles/angular_velocity", w_.data()->data());
+    if (!x.empty()) {
+      file.append("particles/position", x.data()->data());
+      file.append("particles/velocity", v.data()->data());
+      file.append("particles/angular_velocity", w.data()->data());
     }
     const SceneDef& def = world_.local().definition();
     double kinetic = 0.0, potential = 0.0;
-    for (std::size_t i = 0; i < x_.size(); ++i)
-      kinetic += 0.5 * constants_.mass[i] * v_[i].squaredNorm() +
-                 0.5 / constants_.inv_inertia[i] * w_[i].squaredNorm();
-    for (std::size_t i = 0; i < x_.size(); ++i) potential -= constants_.mass[i] * def.gravity.dot(x_[i]);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      kinetic += 0.5 * constants_.mass[i] * v[i].squaredNorm() +
+                 0.5 / constants_.inv_inertia[i] * w[i].squaredNorm();
+    for (std::size_t i = 0; i < x.size(); ++i) potential -= constants_.mass[i] * def.gravity.dot(x[i]);
     write_granular_energies(file, kinetic, e.contact, e.dissipated,
                             initial_potential_ - potential + e.wall_work);
   }
@@ -118,7 +119,6 @@ class DistributedGranular final : public Simulation {
   domain::DistributedWorld world_;
   ParticleStore constants_;  // every grain's mass and inertia, in id order
   double initial_potential_ = 0.0;
-  mutable std::vector<Vec3> x_, v_, w_;
 };
 
 }  // namespace

@@ -58,12 +58,12 @@ DistributedWorld::DistributedWorld(ResolvedScene scene, MPI_Comm comm)
     throw std::invalid_argument("psy::domain::DistributedWorld: sleeping grains run on one process");
   // The serial world's first skin (automatic or the case's); every rank tests and rebuilds
   // with the same one, the automatic one re-chosen at every migration.
-  automatic_skin_ = !(scene_.def.neighbor_skin > 0.0) && world_.particles().size() > 0;
+  automatic_skin_ = !(scene_.def.neighbor_skin > 0.0) && world_.particles_as_stored().size() > 0;
   skin_ = world_.neighbors().skin();
   world_.fix_skin(skin_);
   world_.keep_step_sums(true, sums_every_);
   reach_ = reach_of(scene_.def, skin_);
-  grains_ = world_.particles().size();
+  grains_ = world_.particles_as_stored().size();
   const GrainStates all = world_.export_grains();
   slabs_ = balanced_slabs(all.position, ranks_);
   distribute(all, world_.ledger());
@@ -290,7 +290,6 @@ void DistributedWorld::gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>
 }
 
 GlobalEnergies DistributedWorld::energies(bool with_contact) const {
-  if (!with_contact && energies_at_step_ == world_.steps()) return energies_;  // this step's
   const double start = MPI_Wtime();
   std::optional<World::StepSums> step = world_.step_sums();  // the owned grains' (ghosts left out)
   if (!step) {  // their own passes: velocity-Verlet's shadow term (verlet_shadow_term) likewise
@@ -310,7 +309,6 @@ GlobalEnergies DistributedWorld::energies(bool with_contact) const {
   cost_.communication_seconds += MPI_Wtime() - t0;
   cost_.busy_seconds += MPI_Wtime() - start;
   const GlobalEnergies sums{e[0], e[1], e[2], e[3], e[4], e[5]};
-  if (!with_contact) energies_ = sums, energies_at_step_ = world_.steps();
   return sums;
 }
 
@@ -362,7 +360,6 @@ void DistributedWorld::restore_state(const psy::StateArchive& in) {
   slabs_ = balanced_slabs(all.position, ranks_);
   distribute(all, ledger);
   rebuild_due_ = true;  // the checkpoint's list may have another skin
-  energies_at_step_ = -1;
 }
 
 std::string DistributedWorld::cost_line() const {

@@ -115,10 +115,8 @@ class DistributedWorld {
   std::vector<std::uint32_t> ghost_slots_;  // recv_slots_ concatenated
   std::vector<std::vector<double>> send_buf_, recv_buf_;
   std::vector<Vec3> ghost_x_, ghost_v_, ghost_w_;
-  mutable DomainCost cost_;
+  mutable DomainCost cost_;  // timers only: the const collective calls (gathers, sums) count too
   long sums_every_ = 1;                 // keep_step_sums
-  mutable GlobalEnergies energies_;     // energies(false) at step energies_at_step_
-  mutable long energies_at_step_ = -1;
 };
 
 }  // namespace psy::domain
