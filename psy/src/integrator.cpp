@@ -83,10 +83,7 @@ void kick_half_with_drag(ParticleStore& p, double dt, double c_fluid, const Vec3
     const double* inv_mass = p.inv_mass.data();
     const double* inv_inertia = p.inv_inertia.data();
     for (std::size_t i = b; i < e; ++i) {
-      // v1 = v + h/m (f - c (v1 - vF))  =>  v1 (1 + h c/m) = v + h/m (f + c vF)
-      const double hc = h * c_fluid * inv_mass[i];
-      v[i] = (v[i] + h * inv_mass[i] * (f[i] + c_fluid * v_fluid)) / (1.0 + hc);
-      f[i] -= c_fluid * (v[i] - v_fluid);
+      kick_velocity_with_drag(v[i], f[i], h, inv_mass[i], c_fluid, v_fluid);
       if (spin) w[i] += h * inv_inertia[i] * m[i];
     }
   });

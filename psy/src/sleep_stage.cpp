@@ -367,9 +367,7 @@ double World::closing_kick_awake(double half_dt) {
       if (c == 0.0) {
         v += half_dt * p.inv_mass[i] * p.force[i];
       } else {
-        const double hc = half_dt * c * p.inv_mass[i];
-        v = (v + half_dt * p.inv_mass[i] * (p.force[i] + c * vf)) / (1.0 + hc);
-        p.force[i] -= c * (v - vf);
+        kick_velocity_with_drag(v, p.force[i], half_dt, p.inv_mass[i], c, vf);
       }
       sum += dissipative_force_[i].dot(v);
       if (spin) {

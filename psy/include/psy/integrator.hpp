@@ -22,6 +22,14 @@ inline void kick_particle(Vec3& v, Vec3& w, const Vec3& f, const Vec3& m, double
   v += half_dt * inv_mass * f;
   w += half_dt * inv_inertia * m;
 }
+// The half kick of v with the implicit fluid drag of Eq. (4), f_d = -c (v1 - v_fluid):
+// v1 = v + h/m (f - c (v1 - vF))  =>  v1 (1 + h c/m) = v + h/m (f + c vF); f gets the drag.
+inline void kick_velocity_with_drag(Vec3& v, Vec3& f, double half_dt, double inv_mass, double c_fluid,
+                                    const Vec3& v_fluid) {
+  const double hc = half_dt * c_fluid * inv_mass;
+  v = (v + half_dt * inv_mass * (f + c_fluid * v_fluid)) / (1.0 + hc);
+  f -= c_fluid * (v - v_fluid);
+}
 // spin false: omega is left alone (no moment acts anywhere, so it is constant).
 void kick_half(ParticleStore& p, double dt, std::size_t begin, std::size_t end, bool spin = true);
 

@@ -67,7 +67,6 @@ class DistributedWorld {
   std::size_t owned() const { return owned_; }
   std::size_t grains() const { return grains_; }
   double skin() const { return skin_; }
-  std::span<const std::uint32_t> ids() const { return ids_; }  // global id per local slot
 
   // Collective: on the root (rank 0) the kinematics of every grain in id order; empty elsewhere.
   void gather_kinematics(std::vector<Vec3>& x, std::vector<Vec3>& v, std::vector<Vec3>& w) const;
